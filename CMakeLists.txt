@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.22)
+project(shapeprint VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Open3D REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_library(shapeprint
+  src/util/error.cpp
+  src/util/progress.cpp
+  src/util/invariant_random.cpp
+  src/io/read_surface.cpp
+  src/geometry/surface.cpp
+  src/geometry/surface_measure.cpp
+  src/geometry/closest_point.cpp
+  src/sampling/sample_surface.cpp
+  src/shingles/shingle.cpp
+  src/signatures/spin_image.cpp
+  src/hashing/gf2_polynomial.cpp
+  src/hashing/rabin_hash.cpp
+  src/fingerprint/minhash.cpp
+  src/fingerprint/resemblance.cpp
+  src/fingerprint/fingerprint_file.cpp
+  src/pipeline/parameters.cpp
+  src/pipeline/fingerprint_shape.cpp
+  src/util/heatmap.cpp
+)
+target_include_directories(shapeprint PUBLIC include)
+target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::CAIRO)
+target_compile_options(shapeprint PRIVATE -Wall -Wextra)
+
+add_executable(shapeprint_cli
+  apps/shapeprint/main.cpp
+  apps/shapeprint/shared_options.cpp
+  apps/shapeprint/fingerprint_command.cpp
+  apps/shapeprint/compare_command.cpp
+  apps/shapeprint/exact_command.cpp
+  apps/shapeprint/matrix_command.cpp
+  apps/shapeprint/info_command.cpp
+)
+set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
+target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)
+
+option(SHAPEPRINT_BUILD_TESTS "Build the GoogleTest suite" ON)
+if(SHAPEPRINT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+option(SHAPEPRINT_BUILD_BENCH "Build the benchmarks" ON)
+if(SHAPEPRINT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

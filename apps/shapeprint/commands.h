@@ -1,0 +1,14 @@
+// Each subcommand lives in its own file and registers itself on the top-level app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace shapeprint::cli {
+
+void register_fingerprint_command(CLI::App& app);
+void register_compare_command(CLI::App& app);
+void register_exact_command(CLI::App& app);
+void register_matrix_command(CLI::App& app);
+void register_info_command(CLI::App& app);
+
+}  // namespace shapeprint::cli

@@ -1,0 +1,62 @@
+// shapeprint fingerprint IN... [-o DIR]: one .fp file per input.
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shared_options.h"
+
+namespace shapeprint::cli {
+namespace {
+
+struct FingerprintCommand {
+  std::vector<std::string> inputs;
+  std::string output_dir;
+  bool json = false;
+  ShapeOptions shape;
+};
+
+void run(const FingerprintCommand& c) {
+  auto threads = limit_threads(c.shape.jobs);
+  if (!c.output_dir.empty()) std::filesystem::create_directories(c.output_dir);
+  std::vector<Surface> surfaces = read_surfaces(c.inputs, c.shape);
+  std::vector<const Surface*> pointers;
+  for (const auto& s : surfaces) pointers.push_back(&s);
+  const FingerprintParams params = c.shape.resolve(pointers);
+  std::vector<Fingerprint> fingerprints =
+      fingerprint_surfaces(surfaces, params, !c.shape.quiet && surfaces.size() > 1);
+  nlohmann::json written = nlohmann::json::array();
+  for (std::size_t i = 0; i < fingerprints.size(); ++i) {
+    std::filesystem::path dir = c.output_dir.empty()
+                                    ? std::filesystem::path(c.inputs[i]).parent_path()
+                                    : std::filesystem::path(c.output_dir);
+    const std::string path = (dir / (fingerprints[i].name + ".fp")).string();
+    write_fingerprint(fingerprints[i], path);
+    nlohmann::json summary = to_json(fingerprints[i], false);
+    summary["input"] = c.inputs[i];
+    summary["output"] = path;
+    written.push_back(summary);
+    if (!c.json && !c.shape.quiet)
+      std::fprintf(stderr, "%s -> %s (%llu shingles, %llu distinct)\n", c.inputs[i].c_str(),
+                   path.c_str(), static_cast<unsigned long long>(fingerprints[i].num_shingles),
+                   static_cast<unsigned long long>(fingerprints[i].num_distinct));
+  }
+  if (c.json) print_json(written);
+}
+
+}  // namespace
+
+void register_fingerprint_command(CLI::App& app) {
+  auto c = std::make_shared<FingerprintCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "fingerprint", "compute the fingerprint of each mesh or scan, written as DIR/<name>.fp");
+  sub->add_option("inputs", c->inputs, "meshes (ply obj off stl) or clouds (ply pcd xyz)")
+      ->required();
+  sub->add_option("-o,--output", c->output_dir, "output directory (default: next to each input)");
+  sub->add_flag("--json", c->json, "print a JSON summary of the written fingerprints");
+  add_shape_options(*sub, c->shape);
+  sub->callback([c] { run(*c); });
+}
+
+}  // namespace shapeprint::cli

@@ -1,0 +1,55 @@
+// shapeprint info X.fp: header and summary of a fingerprint file.
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shared_options.h"
+
+namespace shapeprint::cli {
+namespace {
+
+struct InfoCommand {
+  std::string path;
+  bool json = false;
+  bool entries = false;
+};
+
+void run(const InfoCommand& c) {
+  const Fingerprint fp = read_fingerprint(c.path);
+  if (c.json) {
+    print_json(to_json(fp, c.entries));
+    return;
+  }
+  const FingerprintParams& p = fp.params;
+  std::printf("file            %s (format version %u)\n", c.path.c_str(), kFingerprintFormatVersion);
+  std::printf("shape           %s\n", fp.name.c_str());
+  std::printf("area            %.6g\n", fp.area);
+  std::printf("shingles        %llu (%llu distinct signatures)\n",
+              static_cast<unsigned long long>(fp.num_shingles),
+              static_cast<unsigned long long>(fp.num_distinct));
+  std::printf("delta, rho      %.6g, %.6g\n", p.delta, p.rho);
+  std::printf("sampler         %s (%d repulsion steps)\n", to_string(p.sampler).c_str(),
+              p.repulsion_iterations);
+  std::printf("quadrature      spacing %.6g, normal radius %.6g\n", p.quadrature_spacing,
+              p.normal_radius);
+  std::printf("spin image      %d x %d bins, %d bits per bin, step %.4g%s\n", p.spin.alpha_bins,
+              p.spin.beta_bins, p.spin.bits_per_bin, p.spin.bin_step,
+              p.flip_normals ? ", normals flipped" : "");
+  std::printf("rabin           k = %d, polynomial x^%d + 0x%llx\n", p.rabin_bits, p.rabin_bits,
+              static_cast<unsigned long long>(p.rabin_polynomial));
+  std::printf("min-hash        m = %d, seed %llu\n", p.m, static_cast<unsigned long long>(p.seed));
+}
+
+}  // namespace
+
+void register_info_command(CLI::App& app) {
+  auto c = std::make_shared<InfoCommand>();
+  CLI::App* sub = app.add_subcommand("info", "show the header and summary of a fingerprint");
+  sub->add_option("fingerprint", c->path, ".fp file")->required();
+  sub->add_flag("--json", c->json, "print the header as JSON");
+  sub->add_flag("--entries", c->entries, "with --json: include the m min-hash entries");
+  sub->callback([c] { run(*c); });
+}
+
+}  // namespace shapeprint::cli

@@ -1,0 +1,109 @@
+// shapeprint matrix FILES...: pairwise resemblance matrix (Figure 5) as a table, CSV and heat map.
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "commands.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/util/error.h"
+#include "shapeprint/util/heatmap.h"
+#include "shared_options.h"
+
+namespace shapeprint::cli {
+namespace {
+
+struct MatrixCommand {
+  std::vector<std::string> files;
+  std::string csv, png;
+  bool json = false;
+  ShapeOptions shape;
+};
+
+/// Reads .fp files as they are; fingerprints every other file with parameters shared by all.
+std::vector<Fingerprint> load_fingerprints(const MatrixCommand& c) {
+  std::vector<Fingerprint> out(c.files.size());
+  std::vector<std::string> shape_paths;
+  std::vector<std::size_t> shape_slots;
+  for (std::size_t i = 0; i < c.files.size(); ++i) {
+    if (is_fingerprint_file(c.files[i])) {
+      out[i] = read_fingerprint(c.files[i]);
+    } else {
+      shape_paths.push_back(c.files[i]);
+      shape_slots.push_back(i);
+    }
+  }
+  if (!shape_paths.empty()) {
+    std::vector<Surface> surfaces = read_surfaces(shape_paths, c.shape);
+    std::vector<const Surface*> pointers;
+    for (const auto& s : surfaces) pointers.push_back(&s);
+    std::vector<Fingerprint> made =
+        fingerprint_surfaces(surfaces, c.shape.resolve(pointers), !c.shape.quiet);
+    for (std::size_t k = 0; k < made.size(); ++k) out[shape_slots[k]] = std::move(made[k]);
+  }
+  return out;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string quoted = "\"";
+  for (char ch : s) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
+void run(const MatrixCommand& c) {
+  auto threads = limit_threads(c.shape.jobs);
+  const std::vector<Fingerprint> fps = load_fingerprints(c);
+  const std::size_t n = fps.size();
+  std::vector<std::string> names;
+  for (const auto& fp : fps) names.push_back(fp.name);
+  std::vector<std::vector<double>> r(n, std::vector<double>(n, 1.0));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      r[i][j] = r[j][i] = estimate_resemblance(fps[i], fps[j]).resemblance;
+
+  if (!c.csv.empty()) {
+    std::ofstream out(c.csv);
+    for (const auto& name : names) out << "," << csv_field(name);
+    out << "\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      out << csv_field(names[i]);
+      for (std::size_t j = 0; j < n; ++j) out << "," << r[i][j];
+      out << "\n";
+    }
+    if (!out) throw InputError(c.csv, "cannot write the CSV file");
+  }
+  if (!c.png.empty()) write_heatmap_png(c.png, "estimated resemblance (m = " +
+                                                   std::to_string(fps.front().params.m) + ")",
+                                        names, r);
+  if (c.json) {
+    print_json({{"names", names}, {"resemblance", r}});
+    return;
+  }
+  std::printf("%-16s", "");
+  for (const auto& name : names) std::printf(" %8.8s", name.c_str());
+  std::printf("\n");
+  for (std::size_t i = 0; i < n; ++i) {
+    std::printf("%-16.16s", names[i].c_str());
+    for (std::size_t j = 0; j < n; ++j) std::printf(" %8.3f", r[i][j]);
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+void register_matrix_command(CLI::App& app) {
+  auto c = std::make_shared<MatrixCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "matrix", "pairwise resemblance matrix of fingerprints (or of shapes, fingerprinted first)");
+  sub->add_option("files", c->files, ".fp files, or meshes/scans to fingerprint")
+      ->required()
+      ->expected(2, -1);
+  sub->add_option("--csv", c->csv, "write the matrix as CSV (header row of names)");
+  sub->add_option("--png", c->png, "write a heat-map picture");
+  sub->add_flag("--json", c->json, "print {names, resemblance} as JSON");
+  add_shape_options(*sub, c->shape);
+  sub->callback([c] { run(*c); });
+}
+
+}  // namespace shapeprint::cli

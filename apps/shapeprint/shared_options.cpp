@@ -1,0 +1,116 @@
+#include "shared_options.h"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/util/progress.h"
+
+namespace shapeprint::cli {
+
+void add_shape_options(CLI::App& c, ShapeOptions& o) {
+  FingerprintParams& b = o.request.base;
+  c.add_option("--delta", o.request.delta,
+               "sample spacing (length, file units); default 1% of the bounding-box diagonal")
+      ->check(CLI::PositiveNumber);
+  c.add_option("--rho", o.request.rho,
+               "shingle radius (length, file units); default 6% of the bounding-box diagonal")
+      ->check(CLI::PositiveNumber);
+  c.add_option("--m", b.m, "fingerprint length (permutations)")->capture_default_str()->check(CLI::PositiveNumber);
+  c.add_option("--seed", b.seed, "random seed for sampling and permutations")->capture_default_str();
+  c.add_option("--sampler", o.sampler, "repulsion (Turk 1992) or poisson-disk (Open3D, meshes only)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"repulsion", "poisson-disk"}));
+  c.add_option("--repulsion-iterations", b.repulsion_iterations, "particle repulsion steps")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c.add_option("--quadrature-spacing", o.request.quadrature_spacing,
+               "spacing of the points spin images integrate over; default delta/4")
+      ->check(CLI::PositiveNumber);
+  c.add_option("--normal-radius", o.request.normal_radius,
+               "radius of the smoothed sample normal; default 1.5 delta")
+      ->check(CLI::PositiveNumber);
+  c.add_option("--alpha-bins", b.spin.alpha_bins, "spin-image bins over alpha")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  c.add_option("--beta-bins", b.spin.beta_bins, "spin-image bins over beta")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  c.add_option("--bits-per-bin", b.spin.bits_per_bin, "quantised bits per spin-image bin")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
+  c.add_option("--bin-step", b.spin.bin_step,
+               "quantisation step in units of the mean bin mass")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  c.add_option("--rabin-bits", b.rabin_bits, "k, bits of each Rabin hash")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 64));
+  c.add_flag("--flip-normals", b.flip_normals,
+             "flip normals before spin images (complement fingerprint)");
+  c.add_option("--viewpoint", o.viewpoint,
+               "scanner position x y z: point-cloud normals are oriented towards it")
+      ->expected(3);
+  c.add_option("-j,--jobs", o.jobs, "worker threads (0 = all cores)")->capture_default_str();
+  c.add_flag("-q,--quiet", o.quiet, "no progress or parameter report on stderr");
+}
+
+FingerprintParams ShapeOptions::resolve(const std::vector<const Surface*>& surfaces) const {
+  ParameterRequest r = request;
+  r.base.sampler = sampler_from_string(sampler);
+  const double diagonal = reference_diagonal(surfaces);
+  FingerprintParams p = resolve_parameters(r, diagonal);
+  if (!quiet)
+    std::fprintf(stderr, "parameters: delta %.6g, rho %.6g (reference diagonal %.6g), m %d\n",
+                 p.delta, p.rho, diagonal, p.m);
+  return p;
+}
+
+ReadOptions ShapeOptions::read_options() const {
+  ReadOptions r;
+  if (viewpoint.size() == 3) r.viewpoint = Eigen::Vector3d(viewpoint[0], viewpoint[1], viewpoint[2]);
+  return r;
+}
+
+std::shared_ptr<void> limit_threads(int jobs) {
+  if (jobs <= 0) return nullptr;
+  return std::make_shared<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(jobs));
+}
+
+std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
+                                   const ShapeOptions& options) {
+  std::vector<Surface> surfaces(paths.size());
+  ProgressBar progress("reading", paths.size(), !options.quiet && paths.size() > 1);
+  const ReadOptions read = options.read_options();
+  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t i) {
+    surfaces[i] = read_surface(paths[i], read);
+    progress.advance();
+  });
+  progress.finish();
+  return surfaces;
+}
+
+std::vector<Fingerprint> fingerprint_surfaces(const std::vector<Surface>& surfaces,
+                                              const FingerprintParams& params, bool show_progress) {
+  std::vector<Fingerprint> out(surfaces.size());
+  ProgressBar progress("fingerprinting", surfaces.size(), show_progress);
+  tbb::parallel_for(std::size_t{0}, surfaces.size(), [&](std::size_t i) {
+    out[i] = fingerprint_surface(surfaces[i], params);
+    progress.advance();
+  });
+  progress.finish();
+  return out;
+}
+
+bool is_fingerprint_file(const std::string& path) {
+  return std::filesystem::path(path).extension() == ".fp";
+}
+
+void print_json(const nlohmann::json& document) { std::cout << document.dump(2) << std::endl; }
+
+}  // namespace shapeprint::cli

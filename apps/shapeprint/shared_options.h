@@ -1,0 +1,50 @@
+// Flags and steps shared by several subcommands: fingerprint parameters, input reading, --jobs.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shapeprint/fingerprint/fingerprint.h"
+#include "shapeprint/geometry/surface.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/pipeline/parameters.h"
+
+namespace shapeprint::cli {
+
+/// Everything a command needs to read shapes and fingerprint them with shared parameters.
+struct ShapeOptions {
+  ParameterRequest request;
+  std::string sampler = "repulsion";
+  std::vector<double> viewpoint;  // empty or x y z
+  int jobs = 0;                   // 0 = all cores
+  bool quiet = false;
+
+  /// The absolute parameters for `surfaces` (prints them on stderr unless quiet).
+  FingerprintParams resolve(const std::vector<const Surface*>& surfaces) const;
+  ReadOptions read_options() const;
+};
+
+/// Adds --delta, --rho, --m, --seed, --sampler, spin-image, Rabin, --viewpoint, --jobs, --quiet.
+void add_shape_options(CLI::App& command, ShapeOptions& options);
+
+/// Limits TBB to `jobs` threads for the lifetime of the returned object (0 = all cores).
+std::shared_ptr<void> limit_threads(int jobs);
+
+/// Reads all `paths` in parallel, with a progress bar when there is more than one.
+std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
+                                   const ShapeOptions& options);
+
+/// Fingerprints `surfaces` in parallel with `params`, with a progress bar.
+std::vector<Fingerprint> fingerprint_surfaces(const std::vector<Surface>& surfaces,
+                                              const FingerprintParams& params, bool show_progress);
+
+bool is_fingerprint_file(const std::string& path);
+
+/// Prints a JSON document on stdout.
+void print_json(const nlohmann::json& document);
+
+}  // namespace shapeprint::cli

@@ -1,0 +1,55 @@
+// The fingerprint: a length-m min-hash vector plus the header of every parameter that must agree
+// for two fingerprints to be comparable (paper, Section 5: seed, delta, rho, spin-image
+// parameters, k, ...).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "shapeprint/fingerprint/minhash.h"
+#include "shapeprint/sampling/sample_surface.h"
+#include "shapeprint/signatures/spin_image.h"
+
+namespace shapeprint {
+
+/// Every parameter of the pipeline, with lengths absolute (file units). Fill `delta` and `rho`
+/// (or use resolve_parameters()) before computing.
+struct FingerprintParams {
+  std::uint64_t seed = 1;            ///< seeds sampling, quadrature and the permutations
+  double delta = 0.0;                ///< sample spacing
+  double rho = 0.0;                  ///< shingle radius (rho >> delta)
+  Sampler sampler = Sampler::Repulsion;
+  int repulsion_iterations = 20;
+  double quadrature_spacing = 0.0;   ///< spacing of the points spin images integrate over
+  double normal_radius = 0.0;        ///< radius of the smoothed normal at each sample
+  SpinImageOptions spin;
+  bool flip_normals = false;         ///< complement fingerprint: normals flipped before spin images
+  int rabin_bits = 64;               ///< k
+  std::uint64_t rabin_polynomial = 0;  ///< x^k + this; 0 = the first irreducible of degree k
+  int m = 1000;                      ///< fingerprint length (number of permutations)
+
+  bool operator==(const FingerprintParams&) const = default;
+};
+
+/// Names and values of the fields where `a` and `b` differ, e.g. "rho 0.01 vs 0.02".
+std::vector<std::string> parameter_differences(const FingerprintParams& a,
+                                               const FingerprintParams& b);
+
+nlohmann::json to_json(const FingerprintParams& params);
+
+struct Fingerprint {
+  FingerprintParams params;
+  std::string name;                 ///< the input's file name without extension
+  std::uint64_t num_shingles = 0;   ///< size of the hash multiset
+  std::uint64_t num_distinct = 0;   ///< distinct hashes in it
+  double area = 0.0;                ///< surface area in file units squared
+  std::vector<MinHashEntry> entries;  ///< params.m entries
+};
+
+/// Throws IncompatibleError naming `name_a`, `name_b` and the differing parameters.
+void require_comparable(const Fingerprint& a, const Fingerprint& b);
+
+}  // namespace shapeprint

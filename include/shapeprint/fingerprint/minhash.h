@@ -1,0 +1,46 @@
+// Min-hashing: m random permutations of the hash universe, approximated by 2-universal hashing
+// pi_j(x) = (a_j x + b_j) mod p with p = 2^61 - 1; per permutation keep the winning hash.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "shapeprint/geometry/closest_point.h"
+
+namespace shapeprint {
+
+class MinHashFamily {
+ public:
+  static constexpr std::uint64_t kPrime = (std::uint64_t{1} << 61) - 1;
+
+  /// m permutations with (a_j, b_j) drawn from `seed`: the same seed gives the same family.
+  MinHashFamily(int m, std::uint64_t seed);
+
+  int size() const { return static_cast<int>(a_.size()); }
+  /// pi_j(hash): the rank the j-th "expert" gives to `hash` (smaller wins).
+  std::uint64_t rank(int j, std::uint64_t hash) const;
+
+ private:
+  std::vector<std::uint64_t> a_, b_;
+};
+
+/// One fingerprint component: the winner of a permutation, its multiplicity in the shape's hash
+/// multiset, and the shingle it came from (centre and normal), for overlap hints and alignment.
+struct MinHashEntry {
+  std::uint64_t hash = 0;
+  std::uint64_t rank = 0;          ///< pi_j(hash); derived, not stored on disk
+  std::uint32_t multiplicity = 0;
+  std::uint32_t shingle = 0;       ///< index of the sample (lowest one with this hash)
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+};
+
+/// Min-hashes the multiset `hashes` (hashes[i] belongs to shingle i centred at samples[i]).
+/// Returns family.size() entries; empty input gives an empty vector.
+std::vector<MinHashEntry> min_hash(const std::vector<std::uint64_t>& hashes,
+                                   const std::vector<SurfacePoint>& samples,
+                                   const std::vector<Eigen::Vector3d>& shingle_normals,
+                                   const MinHashFamily& family);
+
+}  // namespace shapeprint

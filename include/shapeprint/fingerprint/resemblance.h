@@ -1,0 +1,32 @@
+// Resemblance r(S1, S2) = |S1 ∩ S2| / |S1 ∪ S2| of signature multisets: estimated from two
+// fingerprints (paper, Section 3), or computed exactly from the full multisets as ground truth.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "shapeprint/fingerprint/fingerprint.h"
+
+namespace shapeprint {
+
+struct ResemblanceEstimate {
+  double resemblance = 0.0;
+  int matches = 0;  ///< components whose winning hashes agree
+  int m = 0;
+};
+
+/// The paper's estimator with multiplicities: sum_j min(m1j, m2j) [f1j = f2j] / sum_j D_j. It is
+/// matches / m when every multiplicity is one. Throws IncompatibleError for differing headers.
+ResemblanceEstimate estimate_resemblance(const Fingerprint& a, const Fingerprint& b);
+
+/// A signature: the quantised spin image's bytes.
+using Signature = std::vector<std::uint8_t>;
+
+/// Exact multiset resemblance sum_s min(m1, m2) / sum_s max(m1, m2); 0 when both are empty.
+double exact_resemblance(const std::vector<Signature>& a, const std::vector<Signature>& b);
+
+/// The m needed by the Chernoff bound of Section 4, Equation 5, for relative error `delta` with
+/// probability 1 - eta at resemblance r: m >= 4 ln(2/eta) / (delta^2 r).
+double chernoff_permutations(double r, double relative_error, double eta);
+
+}  // namespace shapeprint

@@ -1,0 +1,25 @@
+// The input shape: a triangle mesh, or a point cloud (range scan) with oriented normals.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace shapeprint {
+
+struct Surface {
+  std::string name;                         ///< shown in messages (usually the file path)
+  std::vector<Eigen::Vector3d> vertices;    ///< mesh vertices or cloud points, file units
+  std::vector<Eigen::Vector3i> triangles;   ///< empty for a point cloud
+  std::vector<Eigen::Vector3d> normals;     ///< per-point unit normals (clouds only)
+
+  bool is_point_cloud() const { return triangles.empty(); }
+};
+
+/// Length of the diagonal of the axis-aligned bounding box.
+double bounding_box_diagonal(const Surface& surface);
+
+/// Total triangle area (meshes only; clouds get theirs from SurfaceMeasure).
+double mesh_area(const Surface& surface);
+
+}  // namespace shapeprint

@@ -1,0 +1,61 @@
+// The surface as a measure: dense area-weighted quadrature points, grouped into graph nodes
+// (triangles of a mesh, points of a cloud) whose adjacency tells which parts are connected.
+// Spin images integrate over these points, so they do not depend on how the surface is meshed.
+#pragma once
+
+#include <open3d/geometry/KDTreeFlann.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "shapeprint/geometry/surface.h"
+
+namespace shapeprint {
+
+struct SurfaceMeasureOptions {
+  /// Target spacing of the quadrature points on a mesh (absolute length, > 0). Each triangle gets
+  /// max(1, round(area / spacing^2)) points, each weighted by its share of the triangle's area.
+  double spacing = 0.0;
+  /// Seed of the quadrature draws (combined with each triangle's rigid-invariant key).
+  std::uint64_t seed = 1;
+  /// Clouds: neighbours used for each point's area estimate and for the connectivity graph.
+  int cloud_neighbours = 8;
+  /// Clouds: two points are linked when closer than this times the median neighbour distance.
+  double cloud_link_factor = 3.0;
+};
+
+struct SurfaceMeasure {
+  std::vector<Eigen::Vector3d> points;   ///< quadrature points
+  std::vector<Eigen::Vector3d> normals;  ///< unit normal at each point
+  std::vector<double> weights;           ///< area represented by each point
+  std::vector<int> node;                 ///< graph node of each point
+
+  std::vector<std::uint64_t> node_keys;  ///< rigid-invariant key of each node
+  std::vector<double> node_areas;        ///< area of each node
+  std::vector<int> adjacency_offsets;    ///< CSR: neighbours of node i are
+  std::vector<int> adjacency;            ///<   adjacency[offsets[i] .. offsets[i+1])
+
+  double area = 0.0;     ///< total area
+  double key_quantum = 0.0;  ///< length quantum used for the invariant keys
+  std::unique_ptr<open3d::geometry::KDTreeFlann> tree;  ///< over `points`
+
+  int num_nodes() const { return static_cast<int>(node_keys.size()); }
+};
+
+/// Builds the measure. For a mesh, nodes are triangles linked across shared edges; for a cloud,
+/// nodes are the points, linked to their near neighbours (see options).
+SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options);
+
+/// The rigid-invariant key of triangle `t` (its sorted, quantised edge lengths).
+std::uint64_t triangle_key(const Surface& surface, int t, double quantum);
+
+/// A uniformly random point of triangle `t`, drawn in a frame fixed by the triangle's own shape
+/// (corners ordered by the length of the opposite edge), so the draw survives vertex reordering.
+Eigen::Vector3d random_point_in_triangle(const Surface& surface, int t, double u, double v);
+
+/// Unit normal of triangle `t` (right-hand rule on the stored winding).
+Eigen::Vector3d triangle_normal(const Surface& surface, int t);
+
+}  // namespace shapeprint

@@ -1,0 +1,32 @@
+// Turning what the user asked for into absolute parameters shared by every shape of a command.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "shapeprint/fingerprint/fingerprint.h"
+#include "shapeprint/geometry/surface.h"
+
+namespace shapeprint {
+
+/// delta and rho are lengths. Unset ones default to fractions of a reference bounding-box
+/// diagonal; derived lengths (quadrature spacing, normal radius) default to multiples of delta.
+struct ParameterRequest {
+  std::optional<double> delta;                ///< absolute sample spacing
+  std::optional<double> rho;                  ///< absolute shingle radius
+  double delta_fraction = 0.01;               ///< default delta = 1 % of the diagonal
+  double rho_fraction = 0.06;                 ///< default rho = 6 % of the diagonal
+  std::optional<double> quadrature_spacing;   ///< default delta / 4
+  std::optional<double> normal_radius;        ///< default 1.5 delta
+  FingerprintParams base;                     ///< all other fields are taken from here
+};
+
+/// Resolves `request` against `reference_diagonal` (use reference_diagonal() for several shapes).
+/// Throws std::invalid_argument for non-positive lengths or rho <= delta.
+FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal);
+
+/// The diagonal relative defaults refer to: the largest bounding-box diagonal among `surfaces`, so
+/// partial scans of one object share the scale of its most complete view.
+double reference_diagonal(const std::vector<const Surface*>& surfaces);
+
+}  // namespace shapeprint

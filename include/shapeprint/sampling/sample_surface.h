@@ -1,0 +1,39 @@
+// Sample: n = ceil(A / (pi delta^2)) near-uniform points on the surface (paper, Section 3).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "shapeprint/geometry/closest_point.h"
+#include "shapeprint/geometry/surface.h"
+#include "shapeprint/geometry/surface_measure.h"
+
+namespace shapeprint {
+
+enum class Sampler : std::uint8_t {
+  Repulsion = 0,    ///< random area-weighted placement spread by particle repulsion (Turk 1992)
+  PoissonDisk = 1,  ///< Open3D's sample elimination (Yuksel 2015); meshes only
+};
+
+std::string to_string(Sampler sampler);
+Sampler sampler_from_string(const std::string& name);  ///< throws std::invalid_argument
+
+struct SamplingOptions {
+  double delta = 0.0;               ///< sample spacing (absolute length, > 0)
+  Sampler method = Sampler::Repulsion;
+  int repulsion_iterations = 20;    ///< relaxation steps; 0 keeps the random placement
+  std::uint64_t seed = 1;
+};
+
+/// Expected sample count ceil(area / (pi delta^2)).
+std::size_t sample_count(double area, double delta);
+
+/// Samples the surface. Repulsion is deterministic for a seed and independent of vertex/face order
+/// and of rigid motion: every triangle (cloud point) draws its samples from a generator keyed by
+/// its own shape, and the samples are ordered by those keys. The count equals sample_count() in
+/// expectation (each element rounds its expected share stochastically).
+std::vector<SurfacePoint> sample_surface(const Surface& surface, const SurfaceMeasure& measure,
+                                         const SamplingOptions& options);
+
+}  // namespace shapeprint

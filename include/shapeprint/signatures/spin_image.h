@@ -1,0 +1,38 @@
+// Signatures: the spin image of a shingle (Johnson 1997) with the paper's map
+//   alpha = sqrt(|y|^2 - <n, y>^2),  beta = <n, y / |y|>,  y = x - p_i,
+// integrated over the shingle's area-weighted quadrature points, then quantised to a bit string.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "shapeprint/geometry/surface_measure.h"
+
+namespace shapeprint {
+
+struct SpinImageOptions {
+  int alpha_bins = 8;     ///< bins over alpha in [0, rho]
+  int beta_bins = 8;      ///< bins over beta in [-1, 1]
+  int bits_per_bin = 2;   ///< quantised levels per bin: 2^bits
+  /// Quantisation step, in units of the mean bin mass 1/(alpha_bins * beta_bins): a bin holding
+  /// fraction v of the shingle's area gets level min(2^bits - 1, floor(v * bins / bin_step)).
+  double bin_step = 1.0;
+};
+
+/// Fraction of the shingle's area in each (alpha, beta) bin, alpha-major. Sums to 1.
+std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<int>& shingle,
+                               const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
+                               double rho, const SpinImageOptions& options);
+
+/// Bits per bin, packed little-endian into bytes: the signature string that gets hashed.
+std::vector<std::uint8_t> quantise_spin_image(const std::vector<double>& image,
+                                              const SpinImageOptions& options);
+
+/// Area-weighted mean normal of the shingle points within `radius` of `centre`, oriented like
+/// `reference`; a smoothed normal that depends on the surface, not on its triangulation.
+Eigen::Vector3d shingle_normal(const SurfaceMeasure& measure, const std::vector<int>& shingle,
+                               const Eigen::Vector3d& centre, double radius,
+                               const Eigen::Vector3d& reference);
+
+}  // namespace shapeprint

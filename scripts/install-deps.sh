@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every Debian package shapeprint needs to build, test and run its examples.
+# Used by the README's commands and by .ci/run. Safe to run repeatedly.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config clang-format
+  libeigen3-dev libopen3d-dev libtbb-dev libcli11-dev nlohmann-json3-dev
+  libsqlite3-dev libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libcgal-demo
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

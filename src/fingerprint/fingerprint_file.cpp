@@ -1,0 +1,291 @@
+#include "shapeprint/fingerprint/fingerprint_file.h"
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'H', 'P', 'P', 'R', 'N', 'T', '\0'};
+
+std::uint64_t fnv1a64(const std::string& bytes, std::size_t length) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i < length; ++i) {
+    h ^= static_cast<std::uint8_t>(bytes[i]);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+class ByteWriter {
+ public:
+  void u8(std::uint8_t v) { out_.push_back(static_cast<char>(v)); }
+  void u32(std::uint32_t v) { little(v, 4); }
+  void u64(std::uint64_t v) { little(v, 8); }
+  void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
+  void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  void bytes(const std::string& s) { out_ += s; }
+  std::string& buffer() { return out_; }
+
+ private:
+  void little(std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) out_.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  }
+  std::string out_;
+};
+
+class ByteReader {
+ public:
+  ByteReader(const std::string& data, std::size_t end, const std::string& path)
+      : data_(data), end_(end), path_(path) {}
+  std::uint8_t u8() { return static_cast<std::uint8_t>(little(1)); }
+  std::uint32_t u32() { return static_cast<std::uint32_t>(little(4)); }
+  std::uint64_t u64() { return little(8); }
+  float f32() { return std::bit_cast<float>(u32()); }
+  double f64() { return std::bit_cast<double>(u64()); }
+  std::string bytes(std::size_t n) {
+    need(n);
+    std::string s = data_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  std::size_t position() const { return pos_; }
+
+ private:
+  void need(std::size_t n) {
+    if (pos_ + n > end_) throw InputError(path_, "fingerprint file is truncated");
+  }
+  std::uint64_t little(int n) {
+    need(n);
+    std::uint64_t v = 0;
+    for (int i = 0; i < n; ++i)
+      v |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(data_[pos_ + i])) << (8 * i);
+    pos_ += n;
+    return v;
+  }
+  const std::string& data_;
+  std::size_t end_;
+  std::size_t pos_ = 0;
+  const std::string& path_;
+};
+
+void write_params(ByteWriter& w, const FingerprintParams& p) {
+  w.u64(p.seed);
+  w.f64(p.delta);
+  w.f64(p.rho);
+  w.u8(static_cast<std::uint8_t>(p.sampler));
+  w.u8(p.flip_normals ? 1 : 0);
+  w.u8(0);  // signature kind: quantised spin image + Rabin
+  w.u8(0);  // reserved
+  w.u32(static_cast<std::uint32_t>(p.repulsion_iterations));
+  w.f64(p.quadrature_spacing);
+  w.f64(p.normal_radius);
+  w.u32(static_cast<std::uint32_t>(p.spin.alpha_bins));
+  w.u32(static_cast<std::uint32_t>(p.spin.beta_bins));
+  w.u32(static_cast<std::uint32_t>(p.spin.bits_per_bin));
+  w.f64(p.spin.bin_step);
+  w.u32(static_cast<std::uint32_t>(p.rabin_bits));
+  w.u64(p.rabin_polynomial);
+  w.u32(static_cast<std::uint32_t>(p.m));
+}
+
+FingerprintParams read_params(ByteReader& r, const std::string& path) {
+  FingerprintParams p;
+  p.seed = r.u64();
+  p.delta = r.f64();
+  p.rho = r.f64();
+  std::uint8_t sampler = r.u8();
+  std::uint8_t flip = r.u8();
+  std::uint8_t kind = r.u8();
+  r.u8();
+  if (sampler > 1) throw InputError(path, "unknown sampler code " + std::to_string(sampler));
+  if (kind != 0) throw InputError(path, "unknown signature kind " + std::to_string(kind));
+  p.sampler = static_cast<Sampler>(sampler);
+  p.flip_normals = flip != 0;
+  p.repulsion_iterations = static_cast<int>(r.u32());
+  p.quadrature_spacing = r.f64();
+  p.normal_radius = r.f64();
+  p.spin.alpha_bins = static_cast<int>(r.u32());
+  p.spin.beta_bins = static_cast<int>(r.u32());
+  p.spin.bits_per_bin = static_cast<int>(r.u32());
+  p.spin.bin_step = r.f64();
+  p.rabin_bits = static_cast<int>(r.u32());
+  p.rabin_polynomial = r.u64();
+  p.m = static_cast<int>(r.u32());
+  if (!(p.delta > 0) || !(p.rho > 0) || p.m <= 0 || p.m > 1'000'000 || p.rabin_bits < 8 ||
+      p.rabin_bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
+      p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16)
+    throw InputError(path, "fingerprint header holds invalid parameters");
+  return p;
+}
+
+std::string read_whole_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the file");
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+void write_fingerprint(const Fingerprint& fp, const std::string& path) {
+  ByteWriter w;
+  for (char c : kMagic) w.u8(static_cast<std::uint8_t>(c));
+  w.u32(kFingerprintFormatVersion);
+  write_params(w, fp.params);
+  w.u32(static_cast<std::uint32_t>(fp.name.size()));
+  w.bytes(fp.name);
+  w.u64(fp.num_shingles);
+  w.u64(fp.num_distinct);
+  w.f64(fp.area);
+  w.u32(static_cast<std::uint32_t>(fp.entries.size()));
+  for (const MinHashEntry& e : fp.entries) {
+    w.u64(e.hash);
+    w.u32(e.multiplicity);
+    w.u32(e.shingle);
+    for (int i = 0; i < 3; ++i) w.f32(e.centre[i]);
+    for (int i = 0; i < 3; ++i) w.f32(e.normal[i]);
+  }
+  w.u64(fnv1a64(w.buffer(), w.buffer().size()));
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(w.buffer().data(), static_cast<std::streamsize>(w.buffer().size()));
+    if (!out) throw InputError(path, "cannot write the fingerprint file");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw InputError(path, "cannot write the fingerprint file: " + ec.message());
+}
+
+Fingerprint read_fingerprint(const std::string& path) {
+  const std::string data = read_whole_file(path);
+  if (data.size() < sizeof(kMagic) + 4 || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
+    throw InputError(path, "not a shapeprint fingerprint (bad magic)");
+  ByteReader r(data, data.size(), path);
+  r.bytes(sizeof(kMagic));
+  const std::uint32_t version = r.u32();
+  if (version != kFingerprintFormatVersion)
+    throw InputError(path, "fingerprint format version " + std::to_string(version) +
+                               " is not supported (this build reads version " +
+                               std::to_string(kFingerprintFormatVersion) + ")");
+  if (data.size() < 8) throw InputError(path, "fingerprint file is truncated");
+  Fingerprint fp;
+  fp.params = read_params(r, path);
+  const std::uint32_t name_length = r.u32();
+  if (name_length > 4096) throw InputError(path, "fingerprint file is corrupt (name length)");
+  fp.name = r.bytes(name_length);
+  fp.num_shingles = r.u64();
+  fp.num_distinct = r.u64();
+  fp.area = r.f64();
+  const std::uint32_t count = r.u32();
+  if (count != static_cast<std::uint32_t>(fp.params.m))
+    throw InputError(path, "fingerprint file is corrupt (" + std::to_string(count) +
+                               " entries, header says m = " + std::to_string(fp.params.m) + ")");
+  const std::size_t body_end = r.position() + static_cast<std::size_t>(count) * 40;
+  if (body_end + 8 > data.size()) throw InputError(path, "fingerprint file is truncated");
+  if (body_end + 8 < data.size()) throw InputError(path, "fingerprint file has trailing bytes");
+  ByteReader checksum_reader(data, data.size(), path);
+  checksum_reader.bytes(body_end);
+  if (checksum_reader.u64() != fnv1a64(data, body_end))
+    throw InputError(path, "fingerprint checksum mismatch (file is corrupt)");
+
+  const MinHashFamily family(fp.params.m, fp.params.seed);
+  fp.entries.resize(count);
+  for (std::uint32_t j = 0; j < count; ++j) {
+    MinHashEntry& e = fp.entries[j];
+    e.hash = r.u64();
+    e.multiplicity = r.u32();
+    e.shingle = r.u32();
+    for (int i = 0; i < 3; ++i) e.centre[i] = r.f32();
+    for (int i = 0; i < 3; ++i) e.normal[i] = r.f32();
+    e.rank = family.rank(static_cast<int>(j), e.hash);
+  }
+  return fp;
+}
+
+std::vector<std::string> parameter_differences(const FingerprintParams& a,
+                                               const FingerprintParams& b) {
+  std::vector<std::string> out;
+  auto check = [&](const char* name, auto x, auto y) {
+    if (x != y) {
+      std::ostringstream s;
+      s << name << " " << x << " vs " << y;
+      out.push_back(s.str());
+    }
+  };
+  check("seed", a.seed, b.seed);
+  check("delta", a.delta, b.delta);
+  check("rho", a.rho, b.rho);
+  check("sampler", to_string(a.sampler), to_string(b.sampler));
+  check("repulsion_iterations", a.repulsion_iterations, b.repulsion_iterations);
+  check("quadrature_spacing", a.quadrature_spacing, b.quadrature_spacing);
+  check("normal_radius", a.normal_radius, b.normal_radius);
+  check("alpha_bins", a.spin.alpha_bins, b.spin.alpha_bins);
+  check("beta_bins", a.spin.beta_bins, b.spin.beta_bins);
+  check("bits_per_bin", a.spin.bits_per_bin, b.spin.bits_per_bin);
+  check("bin_step", a.spin.bin_step, b.spin.bin_step);
+  check("flip_normals", a.flip_normals, b.flip_normals);
+  check("rabin_bits", a.rabin_bits, b.rabin_bits);
+  check("rabin_polynomial", a.rabin_polynomial, b.rabin_polynomial);
+  check("m", a.m, b.m);
+  return out;
+}
+
+void require_comparable(const Fingerprint& a, const Fingerprint& b) {
+  const auto diff = parameter_differences(a.params, b.params);
+  if (diff.empty() && a.entries.size() == b.entries.size()) return;
+  std::string message = "fingerprints '" + a.name + "' and '" + b.name +
+                        "' were made with different parameters:";
+  for (const auto& d : diff) message += " " + d + ";";
+  throw IncompatibleError(message);
+}
+
+nlohmann::json to_json(const FingerprintParams& p) {
+  return {{"seed", p.seed},
+          {"delta", p.delta},
+          {"rho", p.rho},
+          {"sampler", to_string(p.sampler)},
+          {"repulsion_iterations", p.repulsion_iterations},
+          {"quadrature_spacing", p.quadrature_spacing},
+          {"normal_radius", p.normal_radius},
+          {"spin_image",
+           {{"alpha_bins", p.spin.alpha_bins},
+            {"beta_bins", p.spin.beta_bins},
+            {"bits_per_bin", p.spin.bits_per_bin},
+            {"bin_step", p.spin.bin_step}}},
+          {"flip_normals", p.flip_normals},
+          {"rabin_bits", p.rabin_bits},
+          {"rabin_polynomial", p.rabin_polynomial},
+          {"m", p.m}};
+}
+
+nlohmann::json to_json(const Fingerprint& fp, bool with_entries) {
+  nlohmann::json j = {{"format_version", kFingerprintFormatVersion},
+                      {"name", fp.name},
+                      {"parameters", to_json(fp.params)},
+                      {"shingles", fp.num_shingles},
+                      {"distinct_signatures", fp.num_distinct},
+                      {"area", fp.area}};
+  if (with_entries) {
+    nlohmann::json entries = nlohmann::json::array();
+    for (const auto& e : fp.entries)
+      entries.push_back({{"hash", e.hash},
+                         {"multiplicity", e.multiplicity},
+                         {"shingle", e.shingle},
+                         {"centre", {e.centre.x(), e.centre.y(), e.centre.z()}},
+                         {"normal", {e.normal.x(), e.normal.y(), e.normal.z()}}});
+    j["entries"] = entries;
+  }
+  return j;
+}
+
+}  // namespace shapeprint

@@ -1,0 +1,53 @@
+#include "shapeprint/fingerprint/resemblance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+
+namespace shapeprint {
+
+ResemblanceEstimate estimate_resemblance(const Fingerprint& a, const Fingerprint& b) {
+  require_comparable(a, b);
+  ResemblanceEstimate est;
+  est.m = static_cast<int>(a.entries.size());
+  double numerator = 0.0, denominator = 0.0;
+  for (std::size_t j = 0; j < a.entries.size(); ++j) {
+    const MinHashEntry& x = a.entries[j];
+    const MinHashEntry& y = b.entries[j];
+    if (x.hash == y.hash) {
+      ++est.matches;
+      numerator += std::min(x.multiplicity, y.multiplicity);
+      denominator += std::max(x.multiplicity, y.multiplicity);
+    } else {
+      denominator += x.rank < y.rank ? x.multiplicity : y.multiplicity;
+    }
+  }
+  est.resemblance = denominator > 0 ? numerator / denominator : 0.0;
+  return est;
+}
+
+double exact_resemblance(const std::vector<Signature>& a, const std::vector<Signature>& b) {
+  auto count = [](const std::vector<Signature>& s) {
+    std::unordered_map<std::string, std::uint64_t> counts;
+    for (const auto& sig : s) ++counts[std::string(sig.begin(), sig.end())];
+    return counts;
+  };
+  const auto ca = count(a), cb = count(b);
+  std::uint64_t inter = 0, uni = 0;
+  for (const auto& [sig, n] : ca) {
+    auto it = cb.find(sig);
+    const std::uint64_t other = it == cb.end() ? 0 : it->second;
+    inter += std::min(n, other);
+    uni += std::max(n, other);
+  }
+  for (const auto& [sig, n] : cb)
+    if (!ca.count(sig)) uni += n;
+  return uni ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
+}
+
+double chernoff_permutations(double r, double relative_error, double eta) {
+  return 4.0 * std::log(2.0 / eta) / (relative_error * relative_error * r);
+}
+
+}  // namespace shapeprint

@@ -1,0 +1,180 @@
+#include "shapeprint/io/read_surface.h"
+
+#include <open3d/geometry/KDTreeSearchParam.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/geometry/TriangleMesh.h>
+#include <open3d/io/PointCloudIO.h>
+#include <open3d/io/TriangleMeshIO.h>
+#include <open3d/utility/Logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool is_mesh_format(const std::string& ext) {
+  return ext == ".ply" || ext == ".obj" || ext == ".off" || ext == ".stl";
+}
+
+bool is_cloud_format(const std::string& ext) {
+  return ext == ".ply" || ext == ".pcd" || ext == ".xyz" || ext == ".xyzn" || ext == ".pts";
+}
+
+void quiet_open3d() {
+  static bool once = [] {
+    open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+    return true;
+  }();
+  (void)once;
+}
+
+void check_finite(const std::string& path, const std::vector<Eigen::Vector3d>& points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      throw InputError(path, "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+    }
+  }
+}
+
+/// The "VIEWPOINT tx ty tz qw qx qy qz" line of a PCD header gives the scanner position.
+std::optional<Eigen::Vector3d> pcd_viewpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string key;
+    fields >> key;
+    if (key == "VIEWPOINT") {
+      Eigen::Vector3d origin;
+      if (fields >> origin.x() >> origin.y() >> origin.z()) return origin;
+      return std::nullopt;
+    }
+    if (key == "DATA") break;
+  }
+  return std::nullopt;
+}
+
+void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
+                          const std::optional<Eigen::Vector3d>& viewpoint, int neighbours) {
+  cloud.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(neighbours));
+  if (viewpoint) {
+    cloud.OrientNormalsTowardsCameraLocation(*viewpoint);
+    return;
+  }
+  if (cloud.points_.size() > static_cast<std::size_t>(neighbours)) {
+    cloud.OrientNormalsConsistentTangentPlane(static_cast<std::size_t>(neighbours));
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : cloud.points_) centroid += p;
+  centroid /= static_cast<double>(cloud.points_.size());
+  std::size_t outward = 0;
+  for (std::size_t i = 0; i < cloud.points_.size(); ++i) {
+    if (cloud.normals_[i].dot(cloud.points_[i] - centroid) > 0) ++outward;
+  }
+  if (2 * outward < cloud.points_.size()) {
+    for (auto& n : cloud.normals_) n = -n;
+  }
+}
+
+Surface read_cloud(const std::string& path, const std::string& ext, const ReadOptions& options) {
+  open3d::geometry::PointCloud cloud;
+  open3d::io::ReadPointCloudOption read_options;
+  read_options.remove_nan_points = false;
+  read_options.remove_infinite_points = false;
+  if (!open3d::io::ReadPointCloud(path, cloud, read_options)) {
+    throw InputError(path, "cannot parse the file as a mesh or point cloud (malformed or truncated)");
+  }
+  if (cloud.points_.empty()) throw InputError(path, "contains no points");
+  check_finite(path, cloud.points_);
+  if (cloud.points_.size() < 10) {
+    throw InputError(path, "has only " + std::to_string(cloud.points_.size()) +
+                               " points; a point cloud needs at least 10");
+  }
+  std::optional<Eigen::Vector3d> viewpoint = options.viewpoint;
+  if (!viewpoint && ext == ".pcd") viewpoint = pcd_viewpoint(path);
+  orient_cloud_normals(cloud, viewpoint, options.normal_neighbours);
+
+  Surface surface;
+  surface.name = path;
+  surface.vertices = std::move(cloud.points_);
+  surface.normals = std::move(cloud.normals_);
+  return surface;
+}
+
+}  // namespace
+
+Surface read_surface(const std::string& path, const ReadOptions& options) {
+  quiet_open3d();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file");
+  if (fs::is_directory(path, ec)) throw InputError(path, "is a directory, not a mesh file");
+  if (fs::file_size(path, ec) == 0) throw InputError(path, "file is empty");
+  const std::string ext = lower_extension(path);
+  if (!is_mesh_format(ext) && !is_cloud_format(ext)) {
+    throw InputError(path, "unsupported format '" + ext +
+                               "' (meshes: ply obj off stl; clouds: ply pcd xyz xyzn pts)");
+  }
+  if (!is_mesh_format(ext)) return read_cloud(path, ext, options);
+
+  open3d::geometry::TriangleMesh mesh;
+  bool read_ok = open3d::io::ReadTriangleMesh(path, mesh);
+  if (!read_ok || mesh.triangles_.empty()) {
+    if (is_cloud_format(ext)) return read_cloud(path, ext, options);
+    if (read_ok && mesh.vertices_.empty()) throw InputError(path, "contains no vertices");
+    throw InputError(path, read_ok ? "contains no triangles"
+                                   : "cannot parse the file as a triangle mesh (malformed or truncated)");
+  }
+  check_finite(path, mesh.vertices_);
+  const int nv = static_cast<int>(mesh.vertices_.size());
+  for (std::size_t f = 0; f < mesh.triangles_.size(); ++f) {
+    const auto& t = mesh.triangles_[f];
+    if (t.minCoeff() < 0 || t.maxCoeff() >= nv) {
+      throw InputError(path, "face " + std::to_string(f) + " refers to a vertex out of range");
+    }
+  }
+  mesh.RemoveDuplicatedVertices();
+  mesh.RemoveDegenerateTriangles();
+  mesh.RemoveUnreferencedVertices();
+
+  Surface surface;
+  surface.name = path;
+  surface.vertices = std::move(mesh.vertices_);
+  surface.triangles = std::move(mesh.triangles_);
+  if (surface.triangles.empty() || !(mesh_area(surface) > 0.0)) {
+    throw InputError(path, "mesh is degenerate (zero surface area)");
+  }
+  return surface;
+}
+
+void write_surface(const Surface& surface, const std::string& path) {
+  quiet_open3d();
+  bool ok;
+  if (surface.is_point_cloud()) {
+    open3d::geometry::PointCloud cloud;
+    cloud.points_ = surface.vertices;
+    cloud.normals_ = surface.normals;
+    ok = open3d::io::WritePointCloud(path, cloud);
+  } else {
+    open3d::geometry::TriangleMesh mesh;
+    mesh.vertices_ = surface.vertices;
+    mesh.triangles_ = surface.triangles;
+    ok = open3d::io::WriteTriangleMesh(path, mesh);
+  }
+  if (!ok) throw InputError(path, "cannot write the file");
+}
+
+}  // namespace shapeprint

@@ -1,0 +1,109 @@
+#include "shapeprint/pipeline/fingerprint_shape.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <filesystem>
+#include <unordered_set>
+
+#include "shapeprint/geometry/surface_measure.h"
+#include "shapeprint/hashing/rabin_hash.h"
+#include "shapeprint/sampling/sample_surface.h"
+#include "shapeprint/shingles/shingle.h"
+#include "shapeprint/signatures/spin_image.h"
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+namespace {
+
+class StageTimer {
+ public:
+  explicit StageTimer(double* sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() {
+    if (sink_)
+      *sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double* sink_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+ShapeSignatures compute_signatures(const Surface& surface, const FingerprintParams& params,
+                                   StageTimes* times) {
+  ShapeSignatures out;
+  SurfaceMeasure measure;
+  {
+    StageTimer timer(times ? &times->sampling : nullptr);
+    SurfaceMeasureOptions measure_options;
+    measure_options.spacing = params.quadrature_spacing;
+    measure_options.seed = params.seed;
+    measure = build_surface_measure(surface, measure_options);
+    SamplingOptions sampling;
+    sampling.delta = params.delta;
+    sampling.method = params.sampler;
+    sampling.repulsion_iterations = params.repulsion_iterations;
+    sampling.seed = params.seed;
+    out.samples = sample_surface(surface, measure, sampling);
+    out.area = measure.area;
+    if (out.samples.empty())
+      throw InputError(surface.name, "surface of area " + std::to_string(measure.area) +
+                                         " gets no samples at delta = " +
+                                         std::to_string(params.delta) + "; choose a smaller delta");
+  }
+  {
+    StageTimer timer(times ? &times->spin_images : nullptr);
+    const std::size_t n = out.samples.size();
+    out.normals.resize(n);
+    out.signatures.resize(n);
+    tbb::enumerable_thread_specific<ShingleExtractor> extractors(std::cref(measure));
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+      const SurfacePoint& p = out.samples[i];
+      const std::vector<int> shingle = extractors.local().extract(p, params.rho);
+      Eigen::Vector3d normal = shingle_normal(measure, shingle, p.position, params.normal_radius,
+                                              p.normal);
+      if (params.flip_normals) normal = -normal;
+      out.normals[i] = normal;
+      out.signatures[i] = quantise_spin_image(
+          spin_image(measure, shingle, p.position, normal, params.rho, params.spin), params.spin);
+    });
+  }
+  {
+    StageTimer timer(times ? &times->rabin : nullptr);
+    const RabinHash rabin(params.rabin_bits, params.rabin_polynomial);
+    out.hashes.resize(out.signatures.size());
+    tbb::parallel_for(std::size_t{0}, out.signatures.size(),
+                      [&](std::size_t i) { out.hashes[i] = rabin(out.signatures[i]); });
+  }
+  return out;
+}
+
+Fingerprint make_fingerprint(const ShapeSignatures& signatures, const FingerprintParams& params,
+                             const std::string& name, StageTimes* times) {
+  StageTimer timer(times ? &times->min_hash : nullptr);
+  Fingerprint fp;
+  fp.params = params;
+  fp.name = name;
+  fp.area = signatures.area;
+  fp.num_shingles = signatures.hashes.size();
+  fp.num_distinct =
+      std::unordered_set<std::uint64_t>(signatures.hashes.begin(), signatures.hashes.end()).size();
+  fp.entries = min_hash(signatures.hashes, signatures.samples, signatures.normals,
+                        MinHashFamily(params.m, params.seed));
+  return fp;
+}
+
+Fingerprint fingerprint_surface(const Surface& surface, const FingerprintParams& params,
+                                StageTimes* times) {
+  return make_fingerprint(compute_signatures(surface, params, times), params,
+                          shape_name(surface.name), times);
+}
+
+std::string shape_name(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
+}
+
+}  // namespace shapeprint

@@ -1,0 +1,37 @@
+#include "shapeprint/pipeline/parameters.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "shapeprint/hashing/rabin_hash.h"
+
+namespace shapeprint {
+
+FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal) {
+  FingerprintParams p = request.base;
+  p.delta = request.delta.value_or(request.delta_fraction * reference_diagonal);
+  p.rho = request.rho.value_or(request.rho_fraction * reference_diagonal);
+  p.quadrature_spacing = request.quadrature_spacing.value_or(p.delta / 4.0);
+  p.normal_radius = request.normal_radius.value_or(1.5 * p.delta);
+  if (!(p.delta > 0)) throw std::invalid_argument("delta must be a positive length");
+  if (!(p.rho > p.delta))
+    throw std::invalid_argument("rho (" + std::to_string(p.rho) + ") must exceed delta (" +
+                                std::to_string(p.delta) + ")");
+  if (!(p.quadrature_spacing > 0) || !(p.normal_radius > 0))
+    throw std::invalid_argument("quadrature spacing and normal radius must be positive");
+  if (p.m <= 0) throw std::invalid_argument("m must be positive");
+  if (p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 || p.spin.bits_per_bin <= 0 ||
+      p.spin.bits_per_bin > 16 || !(p.spin.bin_step > 0))
+    throw std::invalid_argument("spin-image bins, bits per bin (1..16) and step must be positive");
+  p.rabin_polynomial = RabinHash(p.rabin_bits, p.rabin_polynomial).polynomial();
+  return p;
+}
+
+double reference_diagonal(const std::vector<const Surface*>& surfaces) {
+  double diagonal = 0.0;
+  for (const Surface* s : surfaces) diagonal = std::max(diagonal, bounding_box_diagonal(*s));
+  return diagonal;
+}
+
+}  // namespace shapeprint

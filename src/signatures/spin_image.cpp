@@ -1,0 +1,58 @@
+#include "shapeprint/signatures/spin_image.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shapeprint {
+
+std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<int>& shingle,
+                               const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
+                               double rho, const SpinImageOptions& options) {
+  const int na = options.alpha_bins, nb = options.beta_bins;
+  std::vector<double> image(static_cast<std::size_t>(na) * nb, 0.0);
+  double total = 0.0;
+  for (int i : shingle) {
+    const Eigen::Vector3d y = measure.points[i] - centre;
+    const double r2 = y.squaredNorm();
+    if (r2 <= 0) continue;
+    const double along = normal.dot(y);
+    const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
+    const double beta = along / std::sqrt(r2);
+    int a = std::min(na - 1, static_cast<int>(alpha / rho * na));
+    int b = std::clamp(static_cast<int>((beta + 1.0) * 0.5 * nb), 0, nb - 1);
+    image[static_cast<std::size_t>(a) * nb + b] += measure.weights[i];
+    total += measure.weights[i];
+  }
+  if (total > 0)
+    for (double& v : image) v /= total;
+  return image;
+}
+
+std::vector<std::uint8_t> quantise_spin_image(const std::vector<double>& image,
+                                              const SpinImageOptions& options) {
+  const int bits = options.bits_per_bin;
+  const int max_level = (1 << bits) - 1;
+  const double scale = static_cast<double>(image.size()) / options.bin_step;
+  std::vector<std::uint8_t> packed((image.size() * bits + 7) / 8, 0);
+  std::size_t bit = 0;
+  for (double v : image) {
+    int level = std::min(max_level, static_cast<int>(v * scale));
+    for (int k = 0; k < bits; ++k, ++bit)
+      if (level >> k & 1) packed[bit / 8] |= static_cast<std::uint8_t>(1u << (bit % 8));
+  }
+  return packed;
+}
+
+Eigen::Vector3d shingle_normal(const SurfaceMeasure& measure, const std::vector<int>& shingle,
+                               const Eigen::Vector3d& centre, double radius,
+                               const Eigen::Vector3d& reference) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  const double r2 = radius * radius;
+  for (int i : shingle)
+    if ((measure.points[i] - centre).squaredNorm() <= r2) sum += measure.weights[i] * measure.normals[i];
+  if (sum.norm() <= 1e-12 * std::max(1.0, measure.area)) return reference;
+  sum.normalize();
+  return sum.dot(reference) < 0 ? -sum : sum;
+}
+
+}  // namespace shapeprint

@@ -52,6 +52,14 @@ add_executable(shapeprint_cli
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
 target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)
 
+# Helpers for tests and benchmarks (shared data location, shape perturbations).
+set(SHAPEPRINT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the shared real data")
+add_library(shapeprint_test_support STATIC test/support/test_support.cpp)
+target_include_directories(shapeprint_test_support PUBLIC test/support)
+target_link_libraries(shapeprint_test_support PUBLIC shapeprint)
+target_compile_definitions(shapeprint_test_support PRIVATE
+                           SHAPEPRINT_DEFAULT_DATA_DIR="${SHAPEPRINT_DATA_DIR}")
+
 option(SHAPEPRINT_BUILD_TESTS "Build the GoogleTest suite" ON)
 if(SHAPEPRINT_BUILD_TESTS)
   enable_testing()

@@ -1,1 +1,2 @@
-
+add_executable(signature_defaults signature_defaults.cpp)
+target_link_libraries(signature_defaults PRIVATE shapeprint shapeprint_test_support)

@@ -29,7 +29,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   c.add_option("--quadrature-spacing", o.request.quadrature_spacing,
-               "spacing of the points spin images integrate over; default delta/4")
+               "spacing of the points spin images integrate over; default rho/25")
       ->check(CLI::PositiveNumber);
   c.add_option("--normal-radius", o.request.normal_radius,
                "radius of the smoothed sample normal; default 1.5 delta")

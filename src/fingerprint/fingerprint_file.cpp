@@ -12,6 +12,8 @@
 namespace shapeprint {
 namespace {
 
+constexpr std::size_t kEntryBytes = 44;  // u64 hash, u32 occurrence, u32 multiplicity,
+                                         // u32 shingle, f32 centre[3], f32 normal[3]
 constexpr char kMagic[8] = {'S', 'H', 'P', 'P', 'R', 'N', 'T', '\0'};
 
 std::uint64_t fnv1a64(const std::string& bytes, std::size_t length) {
@@ -148,6 +150,7 @@ void write_fingerprint(const Fingerprint& fp, const std::string& path) {
   w.u32(static_cast<std::uint32_t>(fp.entries.size()));
   for (const MinHashEntry& e : fp.entries) {
     w.u64(e.hash);
+    w.u32(e.occurrence);
     w.u32(e.multiplicity);
     w.u32(e.shingle);
     for (int i = 0; i < 3; ++i) w.f32(e.centre[i]);
@@ -190,7 +193,7 @@ Fingerprint read_fingerprint(const std::string& path) {
   if (count != static_cast<std::uint32_t>(fp.params.m))
     throw InputError(path, "fingerprint file is corrupt (" + std::to_string(count) +
                                " entries, header says m = " + std::to_string(fp.params.m) + ")");
-  const std::size_t body_end = r.position() + static_cast<std::size_t>(count) * 40;
+  const std::size_t body_end = r.position() + static_cast<std::size_t>(count) * kEntryBytes;
   if (body_end + 8 > data.size()) throw InputError(path, "fingerprint file is truncated");
   if (body_end + 8 < data.size()) throw InputError(path, "fingerprint file has trailing bytes");
   ByteReader checksum_reader(data, data.size(), path);
@@ -203,11 +206,12 @@ Fingerprint read_fingerprint(const std::string& path) {
   for (std::uint32_t j = 0; j < count; ++j) {
     MinHashEntry& e = fp.entries[j];
     e.hash = r.u64();
+    e.occurrence = r.u32();
     e.multiplicity = r.u32();
     e.shingle = r.u32();
     for (int i = 0; i < 3; ++i) e.centre[i] = r.f32();
     for (int i = 0; i < 3; ++i) e.normal[i] = r.f32();
-    e.rank = family.rank(static_cast<int>(j), e.hash);
+    e.rank = family.rank(static_cast<int>(j), occurrence_key(e.hash, e.occurrence));
   }
   return fp;
 }
@@ -279,6 +283,7 @@ nlohmann::json to_json(const Fingerprint& fp, bool with_entries) {
     nlohmann::json entries = nlohmann::json::array();
     for (const auto& e : fp.entries)
       entries.push_back({{"hash", e.hash},
+                         {"occurrence", e.occurrence},
                          {"multiplicity", e.multiplicity},
                          {"shingle", e.shingle},
                          {"centre", {e.centre.x(), e.centre.y(), e.centre.z()}},

@@ -6,6 +6,8 @@
 #include <random>
 #include <unordered_map>
 
+#include "shapeprint/util/invariant_random.h"
+
 namespace shapeprint {
 namespace {
 
@@ -32,42 +34,42 @@ std::uint64_t MinHashFamily::rank(int j, std::uint64_t hash) const {
   return mod_mersenne61(static_cast<unsigned __int128>(a_[j]) * x + b_[j]);
 }
 
+std::uint64_t occurrence_key(std::uint64_t hash, std::uint32_t occurrence) {
+  return occurrence == 1 ? hash : hash_combine(hash, occurrence);
+}
+
 std::vector<MinHashEntry> min_hash(const std::vector<std::uint64_t>& hashes,
                                    const std::vector<SurfacePoint>& samples,
                                    const std::vector<Eigen::Vector3d>& shingle_normals,
                                    const MinHashFamily& family) {
   if (hashes.empty()) return {};
-  struct Group {
-    std::uint32_t count = 0;
-    std::uint32_t first = 0;
-  };
-  std::unordered_map<std::uint64_t, Group> groups;
-  for (std::uint32_t i = 0; i < hashes.size(); ++i) {
-    auto [it, inserted] = groups.try_emplace(hashes[i], Group{0, i});
-    ++it->second.count;
-  }
-  std::vector<std::uint64_t> distinct;
-  distinct.reserve(groups.size());
-  for (const auto& [h, g] : groups) distinct.push_back(h);
+  // Samples come in a rigid- and order-invariant sequence, so "the k-th shingle with hash h"
+  // names the same copy in a moved or re-saved shape.
+  std::unordered_map<std::uint64_t, std::uint32_t> multiplicity;
+  std::vector<std::uint32_t> occurrence(hashes.size());
+  for (std::size_t i = 0; i < hashes.size(); ++i) occurrence[i] = ++multiplicity[hashes[i]];
+  std::vector<std::uint64_t> keys(hashes.size());
+  for (std::size_t i = 0; i < hashes.size(); ++i) keys[i] = occurrence_key(hashes[i], occurrence[i]);
 
   std::vector<MinHashEntry> entries(family.size());
   tbb::parallel_for(0, family.size(), [&](int j) {
-    std::uint64_t best_rank = std::numeric_limits<std::uint64_t>::max(), best_hash = 0;
-    for (std::uint64_t h : distinct) {
-      std::uint64_t r = family.rank(j, h);
-      if (r < best_rank || (r == best_rank && h < best_hash)) {
+    std::uint64_t best_rank = std::numeric_limits<std::uint64_t>::max();
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const std::uint64_t r = family.rank(j, keys[i]);
+      if (r < best_rank || (r == best_rank && keys[i] < keys[best])) {
         best_rank = r;
-        best_hash = h;
+        best = i;
       }
     }
-    const Group& g = groups.at(best_hash);
     MinHashEntry& e = entries[j];
-    e.hash = best_hash;
+    e.hash = hashes[best];
+    e.occurrence = occurrence[best];
     e.rank = best_rank;
-    e.multiplicity = g.count;
-    e.shingle = g.first;
-    e.centre = samples[g.first].position.cast<float>();
-    e.normal = shingle_normals[g.first].cast<float>();
+    e.multiplicity = multiplicity.at(hashes[best]);
+    e.shingle = static_cast<std::uint32_t>(best);
+    e.centre = samples[best].position.cast<float>();
+    e.normal = shingle_normals[best].cast<float>();
   });
   return entries;
 }

@@ -11,19 +11,14 @@ ResemblanceEstimate estimate_resemblance(const Fingerprint& a, const Fingerprint
   require_comparable(a, b);
   ResemblanceEstimate est;
   est.m = static_cast<int>(a.entries.size());
-  double numerator = 0.0, denominator = 0.0;
+  // Every ranked element has multiplicity one, so min(m1j, m2j) = D_j = 1 for a match and
+  // D_j = 1 otherwise: the paper's ratio becomes matches / m.
   for (std::size_t j = 0; j < a.entries.size(); ++j) {
     const MinHashEntry& x = a.entries[j];
     const MinHashEntry& y = b.entries[j];
-    if (x.hash == y.hash) {
-      ++est.matches;
-      numerator += std::min(x.multiplicity, y.multiplicity);
-      denominator += std::max(x.multiplicity, y.multiplicity);
-    } else {
-      denominator += x.rank < y.rank ? x.multiplicity : y.multiplicity;
-    }
+    if (x.hash == y.hash && x.occurrence == y.occurrence) ++est.matches;
   }
-  est.resemblance = denominator > 0 ? numerator / denominator : 0.0;
+  est.resemblance = est.m > 0 ? static_cast<double>(est.matches) / est.m : 0.0;
   return est;
 }
 

@@ -34,9 +34,12 @@ SurfacePoint project_to_surface(const Surface& surface, const SurfaceMeasure& me
   std::vector<double> d2;
   SurfacePoint best;
   if (surface.is_point_cloud()) {
+    // The cloud's surface near its nearest point q is q's tangent plane: projecting there (not
+    // snapping to q) lets samples move by less than the scan spacing.
     measure.tree->SearchKNN(p, 1, idx, d2);
-    best.position = measure.points[idx[0]];
+    const Eigen::Vector3d& q = measure.points[idx[0]];
     best.normal = measure.normals[idx[0]];
+    best.position = p - (p - q).dot(best.normal) * best.normal;
     best.node = measure.node[idx[0]];
     return best;
   }

@@ -36,40 +36,35 @@ Eigen::MatrixXd as_matrix(const std::vector<Eigen::Vector3d>& points) {
   return m;
 }
 
+/// Makes keys distinctive: each node's key absorbs the sorted keys of its graph neighbours, so
+/// congruent but differently surrounded elements (common on regular meshes and range grids) no
+/// longer share their random draws. Still independent of element order and of rigid motion.
+void refine_keys_with_neighbours(SurfaceMeasure& measure) {
+  const int nodes = measure.num_nodes();
+  std::vector<std::uint64_t> refined(nodes);
+  tbb::parallel_for(0, nodes, [&](int i) {
+    std::vector<std::uint64_t> around;
+    for (int k = measure.adjacency_offsets[i]; k < measure.adjacency_offsets[i + 1]; ++k)
+      around.push_back(measure.node_keys[measure.adjacency[k]]);
+    std::sort(around.begin(), around.end());
+    std::uint64_t key = measure.node_keys[i];
+    for (std::uint64_t a : around) key = hash_combine(key, a);
+    refined[i] = key;
+  });
+  measure.node_keys.swap(refined);
+}
+
 void build_mesh_measure(const Surface& surface, const SurfaceMeasureOptions& options,
                         SurfaceMeasure& measure) {
   const int nt = static_cast<int>(surface.triangles.size());
   measure.node_keys.resize(nt);
   measure.node_areas.resize(nt);
-  std::vector<int> counts(nt);
-  const double density = 1.0 / (options.spacing * options.spacing);
   tbb::parallel_for(0, nt, [&](int t) {
     const auto& tri = surface.triangles[t];
     const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]],
                           &c = surface.vertices[tri[2]];
     measure.node_areas[t] = 0.5 * (b - a).cross(c - a).norm();
     measure.node_keys[t] = triangle_key(surface, t, measure.key_quantum);
-    ElementRng rng = element_rng(options.seed, measure.node_keys[t], kQuadraturePurpose);
-    counts[t] = std::max(1, stochastic_round(measure.node_areas[t] * density, rng));
-  });
-  std::vector<int> first(nt + 1, 0);
-  std::partial_sum(counts.begin(), counts.end(), first.begin() + 1);
-  const int np = first[nt];
-  measure.points.resize(np);
-  measure.normals.resize(np);
-  measure.weights.resize(np);
-  measure.node.resize(np);
-  tbb::parallel_for(0, nt, [&](int t) {
-    ElementRng rng = element_rng(options.seed, measure.node_keys[t], kQuadraturePurpose);
-    uniform01(rng);  // the draw used for the count above
-    const Eigen::Vector3d normal = triangle_normal(surface, t);
-    for (int i = first[t]; i < first[t + 1]; ++i) {
-      double u = uniform01(rng), v = uniform01(rng);
-      measure.points[i] = random_point_in_triangle(surface, t, u, v);
-      measure.normals[i] = normal;
-      measure.weights[i] = measure.node_areas[t] / counts[t];
-      measure.node[i] = t;
-    }
   });
 
   // Triangles sharing an edge are adjacent.
@@ -94,13 +89,41 @@ void build_mesh_measure(const Surface& surface, const SurfaceMeasureOptions& opt
     i = j;
   }
   build_csr(nt, links, measure);
+  refine_keys_with_neighbours(measure);
+
+  std::vector<int> counts(nt);
+  const double density = 1.0 / (options.spacing * options.spacing);
+  tbb::parallel_for(0, nt, [&](int t) {
+    ElementRng rng = element_rng(options.seed, measure.node_keys[t], kQuadraturePurpose);
+    counts[t] = std::max(1, stochastic_round(measure.node_areas[t] * density, rng));
+  });
+  std::vector<int> first(nt + 1, 0);
+  std::partial_sum(counts.begin(), counts.end(), first.begin() + 1);
+  const int np = first[nt];
+  measure.points.resize(np);
+  measure.normals.resize(np);
+  measure.weights.resize(np);
+  measure.node.resize(np);
+  tbb::parallel_for(0, nt, [&](int t) {
+    ElementRng rng = element_rng(options.seed, measure.node_keys[t], kQuadraturePurpose);
+    uniform01(rng);  // the draw used for the count above
+    const Eigen::Vector3d normal = triangle_normal(surface, t);
+    for (int i = first[t]; i < first[t + 1]; ++i) {
+      double u = uniform01(rng), v = uniform01(rng);
+      measure.points[i] = random_point_in_triangle(surface, t, u, v);
+      measure.normals[i] = normal;
+      measure.weights[i] = measure.node_areas[t] / counts[t];
+      measure.node[i] = t;
+    }
+  });
 }
 
 void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& options,
                          SurfaceMeasure& measure) {
   const int np = static_cast<int>(surface.vertices.size());
   const int k = std::min(options.cloud_neighbours, np - 1);
-  open3d::geometry::KDTreeFlann tree(as_matrix(surface.vertices));
+  const Eigen::MatrixXd coordinates = as_matrix(surface.vertices);  // the tree keeps a view
+  open3d::geometry::KDTreeFlann tree(coordinates);
   std::vector<std::vector<int>> knn(np);
   std::vector<std::vector<double>> knn_d2(np);
   tbb::parallel_for(0, np, [&](int i) {
@@ -118,12 +141,21 @@ void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& op
   measure.node.resize(np);
   measure.node_keys.resize(np);
   measure.node_areas.resize(np);
+  // Each point stands for 1 / (local density), the density estimated with the kernel
+  // 1 - d^2/L^2 over the disc of radius L = link length (its integral over the plane is
+  // pi L^2 / 2). A smooth kernel avoids the lattice error a plain count has on range grids.
+  std::vector<double> kernel_sum(np);
+  tbb::parallel_for(0, np, [&](int i) {
+    std::vector<int> idx;
+    std::vector<double> d2;
+    tree.SearchRadius(surface.vertices[i], link_length, idx, d2);
+    double sum = 0;
+    for (double d : d2) sum += std::max(0.0, 1.0 - d / (link_length * link_length));
+    kernel_sum[i] = std::max(sum, 1.0);
+  });
   std::vector<std::pair<int, int>> links;
   for (int i = 0; i < np; ++i) {
-    // k neighbours share a disc of radius r_k: each point stands for pi r_k^2 / k of area,
-    // capped so isolated outliers do not claim large areas.
-    double rk = std::min(std::sqrt(knn_d2[i].back()), 2.0 * link_length);
-    measure.weights[i] = M_PI * rk * rk / k;
+    measure.weights[i] = 0.5 * M_PI * link_length * link_length / kernel_sum[i];
     measure.node[i] = i;
     measure.node_areas[i] = measure.weights[i];
     std::array<double, 3> lengths{};
@@ -134,6 +166,8 @@ void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& op
       if (std::sqrt(knn_d2[i][j]) <= link_length) links.emplace_back(i, knn[i][j]);
   }
   build_csr(np, links, measure);
+  refine_keys_with_neighbours(measure);
+  refine_keys_with_neighbours(measure);
 }
 
 }  // namespace
@@ -182,7 +216,8 @@ SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasur
     build_mesh_measure(surface, options, measure);
   }
   measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
-  measure.tree = std::make_unique<open3d::geometry::KDTreeFlann>(as_matrix(measure.points));
+  measure.tree_data = as_matrix(measure.points);
+  measure.tree = std::make_unique<open3d::geometry::KDTreeFlann>(measure.tree_data);
   return measure;
 }
 

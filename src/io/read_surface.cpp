@@ -172,6 +172,7 @@ void write_surface(const Surface& surface, const std::string& path) {
     open3d::geometry::TriangleMesh mesh;
     mesh.vertices_ = surface.vertices;
     mesh.triangles_ = surface.triangles;
+    mesh.ComputeTriangleNormals();  // STL stores them
     ok = open3d::io::WriteTriangleMesh(path, mesh);
   }
   if (!ok) throw InputError(path, "cannot write the file");

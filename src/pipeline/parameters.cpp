@@ -12,7 +12,7 @@ FingerprintParams resolve_parameters(const ParameterRequest& request, double ref
   FingerprintParams p = request.base;
   p.delta = request.delta.value_or(request.delta_fraction * reference_diagonal);
   p.rho = request.rho.value_or(request.rho_fraction * reference_diagonal);
-  p.quadrature_spacing = request.quadrature_spacing.value_or(p.delta / 4.0);
+  p.quadrature_spacing = request.quadrature_spacing.value_or(p.rho / 25.0);
   p.normal_radius = request.normal_radius.value_or(1.5 * p.delta);
   if (!(p.delta > 0)) throw std::invalid_argument("delta must be a positive length");
   if (!(p.rho > p.delta))

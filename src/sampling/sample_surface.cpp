@@ -73,7 +73,7 @@ void repulse(const Surface& surface, const SurfaceMeasure& measure, double delta
       force += (1.0 - d / radius) * (s.position - samples[idx[k]].position) / d;
     }
     force -= force.dot(s.normal) * s.normal;
-    Eigen::Vector3d step = 0.3 * delta * force;
+    Eigen::Vector3d step = 0.5 * delta * force;
     double length = step.norm();
     if (length > 0.5 * delta) step *= 0.5 * delta / length;
     moved[i] = project_to_surface(surface, measure, s.position + step);

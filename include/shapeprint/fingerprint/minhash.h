@@ -25,13 +25,20 @@ class MinHashFamily {
   std::vector<std::uint64_t> a_, b_;
 };
 
-/// One fingerprint component: the winner of a permutation, its multiplicity in the shape's hash
-/// multiset, and the shingle it came from (centre and normal), for overlap hints and alignment.
+/// The element min-hashing ranks: occurrence `occurrence` (1-based) of hash `hash`. Tagging each
+/// copy of a repeated signature makes the multiset a set whose Jaccard index is exactly the
+/// multiset resemblance sum min / sum max, so plain min-hash estimates it without bias.
+std::uint64_t occurrence_key(std::uint64_t hash, std::uint32_t occurrence);
+
+/// One fingerprint component: the winner of a permutation (a signature hash and which of its
+/// occurrences), the signature's multiplicity in the shape's multiset, and the shingle it came
+/// from (centre and normal), for overlap hints and alignment.
 struct MinHashEntry {
   std::uint64_t hash = 0;
-  std::uint64_t rank = 0;          ///< pi_j(hash); derived, not stored on disk
+  std::uint32_t occurrence = 1;    ///< which copy of `hash` won (1..multiplicity)
+  std::uint64_t rank = 0;          ///< pi_j(occurrence_key(hash, occurrence)); derived, not stored
   std::uint32_t multiplicity = 0;
-  std::uint32_t shingle = 0;       ///< index of the sample (lowest one with this hash)
+  std::uint32_t shingle = 0;       ///< index of the sample that produced the winning copy
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();
 };

@@ -15,8 +15,10 @@ struct ResemblanceEstimate {
   int m = 0;
 };
 
-/// The paper's estimator with multiplicities: sum_j min(m1j, m2j) [f1j = f2j] / sum_j D_j. It is
-/// matches / m when every multiplicity is one. Throws IncompatibleError for differing headers.
+/// The paper's estimator, sum_j min(m1j, m2j) [f1j = f2j] / sum_j D_j, over the ranked elements.
+/// Those are occurrence-tagged signatures (see occurrence_key), each of multiplicity one, so it is
+/// matches / m: an unbiased estimate of the multiset resemblance to which the Chernoff bound of
+/// Section 4 applies directly. Throws IncompatibleError for differing headers.
 ResemblanceEstimate estimate_resemblance(const Fingerprint& a, const Fingerprint& b);
 
 /// A signature: the quantised spin image's bytes.

@@ -39,6 +39,7 @@ struct SurfaceMeasure {
 
   double area = 0.0;     ///< total area
   double key_quantum = 0.0;  ///< length quantum used for the invariant keys
+  Eigen::MatrixXd tree_data;  ///< 3 x N copy of `points`; Open3D's tree only views its data
   std::unique_ptr<open3d::geometry::KDTreeFlann> tree;  ///< over `points`
 
   int num_nodes() const { return static_cast<int>(node_keys.size()); }

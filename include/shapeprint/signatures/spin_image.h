@@ -18,6 +18,8 @@ struct SpinImageOptions {
   /// Quantisation step, in units of the mean bin mass 1/(alpha_bins * beta_bins): a bin holding
   /// fraction v of the shingle's area gets level min(2^bits - 1, floor(v * bins / bin_step)).
   double bin_step = 1.0;
+
+  bool operator==(const SpinImageOptions&) const = default;
 };
 
 /// Fraction of the shingle's area in each (alpha, beta) bin, alpha-major. Sums to 1.

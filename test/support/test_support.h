@@ -1,0 +1,50 @@
+// Helpers shared by the tests and benchmarks: the shared data folder and shape perturbations.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "shapeprint/geometry/surface.h"
+
+namespace shapeprint::fixtures {
+
+/// $SHAPEPRINT_DATA, else the ../shared/data folder next to the source tree. Empty if missing.
+std::string data_dir();
+
+/// Full path of `relative` inside data_dir(), or nullopt when the data folder is missing.
+std::optional<std::string> data_file(const std::string& relative);
+
+/// True when running under CI (CI=true): tests needing data must fail, not skip, without it.
+bool running_in_ci();
+
+/// A random rotation (uniform quaternion) and a translation of up to `translation` in each axis.
+Eigen::Isometry3d random_rigid_motion(std::uint64_t seed, double translation);
+
+/// The surface moved by `motion` (normals rotated).
+Surface transformed(const Surface& surface, const Eigen::Isometry3d& motion);
+
+/// The same surface with vertices and faces randomly permuted and each face's corners rotated.
+Surface shuffled(const Surface& surface, std::uint64_t seed);
+
+/// Quadric decimation to about `fraction` of the triangles (Open3D).
+Surface decimated(const Surface& surface, double fraction);
+
+/// Vertices displaced along a random direction by N(0, sigma^2) per coordinate.
+Surface with_noise(const Surface& surface, double sigma, std::uint64_t seed);
+
+}  // namespace shapeprint::fixtures
+
+/// Inside a TEST: resolves `var` to the data file or skips (fails under CI) when data is missing.
+#define SHAPEPRINT_REQUIRE_DATA(var, relative)                                                 \
+  std::string var;                                                                             \
+  {                                                                                            \
+    auto found_ = ::shapeprint::fixtures::data_file(relative);                                  \
+    if (!found_) {                                                                             \
+      if (::shapeprint::fixtures::running_in_ci())                                              \
+        FAIL() << "shared data missing (set SHAPEPRINT_DATA): " << (relative);                 \
+      GTEST_SKIP() << "shared data missing (set SHAPEPRINT_DATA): " << (relative);             \
+    }                                                                                          \
+    var = *found_;                                                                             \
+  }

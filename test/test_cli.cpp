@@ -1,0 +1,117 @@
+// The command-line contract: subcommands, JSON keys, CSV layout, exit codes and error lines.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  const fs::path err_file = fs::temp_directory_path() / "shapeprint_cli_stderr.txt";
+  const std::string command = std::string(SHAPEPRINT_CLI) + " " + args + " 2>" + err_file.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  std::ifstream in(err_file);
+  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {WEXITSTATUS(status), out, err};
+}
+
+fs::path scratch() {
+  fs::path dir = fs::temp_directory_path() / "shapeprint_cli_test";
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"fingerprint", "compare", "exact", "matrix", "info"}) {
+    CliRun r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.status, 0) << sub;
+    EXPECT_NE(r.out.find("--"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, FingerprintCompareInfoMatrixOnRealMeshes) {
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/fourleg_398.off");
+  SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/fourleg_386.off");
+  SHAPEPRINT_REQUIRE_DATA(c, "retrieval/shrec07_watertight/cup_033.off");
+  const fs::path dir = scratch();
+  CliRun fp = run("fingerprint " + a + " " + b + " " + c + " -o " + dir.string() + " --m 200 --json");
+  ASSERT_EQ(fp.status, 0) << fp.err;
+  auto written = nlohmann::json::parse(fp.out);
+  ASSERT_EQ(written.size(), 3u);
+  for (const char* name : {"fourleg_398.fp", "fourleg_386.fp", "cup_033.fp"})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+
+  const std::string fa = (dir / "fourleg_398.fp").string(), fb = (dir / "fourleg_386.fp").string();
+  CliRun cmp = run("compare " + fa + " " + fa + " --json");
+  ASSERT_EQ(cmp.status, 0) << cmp.err;
+  auto j = nlohmann::json::parse(cmp.out);
+  EXPECT_DOUBLE_EQ(j["resemblance"].get<double>(), 1.0);
+  EXPECT_EQ(j["matches"], 200);
+  EXPECT_EQ(j["m"], 200);
+
+  CliRun info = run("info " + fa + " --json");
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_EQ(nlohmann::json::parse(info.out)["parameters"]["m"], 200);
+
+  const fs::path csv = dir / "matrix.csv", png = dir / "matrix.png";
+  CliRun matrix = run("matrix " + fa + " " + fb + " " + (dir / "cup_033.fp").string() + " --csv " +
+                   csv.string() + " --png " + png.string());
+  ASSERT_EQ(matrix.status, 0) << matrix.err;
+  std::ifstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header, ",fourleg_398,fourleg_386,cup_033");
+  std::getline(in, row);
+  EXPECT_EQ(row.rfind("fourleg_398,1,", 0), 0u) << row;
+  EXPECT_GT(fs::file_size(png), 1000u);
+}
+
+TEST(Cli, ExactGivesResemblanceJson) {
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/fourleg_398.off");
+  CliRun r = run("exact " + a + " " + a + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["resemblance"].get<double>(), 1.0);
+}
+
+TEST(Cli, ErrorsAreOneLineAndNonZero) {
+  const fs::path dir = scratch();
+  CliRun missing = run("fingerprint /nonexistent/mesh.ply");
+  EXPECT_NE(missing.status, 0);
+  EXPECT_NE(missing.err.find("/nonexistent/mesh.ply: no such file"), std::string::npos) << missing.err;
+  EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
+
+  std::ofstream(dir / "junk.fp") << "junk";
+  CliRun junk = run("info " + (dir / "junk.fp").string());
+  EXPECT_NE(junk.status, 0);
+  EXPECT_NE(junk.err.find("bad magic"), std::string::npos) << junk.err;
+}
+
+TEST(Cli, IncompatibleFingerprintsAreAnErrorNotANumber) {
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/fourleg_398.off");
+  const fs::path d1 = scratch() / "m100", d2 = scratch() / "m200";
+  ASSERT_EQ(run("fingerprint " + a + " -q --m 100 -o " + d1.string()).status, 0);
+  ASSERT_EQ(run("fingerprint " + a + " -q --m 200 -o " + d2.string()).status, 0);
+  CliRun r = run("compare " + (d1 / "fourleg_398.fp").string() + " " + (d2 / "fourleg_398.fp").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("m 100 vs 200"), std::string::npos) << r.err;
+}

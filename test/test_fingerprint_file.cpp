@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/util/error.h"
+
+using namespace shapeprint;
+namespace fs = std::filesystem;
+
+namespace {
+
+Fingerprint sample_fingerprint(int m, std::uint64_t seed) {
+  ParameterRequest request;
+  request.base.m = m;
+  request.base.seed = seed;
+  Fingerprint fp;
+  fp.params = resolve_parameters(request, 1.0);
+  fp.name = "sample";
+  fp.num_shingles = 123;
+  fp.num_distinct = 99;
+  fp.area = 2.5;
+  std::vector<std::uint64_t> hashes;
+  for (int i = 0; i < 123; ++i) hashes.push_back(static_cast<std::uint64_t>(i % 99) * 0x9e3779b97f4a7c15ULL);
+  std::vector<SurfacePoint> samples(hashes.size());
+  std::vector<Eigen::Vector3d> normals(hashes.size(), Eigen::Vector3d::UnitY());
+  for (std::size_t i = 0; i < samples.size(); ++i) samples[i].position = Eigen::Vector3d(i, 2.0 * i, 0.5);
+  fp.entries = min_hash(hashes, samples, normals, MinHashFamily(m, seed));
+  return fp;
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / "shapeprint_test_fp";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void write_bytes(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+void expect_read_error(const fs::path& p, const std::string& what) {
+  try {
+    read_fingerprint(p.string());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    std::string message = e.what();
+    EXPECT_NE(message.find(p.string()), std::string::npos) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+  }
+}
+
+}  // namespace
+
+TEST(FingerprintFile, RoundTripKeepsEverything) {
+  Fingerprint fp = sample_fingerprint(64, 5);
+  auto p = scratch("round.fp");
+  write_fingerprint(fp, p.string());
+  Fingerprint back = read_fingerprint(p.string());
+  EXPECT_EQ(back.params, fp.params);
+  EXPECT_EQ(back.name, fp.name);
+  EXPECT_EQ(back.num_shingles, fp.num_shingles);
+  EXPECT_EQ(back.area, fp.area);
+  ASSERT_EQ(back.entries.size(), fp.entries.size());
+  for (std::size_t j = 0; j < fp.entries.size(); ++j) {
+    EXPECT_EQ(back.entries[j].hash, fp.entries[j].hash);
+    EXPECT_EQ(back.entries[j].rank, fp.entries[j].rank);
+    EXPECT_EQ(back.entries[j].occurrence, fp.entries[j].occurrence);
+    EXPECT_EQ(back.entries[j].multiplicity, fp.entries[j].multiplicity);
+    EXPECT_EQ(back.entries[j].centre, fp.entries[j].centre);
+  }
+  EXPECT_DOUBLE_EQ(estimate_resemblance(back, fp).resemblance, 1.0);
+  // Header: magic, version 1, little-endian.
+  std::string bytes = read_bytes(p);
+  EXPECT_EQ(bytes.substr(0, 7), "SHPPRNT");
+  EXPECT_EQ(bytes[8], 1);
+  EXPECT_EQ(bytes[9], 0);
+  EXPECT_EQ(bytes.size(), 8u + 4 + 84 + 4 + fp.name.size() + 24 + 4 + 64u * 44 + 8);
+}
+
+TEST(FingerprintFile, CorruptByteFailsChecksum) {
+  auto p = scratch("corrupt.fp");
+  write_fingerprint(sample_fingerprint(32, 1), p.string());
+  std::string bytes = read_bytes(p);
+  bytes[bytes.size() - 50] ^= 0x40;
+  write_bytes(p, bytes);
+  expect_read_error(p, "checksum");
+}
+
+TEST(FingerprintFile, TruncatedFile) {
+  auto p = scratch("truncated.fp");
+  write_fingerprint(sample_fingerprint(32, 1), p.string());
+  std::string bytes = read_bytes(p);
+  write_bytes(p, bytes.substr(0, bytes.size() - 100));
+  expect_read_error(p, "truncated");
+}
+
+TEST(FingerprintFile, OtherVersionIsRefused) {
+  auto p = scratch("version.fp");
+  write_fingerprint(sample_fingerprint(32, 1), p.string());
+  std::string bytes = read_bytes(p);
+  bytes[8] = 2;
+  write_bytes(p, bytes);
+  expect_read_error(p, "version 2");
+}
+
+TEST(FingerprintFile, NotAFingerprint) {
+  auto p = scratch("text.fp");
+  write_bytes(p, "hello world, this is not a fingerprint");
+  expect_read_error(p, "bad magic");
+  expect_read_error(scratch("missing.fp"), "no such file");
+}
+
+TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
+  Fingerprint a = sample_fingerprint(32, 1), b = sample_fingerprint(32, 1);
+  b.params.rho *= 2;
+  try {
+    estimate_resemblance(a, b);
+    FAIL() << "compared fingerprints with different rho";
+  } catch (const IncompatibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("rho"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FingerprintFile, JsonHasHeaderAndEntries) {
+  auto j = to_json(sample_fingerprint(16, 1), true);
+  EXPECT_EQ(j["format_version"], 1);
+  EXPECT_EQ(j["parameters"]["m"], 16);
+  EXPECT_EQ(j["entries"].size(), 16u);
+  EXPECT_TRUE(j["entries"][0].contains("centre"));
+}

@@ -1,0 +1,147 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <open3d/geometry/KDTreeFlann.h>
+
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/util/error.h"
+#include "test_support.h"
+
+using namespace shapeprint;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / "shapeprint_test_read";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+/// Expects read_surface to throw an InputError whose message names the file and contains `what`.
+void expect_input_error(const fs::path& path, const std::string& what) {
+  try {
+    read_surface(path.string());
+    FAIL() << "no error for " << path;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+  }
+}
+
+}  // namespace
+
+TEST(ReadSurface, MissingFile) { expect_input_error(scratch("does_not_exist.ply"), "no such file"); }
+
+TEST(ReadSurface, EmptyFile) {
+  auto p = scratch("empty.off");
+  write_text(p, "");
+  expect_input_error(p, "empty");
+}
+
+TEST(ReadSurface, UnsupportedExtension) {
+  auto p = scratch("mesh.abc");
+  write_text(p, "hello");
+  expect_input_error(p, "unsupported format");
+}
+
+TEST(ReadSurface, GarbageOff) {
+  auto p = scratch("garbage.off");
+  write_text(p, "this is not a mesh\n");
+  expect_input_error(p, "cannot parse");
+}
+
+TEST(ReadSurface, NanCoordinates) {
+  auto p = scratch("nan.ply");
+  write_text(p,
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+             "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+             "end_header\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+  expect_input_error(p, "vertex 1 has a NaN");
+  auto off = scratch("nan.off");  // Open3D's OFF reader refuses the token itself
+  write_text(off, "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THROW(read_surface(off.string()), InputError);
+}
+
+TEST(ReadSurface, FaceIndexOutOfRange) {
+  auto p = scratch("range.off");
+  write_text(p, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  expect_input_error(p, "out of range");
+}
+
+TEST(ReadSurface, DegenerateMesh) {
+  auto p = scratch("flat.off");
+  write_text(p, "OFF\n3 1 0\n0 0 0\n1 1 1\n2 2 2\n3 0 1 2\n");
+  expect_input_error(p, "degenerate");
+}
+
+TEST(ReadSurface, TruncatedRealMesh) {
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/fourleg_398.off");
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto p = scratch("truncated.off");
+  write_text(p, text.substr(0, text.size() / 2));
+  expect_input_error(p, "truncated");
+}
+
+TEST(ReadSurface, TruncatedBinaryPly) {
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/fourleg_398.off");
+  Surface s = read_surface(path);
+  auto full = scratch("full.ply");
+  write_surface(s, full.string());  // Open3D writes binary PLY
+  std::ifstream in(full, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto p = scratch("truncated.ply");
+  std::ofstream(p, std::ios::binary) << bytes.substr(0, bytes.size() * 2 / 3);
+  expect_input_error(p, "truncated");
+}
+
+TEST(ReadSurface, ReadsEveryMeshFormat) {
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/fourleg_398.off");
+  Surface s = read_surface(path);
+  EXPECT_EQ(s.triangles.size(), 2956u);
+  for (const char* ext : {".ply", ".obj", ".stl", ".off"}) {
+    auto p = scratch(std::string("copy") + ext);
+    write_surface(s, p.string());
+    Surface back = read_surface(p.string());
+    EXPECT_EQ(back.triangles.size(), s.triangles.size()) << ext;
+    EXPECT_NEAR(mesh_area(back), mesh_area(s), 1e-4 * mesh_area(s)) << ext;
+  }
+}
+
+TEST(ReadSurface, RangeScanBecomesCloudWithNormalsFacingTheScanner) {
+  SHAPEPRINT_REQUIRE_DATA(scan_path, "bunny/scans/bun000.ply");
+  SHAPEPRINT_REQUIRE_DATA(mesh_path, "bunny/reconstruction/bun_zipper.ply");
+  Surface scan = read_surface(scan_path);
+  ASSERT_TRUE(scan.is_point_cloud());
+  EXPECT_EQ(scan.vertices.size(), scan.normals.size());
+  EXPECT_GT(scan.vertices.size(), 30000u);
+  // bun000 is in the frame of the zippered mesh: its normals must agree with the mesh's
+  // (outward) vertex normals at the nearest mesh vertex.
+  Surface mesh = read_surface(mesh_path);
+  std::vector<Eigen::Vector3d> vertex_normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
+  for (const auto& t : mesh.triangles) {
+    Eigen::Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                            .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    for (int k = 0; k < 3; ++k) vertex_normals[t[k]] += n;
+  }
+  Eigen::MatrixXd pts(3, mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) pts.col(i) = mesh.vertices[i];
+  open3d::geometry::KDTreeFlann tree(pts);
+  std::size_t agree = 0, checked = 0;
+  std::vector<int> idx;
+  std::vector<double> d2;
+  for (std::size_t i = 0; i < scan.vertices.size(); i += 10) {
+    tree.SearchKNN(scan.vertices[i], 1, idx, d2);
+    if (d2[0] > 1e-6) continue;  // farther than 1 mm: not on the reconstruction
+    ++checked;
+    agree += scan.normals[i].dot(vertex_normals[idx[0]]) > 0;
+  }
+  ASSERT_GT(checked, 1000u);
+  EXPECT_GT(static_cast<double>(agree) / checked, 0.95);
+}

@@ -1,0 +1,91 @@
+// The pipeline end to end on real meshes with the default parameters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/pipeline/parameters.h"
+#include "test_support.h"
+
+using namespace shapeprint;
+
+namespace {
+
+FingerprintParams defaults_for(const std::vector<const Surface*>& shapes) {
+  return resolve_parameters(ParameterRequest{}, reference_diagonal(shapes));
+}
+
+/// The unrelated object scaled to the bunny's size, so the absolute parameters mean the same.
+Surface scaled_to(const Surface& s, double diagonal) {
+  Surface out = s;
+  const double f = diagonal / bounding_box_diagonal(s);
+  for (auto& v : out.vertices) v *= f;
+  return out;
+}
+
+/// Chernoff bound of Section 4 (Equation 5): with m >= 4 ln(2/eta) / (d^2 r) the estimate lies
+/// within a factor (1 +- d) of r with probability >= 1 - eta, i.e. |est - r| <= r d with
+/// d = sqrt(4 ln(2/eta) / (m r)) = sqrt(4 r ln(2/eta) / m).
+double chernoff_allowance(double r, int m, double eta) {
+  return std::sqrt(4.0 * std::max(r, 1.0 / m) * std::log(2.0 / eta) / m);
+}
+
+}  // namespace
+
+TEST(ResemblanceReal, RigidMotionAndReorderingKeepResemblance) {
+  SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
+  Surface bunny = read_surface(path);
+  Surface moved = fixtures::shuffled(
+      fixtures::transformed(bunny, fixtures::random_rigid_motion(99, 1.0)), 100);
+  const FingerprintParams p = defaults_for({&bunny});
+  ASSERT_EQ(p.m, 1000);
+  const double r = estimate_resemblance(fingerprint_surface(bunny, p), fingerprint_surface(moved, p)).resemblance;
+  EXPECT_GE(r, 0.9);
+}
+
+TEST(ResemblanceReal, RemeshedCopyBeatsDifferentObjects) {
+  SHAPEPRINT_REQUIRE_DATA(bunny_path, "bunny/reconstruction/bun_zipper.ply");
+  SHAPEPRINT_REQUIRE_DATA(teddy_path, "retrieval/shrec07_watertight/teddy_162.off");
+  SHAPEPRINT_REQUIRE_DATA(cup_path, "retrieval/shrec07_watertight/cup_033.off");
+  Surface bunny = read_surface(bunny_path);
+  const double diag = bounding_box_diagonal(bunny);
+  Surface half = fixtures::decimated(bunny, 0.5);
+  Surface teddy = scaled_to(read_surface(teddy_path), diag);
+  Surface cup = scaled_to(read_surface(cup_path), diag);
+  const FingerprintParams p = defaults_for({&bunny});
+  const Fingerprint fb = fingerprint_surface(bunny, p);
+  const double r_half = estimate_resemblance(fb, fingerprint_surface(half, p)).resemblance;
+  const double r_teddy = estimate_resemblance(fb, fingerprint_surface(teddy, p)).resemblance;
+  const double r_cup = estimate_resemblance(fb, fingerprint_surface(cup, p)).resemblance;
+  RecordProperty("bunny_vs_half", std::to_string(r_half));
+  RecordProperty("bunny_vs_teddy", std::to_string(r_teddy));
+  RecordProperty("bunny_vs_cup", std::to_string(r_cup));
+  EXPECT_GT(r_half, 2.0 * std::max(r_teddy, r_cup));
+  EXPECT_LE(r_teddy, 0.05);
+  EXPECT_LE(r_cup, 0.05);
+}
+
+TEST(ResemblanceReal, EstimateAgreesWithExactWithinChernoffBound) {
+  SHAPEPRINT_REQUIRE_DATA(bunny_path, "bunny/reconstruction/bun_zipper.ply");
+  SHAPEPRINT_REQUIRE_DATA(res2_path, "bunny/reconstruction/bun_zipper_res2.ply");
+  SHAPEPRINT_REQUIRE_DATA(scan_path, "bunny/scans/bun000.ply");
+  SHAPEPRINT_REQUIRE_DATA(horse_a, "articulated/sumner_horse/horse_ref.obj");
+  SHAPEPRINT_REQUIRE_DATA(horse_b, "articulated/sumner_horse/horse-01.obj");
+  const double eta = 1e-3;  // per pair; 3 pairs
+  struct Pair {
+    std::string a, b;
+  };
+  for (const Pair& pair : {Pair{bunny_path, res2_path}, Pair{bunny_path, scan_path},
+                           Pair{horse_a, horse_b}}) {
+    Surface a = read_surface(pair.a), b = read_surface(pair.b);
+    const FingerprintParams p = defaults_for({&a, &b});
+    ShapeSignatures sa = compute_signatures(a, p), sb = compute_signatures(b, p);
+    const double exact = exact_resemblance(sa.signatures, sb.signatures);
+    const double est =
+        estimate_resemblance(make_fingerprint(sa, p, "a"), make_fingerprint(sb, p, "b")).resemblance;
+    EXPECT_NEAR(est, exact, chernoff_allowance(exact, p.m, eta)) << pair.a << " vs " << pair.b;
+    EXPECT_GT(exact, 0.0) << "pairs sharing geometry share signatures";
+  }
+}

@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include "shapeprint/geometry/surface_measure.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/shingles/shingle.h"
+#include "test_support.h"
+
+using namespace shapeprint;
+
+namespace {
+
+/// Two parallel unit squares, z = 0 and z = gap, each a grid of triangles; `cloud` turns the
+/// vertices into a point cloud instead.
+Surface two_sheets(double gap, bool cloud) {
+  Surface s;
+  s.name = "two sheets";
+  const int n = 80;  // spacing 0.0125: cloud links (3 spacings) stay within a sheet
+  for (int sheet = 0; sheet < 2; ++sheet) {
+    const int base = static_cast<int>(s.vertices.size());
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) {
+        s.vertices.emplace_back(double(i) / n, double(j) / n, sheet * gap);
+        s.normals.emplace_back(0, 0, 1);
+      }
+    for (int i = 0; i < n && !cloud; ++i)
+      for (int j = 0; j < n; ++j) {
+        int a = base + i * (n + 1) + j, b = a + 1, c = a + n + 1, d = c + 1;
+        s.triangles.emplace_back(a, c, b);
+        s.triangles.emplace_back(b, c, d);
+      }
+  }
+  if (!cloud) s.normals.clear();
+  return s;
+}
+
+void expect_single_sheet(const Surface& s) {
+  SurfaceMeasureOptions o;
+  o.spacing = 0.01;
+  SurfaceMeasure measure = build_surface_measure(s, o);
+  ShingleExtractor extractor(measure);
+  const double rho = 0.2;  // the ball reaches 0.05 across the gap into the other sheet
+  SurfacePoint centre = project_to_surface(s, measure, Eigen::Vector3d(0.5, 0.5, 0.0));
+  std::vector<int> shingle = extractor.extract(centre, rho);
+  ASSERT_FALSE(shingle.empty());
+  double area = 0;
+  for (int i : shingle) {
+    EXPECT_LT(std::abs(measure.points[i].z()), 1e-9) << "point from the other sheet";
+    EXPECT_LE((measure.points[i] - centre.position).norm(), rho + 1e-12);
+    area += measure.weights[i];
+  }
+  // The kept piece is the disc of radius rho on the first sheet.
+  const double disc = M_PI * rho * rho;
+  EXPECT_NEAR(area, disc, 0.06 * disc);
+}
+
+}  // namespace
+
+TEST(Shingle, MeshKeepsOnlyTheComponentOfTheCentre) { expect_single_sheet(two_sheets(0.05, false)); }
+
+TEST(Shingle, CloudKeepsOnlyTheComponentOfTheCentre) { expect_single_sheet(two_sheets(0.05, true)); }
+
+TEST(Shingle, HorseLegsAreSeparatePieces) {
+  // On a real mesh: a ball around a point of a leg also contains the neighbouring leg, which is
+  // a different piece; the shingle never contains a point whose geodesic distance is large.
+  SHAPEPRINT_REQUIRE_DATA(path, "articulated/sumner_horse/horse_ref.obj");
+  Surface horse = read_surface(path);
+  SurfaceMeasureOptions o;
+  o.spacing = 0.005 * bounding_box_diagonal(horse);
+  SurfaceMeasure measure = build_surface_measure(horse, o);
+  ShingleExtractor extractor(measure);
+  const double rho = 0.08 * bounding_box_diagonal(horse);
+  std::size_t shingles_with_dropped_parts = 0;
+  for (int t = 0; t < measure.num_nodes(); t += 97) {
+    SurfacePoint centre;
+    centre.node = t;
+    const auto& tri = horse.triangles[t];
+    centre.position = (horse.vertices[tri[0]] + horse.vertices[tri[1]] + horse.vertices[tri[2]]) / 3;
+    std::vector<int> ball;
+    std::vector<double> d2;
+    measure.tree->SearchRadius(centre.position, rho, ball, d2);
+    std::vector<int> shingle = extractor.extract(centre, rho);
+    EXPECT_LE(shingle.size(), ball.size());
+    shingles_with_dropped_parts += shingle.size() < ball.size();
+  }
+  EXPECT_GT(shingles_with_dropped_parts, 0u);  // legs, ears: some balls hold several pieces
+}

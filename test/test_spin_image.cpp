@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "shapeprint/geometry/surface_measure.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/shingles/shingle.h"
+#include "shapeprint/signatures/spin_image.h"
+#include "test_support.h"
+
+using namespace shapeprint;
+
+namespace {
+
+struct Patch {
+  std::vector<double> image;
+  std::vector<std::uint8_t> signature;
+};
+
+Patch patch_at(const Surface& s, const Eigen::Vector3d& where, double rho, double spacing,
+               const SpinImageOptions& options) {
+  SurfaceMeasureOptions o;
+  o.spacing = spacing;
+  SurfaceMeasure measure = build_surface_measure(s, o);
+  ShingleExtractor extractor(measure);
+  SurfacePoint c = project_to_surface(s, measure, where);
+  std::vector<int> shingle = extractor.extract(c, rho);
+  Eigen::Vector3d n = shingle_normal(measure, shingle, c.position, rho / 4, c.normal);
+  Patch p;
+  p.image = spin_image(measure, shingle, c.position, n, rho, options);
+  p.signature = quantise_spin_image(p.image, options);
+  return p;
+}
+
+double l1(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d += std::abs(a[i] - b[i]);
+  return d;
+}
+
+}  // namespace
+
+TEST(SpinImage, FlatDiscPutsAllMassAtBetaZeroGrowingWithAlpha) {
+  Surface plane;
+  const int n = 30;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) plane.vertices.emplace_back(double(i) / n, double(j) / n, 0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      int a = i * (n + 1) + j;
+      plane.triangles.emplace_back(a, a + n + 1, a + 1);
+      plane.triangles.emplace_back(a + 1, a + n + 1, a + n + 2);
+    }
+  SpinImageOptions o;
+  o.alpha_bins = 4;
+  o.beta_bins = 4;  // beta = 0 falls in bin 2
+  Patch p = patch_at(plane, Eigen::Vector3d(0.5, 0.5, 0), 0.3, 0.005, o);
+  EXPECT_NEAR(std::accumulate(p.image.begin(), p.image.end(), 0.0), 1.0, 1e-9);
+  for (int a = 0; a < 4; ++a) {
+    // Area of the annulus between a/4 and (a+1)/4 of rho: (2a + 1) / 16 of the disc.
+    EXPECT_NEAR(p.image[a * 4 + 2], (2 * a + 1) / 16.0, 0.02) << "alpha bin " << a;
+  }
+}
+
+TEST(SpinImage, InvariantUnderRigidMotionAndReordering) {
+  SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
+  Surface bunny = read_surface(path);
+  const double diag = bounding_box_diagonal(bunny);
+  const Eigen::Isometry3d motion = fixtures::random_rigid_motion(21, 2.0);
+  Surface moved = fixtures::shuffled(fixtures::transformed(bunny, motion), 22);
+  SpinImageOptions o;
+  for (const Eigen::Vector3d& where : {bunny.vertices[100], bunny.vertices[20000]}) {
+    Patch a = patch_at(bunny, where, 0.06 * diag, 0.002 * diag, o);
+    Patch b = patch_at(moved, motion * where, 0.06 * diag, 0.002 * diag, o);
+    EXPECT_LT(l1(a.image, b.image), 1e-6);
+    EXPECT_EQ(a.signature, b.signature);
+  }
+}
+
+TEST(SpinImage, IndependentOfTriangulation) {
+  // The same surface meshed differently (the zippered bunny and its decimation) gives nearly
+  // the same spin image at the same point; different points give clearly different ones.
+  SHAPEPRINT_REQUIRE_DATA(fine_path, "bunny/reconstruction/bun_zipper.ply");
+  SHAPEPRINT_REQUIRE_DATA(coarse_path, "bunny/reconstruction/bun_zipper_res2.ply");
+  Surface fine = read_surface(fine_path), coarse = read_surface(coarse_path);
+  const double diag = bounding_box_diagonal(fine);
+  SpinImageOptions o;
+  double same = 0, different = 0;
+  const int trials = 12;
+  for (int k = 0; k < trials; ++k) {
+    const Eigen::Vector3d p = fine.vertices[(k * 2903) % fine.vertices.size()];
+    const Eigen::Vector3d q = fine.vertices[(k * 2903 + 15000) % fine.vertices.size()];
+    Patch a = patch_at(fine, p, 0.06 * diag, 0.002 * diag, o);
+    Patch b = patch_at(coarse, p, 0.06 * diag, 0.002 * diag, o);
+    Patch c = patch_at(fine, q, 0.06 * diag, 0.002 * diag, o);
+    same += l1(a.image, b.image) / trials;
+    different += l1(a.image, c.image) / trials;
+  }
+  EXPECT_LT(same, 0.15);
+  EXPECT_GT(different, 3 * same);
+}
+
+TEST(SpinImage, QuantisationPacksBitsPerBin) {
+  SpinImageOptions o;
+  o.alpha_bins = 2;
+  o.beta_bins = 2;
+  o.bits_per_bin = 2;
+  o.bin_step = 1.0;  // level = floor(v * 4), capped at 3
+  auto packed = quantise_spin_image({0.1, 0.3, 0.6, 0.0}, o);
+  ASSERT_EQ(packed.size(), 1u);
+  // levels 0, 1, 2, 0 -> bits 00 10 01 00 (little-endian within the byte)
+  EXPECT_EQ(packed[0], 0b00100100);
+}

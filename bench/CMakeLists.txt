@@ -1,2 +1,4 @@
 add_executable(signature_defaults signature_defaults.cpp)
 target_link_libraries(signature_defaults PRIVATE shapeprint shapeprint_test_support)
+add_executable(table1 table1.cpp)
+target_link_libraries(table1 PRIVATE shapeprint shapeprint_test_support)

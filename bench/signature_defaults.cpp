@@ -1,9 +1,12 @@
-// Measures how spin-image quantisation trades robustness for specificity, to choose defaults:
-// resemblance of a mesh to a moved+reordered copy, to a copy decimated to half its triangles,
-// and to an unrelated object, for several (bins, bits, step) settings. Prints a table.
+// Measures how the signature parameters trade robustness for specificity, to choose defaults.
+// For each setting: resemblance (estimated, m = 1000) of the bunny to a moved + reordered copy,
+// to a copy decimated to half its triangles, and to each of the 40 SHREC'07 models scaled to the
+// bunny's size (unrelated objects: the median and the maximum are printed). Prints a table.
 //
-//   build/bench/signature_defaults [mesh] [other mesh]
+//   build/bench/signature_defaults            (reads $SHAPEPRINT_DATA or ../shared/data)
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -15,55 +18,59 @@
 
 using namespace shapeprint;
 
-int main(int argc, char** argv) {
+int main() {
   const std::string dir = fixtures::data_dir();
-  const std::string mesh_path =
-      argc > 1 ? argv[1] : dir + "/bunny/reconstruction/bun_zipper.ply";
-  const std::string other_path =
-      argc > 2 ? argv[2] : dir + "/retrieval/shrec07_watertight/teddy_162.off";
-  const Surface mesh = read_surface(mesh_path);
+  if (dir.empty()) {
+    std::fprintf(stderr, "shared data missing: set SHAPEPRINT_DATA\n");
+    return 1;
+  }
+  const Surface mesh = read_surface(dir + "/bunny/reconstruction/bun_zipper.ply");
+  const double diagonal = bounding_box_diagonal(mesh);
   const Surface moved = fixtures::shuffled(
       fixtures::transformed(mesh, fixtures::random_rigid_motion(7, 0.5)), 11);
   const Surface half = fixtures::decimated(mesh, 0.5);
-  Surface other = read_surface(other_path);
-  // Scale the unrelated object to the same diagonal so absolute parameters mean the same thing.
-  const double scale = bounding_box_diagonal(mesh) / bounding_box_diagonal(other);
-  for (auto& v : other.vertices) v *= scale;
+  std::vector<Surface> others;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(dir + "/retrieval/shrec07_watertight")) {
+    if (entry.path().extension() != ".off") continue;
+    Surface s = read_surface(entry.path().string());
+    const double scale = diagonal / bounding_box_diagonal(s);
+    for (auto& v : s.vertices) v *= scale;
+    others.push_back(std::move(s));
+  }
 
   struct Setting {
+    double delta, rho;
     int bins, bits;
-    double step, rho_fraction, delta_fraction;
+    double step;
+    double normal_radius;  // fraction of rho; 0 = the default
   };
-  std::vector<Setting> settings;
-  for (double delta : {0.005})
-    for (double rho : {0.06, 0.1})
-      for (int bins : {4, 6})
-        for (int bits : {2, 3})
-          for (double step : {0.5, 1.0}) settings.push_back({bins, bits, step, rho, delta});
-
-  std::printf("%-6s %-6s %-5s %-5s %-5s | %-8s %-8s %-8s | %-8s %-8s %-8s\n", "delta", "rho", "bins", "bits",
-              "step", "moved", "half", "other", "x_moved", "x_half", "x_other");
+  const std::vector<Setting> settings = {
+      {0.01, 0.06, 6, 2, 0.5, 0},    {0.01, 0.06, 8, 2, 0.5, 0},   {0.01, 0.06, 8, 2, 0.5, 0.33},
+      {0.005, 0.06, 6, 2, 0.5, 0},   {0.005, 0.06, 6, 2, 0.5, 0.33}, {0.005, 0.06, 8, 2, 0.5, 0.33},
+      {0.005, 0.1, 6, 2, 0.5, 0.33}, {0.005, 0.1, 8, 2, 0.5, 0.33}, {0.005, 0.1, 8, 3, 0.5, 0.33},
+  };
+  std::printf("%-6s %-5s %-4s %-4s %-5s %-5s | %-6s %-6s | %-8s %-8s\n", "delta", "rho", "bins",
+              "bits", "step", "n_rad", "moved", "half", "oth_med", "oth_max");
   for (const Setting& s : settings) {
     ParameterRequest request;
-    request.rho_fraction = s.rho_fraction;
-    request.delta_fraction = s.delta_fraction;
+    request.delta_fraction = s.delta;
+    request.rho_fraction = s.rho;
     request.base.spin.alpha_bins = request.base.spin.beta_bins = s.bins;
     request.base.spin.bits_per_bin = s.bits;
     request.base.spin.bin_step = s.step;
-    const FingerprintParams p = resolve_parameters(request, bounding_box_diagonal(mesh));
-    const ShapeSignatures a = compute_signatures(mesh, p);
-    const ShapeSignatures b = compute_signatures(moved, p);
-    const ShapeSignatures c = compute_signatures(half, p);
-    const ShapeSignatures d = compute_signatures(other, p);
-    const Fingerprint fa = make_fingerprint(a, p, "a"), fb = make_fingerprint(b, p, "b"),
-                      fc = make_fingerprint(c, p, "c"), fd = make_fingerprint(d, p, "d");
-    std::printf("%-6.4f %-6.2f %-5d %-5d %-5.1f | %-8.3f %-8.3f %-8.3f | %-8.3f %-8.3f %-8.3f\n",
-                s.delta_fraction, s.rho_fraction, s.bins, s.bits, s.step,
-                estimate_resemblance(fa, fb).resemblance, estimate_resemblance(fa, fc).resemblance,
-                estimate_resemblance(fa, fd).resemblance,
-                exact_resemblance(a.signatures, b.signatures),
-                exact_resemblance(a.signatures, c.signatures),
-                exact_resemblance(a.signatures, d.signatures));
+    if (s.normal_radius > 0) request.normal_radius = s.normal_radius * s.rho * diagonal;
+    const FingerprintParams p = resolve_parameters(request, diagonal);
+    const Fingerprint f = fingerprint_surface(mesh, p);
+    std::vector<double> r_others;
+    for (const Surface& o : others)
+      r_others.push_back(estimate_resemblance(f, fingerprint_surface(o, p)).resemblance);
+    std::sort(r_others.begin(), r_others.end());
+    std::printf("%-6.4f %-5.2f %-4d %-4d %-5.2f %-5.2f | %-6.3f %-6.3f | %-8.3f %-8.3f\n", s.delta,
+                s.rho, s.bins, s.bits, s.step, p.normal_radius / p.rho,
+                estimate_resemblance(f, fingerprint_surface(moved, p)).resemblance,
+                estimate_resemblance(f, fingerprint_surface(half, p)).resemblance,
+                r_others[r_others.size() / 2], r_others.back());
     std::fflush(stdout);
   }
 }

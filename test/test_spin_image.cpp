@@ -53,13 +53,21 @@ TEST(SpinImage, FlatDiscPutsAllMassAtBetaZeroGrowingWithAlpha) {
     }
   SpinImageOptions o;
   o.alpha_bins = 4;
-  o.beta_bins = 4;  // beta = 0 falls in bin 2
+  o.beta_bins = 4;  // beta = 0 lies between the centres of bins 1 and 2
   Patch p = patch_at(plane, Eigen::Vector3d(0.5, 0.5, 0), 0.3, 0.005, o);
   EXPECT_NEAR(std::accumulate(p.image.begin(), p.image.end(), 0.0), 1.0, 1e-9);
+  double previous = 0;
   for (int a = 0; a < 4; ++a) {
-    // Area of the annulus between a/4 and (a+1)/4 of rho: (2a + 1) / 16 of the disc.
-    EXPECT_NEAR(p.image[a * 4 + 2], (2 * a + 1) / 16.0, 0.02) << "alpha bin " << a;
+    EXPECT_NEAR(p.image[a * 4 + 0] + p.image[a * 4 + 3], 0.0, 1e-12) << "alpha bin " << a;
+    EXPECT_NEAR(p.image[a * 4 + 1], p.image[a * 4 + 2], 1e-9) << "alpha bin " << a;
+    const double ring = p.image[a * 4 + 1] + p.image[a * 4 + 2];
+    EXPECT_GT(ring, previous) << "area grows with alpha";
+    previous = ring;
   }
+  // Interpolation keeps the mean alpha of a uniform disc, 2/3 rho, away from the clamped ends.
+  double mean_bin = 0;
+  for (int a = 0; a < 4; ++a) mean_bin += (a + 0.5) / 4 * (p.image[a * 4 + 1] + p.image[a * 4 + 2]);
+  EXPECT_NEAR(mean_bin, 2.0 / 3.0, 0.03);
 }
 
 TEST(SpinImage, InvariantUnderRigidMotionAndReordering) {

@@ -18,10 +18,19 @@ std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<
     const double along = normal.dot(y);
     const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
     const double beta = along / std::sqrt(r2);
-    int a = std::min(na - 1, static_cast<int>(alpha / rho * na));
-    int b = std::clamp(static_cast<int>((beta + 1.0) * 0.5 * nb), 0, nb - 1);
-    image[static_cast<std::size_t>(a) * nb + b] += measure.weights[i];
-    total += measure.weights[i];
+    // Bilinear (soft) binning, as in Johnson's spin images: each point's weight is shared
+    // between the four nearest bin centres, so bin values change smoothly as the centre or the
+    // sampling moves, and quantisation flips less.
+    const double fa = std::clamp(alpha / rho * na - 0.5, 0.0, na - 1.0);
+    const double fb = std::clamp((beta + 1.0) * 0.5 * nb - 0.5, 0.0, nb - 1.0);
+    const int a0 = std::min(static_cast<int>(fa), na - 1), b0 = std::min(static_cast<int>(fb), nb - 1);
+    const int a1 = std::min(a0 + 1, na - 1), b1 = std::min(b0 + 1, nb - 1);
+    const double ta = fa - a0, tb = fb - b0, w = measure.weights[i];
+    image[static_cast<std::size_t>(a0) * nb + b0] += w * (1 - ta) * (1 - tb);
+    image[static_cast<std::size_t>(a0) * nb + b1] += w * (1 - ta) * tb;
+    image[static_cast<std::size_t>(a1) * nb + b0] += w * ta * (1 - tb);
+    image[static_cast<std::size_t>(a1) * nb + b1] += w * ta * tb;
+    total += w;
   }
   if (total > 0)
     for (double& v : image) v /= total;

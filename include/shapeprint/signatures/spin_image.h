@@ -22,7 +22,8 @@ struct SpinImageOptions {
   bool operator==(const SpinImageOptions&) const = default;
 };
 
-/// Fraction of the shingle's area in each (alpha, beta) bin, alpha-major. Sums to 1.
+/// Fraction of the shingle's area in each (alpha, beta) bin, alpha-major, with bilinear
+/// interpolation between bin centres. Sums to 1.
 std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<int>& shingle,
                                const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
                                double rho, const SpinImageOptions& options);

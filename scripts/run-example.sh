@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds, and runs the main job on real meshes: fingerprints of four
+# models shipped by Debian's libcgal-demo package (a moved and re-saved copy of one of them
+# included), then their pairwise resemblance matrix as a table, CSV and heat map in ./example/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+./scripts/build.sh
+
+out=example
+mkdir -p "$out/meshes"
+tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -C "$out/meshes" --strip-components=2 \
+  data/meshes/bunny00.off data/meshes/armadillo.off data/meshes/camel.off data/meshes/cow.off \
+  data/meshes/elephant.off
+# A copy of the camel, rotated and translated, written by another program (awk): the same shape.
+awk '/^[[:space:]]*(#|$)/ { print; next }
+     state == 0 { print; state = 1; next }
+     state == 1 { nv = $1; print; state = 2; next }
+     state == 2 && done < nv { printf "%.7g %.7g %.7g\n", -$2 + 3, $1 - 1, $3 + 0.5; done++; next }
+     { print }' \
+  "$out/meshes/camel.off" > "$out/meshes/camel_moved.off"
+
+./build/shapeprint fingerprint "$out"/meshes/*.off -o "$out/fingerprints"
+./build/shapeprint compare "$out/fingerprints/camel.fp" "$out/fingerprints/camel_moved.fp"
+./build/shapeprint matrix "$out"/fingerprints/*.fp --csv "$out/matrix.csv" --png "$out/matrix.png"
+echo "wrote $out/matrix.csv and $out/matrix.png"

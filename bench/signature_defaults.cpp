@@ -1,5 +1,5 @@
 // Measures how the signature parameters trade robustness for specificity, to choose defaults.
-// For each setting: resemblance (estimated, m = 1000) of the bunny to a moved + reordered copy,
+// beta bins are 6 throughout. For each setting: resemblance (estimated, m = 1000) of the bunny to a moved + reordered copy,
 // to a copy decimated to half its triangles, and to each of the 40 SHREC'07 models scaled to the
 // bunny's size (unrelated objects: the median and the maximum are printed). Prints a table.
 //
@@ -41,22 +41,23 @@ int main() {
 
   struct Setting {
     double delta, rho;
-    int bins, bits;
+    int alpha_bins, bits;
     double step;
     double normal_radius;  // fraction of rho; 0 = the default
   };
   const std::vector<Setting> settings = {
-      {0.01, 0.06, 6, 2, 0.5, 0},    {0.01, 0.06, 8, 2, 0.5, 0},   {0.01, 0.06, 8, 2, 0.5, 0.33},
-      {0.005, 0.06, 6, 2, 0.5, 0},   {0.005, 0.06, 6, 2, 0.5, 0.33}, {0.005, 0.06, 8, 2, 0.5, 0.33},
-      {0.005, 0.1, 6, 2, 0.5, 0.33}, {0.005, 0.1, 8, 2, 0.5, 0.33}, {0.005, 0.1, 8, 3, 0.5, 0.33},
+      {0.01, 0.06, 8, 2, 0.5, 0}, {0.01, 0.06, 4, 2, 1.0, 0}, {0.01, 0.1, 4, 2, 0.5, 0},
+      {0.01, 0.15, 4, 2, 1.0, 0}, {0.01, 0.2, 4, 2, 1.0, 0},  {0.01, 0.2, 4, 2, 1.0, 0.25},
+      {0.01, 0.25, 4, 2, 1.0, 0}, {0.005, 0.2, 4, 2, 1.0, 0},
   };
-  std::printf("%-6s %-5s %-4s %-4s %-5s %-5s | %-6s %-6s | %-8s %-8s\n", "delta", "rho", "bins",
+  std::printf("%-6s %-5s %-6s %-4s %-5s %-5s | %-6s %-6s | %-8s %-8s\n", "delta", "rho", "a_bins",
               "bits", "step", "n_rad", "moved", "half", "oth_med", "oth_max");
   for (const Setting& s : settings) {
     ParameterRequest request;
     request.delta_fraction = s.delta;
     request.rho_fraction = s.rho;
-    request.base.spin.alpha_bins = request.base.spin.beta_bins = s.bins;
+    request.base.spin.alpha_bins = s.alpha_bins;
+    request.base.spin.beta_bins = 6;
     request.base.spin.bits_per_bin = s.bits;
     request.base.spin.bin_step = s.step;
     if (s.normal_radius > 0) request.normal_radius = s.normal_radius * s.rho * diagonal;
@@ -66,8 +67,8 @@ int main() {
     for (const Surface& o : others)
       r_others.push_back(estimate_resemblance(f, fingerprint_surface(o, p)).resemblance);
     std::sort(r_others.begin(), r_others.end());
-    std::printf("%-6.4f %-5.2f %-4d %-4d %-5.2f %-5.2f | %-6.3f %-6.3f | %-8.3f %-8.3f\n", s.delta,
-                s.rho, s.bins, s.bits, s.step, p.normal_radius / p.rho,
+    std::printf("%-6.4f %-5.2f %-6d %-4d %-5.2f %-5.2f | %-6.3f %-6.3f | %-8.3f %-8.3f\n", s.delta,
+                s.rho, s.alpha_bins, s.bits, s.step, p.normal_radius / p.rho,
                 estimate_resemblance(f, fingerprint_surface(moved, p)).resemblance,
                 estimate_resemblance(f, fingerprint_surface(half, p)).resemblance,
                 r_others[r_others.size() / 2], r_others.back());

@@ -18,7 +18,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
                "sample spacing (length, file units); default 1% of the bounding-box diagonal")
       ->check(CLI::PositiveNumber);
   c.add_option("--rho", o.request.rho,
-               "shingle radius (length, file units); default 6% of the bounding-box diagonal")
+               "shingle radius (length, file units); default 20% of the bounding-box diagonal")
       ->check(CLI::PositiveNumber);
   c.add_option("--m", b.m, "fingerprint length (permutations)")->capture_default_str()->check(CLI::PositiveNumber);
   c.add_option("--seed", b.seed, "random seed for sampling and permutations")->capture_default_str();

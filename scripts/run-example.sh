@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds, and runs the main job on real meshes: fingerprints of four
-# models shipped by Debian's libcgal-demo package (a moved and re-saved copy of one of them
-# included), then their pairwise resemblance matrix as a table, CSV and heat map in ./example/.
+# Installs the dependencies, builds, and runs the main job on real meshes: fingerprints of models
+# shipped by Debian's libcgal-demo package (an elephant and a finer remeshing of it, and a moved
+# copy of the camel re-saved with 7 significant digits), then their pairwise resemblance matrix
+# as a table, CSV and heat map in ./example/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -10,8 +11,8 @@ cd "$(dirname "$0")/.."
 out=example
 mkdir -p "$out/meshes"
 tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -C "$out/meshes" --strip-components=2 \
-  data/meshes/bunny00.off data/meshes/armadillo.off data/meshes/camel.off data/meshes/cow.off \
-  data/meshes/elephant.off
+  data/meshes/bunny00.off data/meshes/camel.off data/meshes/cow.off data/meshes/elephant.off \
+  data/meshes/refined_elephant.off
 # A copy of the camel, rotated and translated, written by another program (awk): the same shape.
 awk '/^[[:space:]]*(#|$)/ { print; next }
      state == 0 { print; state = 1; next }

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
@@ -35,13 +37,40 @@ double chernoff_allowance(double r, int m, double eta) {
 }  // namespace
 
 TEST(ResemblanceReal, RigidMotionAndReorderingKeepResemblance) {
+  // The moved, reordered copy goes through a file (binary PLY written by Open3D) like a shape
+  // re-saved by another program would.
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
   Surface bunny = read_surface(path);
-  Surface moved = fixtures::shuffled(
-      fixtures::transformed(bunny, fixtures::random_rigid_motion(99, 1.0)), 100);
+  const std::string copy = (std::filesystem::temp_directory_path() / "bunny_moved.ply").string();
+  write_surface(fixtures::shuffled(fixtures::transformed(bunny, fixtures::random_rigid_motion(99, 1.0)), 100),
+                copy);
+  Surface moved = read_surface(copy);
+  ASSERT_EQ(moved.triangles.size(), bunny.triangles.size());
   const FingerprintParams p = defaults_for({&bunny});
   ASSERT_EQ(p.m, 1000);
   const double r = estimate_resemblance(fingerprint_surface(bunny, p), fingerprint_surface(moved, p)).resemblance;
+  RecordProperty("resemblance", std::to_string(r));
+  EXPECT_GE(r, 0.9);
+}
+
+TEST(ResemblanceReal, CopyResavedWithSevenDigitsKeepsResemblance) {
+  // A moved copy written by "another program" as ASCII OFF with 7 significant digits (float
+  // precision): every coordinate is rounded, so only robustness, not exactness, keeps samples.
+  SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
+  Surface bunny = read_surface(path);
+  Surface moved = fixtures::shuffled(fixtures::transformed(bunny, fixtures::random_rigid_motion(5, 1.0)), 6);
+  const std::string copy = (std::filesystem::temp_directory_path() / "bunny_7digits.off").string();
+  {
+    std::FILE* f = std::fopen(copy.c_str(), "w");
+    std::fprintf(f, "OFF\n%zu %zu 0\n", moved.vertices.size(), moved.triangles.size());
+    for (const auto& v : moved.vertices) std::fprintf(f, "%.7g %.7g %.7g\n", v.x(), v.y(), v.z());
+    for (const auto& t : moved.triangles) std::fprintf(f, "3 %d %d %d\n", t[0], t[1], t[2]);
+    std::fclose(f);
+  }
+  const FingerprintParams p = defaults_for({&bunny});
+  const double r =
+      estimate_resemblance(fingerprint_surface(bunny, p), fingerprint_surface(read_surface(copy), p)).resemblance;
+  RecordProperty("resemblance", std::to_string(r));
   EXPECT_GE(r, 0.9);
 }
 
@@ -68,24 +97,28 @@ TEST(ResemblanceReal, RemeshedCopyBeatsDifferentObjects) {
 }
 
 TEST(ResemblanceReal, EstimateAgreesWithExactWithinChernoffBound) {
-  SHAPEPRINT_REQUIRE_DATA(bunny_path, "bunny/reconstruction/bun_zipper.ply");
-  SHAPEPRINT_REQUIRE_DATA(res2_path, "bunny/reconstruction/bun_zipper_res2.ply");
-  SHAPEPRINT_REQUIRE_DATA(scan_path, "bunny/scans/bun000.ply");
-  SHAPEPRINT_REQUIRE_DATA(horse_a, "articulated/sumner_horse/horse_ref.obj");
-  SHAPEPRINT_REQUIRE_DATA(horse_b, "articulated/sumner_horse/horse-01.obj");
-  const double eta = 1e-3;  // per pair; 3 pairs
-  struct Pair {
-    std::string a, b;
+  // Pairs that share much, some or little geometry: remeshed, partial scan, articulated poses,
+  // unrelated. Each pair's fingerprints use parameters shared by the pair.
+  const double eta = 1e-3;  // per pair
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"bunny/reconstruction/bun_zipper.ply", "bunny/reconstruction/bun_zipper_res2.ply"},
+      {"bunny/reconstruction/bun_zipper.ply", "bunny/scans/bun000.ply"},
+      {"articulated/sumner_horse/horse_ref.obj", "articulated/sumner_horse/horse-01.obj"},
+      {"articulated/tosca/cat0.off", "articulated/tosca/cat1.off"},
+      {"articulated/tosca/wolf0.off", "articulated/tosca/wolf2.off"},
+      {"retrieval/shrec07_watertight/cup_033.off", "retrieval/shrec07_watertight/cup_034.off"},
   };
-  for (const Pair& pair : {Pair{bunny_path, res2_path}, Pair{bunny_path, scan_path},
-                           Pair{horse_a, horse_b}}) {
-    Surface a = read_surface(pair.a), b = read_surface(pair.b);
+  for (const auto& [first, second] : pairs) {
+    SHAPEPRINT_REQUIRE_DATA(path_a, first);
+    SHAPEPRINT_REQUIRE_DATA(path_b, second);
+    Surface a = read_surface(path_a), b = read_surface(path_b);
     const FingerprintParams p = defaults_for({&a, &b});
     ShapeSignatures sa = compute_signatures(a, p), sb = compute_signatures(b, p);
     const double exact = exact_resemblance(sa.signatures, sb.signatures);
     const double est =
         estimate_resemblance(make_fingerprint(sa, p, "a"), make_fingerprint(sb, p, "b")).resemblance;
-    EXPECT_NEAR(est, exact, chernoff_allowance(exact, p.m, eta)) << pair.a << " vs " << pair.b;
-    EXPECT_GT(exact, 0.0) << "pairs sharing geometry share signatures";
+    RecordProperty(shape_name(first) + "_vs_" + shape_name(second),
+                   std::to_string(est) + " (exact " + std::to_string(exact) + ")");
+    EXPECT_NEAR(est, exact, chernoff_allowance(exact, p.m, eta)) << first << " vs " << second;
   }
 }

@@ -25,7 +25,7 @@ void run(const FingerprintCommand& c) {
   for (const auto& s : surfaces) pointers.push_back(&s);
   const FingerprintParams params = c.shape.resolve(pointers);
   std::vector<Fingerprint> fingerprints =
-      fingerprint_surfaces(surfaces, params, !c.shape.quiet && surfaces.size() > 1);
+      fingerprint_surfaces(surfaces, params, !c.shape.quiet);
   nlohmann::json written = nlohmann::json::array();
   for (std::size_t i = 0; i < fingerprints.size(); ++i) {
     std::filesystem::path dir = c.output_dir.empty()

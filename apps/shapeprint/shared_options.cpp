@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +12,11 @@
 #include "shapeprint/util/progress.h"
 
 namespace shapeprint::cli {
+
+namespace {
+// A single shape with more shingles than this takes long enough to deserve a progress bar.
+constexpr std::size_t kLongShapeShingles = 50000;
+}  // namespace
 
 void add_shape_options(CLI::App& c, ShapeOptions& o) {
   FingerprintParams& b = o.request.base;
@@ -64,6 +70,13 @@ FingerprintParams ShapeOptions::resolve(const std::vector<const Surface*>& surfa
   r.base.sampler = sampler_from_string(sampler);
   const double diagonal = reference_diagonal(surfaces);
   FingerprintParams p = resolve_parameters(r, diagonal);
+  double smallest = diagonal;
+  for (const Surface* s : surfaces) smallest = std::min(smallest, bounding_box_diagonal(*s));
+  if (!quiet && smallest * 10 < diagonal)
+    std::fprintf(stderr,
+                 "warning: shape sizes differ by %.0fx; delta and rho are shared absolute lengths, "
+                 "so check that the files use the same units\n",
+                 diagonal / smallest);
   if (!quiet)
     std::fprintf(stderr, "parameters: delta %.6g, rho %.6g (reference diagonal %.6g), m %d\n",
                  p.delta, p.rho, diagonal, p.m);
@@ -98,6 +111,15 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
 std::vector<Fingerprint> fingerprint_surfaces(const std::vector<Surface>& surfaces,
                                               const FingerprintParams& params, bool show_progress) {
   std::vector<Fingerprint> out(surfaces.size());
+  if (surfaces.size() == 1) {
+    // One shape: progress over its shingles, shown only when there are many of them.
+    const std::size_t expected = sample_count(
+        surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), params.delta);
+    ProgressBar bar("shingles", expected, show_progress && expected > kLongShapeShingles);
+    out[0] = fingerprint_surface(surfaces[0], params, nullptr,
+                                 [&](std::size_t done, std::size_t) { bar.advance(done); });
+    return out;
+  }
   ProgressBar progress("fingerprinting", surfaces.size(), show_progress);
   tbb::parallel_for(std::size_t{0}, surfaces.size(), [&](std::size_t i) {
     out[i] = fingerprint_surface(surfaces[i], params);

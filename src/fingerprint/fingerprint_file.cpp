@@ -222,6 +222,7 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
   auto check = [&](const char* name, auto x, auto y) {
     if (x != y) {
       std::ostringstream s;
+      s.precision(17);
       s << name << " " << x << " vs " << y;
       out.push_back(s.str());
     }

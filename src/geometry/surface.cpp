@@ -1,17 +1,14 @@
 #include "shapeprint/geometry/surface.h"
 
+#include <open3d/geometry/BoundingVolume.h>
+
 #include <Eigen/Geometry>
 
 namespace shapeprint {
 
 double bounding_box_diagonal(const Surface& surface) {
-  if (surface.vertices.empty()) return 0.0;
-  Eigen::Vector3d lo = surface.vertices.front(), hi = lo;
-  for (const auto& v : surface.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  return (hi - lo).norm();
+  if (surface.vertices.size() < 4) return 0.0;
+  return open3d::geometry::OrientedBoundingBox::CreateFromPoints(surface.vertices).extent_.norm();
 }
 
 double mesh_area(const Surface& surface) {

@@ -13,9 +13,7 @@
 namespace shapeprint {
 namespace {
 
-constexpr std::uint64_t kQuadraturePurpose = 0x71ad;
-
-/// Turns per-node neighbour lists (possibly one-sided, with duplicates) into a symmetric CSR graph.
+/// Turns one-sided neighbour pairs into a symmetric CSR graph without duplicates.
 void build_csr(int num_nodes, std::vector<std::pair<int, int>>& edges, SurfaceMeasure& measure) {
   std::size_t one_way = edges.size();
   edges.reserve(2 * one_way);
@@ -36,36 +34,80 @@ Eigen::MatrixXd as_matrix(const std::vector<Eigen::Vector3d>& points) {
   return m;
 }
 
-/// Makes keys distinctive: each node's key absorbs the sorted keys of its graph neighbours, so
-/// congruent but differently surrounded elements (common on regular meshes and range grids) no
-/// longer share their random draws. Still independent of element order and of rigid motion.
-void refine_keys_with_neighbours(SurfaceMeasure& measure) {
-  const int nodes = measure.num_nodes();
-  std::vector<std::uint64_t> refined(nodes);
+/// Keys and phases from each node's distance r to the area centroid, which neither rigid motion
+/// nor reordering changes: key = hash of floor(r / q), phase = frac(r / q). The quantum q is
+/// coarse (the quadrature spacing), so float rounding of a re-saved file (~1e-7) almost never
+/// moves a node to another shell and shifts its phase by only ~1e-5.
+void assign_keys(const std::vector<Eigen::Vector3d>& positions, SurfaceMeasure& measure) {
+  const int nodes = static_cast<int>(positions.size());
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i = 0; i < nodes; ++i) centroid += measure.node_areas[i] * positions[i];
+  measure.centroid = centroid / measure.area;
+  measure.node_keys.resize(nodes);
+  measure.node_phases.resize(nodes);
   tbb::parallel_for(0, nodes, [&](int i) {
-    std::vector<std::uint64_t> around;
-    for (int k = measure.adjacency_offsets[i]; k < measure.adjacency_offsets[i + 1]; ++k)
-      around.push_back(measure.node_keys[measure.adjacency[k]]);
-    std::sort(around.begin(), around.end());
-    std::uint64_t key = measure.node_keys[i];
-    for (std::uint64_t a : around) key = hash_combine(key, a);
-    refined[i] = key;
+    const double r = (positions[i] - measure.centroid).norm() / measure.key_quantum;
+    const double shell = std::floor(r);
+    measure.node_phases[i] = r - shell;
+    measure.node_keys[i] = mix64(static_cast<std::uint64_t>(shell));
   });
-  measure.node_keys.swap(refined);
 }
 
 void build_mesh_measure(const Surface& surface, const SurfaceMeasureOptions& options,
                         SurfaceMeasure& measure) {
   const int nt = static_cast<int>(surface.triangles.size());
-  measure.node_keys.resize(nt);
   measure.node_areas.resize(nt);
+  std::vector<Eigen::Vector3d> centres(nt);
+  std::vector<int> splits(nt);
   tbb::parallel_for(0, nt, [&](int t) {
     const auto& tri = surface.triangles[t];
     const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]],
                           &c = surface.vertices[tri[2]];
     measure.node_areas[t] = 0.5 * (b - a).cross(c - a).norm();
-    measure.node_keys[t] = triangle_key(surface, t, measure.key_quantum);
+    centres[t] = (a + b + c) / 3.0;
+    splits[t] = std::max(1, static_cast<int>(std::lround(std::sqrt(measure.node_areas[t]) / options.spacing)));
   });
+  measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
+  assign_keys(centres, measure);
+
+  std::vector<int> first(nt + 1, 0);
+  for (int t = 0; t < nt; ++t) first[t + 1] = first[t] + splits[t] * splits[t];
+  const int np = first[nt];
+  measure.points.resize(np);
+  measure.normals.resize(np);
+  measure.weights.resize(np);
+  measure.node.resize(np);
+  tbb::parallel_for(0, nt, [&](int t) {
+    const auto& tri = surface.triangles[t];
+    const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]],
+                          &c = surface.vertices[tri[2]];
+    const Eigen::Vector3d normal = triangle_normal(surface, t);
+    const int k = splits[t];
+    const double weight = measure.node_areas[t] / (k * k);
+    int out = first[t];
+    // Sub-triangle centroids of the k x k split, in barycentric steps of 1/(3k): the upright
+    // sub-triangles have (i, j) with i + j <= k - 1, the inverted ones i + j <= k - 2.
+    auto emit = [&](double u, double v) {
+      measure.points[out] = a + u * (b - a) + v * (c - a);
+      measure.normals[out] = normal;
+      measure.weights[out] = weight;
+      measure.node[out] = t;
+      ++out;
+    };
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; i + j < k; ++j) {
+        emit((3 * i + 1) / (3.0 * k), (3 * j + 1) / (3.0 * k));
+        if (i + j < k - 1) emit((3 * i + 2) / (3.0 * k), (3 * j + 2) / (3.0 * k));
+      }
+  });
+
+  measure.vertex_normals.assign(surface.vertices.size(), Eigen::Vector3d::Zero());
+  for (int t = 0; t < nt; ++t) {
+    const auto& tri = surface.triangles[t];
+    const Eigen::Vector3d weighted = measure.node_areas[t] * triangle_normal(surface, t);
+    for (int k = 0; k < 3; ++k) measure.vertex_normals[tri[k]] += weighted;
+  }
+  for (auto& n : measure.vertex_normals) n.normalize();
 
   // Triangles sharing an edge are adjacent.
   std::vector<std::pair<std::uint64_t, int>> edge_owner;
@@ -89,33 +131,6 @@ void build_mesh_measure(const Surface& surface, const SurfaceMeasureOptions& opt
     i = j;
   }
   build_csr(nt, links, measure);
-  refine_keys_with_neighbours(measure);
-
-  std::vector<int> counts(nt);
-  const double density = 1.0 / (options.spacing * options.spacing);
-  tbb::parallel_for(0, nt, [&](int t) {
-    ElementRng rng = element_rng(options.seed, measure.node_keys[t], kQuadraturePurpose);
-    counts[t] = std::max(1, stochastic_round(measure.node_areas[t] * density, rng));
-  });
-  std::vector<int> first(nt + 1, 0);
-  std::partial_sum(counts.begin(), counts.end(), first.begin() + 1);
-  const int np = first[nt];
-  measure.points.resize(np);
-  measure.normals.resize(np);
-  measure.weights.resize(np);
-  measure.node.resize(np);
-  tbb::parallel_for(0, nt, [&](int t) {
-    ElementRng rng = element_rng(options.seed, measure.node_keys[t], kQuadraturePurpose);
-    uniform01(rng);  // the draw used for the count above
-    const Eigen::Vector3d normal = triangle_normal(surface, t);
-    for (int i = first[t]; i < first[t + 1]; ++i) {
-      double u = uniform01(rng), v = uniform01(rng);
-      measure.points[i] = random_point_in_triangle(surface, t, u, v);
-      measure.normals[i] = normal;
-      measure.weights[i] = measure.node_areas[t] / counts[t];
-      measure.node[i] = t;
-    }
-  });
 }
 
 void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& options,
@@ -131,16 +146,10 @@ void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& op
   });
   std::vector<double> nearest(np);
   for (int i = 0; i < np; ++i) nearest[i] = std::sqrt(knn_d2[i].size() > 1 ? knn_d2[i][1] : 0.0);
-  std::vector<double> sorted = nearest;
-  std::nth_element(sorted.begin(), sorted.begin() + np / 2, sorted.end());
-  const double link_length = options.cloud_link_factor * sorted[np / 2];
+  std::nth_element(nearest.begin(), nearest.begin() + np / 2, nearest.end());
+  const double link_length = options.cloud_link_factor * nearest[np / 2];
+  measure.cloud_smoothing_radius = link_length;
 
-  measure.points = surface.vertices;
-  measure.normals = surface.normals;
-  measure.weights.resize(np);
-  measure.node.resize(np);
-  measure.node_keys.resize(np);
-  measure.node_areas.resize(np);
   // Each point stands for 1 / (local density), the density estimated with the kernel
   // 1 - d^2/L^2 over the disc of radius L = link length (its integral over the plane is
   // pi L^2 / 2). A smooth kernel avoids the lattice error a plain count has on range grids.
@@ -153,32 +162,26 @@ void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& op
     for (double d : d2) sum += std::max(0.0, 1.0 - d / (link_length * link_length));
     kernel_sum[i] = std::max(sum, 1.0);
   });
+
+  measure.points = surface.vertices;
+  measure.normals = surface.normals;
+  measure.weights.resize(np);
+  measure.node.resize(np);
+  measure.node_areas.resize(np);
   std::vector<std::pair<int, int>> links;
   for (int i = 0; i < np; ++i) {
     measure.weights[i] = 0.5 * M_PI * link_length * link_length / kernel_sum[i];
     measure.node[i] = i;
     measure.node_areas[i] = measure.weights[i];
-    std::array<double, 3> lengths{};
-    for (int j = 0; j < 3 && j + 1 < static_cast<int>(knn_d2[i].size()); ++j)
-      lengths[j] = std::sqrt(knn_d2[i][j + 1]);
-    measure.node_keys[i] = length_key(lengths, measure.key_quantum);
     for (std::size_t j = 1; j < knn[i].size(); ++j)
       if (std::sqrt(knn_d2[i][j]) <= link_length) links.emplace_back(i, knn[i][j]);
   }
+  measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
+  assign_keys(surface.vertices, measure);
   build_csr(np, links, measure);
-  refine_keys_with_neighbours(measure);
-  refine_keys_with_neighbours(measure);
 }
 
 }  // namespace
-
-std::uint64_t triangle_key(const Surface& surface, int t, double quantum) {
-  const auto& tri = surface.triangles[t];
-  std::array<double, 3> lengths;
-  for (int k = 0; k < 3; ++k)
-    lengths[k] = (surface.vertices[tri[(k + 1) % 3]] - surface.vertices[tri[(k + 2) % 3]]).norm();
-  return length_key(lengths, quantum);
-}
 
 Eigen::Vector3d random_point_in_triangle(const Surface& surface, int t, double u, double v) {
   const auto& tri = surface.triangles[t];
@@ -206,16 +209,12 @@ Eigen::Vector3d triangle_normal(const Surface& surface, int t) {
 
 SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options) {
   SurfaceMeasure measure;
-  // Keys must be fine enough to be mostly distinct, yet coarse enough that float rounding of a
-  // moved and re-saved file (~1e-7 relative) rarely crosses a quantum boundary.
-  const double scale = options.spacing > 0 ? options.spacing : bounding_box_diagonal(surface) * 1e-3;
-  measure.key_quantum = scale * 1e-2;
+  measure.key_quantum = options.spacing > 0 ? options.spacing : bounding_box_diagonal(surface) * 1e-3;
   if (surface.is_point_cloud()) {
     build_cloud_measure(surface, options, measure);
   } else {
     build_mesh_measure(surface, options, measure);
   }
-  measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
   measure.tree_data = as_matrix(measure.points);
   measure.tree = std::make_unique<open3d::geometry::KDTreeFlann>(measure.tree_data);
   return measure;

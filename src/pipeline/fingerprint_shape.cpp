@@ -1,6 +1,7 @@
 #include "shapeprint/pipeline/fingerprint_shape.h"
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <chrono>
@@ -33,14 +34,13 @@ class StageTimer {
 }  // namespace
 
 ShapeSignatures compute_signatures(const Surface& surface, const FingerprintParams& params,
-                                   StageTimes* times) {
+                                   StageTimes* times, const ShingleProgress& progress) {
   ShapeSignatures out;
   SurfaceMeasure measure;
   {
     StageTimer timer(times ? &times->sampling : nullptr);
     SurfaceMeasureOptions measure_options;
     measure_options.spacing = params.quadrature_spacing;
-    measure_options.seed = params.seed;
     measure = build_surface_measure(surface, measure_options);
     SamplingOptions sampling;
     sampling.delta = params.delta;
@@ -60,7 +60,8 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
     out.normals.resize(n);
     out.signatures.resize(n);
     tbb::enumerable_thread_specific<ShingleExtractor> extractors(std::cref(measure));
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
       const SurfacePoint& p = out.samples[i];
       const std::vector<int> shingle = extractors.local().extract(p, params.rho);
       Eigen::Vector3d normal = shingle_normal(measure, shingle, p.position, params.normal_radius,
@@ -69,6 +70,8 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
       out.normals[i] = normal;
       out.signatures[i] = quantise_spin_image(
           spin_image(measure, shingle, p.position, normal, params.rho, params.spin), params.spin);
+      }
+      if (progress) progress(range.size(), n);
     });
   }
   {
@@ -97,8 +100,8 @@ Fingerprint make_fingerprint(const ShapeSignatures& signatures, const Fingerprin
 }
 
 Fingerprint fingerprint_surface(const Surface& surface, const FingerprintParams& params,
-                                StageTimes* times) {
-  return make_fingerprint(compute_signatures(surface, params, times), params,
+                                StageTimes* times, const ShingleProgress& progress) {
+  return make_fingerprint(compute_signatures(surface, params, times, progress), params,
                           shape_name(surface.name), times);
 }
 

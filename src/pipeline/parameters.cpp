@@ -1,6 +1,7 @@
 #include "shapeprint/pipeline/parameters.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -8,10 +9,22 @@
 
 namespace shapeprint {
 
+namespace {
+
+/// Relative defaults are rounded to 3 significant digits, so the same shape moved (whose size
+/// differs in the last bits) resolves to the same header, and the stored values read well.
+double round_significant(double x) {
+  if (!(x > 0)) return x;
+  const double scale = std::pow(10.0, std::floor(std::log10(x)) - 2);
+  return std::round(x / scale) * scale;
+}
+
+}  // namespace
+
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal) {
   FingerprintParams p = request.base;
-  p.delta = request.delta.value_or(request.delta_fraction * reference_diagonal);
-  p.rho = request.rho.value_or(request.rho_fraction * reference_diagonal);
+  p.delta = request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));
+  p.rho = request.rho.value_or(round_significant(request.rho_fraction * reference_diagonal));
   p.quadrature_spacing = request.quadrature_spacing.value_or(p.rho / 25.0);
   p.normal_radius = request.normal_radius.value_or(1.5 * p.delta);
   if (!(p.delta > 0)) throw std::invalid_argument("delta must be a positive length");

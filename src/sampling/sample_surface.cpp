@@ -25,7 +25,11 @@ std::vector<SurfacePoint> random_placement(const Surface& surface, const Surface
   std::vector<std::vector<SurfacePoint>> per_node(nodes);
   tbb::parallel_for(0, nodes, [&](int t) {
     ElementRng rng = element_rng(options.seed, measure.node_keys[t], kPlacementPurpose);
-    int count = stochastic_round(expected * measure.node_areas[t] / measure.area, rng);
+    // Stochastic rounding of the expected count; the phase shifts the uniform draw so nodes that
+    // share a key (and so a generator) still round independently.
+    const double lambda = expected * measure.node_areas[t] / measure.area;
+    const double u = std::fmod(uniform01(rng) + measure.node_phases[t], 1.0);
+    const int count = static_cast<int>(lambda) + (u < lambda - std::floor(lambda) ? 1 : 0);
     for (int i = 0; i < count; ++i) {
       SurfacePoint p;
       p.node = t;
@@ -33,8 +37,11 @@ std::vector<SurfacePoint> random_placement(const Surface& surface, const Surface
         p.position = measure.points[t];
         p.normal = measure.normals[t];
       } else {
-        double u = uniform01(rng), v = uniform01(rng);
-        p.position = random_point_in_triangle(surface, t, u, v);
+        // The phase also shifts the position draws, so the nodes of a shell differ.
+        const double phase = measure.node_phases[t];
+        const double bu = std::fmod(uniform01(rng) + phase, 1.0);
+        const double bv = std::fmod(uniform01(rng) + 0.6180339887498949 * phase, 1.0);
+        p.position = random_point_in_triangle(surface, t, bu, bv);
         p.normal = triangle_normal(surface, t);
       }
       per_node[t].push_back(p);
@@ -44,8 +51,8 @@ std::vector<SurfacePoint> random_placement(const Surface& surface, const Surface
   std::vector<int> order(nodes);
   for (int t = 0; t < nodes; ++t) order[t] = t;
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return std::tie(measure.node_keys[a], measure.node_areas[a]) <
-           std::tie(measure.node_keys[b], measure.node_areas[b]);
+    return std::tie(measure.node_keys[a], measure.node_phases[a]) <
+           std::tie(measure.node_keys[b], measure.node_phases[b]);
   });
   std::vector<SurfacePoint> samples;
   for (int t : order) samples.insert(samples.end(), per_node[t].begin(), per_node[t].end());

@@ -16,15 +16,6 @@ std::uint64_t hash_combine(std::uint64_t seed, std::uint64_t value) {
   return mix64(seed ^ mix64(value));
 }
 
-std::uint64_t length_key(std::array<double, 3> lengths, double quantum) {
-  std::sort(lengths.begin(), lengths.end());
-  std::uint64_t key = 0x5eed;
-  for (double l : lengths) {
-    key = hash_combine(key, static_cast<std::uint64_t>(std::llround(l / quantum)));
-  }
-  return key;
-}
-
 ElementRng element_rng(std::uint64_t seed, std::uint64_t element_key, std::uint64_t purpose) {
   return ElementRng(hash_combine(hash_combine(seed, element_key), purpose));
 }
@@ -33,9 +24,5 @@ double uniform01(ElementRng& rng) {
   return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
 }
 
-int stochastic_round(double x, ElementRng& rng) {
-  double base = std::floor(x);
-  return static_cast<int>(base) + (uniform01(rng) < x - base ? 1 : 0);
-}
 
 }  // namespace shapeprint

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace shapeprint {
@@ -44,6 +45,7 @@ void ProgressBar::finish() {
 
 void ProgressBar::draw(std::size_t done, bool final) {
   constexpr int kWidth = 30;
+  done = std::min(done, total_);  // totals may be estimates
   double fraction = total_ ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
   int filled = static_cast<int>(fraction * kWidth);
   double seconds =

@@ -20,8 +20,8 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 /// Closest surface point to `p`: on a mesh, the nearest point of the triangles owning the
-/// `candidates` nearest quadrature points; on a cloud, the projection onto the tangent plane of
-/// the nearest cloud point.
+/// `candidates` nearest quadrature points, with the interpolated vertex normal; on a cloud, the
+/// projection onto the locally fitted plane (kernel-weighted mean point and normal).
 SurfacePoint project_to_surface(const Surface& surface, const SurfaceMeasure& measure,
                                 const Eigen::Vector3d& p, int candidates = 8);
 

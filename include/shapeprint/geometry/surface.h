@@ -16,7 +16,8 @@ struct Surface {
   bool is_point_cloud() const { return triangles.empty(); }
 };
 
-/// Length of the diagonal of the axis-aligned bounding box.
+/// Length of the diagonal of the principal-axes (oriented) bounding box: unlike the axis-aligned
+/// box, it does not change when the shape is rotated.
 double bounding_box_diagonal(const Surface& surface);
 
 /// Total triangle area (meshes only; clouds get theirs from SurfaceMeasure).

@@ -15,12 +15,12 @@
 namespace shapeprint {
 
 struct SurfaceMeasureOptions {
-  /// Target spacing of the quadrature points on a mesh (absolute length, > 0). Each triangle gets
-  /// max(1, round(area / spacing^2)) points, each weighted by its share of the triangle's area.
+  /// Target spacing of the quadrature points on a mesh (absolute length, > 0). A triangle is
+  /// split into k x k similar sub-triangles, k = max(1, round(sqrt(area) / spacing)), with one
+  /// point at each sub-triangle's centroid: a deterministic, stratified rule that is symmetric
+  /// in the corners, so it does not depend on vertex order or position in space.
   double spacing = 0.0;
-  /// Seed of the quadrature draws (combined with each triangle's rigid-invariant key).
-  std::uint64_t seed = 1;
-  /// Clouds: neighbours used for each point's area estimate and for the connectivity graph.
+  /// Clouds: neighbours used for the connectivity graph.
   int cloud_neighbours = 8;
   /// Clouds: two points are linked when closer than this times the median neighbour distance.
   double cloud_link_factor = 3.0;
@@ -32,14 +32,25 @@ struct SurfaceMeasure {
   std::vector<double> weights;           ///< area represented by each point
   std::vector<int> node;                 ///< graph node of each point
 
-  std::vector<std::uint64_t> node_keys;  ///< rigid-invariant key of each node
+  /// Rigid- and order-invariant description of each node, used to seed its random draws:
+  /// `node_keys` hashes the node's distance to the area centroid, quantised to `key_quantum`;
+  /// `node_phases` in [0, 1) is the continuous remainder, which tells apart the nodes of a shell.
+  std::vector<std::uint64_t> node_keys;
+  std::vector<double> node_phases;
   std::vector<double> node_areas;        ///< area of each node
   std::vector<int> adjacency_offsets;    ///< CSR: neighbours of node i are
   std::vector<int> adjacency;            ///<   adjacency[offsets[i] .. offsets[i+1])
 
-  double area = 0.0;     ///< total area
-  double key_quantum = 0.0;  ///< length quantum used for the invariant keys
-  Eigen::MatrixXd tree_data;  ///< 3 x N copy of `points`; Open3D's tree only views its data
+  /// Meshes: area-weighted vertex normals, interpolated across triangles so that the normal of a
+  /// projected point varies continuously (a face normal jumps at every edge).
+  std::vector<Eigen::Vector3d> vertex_normals;
+  /// Clouds: radius of the kernel that smooths positions and normals when projecting.
+  double cloud_smoothing_radius = 0.0;
+
+  double area = 0.0;            ///< total area
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< area-weighted centroid
+  double key_quantum = 0.0;     ///< shell width of the keys (the quadrature spacing)
+  Eigen::MatrixXd tree_data;    ///< 3 x N copy of `points`; Open3D's tree only views its data
   std::unique_ptr<open3d::geometry::KDTreeFlann> tree;  ///< over `points`
 
   int num_nodes() const { return static_cast<int>(node_keys.size()); }
@@ -48,9 +59,6 @@ struct SurfaceMeasure {
 /// Builds the measure. For a mesh, nodes are triangles linked across shared edges; for a cloud,
 /// nodes are the points, linked to their near neighbours (see options).
 SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options);
-
-/// The rigid-invariant key of triangle `t` (its sorted, quantised edge lengths).
-std::uint64_t triangle_key(const Surface& surface, int t, double quantum);
 
 /// A uniformly random point of triangle `t`, drawn in a frame fixed by the triangle's own shape
 /// (corners ordered by the length of the opposite edge), so the draw survives vertex reordering.

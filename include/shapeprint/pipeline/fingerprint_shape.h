@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,13 @@ struct ShapeSignatures {
   std::vector<std::uint64_t> hashes;          ///< Rabin hashes of the signatures
 };
 
+/// Called from worker threads as shingles are finished: (shingles just done, total shingles).
+using ShingleProgress = std::function<void(std::size_t done, std::size_t total)>;
+
 /// Samples, shingles, signatures and hashes of `surface` with resolved `params`.
 ShapeSignatures compute_signatures(const Surface& surface, const FingerprintParams& params,
-                                   StageTimes* times = nullptr);
+                                   StageTimes* times = nullptr,
+                                   const ShingleProgress& progress = {});
 
 /// Min-hashes the signatures into a fingerprint named `name`.
 Fingerprint make_fingerprint(const ShapeSignatures& signatures, const FingerprintParams& params,
@@ -38,7 +43,8 @@ Fingerprint make_fingerprint(const ShapeSignatures& signatures, const Fingerprin
 
 /// compute_signatures + make_fingerprint; the name is the surface's file name without extension.
 Fingerprint fingerprint_surface(const Surface& surface, const FingerprintParams& params,
-                                StageTimes* times = nullptr);
+                                StageTimes* times = nullptr,
+                                const ShingleProgress& progress = {});
 
 /// "dir/bunny.ply" -> "bunny".
 std::string shape_name(const std::string& path);

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 #include <random>
 
@@ -15,19 +14,11 @@ std::uint64_t mix64(std::uint64_t x);
 /// Combines `value` into the running hash `seed`.
 std::uint64_t hash_combine(std::uint64_t seed, std::uint64_t value);
 
-/// A rigid-invariant key from lengths (sorted, then quantised to `quantum`). Shapes differing
-/// only by a rigid motion give the same lengths up to rounding, hence the same key (except for the
-/// rare length within rounding error of a quantisation boundary).
-std::uint64_t length_key(std::array<double, 3> lengths, double quantum);
-
 /// Generator for the draws that belong to one geometric element.
 using ElementRng = std::mt19937_64;
 ElementRng element_rng(std::uint64_t seed, std::uint64_t element_key, std::uint64_t purpose);
 
 /// Uniform double in [0, 1).
 double uniform01(ElementRng& rng);
-
-/// Rounds `x >= 0` to floor(x) or floor(x)+1 with probability frac(x): unbiased.
-int stochastic_round(double x, ElementRng& rng);
 
 }  // namespace shapeprint

@@ -40,8 +40,9 @@ int main(int argc, char** argv) {
       {"articulated/tosca/wolf0.off", "-"},
       {"bunny/scans/bun045.ply", "-"},
   };
-  std::printf("| model | vertices | samples | sampling s | spin images s | Rabin s | min-hash s | "
-              "total s | paper (samp. / spin / Rabin / min-hash) |\n");
+  std::printf(
+      "| model | vertices | samples | sampling s | spin images s | Rabin s | min-hash s | "
+      "total s | paper (samp. / spin / Rabin / min-hash) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   Fingerprint last;
   for (const Row& row : rows) {
@@ -61,10 +62,12 @@ int main(int argc, char** argv) {
   const int repeats = 200000;
   double sink = 0;
   const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < repeats; ++i) sink += estimate_resemblance(last, i % 2 ? other : last).resemblance;
+  for (int i = 0; i < repeats; ++i)
+    sink += estimate_resemblance(last, i % 2 ? other : last).resemblance;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("\none comparison (m = %d): %.2f microseconds (mean of %d; paper: ~15 ms per query)"
-              " [checksum %.1f]\n",
-              last.params.m, 1e6 * seconds / repeats, repeats, sink);
+  std::printf(
+      "\none comparison (m = %d): %.2f microseconds (mean of %d; paper: ~15 ms per query)"
+      " [checksum %.1f]\n",
+      last.params.m, 1e6 * seconds / repeats, repeats, sink);
 }

@@ -1,12 +1,12 @@
 // The command-line contract: subcommands, JSON keys, CSV layout, exit codes and error lines.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include "test_support.h"
 
@@ -53,7 +53,8 @@ TEST(Cli, FingerprintCompareInfoMatrixOnRealMeshes) {
   SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/fourleg_386.off");
   SHAPEPRINT_REQUIRE_DATA(c, "retrieval/shrec07_watertight/cup_033.off");
   const fs::path dir = scratch();
-  CliRun fp = run("fingerprint " + a + " " + b + " " + c + " -o " + dir.string() + " --m 200 --json");
+  CliRun fp =
+      run("fingerprint " + a + " " + b + " " + c + " -o " + dir.string() + " --m 200 --json");
   ASSERT_EQ(fp.status, 0) << fp.err;
   auto written = nlohmann::json::parse(fp.out);
   ASSERT_EQ(written.size(), 3u);
@@ -74,7 +75,7 @@ TEST(Cli, FingerprintCompareInfoMatrixOnRealMeshes) {
 
   const fs::path csv = dir / "matrix.csv", png = dir / "matrix.png";
   CliRun matrix = run("matrix " + fa + " " + fb + " " + (dir / "cup_033.fp").string() + " --csv " +
-                   csv.string() + " --png " + png.string());
+                      csv.string() + " --png " + png.string());
   ASSERT_EQ(matrix.status, 0) << matrix.err;
   std::ifstream in(csv);
   std::string header, row;
@@ -96,7 +97,8 @@ TEST(Cli, ErrorsAreOneLineAndNonZero) {
   const fs::path dir = scratch();
   CliRun missing = run("fingerprint /nonexistent/mesh.ply");
   EXPECT_NE(missing.status, 0);
-  EXPECT_NE(missing.err.find("/nonexistent/mesh.ply: no such file"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("/nonexistent/mesh.ply: no such file"), std::string::npos)
+      << missing.err;
   EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
 
   std::ofstream(dir / "junk.fp") << "junk";
@@ -110,7 +112,8 @@ TEST(Cli, IncompatibleFingerprintsAreAnErrorNotANumber) {
   const fs::path d1 = scratch() / "m100", d2 = scratch() / "m200";
   ASSERT_EQ(run("fingerprint " + a + " -q --m 100 -o " + d1.string()).status, 0);
   ASSERT_EQ(run("fingerprint " + a + " -q --m 200 -o " + d2.string()).status, 0);
-  CliRun r = run("compare " + (d1 / "fourleg_398.fp").string() + " " + (d2 / "fourleg_398.fp").string());
+  CliRun r =
+      run("compare " + (d1 / "fourleg_398.fp").string() + " " + (d2 / "fourleg_398.fp").string());
   EXPECT_NE(r.status, 0);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find("m 100 vs 200"), std::string::npos) << r.err;

@@ -24,10 +24,12 @@ Fingerprint sample_fingerprint(int m, std::uint64_t seed) {
   fp.num_distinct = 99;
   fp.area = 2.5;
   std::vector<std::uint64_t> hashes;
-  for (int i = 0; i < 123; ++i) hashes.push_back(static_cast<std::uint64_t>(i % 99) * 0x9e3779b97f4a7c15ULL);
+  for (int i = 0; i < 123; ++i)
+    hashes.push_back(static_cast<std::uint64_t>(i % 99) * 0x9e3779b97f4a7c15ULL);
   std::vector<SurfacePoint> samples(hashes.size());
   std::vector<Eigen::Vector3d> normals(hashes.size(), Eigen::Vector3d::UnitY());
-  for (std::size_t i = 0; i < samples.size(); ++i) samples[i].position = Eigen::Vector3d(i, 2.0 * i, 0.5);
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    samples[i].position = Eigen::Vector3d(i, 2.0 * i, 0.5);
   fp.entries = min_hash(hashes, samples, normals, MinHashFamily(m, seed));
   return fp;
 }

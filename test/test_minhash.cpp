@@ -72,8 +72,10 @@ TEST(MinHash, IdenticalAndDisjointSets) {
     a.push_back(i * 7919);
     b.push_back(1000000 + i);
   }
-  EXPECT_DOUBLE_EQ(estimate_resemblance(fingerprint_of(a, 200, 3), fingerprint_of(a, 200, 3)).resemblance, 1.0);
-  EXPECT_DOUBLE_EQ(estimate_resemblance(fingerprint_of(a, 200, 3), fingerprint_of(b, 200, 3)).resemblance, 0.0);
+  EXPECT_DOUBLE_EQ(
+      estimate_resemblance(fingerprint_of(a, 200, 3), fingerprint_of(a, 200, 3)).resemblance, 1.0);
+  EXPECT_DOUBLE_EQ(
+      estimate_resemblance(fingerprint_of(a, 200, 3), fingerprint_of(b, 200, 3)).resemblance, 0.0);
 }
 
 TEST(MinHash, EstimateWithinChernoffBoundOfExactMultisetResemblance) {
@@ -93,7 +95,8 @@ TEST(MinHash, EstimateWithinChernoffBoundOfExactMultisetResemblance) {
     std::shuffle(a.begin(), a.end(), rng);
     std::shuffle(b.begin(), b.end(), rng);
     const double exact = exact_resemblance(as_signatures(a), as_signatures(b));
-    const double est = estimate_resemblance(fingerprint_of(a, m, trial), fingerprint_of(b, m, trial)).resemblance;
+    const double est =
+        estimate_resemblance(fingerprint_of(a, m, trial), fingerprint_of(b, m, trial)).resemblance;
     EXPECT_NEAR(est, exact, chernoff_half_width(exact, m, eta)) << "trial " << trial;
   }
 }

@@ -42,10 +42,10 @@ TEST(Gf2Polynomial, CountsIrreduciblesOfDegreeEight) {
 }
 
 TEST(Gf2Polynomial, KnownFactorisationsAreReducible) {
-  EXPECT_FALSE(gf2_is_irreducible(0x1, 64));  // x^64 + 1 = (x + 1)^64
-  EXPECT_FALSE(gf2_is_irreducible(0x0, 64));  // divisible by x
+  EXPECT_FALSE(gf2_is_irreducible(0x1, 64));        // x^64 + 1 = (x + 1)^64
+  EXPECT_FALSE(gf2_is_irreducible(0x0, 64));        // divisible by x
   EXPECT_TRUE(gf2_is_irreducible(0x3, 2 - 1 + 1));  // x^2 + x + 1
-  EXPECT_FALSE(gf2_is_irreducible(0x1, 2));   // x^2 + 1 = (x + 1)^2
+  EXPECT_FALSE(gf2_is_irreducible(0x1, 2));         // x^2 + 1 = (x + 1)^2
 }
 
 TEST(RabinHash, DefaultPolynomialIsIrreducible) {

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
+#include <open3d/geometry/KDTreeFlann.h>
 
 #include <filesystem>
 #include <fstream>
-#include <open3d/geometry/KDTreeFlann.h>
 
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/util/error.h"
@@ -36,7 +36,9 @@ void expect_input_error(const fs::path& path, const std::string& what) {
 
 }  // namespace
 
-TEST(ReadSurface, MissingFile) { expect_input_error(scratch("does_not_exist.ply"), "no such file"); }
+TEST(ReadSurface, MissingFile) {
+  expect_input_error(scratch("does_not_exist.ply"), "no such file");
+}
 
 TEST(ReadSurface, EmptyFile) {
   auto p = scratch("empty.off");
@@ -144,4 +146,42 @@ TEST(ReadSurface, RangeScanBecomesCloudWithNormalsFacingTheScanner) {
   }
   ASSERT_GT(checked, 1000u);
   EXPECT_GT(static_cast<double>(agree) / checked, 0.95);
+}
+
+namespace {
+
+/// An ASCII PCD of a 30 x 30 grid on the plane z = 0, with the given VIEWPOINT line.
+void write_plane_pcd(const fs::path& path, const std::string& viewpoint) {
+  std::ofstream out(path);
+  out << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+      << "WIDTH 900\nHEIGHT 1\nVIEWPOINT " << viewpoint << "\nPOINTS 900\nDATA ascii\n";
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) out << i * 0.01 << " " << j * 0.01 << " 0\n";
+}
+
+}  // namespace
+
+TEST(ReadSurface, PcdViewpointOrientsNormalsTowardsTheScanner) {
+  for (double z : {5.0, -5.0}) {
+    auto p = scratch(z > 0 ? "above.pcd" : "below.pcd");
+    write_plane_pcd(p, "0.1 0.1 " + std::to_string(z) + " 1 0 0 0");
+    Surface cloud = read_surface(p.string());
+    ASSERT_EQ(cloud.normals.size(), 900u);
+    for (const auto& n : cloud.normals) ASSERT_GT(n.z() * z, 0.99 * std::abs(z)) << "z = " << z;
+  }
+}
+
+TEST(ReadSurface, ExplicitViewpointAndXyzClouds) {
+  auto p = scratch("plane.xyz");
+  {
+    std::ofstream out(p);
+    for (int i = 0; i < 30; ++i)
+      for (int j = 0; j < 30; ++j) out << i * 0.01 << " " << j * 0.01 << " 0\n";
+  }
+  ReadOptions below;
+  below.viewpoint = Eigen::Vector3d(0.1, 0.1, -3.0);
+  Surface cloud = read_surface(p.string(), below);
+  EXPECT_TRUE(cloud.is_point_cloud());
+  EXPECT_EQ(cloud.vertices.size(), 900u);
+  for (const auto& n : cloud.normals) ASSERT_LT(n.z(), -0.99);
 }

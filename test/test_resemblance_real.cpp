@@ -42,13 +42,16 @@ TEST(ResemblanceReal, RigidMotionAndReorderingKeepResemblance) {
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
   Surface bunny = read_surface(path);
   const std::string copy = (std::filesystem::temp_directory_path() / "bunny_moved.ply").string();
-  write_surface(fixtures::shuffled(fixtures::transformed(bunny, fixtures::random_rigid_motion(99, 1.0)), 100),
-                copy);
+  write_surface(
+      fixtures::shuffled(fixtures::transformed(bunny, fixtures::random_rigid_motion(99, 1.0)), 100),
+      copy);
   Surface moved = read_surface(copy);
   ASSERT_EQ(moved.triangles.size(), bunny.triangles.size());
   const FingerprintParams p = defaults_for({&bunny});
   ASSERT_EQ(p.m, 1000);
-  const double r = estimate_resemblance(fingerprint_surface(bunny, p), fingerprint_surface(moved, p)).resemblance;
+  const double r =
+      estimate_resemblance(fingerprint_surface(bunny, p), fingerprint_surface(moved, p))
+          .resemblance;
   RecordProperty("resemblance", std::to_string(r));
   EXPECT_GE(r, 0.9);
 }
@@ -58,7 +61,8 @@ TEST(ResemblanceReal, CopyResavedWithSevenDigitsKeepsResemblance) {
   // precision): every coordinate is rounded, so only robustness, not exactness, keeps samples.
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
   Surface bunny = read_surface(path);
-  Surface moved = fixtures::shuffled(fixtures::transformed(bunny, fixtures::random_rigid_motion(5, 1.0)), 6);
+  Surface moved =
+      fixtures::shuffled(fixtures::transformed(bunny, fixtures::random_rigid_motion(5, 1.0)), 6);
   const std::string copy = (std::filesystem::temp_directory_path() / "bunny_7digits.off").string();
   {
     std::FILE* f = std::fopen(copy.c_str(), "w");
@@ -68,8 +72,9 @@ TEST(ResemblanceReal, CopyResavedWithSevenDigitsKeepsResemblance) {
     std::fclose(f);
   }
   const FingerprintParams p = defaults_for({&bunny});
-  const double r =
-      estimate_resemblance(fingerprint_surface(bunny, p), fingerprint_surface(read_surface(copy), p)).resemblance;
+  const double r = estimate_resemblance(fingerprint_surface(bunny, p),
+                                        fingerprint_surface(read_surface(copy), p))
+                       .resemblance;
   RecordProperty("resemblance", std::to_string(r));
   EXPECT_GE(r, 0.9);
 }
@@ -116,7 +121,8 @@ TEST(ResemblanceReal, EstimateAgreesWithExactWithinChernoffBound) {
     ShapeSignatures sa = compute_signatures(a, p), sb = compute_signatures(b, p);
     const double exact = exact_resemblance(sa.signatures, sb.signatures);
     const double est =
-        estimate_resemblance(make_fingerprint(sa, p, "a"), make_fingerprint(sb, p, "b")).resemblance;
+        estimate_resemblance(make_fingerprint(sa, p, "a"), make_fingerprint(sb, p, "b"))
+            .resemblance;
     RecordProperty(shape_name(first) + "_vs_" + shape_name(second),
                    std::to_string(est) + " (exact " + std::to_string(exact) + ")");
     EXPECT_NEAR(est, exact, chernoff_allowance(exact, p.m, eta)) << first << " vs " << second;

@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-
 #include <open3d/geometry/KDTreeFlann.h>
 
 #include <algorithm>
@@ -15,11 +14,12 @@ using namespace shapeprint;
 namespace {
 
 struct SpacingStats {
-  double min_nn, median_nn;     // distances between samples
+  double min_nn, median_nn;          // distances between samples
   double coverage_99, coverage_max;  // distance from surface points to the nearest sample
 };
 
-SpacingStats spacing_stats(const std::vector<SurfacePoint>& samples, const SurfaceMeasure& measure) {
+SpacingStats spacing_stats(const std::vector<SurfacePoint>& samples,
+                           const SurfaceMeasure& measure) {
   Eigen::MatrixXd pts(3, samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) pts.col(i) = samples[i].position;
   open3d::geometry::KDTreeFlann tree(pts);

@@ -55,9 +55,13 @@ void expect_single_sheet(const Surface& s) {
 
 }  // namespace
 
-TEST(Shingle, MeshKeepsOnlyTheComponentOfTheCentre) { expect_single_sheet(two_sheets(0.05, false)); }
+TEST(Shingle, MeshKeepsOnlyTheComponentOfTheCentre) {
+  expect_single_sheet(two_sheets(0.05, false));
+}
 
-TEST(Shingle, CloudKeepsOnlyTheComponentOfTheCentre) { expect_single_sheet(two_sheets(0.05, true)); }
+TEST(Shingle, CloudKeepsOnlyTheComponentOfTheCentre) {
+  expect_single_sheet(two_sheets(0.05, true));
+}
 
 TEST(Shingle, HorseLegsAreSeparatePieces) {
   // On a real mesh: a ball around a point of a leg also contains the neighbouring leg, which is
@@ -74,7 +78,8 @@ TEST(Shingle, HorseLegsAreSeparatePieces) {
     SurfacePoint centre;
     centre.node = t;
     const auto& tri = horse.triangles[t];
-    centre.position = (horse.vertices[tri[0]] + horse.vertices[tri[1]] + horse.vertices[tri[2]]) / 3;
+    centre.position =
+        (horse.vertices[tri[0]] + horse.vertices[tri[1]] + horse.vertices[tri[2]]) / 3;
     std::vector<int> ball;
     std::vector<double> d2;
     measure.tree->SearchRadius(centre.position, rho, ball, d2);

@@ -19,7 +19,7 @@ struct ExactCommand {
 void run(const ExactCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   std::vector<Surface> surfaces = read_surfaces({c.a, c.b}, c.shape);
-  const FingerprintParams params = c.shape.resolve({&surfaces[0], &surfaces[1]});
+  const FingerprintParams params = c.shape.resolve(surfaces);
   const ShapeSignatures sa = compute_signatures(surfaces[0], params);
   const ShapeSignatures sb = compute_signatures(surfaces[1], params);
   const double r = exact_resemblance(sa.signatures, sb.signatures);

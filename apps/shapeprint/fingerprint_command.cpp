@@ -21,11 +21,8 @@ void run(const FingerprintCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   if (!c.output_dir.empty()) std::filesystem::create_directories(c.output_dir);
   std::vector<Surface> surfaces = read_surfaces(c.inputs, c.shape);
-  std::vector<const Surface*> pointers;
-  for (const auto& s : surfaces) pointers.push_back(&s);
-  const FingerprintParams params = c.shape.resolve(pointers);
-  std::vector<Fingerprint> fingerprints =
-      fingerprint_surfaces(surfaces, params, !c.shape.quiet);
+  const FingerprintParams params = c.shape.resolve(surfaces);
+  std::vector<Fingerprint> fingerprints = fingerprint_surfaces(surfaces, params, !c.shape.quiet);
   nlohmann::json written = nlohmann::json::array();
   for (std::size_t i = 0; i < fingerprints.size(); ++i) {
     std::filesystem::path dir = c.output_dir.empty()

@@ -22,7 +22,8 @@ void run(const InfoCommand& c) {
     return;
   }
   const FingerprintParams& p = fp.params;
-  std::printf("file            %s (format version %u)\n", c.path.c_str(), kFingerprintFormatVersion);
+  std::printf("file            %s (format version %u)\n", c.path.c_str(),
+              kFingerprintFormatVersion);
   std::printf("shape           %s\n", fp.name.c_str());
   std::printf("area            %.6g\n", fp.area);
   std::printf("shingles        %llu (%llu distinct signatures)\n",

@@ -35,10 +35,8 @@ std::vector<Fingerprint> load_fingerprints(const MatrixCommand& c) {
   }
   if (!shape_paths.empty()) {
     std::vector<Surface> surfaces = read_surfaces(shape_paths, c.shape);
-    std::vector<const Surface*> pointers;
-    for (const auto& s : surfaces) pointers.push_back(&s);
     std::vector<Fingerprint> made =
-        fingerprint_surfaces(surfaces, c.shape.resolve(pointers), !c.shape.quiet);
+        fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet);
     for (std::size_t k = 0; k < made.size(); ++k) out[shape_slots[k]] = std::move(made[k]);
   }
   return out;
@@ -73,9 +71,10 @@ void run(const MatrixCommand& c) {
     }
     if (!out) throw InputError(c.csv, "cannot write the CSV file");
   }
-  if (!c.png.empty()) write_heatmap_png(c.png, "estimated resemblance (m = " +
-                                                   std::to_string(fps.front().params.m) + ")",
-                                        names, r);
+  if (!c.png.empty())
+    write_heatmap_png(c.png,
+                      "estimated resemblance (m = " + std::to_string(fps.front().params.m) + ")",
+                      names, r);
   if (c.json) {
     print_json({{"names", names}, {"resemblance", r}});
     return;

@@ -26,9 +26,13 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--rho", o.request.rho,
                "shingle radius (length, file units); default 20% of the bounding-box diagonal")
       ->check(CLI::PositiveNumber);
-  c.add_option("--m", b.m, "fingerprint length (permutations)")->capture_default_str()->check(CLI::PositiveNumber);
-  c.add_option("--seed", b.seed, "random seed for sampling and permutations")->capture_default_str();
-  c.add_option("--sampler", o.sampler, "repulsion (Turk 1992) or poisson-disk (Open3D, meshes only)")
+  c.add_option("--m", b.m, "fingerprint length (permutations)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  c.add_option("--seed", b.seed, "random seed for sampling and permutations")
+      ->capture_default_str();
+  c.add_option("--sampler", o.sampler,
+               "repulsion (Turk 1992) or poisson-disk (Open3D, meshes only)")
       ->capture_default_str()
       ->check(CLI::IsMember({"repulsion", "poisson-disk"}));
   c.add_option("--repulsion-iterations", b.repulsion_iterations, "particle repulsion steps")
@@ -49,8 +53,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--bits-per-bin", b.spin.bits_per_bin, "quantised bits per spin-image bin")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
-  c.add_option("--bin-step", b.spin.bin_step,
-               "quantisation step in units of the mean bin mass")
+  c.add_option("--bin-step", b.spin.bin_step, "quantisation step in units of the mean bin mass")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c.add_option("--rabin-bits", b.rabin_bits, "k, bits of each Rabin hash")
@@ -65,13 +68,15 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_flag("-q,--quiet", o.quiet, "no progress or parameter report on stderr");
 }
 
-FingerprintParams ShapeOptions::resolve(const std::vector<const Surface*>& surfaces) const {
+FingerprintParams ShapeOptions::resolve(const std::vector<Surface>& surfaces) const {
   ParameterRequest r = request;
   r.base.sampler = sampler_from_string(sampler);
-  const double diagonal = reference_diagonal(surfaces);
+  std::vector<const Surface*> pointers;
+  for (const Surface& s : surfaces) pointers.push_back(&s);
+  const double diagonal = reference_diagonal(pointers);
   FingerprintParams p = resolve_parameters(r, diagonal);
   double smallest = diagonal;
-  for (const Surface* s : surfaces) smallest = std::min(smallest, bounding_box_diagonal(*s));
+  for (const Surface& s : surfaces) smallest = std::min(smallest, bounding_box_diagonal(s));
   if (!quiet && smallest * 10 < diagonal)
     std::fprintf(stderr,
                  "warning: shape sizes differ by %.0fx; delta and rho are shared absolute lengths, "
@@ -85,7 +90,8 @@ FingerprintParams ShapeOptions::resolve(const std::vector<const Surface*>& surfa
 
 ReadOptions ShapeOptions::read_options() const {
   ReadOptions r;
-  if (viewpoint.size() == 3) r.viewpoint = Eigen::Vector3d(viewpoint[0], viewpoint[1], viewpoint[2]);
+  if (viewpoint.size() == 3)
+    r.viewpoint = Eigen::Vector3d(viewpoint[0], viewpoint[1], viewpoint[2]);
   return r;
 }
 
@@ -113,8 +119,8 @@ std::vector<Fingerprint> fingerprint_surfaces(const std::vector<Surface>& surfac
   std::vector<Fingerprint> out(surfaces.size());
   if (surfaces.size() == 1) {
     // One shape: progress over its shingles, shown only when there are many of them.
-    const std::size_t expected = sample_count(
-        surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), params.delta);
+    const std::size_t expected =
+        sample_count(surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), params.delta);
     ProgressBar bar("shingles", expected, show_progress && expected > kLongShapeShingles);
     out[0] = fingerprint_surface(surfaces[0], params, nullptr,
                                  [&](std::size_t done, std::size_t) { bar.advance(done); });

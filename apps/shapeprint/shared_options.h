@@ -2,7 +2,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,7 +23,7 @@ struct ShapeOptions {
   bool quiet = false;
 
   /// The absolute parameters for `surfaces` (prints them on stderr unless quiet).
-  FingerprintParams resolve(const std::vector<const Surface*>& surfaces) const;
+  FingerprintParams resolve(const std::vector<Surface>& surfaces) const;
   ReadOptions read_options() const;
 };
 

@@ -248,8 +248,8 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
 void require_comparable(const Fingerprint& a, const Fingerprint& b) {
   const auto diff = parameter_differences(a.params, b.params);
   if (diff.empty() && a.entries.size() == b.entries.size()) return;
-  std::string message = "fingerprints '" + a.name + "' and '" + b.name +
-                        "' were made with different parameters:";
+  std::string message =
+      "fingerprints '" + a.name + "' and '" + b.name + "' were made with different parameters:";
   for (const auto& d : diff) message += " " + d + ";";
   throw IncompatibleError(message);
 }

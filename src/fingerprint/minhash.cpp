@@ -49,7 +49,8 @@ std::vector<MinHashEntry> min_hash(const std::vector<std::uint64_t>& hashes,
   std::vector<std::uint32_t> occurrence(hashes.size());
   for (std::size_t i = 0; i < hashes.size(); ++i) occurrence[i] = ++multiplicity[hashes[i]];
   std::vector<std::uint64_t> keys(hashes.size());
-  for (std::size_t i = 0; i < hashes.size(); ++i) keys[i] = occurrence_key(hashes[i], occurrence[i]);
+  for (std::size_t i = 0; i < hashes.size(); ++i)
+    keys[i] = occurrence_key(hashes[i], occurrence[i]);
 
   std::vector<MinHashEntry> entries(family.size());
   tbb::parallel_for(0, family.size(), [&](int j) {

@@ -9,7 +9,8 @@ namespace shapeprint {
 
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  // Voronoi-region walk over vertices, edges and face (Ericson, Real-Time Collision Detection 5.1.5).
+  // Voronoi-region walk over vertices, edges and face (Ericson, Real-Time Collision
+  // Detection 5.1.5).
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return a;
@@ -92,8 +93,8 @@ SurfacePoint project_to_surface(const Surface& surface, const SurfaceMeasure& me
     const int t = measure.node[i];
     if (t == best.node) continue;
     const auto& tri = surface.triangles[t];
-    Eigen::Vector3d q = closest_point_on_triangle(p, surface.vertices[tri[0]],
-                                                  surface.vertices[tri[1]], surface.vertices[tri[2]]);
+    Eigen::Vector3d q = closest_point_on_triangle(
+        p, surface.vertices[tri[0]], surface.vertices[tri[1]], surface.vertices[tri[2]]);
     double dq = (q - p).squaredNorm();
     if (dq < best_d2) {
       best_d2 = dq;

@@ -65,7 +65,8 @@ void build_mesh_measure(const Surface& surface, const SurfaceMeasureOptions& opt
                           &c = surface.vertices[tri[2]];
     measure.node_areas[t] = 0.5 * (b - a).cross(c - a).norm();
     centres[t] = (a + b + c) / 3.0;
-    splits[t] = std::max(1, static_cast<int>(std::lround(std::sqrt(measure.node_areas[t]) / options.spacing)));
+    splits[t] = std::max(
+        1, static_cast<int>(std::lround(std::sqrt(measure.node_areas[t]) / options.spacing)));
   });
   measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
   assign_keys(centres, measure);
@@ -191,7 +192,8 @@ Eigen::Vector3d random_point_in_triangle(const Surface& surface, int t, double u
     opposite[k] =
         (surface.vertices[corner[(k + 1) % 3]] - surface.vertices[corner[(k + 2) % 3]]).norm();
   // Rotate (keeping the winding) so the corner facing the longest edge comes first.
-  int first = static_cast<int>(std::max_element(opposite.begin(), opposite.end()) - opposite.begin());
+  int first =
+      static_cast<int>(std::max_element(opposite.begin(), opposite.end()) - opposite.begin());
   std::rotate(corner.begin(), corner.begin() + first, corner.end());
   if (u + v > 1.0) {
     u = 1.0 - u;
@@ -209,7 +211,8 @@ Eigen::Vector3d triangle_normal(const Surface& surface, int t) {
 
 SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options) {
   SurfaceMeasure measure;
-  measure.key_quantum = options.spacing > 0 ? options.spacing : bounding_box_diagonal(surface) * 1e-3;
+  measure.key_quantum =
+      options.spacing > 0 ? options.spacing : bounding_box_diagonal(surface) * 1e-3;
   if (surface.is_point_cloud()) {
     build_cloud_measure(surface, options, measure);
   } else {

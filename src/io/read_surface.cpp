@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -96,7 +97,8 @@ Surface read_cloud(const std::string& path, const std::string& ext, const ReadOp
   read_options.remove_nan_points = false;
   read_options.remove_infinite_points = false;
   if (!open3d::io::ReadPointCloud(path, cloud, read_options)) {
-    throw InputError(path, "cannot parse the file as a mesh or point cloud (malformed or truncated)");
+    throw InputError(path,
+                     "cannot parse the file as a mesh or point cloud (malformed or truncated)");
   }
   if (cloud.points_.empty()) throw InputError(path, "contains no points");
   check_finite(path, cloud.points_);
@@ -135,8 +137,9 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
   if (!read_ok || mesh.triangles_.empty()) {
     if (is_cloud_format(ext)) return read_cloud(path, ext, options);
     if (read_ok && mesh.vertices_.empty()) throw InputError(path, "contains no vertices");
-    throw InputError(path, read_ok ? "contains no triangles"
-                                   : "cannot parse the file as a triangle mesh (malformed or truncated)");
+    throw InputError(path,
+                     read_ok ? "contains no triangles"
+                             : "cannot parse the file as a triangle mesh (malformed or truncated)");
   }
   check_finite(path, mesh.vertices_);
   const int nv = static_cast<int>(mesh.vertices_.size());

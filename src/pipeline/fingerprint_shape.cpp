@@ -1,7 +1,7 @@
 #include "shapeprint/pipeline/fingerprint_shape.h"
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <chrono>
@@ -62,14 +62,14 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
     tbb::enumerable_thread_specific<ShingleExtractor> extractors(std::cref(measure));
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      const SurfacePoint& p = out.samples[i];
-      const std::vector<int> shingle = extractors.local().extract(p, params.rho);
-      Eigen::Vector3d normal = shingle_normal(measure, shingle, p.position, params.normal_radius,
-                                              p.normal);
-      if (params.flip_normals) normal = -normal;
-      out.normals[i] = normal;
-      out.signatures[i] = quantise_spin_image(
-          spin_image(measure, shingle, p.position, normal, params.rho, params.spin), params.spin);
+        const SurfacePoint& p = out.samples[i];
+        const std::vector<int> shingle = extractors.local().extract(p, params.rho);
+        Eigen::Vector3d normal =
+            shingle_normal(measure, shingle, p.position, params.normal_radius, p.normal);
+        if (params.flip_normals) normal = -normal;
+        out.normals[i] = normal;
+        out.signatures[i] = quantise_spin_image(
+            spin_image(measure, shingle, p.position, normal, params.rho, params.spin), params.spin);
       }
       if (progress) progress(range.size(), n);
     });

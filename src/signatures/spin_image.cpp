@@ -23,7 +23,8 @@ std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<
     // sampling moves, and quantisation flips less.
     const double fa = std::clamp(alpha / rho * na - 0.5, 0.0, na - 1.0);
     const double fb = std::clamp((beta + 1.0) * 0.5 * nb - 0.5, 0.0, nb - 1.0);
-    const int a0 = std::min(static_cast<int>(fa), na - 1), b0 = std::min(static_cast<int>(fb), nb - 1);
+    const int a0 = std::min(static_cast<int>(fa), na - 1),
+              b0 = std::min(static_cast<int>(fb), nb - 1);
     const int a1 = std::min(a0 + 1, na - 1), b1 = std::min(b0 + 1, nb - 1);
     const double ta = fa - a0, tb = fb - b0, w = measure.weights[i];
     image[static_cast<std::size_t>(a0) * nb + b0] += w * (1 - ta) * (1 - tb);
@@ -58,7 +59,8 @@ Eigen::Vector3d shingle_normal(const SurfaceMeasure& measure, const std::vector<
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   const double r2 = radius * radius;
   for (int i : shingle)
-    if ((measure.points[i] - centre).squaredNorm() <= r2) sum += measure.weights[i] * measure.normals[i];
+    if ((measure.points[i] - centre).squaredNorm() <= r2)
+      sum += measure.weights[i] * measure.normals[i];
   if (sum.norm() <= 1e-12 * std::max(1.0, measure.area)) return reference;
   sum.normalize();
   return sum.dot(reference) < 0 ? -sum : sum;

@@ -24,5 +24,4 @@ double uniform01(ElementRng& rng) {
   return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
 }
 
-
 }  // namespace shapeprint

@@ -48,8 +48,7 @@ void ProgressBar::draw(std::size_t done, bool final) {
   done = std::min(done, total_);  // totals may be estimates
   double fraction = total_ ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
   int filled = static_cast<int>(fraction * kWidth);
-  double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string bar(filled, '#');
   bar.resize(kWidth, '.');
   std::fprintf(stderr, "%s%s [%s] %zu/%zu %.1fs%s", tty_ ? "\r" : "", label_.c_str(), bar.c_str(),

@@ -37,14 +37,14 @@ Surface with_noise(const Surface& surface, double sigma, std::uint64_t seed);
 }  // namespace shapeprint::fixtures
 
 /// Inside a TEST: resolves `var` to the data file or skips (fails under CI) when data is missing.
-#define SHAPEPRINT_REQUIRE_DATA(var, relative)                                                 \
-  std::string var;                                                                             \
-  {                                                                                            \
-    auto found_ = ::shapeprint::fixtures::data_file(relative);                                  \
-    if (!found_) {                                                                             \
-      if (::shapeprint::fixtures::running_in_ci())                                              \
-        FAIL() << "shared data missing (set SHAPEPRINT_DATA): " << (relative);                 \
-      GTEST_SKIP() << "shared data missing (set SHAPEPRINT_DATA): " << (relative);             \
-    }                                                                                          \
-    var = *found_;                                                                             \
+#define SHAPEPRINT_REQUIRE_DATA(var, relative)                                     \
+  std::string var;                                                                 \
+  {                                                                                \
+    auto found_ = ::shapeprint::fixtures::data_file(relative);                     \
+    if (!found_) {                                                                 \
+      if (::shapeprint::fixtures::running_in_ci())                                 \
+        FAIL() << "shared data missing (set SHAPEPRINT_DATA): " << (relative);     \
+      GTEST_SKIP() << "shared data missing (set SHAPEPRINT_DATA): " << (relative); \
+    }                                                                              \
+    var = *found_;                                                                 \
   }

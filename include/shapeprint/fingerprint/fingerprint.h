@@ -3,9 +3,8 @@
 // parameters, k, ...).
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -18,18 +17,18 @@ namespace shapeprint {
 /// Every parameter of the pipeline, with lengths absolute (file units). Fill `delta` and `rho`
 /// (or use resolve_parameters()) before computing.
 struct FingerprintParams {
-  std::uint64_t seed = 1;            ///< seeds sampling, quadrature and the permutations
-  double delta = 0.0;                ///< sample spacing
-  double rho = 0.0;                  ///< shingle radius (rho >> delta)
+  std::uint64_t seed = 1;  ///< seeds sampling, quadrature and the permutations
+  double delta = 0.0;      ///< sample spacing
+  double rho = 0.0;        ///< shingle radius (rho >> delta)
   Sampler sampler = Sampler::Repulsion;
   int repulsion_iterations = 20;
-  double quadrature_spacing = 0.0;   ///< spacing of the points spin images integrate over
-  double normal_radius = 0.0;        ///< radius of the smoothed normal at each sample
+  double quadrature_spacing = 0.0;  ///< spacing of the points spin images integrate over
+  double normal_radius = 0.0;       ///< radius of the smoothed normal at each sample
   SpinImageOptions spin;
-  bool flip_normals = false;         ///< complement fingerprint: normals flipped before spin images
-  int rabin_bits = 64;               ///< k
+  bool flip_normals = false;  ///< complement fingerprint: normals flipped before spin images
+  int rabin_bits = 64;        ///< k
   std::uint64_t rabin_polynomial = 0;  ///< x^k + this; 0 = the first irreducible of degree k
-  int m = 1000;                      ///< fingerprint length (number of permutations)
+  int m = 1000;                        ///< fingerprint length (number of permutations)
 
   bool operator==(const FingerprintParams&) const = default;
 };
@@ -42,10 +41,10 @@ nlohmann::json to_json(const FingerprintParams& params);
 
 struct Fingerprint {
   FingerprintParams params;
-  std::string name;                 ///< the input's file name without extension
-  std::uint64_t num_shingles = 0;   ///< size of the hash multiset
-  std::uint64_t num_distinct = 0;   ///< distinct hashes in it
-  double area = 0.0;                ///< surface area in file units squared
+  std::string name;                   ///< the input's file name without extension
+  std::uint64_t num_shingles = 0;     ///< size of the hash multiset
+  std::uint64_t num_distinct = 0;     ///< distinct hashes in it
+  double area = 0.0;                  ///< surface area in file units squared
   std::vector<MinHashEntry> entries;  ///< params.m entries
 };
 

@@ -35,10 +35,10 @@ std::uint64_t occurrence_key(std::uint64_t hash, std::uint32_t occurrence);
 /// from (centre and normal), for overlap hints and alignment.
 struct MinHashEntry {
   std::uint64_t hash = 0;
-  std::uint32_t occurrence = 1;    ///< which copy of `hash` won (1..multiplicity)
-  std::uint64_t rank = 0;          ///< pi_j(occurrence_key(hash, occurrence)); derived, not stored
+  std::uint32_t occurrence = 1;  ///< which copy of `hash` won (1..multiplicity)
+  std::uint64_t rank = 0;        ///< pi_j(occurrence_key(hash, occurrence)); derived, not stored
   std::uint32_t multiplicity = 0;
-  std::uint32_t shingle = 0;       ///< index of the sample that produced the winning copy
+  std::uint32_t shingle = 0;  ///< index of the sample that produced the winning copy
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();
 };

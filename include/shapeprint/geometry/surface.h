@@ -8,10 +8,10 @@
 namespace shapeprint {
 
 struct Surface {
-  std::string name;                         ///< shown in messages (usually the file path)
-  std::vector<Eigen::Vector3d> vertices;    ///< mesh vertices or cloud points, file units
-  std::vector<Eigen::Vector3i> triangles;   ///< empty for a point cloud
-  std::vector<Eigen::Vector3d> normals;     ///< per-point unit normals (clouds only)
+  std::string name;                        ///< shown in messages (usually the file path)
+  std::vector<Eigen::Vector3d> vertices;   ///< mesh vertices or cloud points, file units
+  std::vector<Eigen::Vector3i> triangles;  ///< empty for a point cloud
+  std::vector<Eigen::Vector3d> normals;    ///< per-point unit normals (clouds only)
 
   bool is_point_cloud() const { return triangles.empty(); }
 };

@@ -37,9 +37,9 @@ struct SurfaceMeasure {
   /// `node_phases` in [0, 1) is the continuous remainder, which tells apart the nodes of a shell.
   std::vector<std::uint64_t> node_keys;
   std::vector<double> node_phases;
-  std::vector<double> node_areas;        ///< area of each node
-  std::vector<int> adjacency_offsets;    ///< CSR: neighbours of node i are
-  std::vector<int> adjacency;            ///<   adjacency[offsets[i] .. offsets[i+1])
+  std::vector<double> node_areas;      ///< area of each node
+  std::vector<int> adjacency_offsets;  ///< CSR: neighbours of node i are
+  std::vector<int> adjacency;          ///<   adjacency[offsets[i] .. offsets[i+1])
 
   /// Meshes: area-weighted vertex normals, interpolated across triangles so that the normal of a
   /// projected point varies continuously (a face normal jumps at every edge).
@@ -47,10 +47,10 @@ struct SurfaceMeasure {
   /// Clouds: radius of the kernel that smooths positions and normals when projecting.
   double cloud_smoothing_radius = 0.0;
 
-  double area = 0.0;            ///< total area
+  double area = 0.0;                                   ///< total area
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< area-weighted centroid
-  double key_quantum = 0.0;     ///< shell width of the keys (the quadrature spacing)
-  Eigen::MatrixXd tree_data;    ///< 3 x N copy of `points`; Open3D's tree only views its data
+  double key_quantum = 0.0;   ///< shell width of the keys (the quadrature spacing)
+  Eigen::MatrixXd tree_data;  ///< 3 x N copy of `points`; Open3D's tree only views its data
   std::unique_ptr<open3d::geometry::KDTreeFlann> tree;  ///< over `points`
 
   int num_nodes() const { return static_cast<int>(node_keys.size()); }

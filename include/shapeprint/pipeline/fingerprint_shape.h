@@ -23,10 +23,10 @@ struct StageTimes {
 
 struct ShapeSignatures {
   double area = 0.0;
-  std::vector<SurfacePoint> samples;          ///< shingle centres p_i
-  std::vector<Eigen::Vector3d> normals;       ///< n_i used for each spin image (after any flip)
-  std::vector<Signature> signatures;          ///< quantised spin images
-  std::vector<std::uint64_t> hashes;          ///< Rabin hashes of the signatures
+  std::vector<SurfacePoint> samples;     ///< shingle centres p_i
+  std::vector<Eigen::Vector3d> normals;  ///< n_i used for each spin image (after any flip)
+  std::vector<Signature> signatures;     ///< quantised spin images
+  std::vector<std::uint64_t> hashes;     ///< Rabin hashes of the signatures
 };
 
 /// Called from worker threads as shingles are finished: (shingles just done, total shingles).
@@ -43,8 +43,7 @@ Fingerprint make_fingerprint(const ShapeSignatures& signatures, const Fingerprin
 
 /// compute_signatures + make_fingerprint; the name is the surface's file name without extension.
 Fingerprint fingerprint_surface(const Surface& surface, const FingerprintParams& params,
-                                StageTimes* times = nullptr,
-                                const ShingleProgress& progress = {});
+                                StageTimes* times = nullptr, const ShingleProgress& progress = {});
 
 /// "dir/bunny.ply" -> "bunny".
 std::string shape_name(const std::string& path);

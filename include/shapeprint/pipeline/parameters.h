@@ -12,13 +12,13 @@ namespace shapeprint {
 /// delta and rho are lengths. Unset ones default to fractions of a reference bounding-box
 /// diagonal; derived lengths (quadrature spacing, normal radius) default to multiples of delta.
 struct ParameterRequest {
-  std::optional<double> delta;                ///< absolute sample spacing
-  std::optional<double> rho;                  ///< absolute shingle radius
-  double delta_fraction = 0.01;               ///< default delta = 1 % of the diagonal
-  double rho_fraction = 0.2;                  ///< default rho = 20 % of the diagonal
-  std::optional<double> quadrature_spacing;   ///< default rho / 25 (~2000 points per shingle)
-  std::optional<double> normal_radius;        ///< default 1.5 delta
-  FingerprintParams base;                     ///< all other fields are taken from here
+  std::optional<double> delta;               ///< absolute sample spacing
+  std::optional<double> rho;                 ///< absolute shingle radius
+  double delta_fraction = 0.01;              ///< default delta = 1 % of the diagonal
+  double rho_fraction = 0.2;                 ///< default rho = 20 % of the diagonal
+  std::optional<double> quadrature_spacing;  ///< default rho / 25 (~2000 points per shingle)
+  std::optional<double> normal_radius;       ///< default 1.5 delta
+  FingerprintParams base;                    ///< all other fields are taken from here
 };
 
 /// Resolves `request` against `reference_diagonal` (use reference_diagonal() for several shapes).

@@ -20,9 +20,9 @@ std::string to_string(Sampler sampler);
 Sampler sampler_from_string(const std::string& name);  ///< throws std::invalid_argument
 
 struct SamplingOptions {
-  double delta = 0.0;               ///< sample spacing (absolute length, > 0)
+  double delta = 0.0;  ///< sample spacing (absolute length, > 0)
   Sampler method = Sampler::Repulsion;
-  int repulsion_iterations = 20;    ///< relaxation steps; 0 keeps the random placement
+  int repulsion_iterations = 20;  ///< relaxation steps; 0 keeps the random placement
   std::uint64_t seed = 1;
 };
 

@@ -14,9 +14,9 @@ namespace shapeprint {
 struct SpinImageOptions {
   // Defaults chosen by bench/signature_defaults (docs/parameters.md): alpha bins must stay wider
   // than the ~delta offset between corresponding samples of two samplings of one surface.
-  int alpha_bins = 4;     ///< bins over alpha in [0, rho]
-  int beta_bins = 6;      ///< bins over beta in [-1, 1]
-  int bits_per_bin = 2;   ///< quantised levels per bin: 2^bits
+  int alpha_bins = 4;    ///< bins over alpha in [0, rho]
+  int beta_bins = 6;     ///< bins over beta in [-1, 1]
+  int bits_per_bin = 2;  ///< quantised levels per bin: 2^bits
   /// Quantisation step, in units of the mean bin mass 1/(alpha_bins * beta_bins): a bin holding
   /// fraction v of the shingle's area gets level min(2^bits - 1, floor(v * bins / bin_step)).
   double bin_step = 1.0;

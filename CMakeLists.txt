@@ -20,12 +20,14 @@ add_library(shapeprint
   src/util/progress.cpp
   src/util/invariant_random.cpp
   src/io/read_surface.cpp
+  src/io/read_scan_poses.cpp
   src/geometry/surface.cpp
   src/geometry/surface_measure.cpp
   src/geometry/closest_point.cpp
   src/sampling/sample_surface.cpp
   src/shingles/shingle.cpp
   src/signatures/spin_image.cpp
+  src/signatures/signature_code.cpp
   src/hashing/gf2_polynomial.cpp
   src/hashing/rabin_hash.cpp
   src/fingerprint/minhash.cpp
@@ -34,6 +36,7 @@ add_library(shapeprint
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
   src/util/heatmap.cpp
+  src/util/statistics.cpp
 )
 target_include_directories(shapeprint PUBLIC include)
 target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nlohmann_json::nlohmann_json

@@ -24,7 +24,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
                "sample spacing (length, file units); default 1% of the bounding-box diagonal")
       ->check(CLI::PositiveNumber);
   c.add_option("--rho", o.request.rho,
-               "shingle radius (length, file units); default 20% of the bounding-box diagonal")
+               "shingle radius (length, file units); default 25% of the bounding-box diagonal")
       ->check(CLI::PositiveNumber);
   c.add_option("--m", b.m, "fingerprint length (permutations)")
       ->capture_default_str()
@@ -42,7 +42,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
                "spacing of the points spin images integrate over; default rho/25")
       ->check(CLI::PositiveNumber);
   c.add_option("--normal-radius", o.request.normal_radius,
-               "radius of the smoothed sample normal; default 1.5 delta")
+               "radius of the smoothed sample normal; default rho/4")
       ->check(CLI::PositiveNumber);
   c.add_option("--alpha-bins", b.spin.alpha_bins, "spin-image bins over alpha")
       ->capture_default_str()
@@ -56,6 +56,13 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--bin-step", b.spin.bin_step, "quantisation step in units of the mean bin mass")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  c.add_option("--signature", o.signature_code,
+               "signature code: quantised (bins quantised, exact) or sign-projections (LSH)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"quantised", "sign-projections"}));
+  c.add_option("--projection-bits", b.projection_bits, "bits per sign-projections signature")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   c.add_option("--rabin-bits", b.rabin_bits, "k, bits of each Rabin hash")
       ->capture_default_str()
       ->check(CLI::Range(8, 64));
@@ -71,6 +78,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
 FingerprintParams ShapeOptions::resolve(const std::vector<Surface>& surfaces) const {
   ParameterRequest r = request;
   r.base.sampler = sampler_from_string(sampler);
+  r.base.signature_code = signature_code_from_string(signature_code);
   std::vector<const Surface*> pointers;
   for (const Surface& s : surfaces) pointers.push_back(&s);
   const double diagonal = reference_diagonal(pointers);

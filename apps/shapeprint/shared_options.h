@@ -18,6 +18,7 @@ namespace shapeprint::cli {
 struct ShapeOptions {
   ParameterRequest request;
   std::string sampler = "repulsion";
+  std::string signature_code = to_string(FingerprintParams{}.signature_code);
   std::vector<double> viewpoint;  // empty or x y z
   int jobs = 0;                   // 0 = all cores
   bool quiet = false;

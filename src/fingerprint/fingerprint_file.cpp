@@ -83,8 +83,8 @@ void write_params(ByteWriter& w, const FingerprintParams& p) {
   w.f64(p.rho);
   w.u8(static_cast<std::uint8_t>(p.sampler));
   w.u8(p.flip_normals ? 1 : 0);
-  w.u8(0);  // signature kind: quantised spin image + Rabin
-  w.u8(0);  // reserved
+  w.u8(static_cast<std::uint8_t>(p.signature_code));
+  w.u8(static_cast<std::uint8_t>(p.projection_bits));
   w.u32(static_cast<std::uint32_t>(p.repulsion_iterations));
   w.f64(p.quadrature_spacing);
   w.f64(p.normal_radius);
@@ -105,9 +105,10 @@ FingerprintParams read_params(ByteReader& r, const std::string& path) {
   std::uint8_t sampler = r.u8();
   std::uint8_t flip = r.u8();
   std::uint8_t kind = r.u8();
-  r.u8();
+  p.projection_bits = r.u8();
   if (sampler > 1) throw InputError(path, "unknown sampler code " + std::to_string(sampler));
-  if (kind != 0) throw InputError(path, "unknown signature kind " + std::to_string(kind));
+  if (kind > 1) throw InputError(path, "unknown signature code " + std::to_string(kind));
+  p.signature_code = static_cast<SignatureCode>(kind);
   p.sampler = static_cast<Sampler>(sampler);
   p.flip_normals = flip != 0;
   p.repulsion_iterations = static_cast<int>(r.u32());
@@ -122,7 +123,8 @@ FingerprintParams read_params(ByteReader& r, const std::string& path) {
   p.m = static_cast<int>(r.u32());
   if (!(p.delta > 0) || !(p.rho > 0) || p.m <= 0 || p.m > 1'000'000 || p.rabin_bits < 8 ||
       p.rabin_bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
-      p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16)
+      p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16 || p.projection_bits < 1 ||
+      p.projection_bits > 64)
     throw InputError(path, "fingerprint header holds invalid parameters");
   return p;
 }
@@ -238,6 +240,8 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
   check("beta_bins", a.spin.beta_bins, b.spin.beta_bins);
   check("bits_per_bin", a.spin.bits_per_bin, b.spin.bits_per_bin);
   check("bin_step", a.spin.bin_step, b.spin.bin_step);
+  check("signature_code", to_string(a.signature_code), to_string(b.signature_code));
+  check("projection_bits", a.projection_bits, b.projection_bits);
   check("flip_normals", a.flip_normals, b.flip_normals);
   check("rabin_bits", a.rabin_bits, b.rabin_bits);
   check("rabin_polynomial", a.rabin_polynomial, b.rabin_polynomial);
@@ -267,6 +271,8 @@ nlohmann::json to_json(const FingerprintParams& p) {
             {"beta_bins", p.spin.beta_bins},
             {"bits_per_bin", p.spin.bits_per_bin},
             {"bin_step", p.spin.bin_step}}},
+          {"signature_code", to_string(p.signature_code)},
+          {"projection_bits", p.projection_bits},
           {"flip_normals", p.flip_normals},
           {"rabin_bits", p.rabin_bits},
           {"rabin_polynomial", p.rabin_polynomial},

@@ -1,5 +1,7 @@
 #include "shapeprint/io/read_surface.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/geometry/TriangleMesh.h>
@@ -69,6 +71,13 @@ std::optional<Eigen::Vector3d> pcd_viewpoint(const std::string& path) {
   return std::nullopt;
 }
 
+// A cloud is taken for a single view when its propagated normals have a mean longer than this
+// (a closed surface: about 0; the bunny scans: 0.26-0.78) ...
+constexpr double kPropagatedMeanNormal = 0.15;
+// ... and, oriented along their dominant axis, a mean longer than this (a sphere: 0.5; the bunny
+// scans: about 0.75).
+constexpr double kSingleViewMeanNormal = 0.6;
+
 void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
                           const std::optional<Eigen::Vector3d>& viewpoint, int neighbours) {
   cloud.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(neighbours));
@@ -89,6 +98,24 @@ void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
   if (2 * outward < cloud.points_.size()) {
     for (auto& n : cloud.normals_) n = -n;
   }
+  // A closed surface's normals sum to about zero; a single-view range scan's do not, and every
+  // point of it faces the scanner. Propagation over the k-NN graph can flip whole regions of a
+  // scan across thin parts (ears) or gaps, so a cloud that looks like a single view gets each
+  // normal oriented along the dominant normal axis instead: the view direction, up to
+  // perspective.
+  const double n = static_cast<double>(cloud.normals_.size());
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& normal : cloud.normals_) {
+    mean += normal;
+    scatter += normal * normal.transpose();
+  }
+  Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(2);
+  if (axis.dot(mean) < 0) axis = -axis;
+  double along = 0;
+  for (const auto& normal : cloud.normals_) along += std::abs(normal.dot(axis));
+  if (mean.norm() > kPropagatedMeanNormal * n && along > kSingleViewMeanNormal * n)
+    cloud.OrientNormalsToAlignWithDirection(axis);
 }
 
 Surface read_cloud(const std::string& path, const std::string& ext, const ReadOptions& options) {

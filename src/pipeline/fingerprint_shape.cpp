@@ -58,8 +58,11 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
     StageTimer timer(times ? &times->spin_images : nullptr);
     const std::size_t n = out.samples.size();
     out.normals.resize(n);
+    out.images.resize(n);
     out.signatures.resize(n);
     tbb::enumerable_thread_specific<ShingleExtractor> extractors(std::cref(measure));
+    const SignProjections projections(params.spin.alpha_bins * params.spin.beta_bins,
+                                      params.projection_bits, params.seed);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         const SurfacePoint& p = out.samples[i];
@@ -68,8 +71,10 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
             shingle_normal(measure, shingle, p.position, params.normal_radius, p.normal);
         if (params.flip_normals) normal = -normal;
         out.normals[i] = normal;
-        out.signatures[i] = quantise_spin_image(
-            spin_image(measure, shingle, p.position, normal, params.rho, params.spin), params.spin);
+        out.images[i] = spin_image(measure, shingle, p.position, normal, params.rho, params.spin);
+        out.signatures[i] = params.signature_code == SignatureCode::SignProjections
+                                ? projections(out.images[i])
+                                : quantise_spin_image(out.images[i], params.spin);
       }
       if (progress) progress(range.size(), n);
     });

@@ -26,7 +26,7 @@ FingerprintParams resolve_parameters(const ParameterRequest& request, double ref
   p.delta = request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));
   p.rho = request.rho.value_or(round_significant(request.rho_fraction * reference_diagonal));
   p.quadrature_spacing = request.quadrature_spacing.value_or(p.rho / 25.0);
-  p.normal_radius = request.normal_radius.value_or(1.5 * p.delta);
+  p.normal_radius = request.normal_radius.value_or(0.25 * p.rho);
   if (!(p.delta > 0)) throw std::invalid_argument("delta must be a positive length");
   if (!(p.rho > p.delta))
     throw std::invalid_argument("rho (" + std::to_string(p.rho) + ") must exceed delta (" +

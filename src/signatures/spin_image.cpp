@@ -5,11 +5,31 @@
 
 namespace shapeprint {
 
+namespace {
+
+// Bilinear (soft) binning, as in Johnson's spin images: a point's weight is shared between the
+// four nearest bin centres, so bin values change smoothly as the centre or the sampling moves,
+// and codes flip less. `a` is alpha / rho.
+void add_to_image(std::vector<double>& image, double a, double beta, double w,
+                  const SpinImageOptions& options) {
+  const int na = options.alpha_bins, nb = options.beta_bins;
+  const double fa = std::clamp(a * na - 0.5, 0.0, na - 1.0);
+  const double fb = std::clamp((beta + 1.0) * 0.5 * nb - 0.5, 0.0, nb - 1.0);
+  const int a0 = std::min(static_cast<int>(fa), na - 1), b0 = std::min(static_cast<int>(fb), nb - 1);
+  const int a1 = std::min(a0 + 1, na - 1), b1 = std::min(b0 + 1, nb - 1);
+  const double ta = fa - a0, tb = fb - b0;
+  image[static_cast<std::size_t>(a0) * nb + b0] += w * (1 - ta) * (1 - tb);
+  image[static_cast<std::size_t>(a0) * nb + b1] += w * (1 - ta) * tb;
+  image[static_cast<std::size_t>(a1) * nb + b0] += w * ta * (1 - tb);
+  image[static_cast<std::size_t>(a1) * nb + b1] += w * ta * tb;
+}
+
+}  // namespace
+
 std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<int>& shingle,
                                const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
                                double rho, const SpinImageOptions& options) {
-  const int na = options.alpha_bins, nb = options.beta_bins;
-  std::vector<double> image(static_cast<std::size_t>(na) * nb, 0.0);
+  std::vector<double> image(static_cast<std::size_t>(options.alpha_bins) * options.beta_bins, 0.0);
   double total = 0.0;
   for (int i : shingle) {
     const Eigen::Vector3d y = measure.points[i] - centre;
@@ -17,21 +37,8 @@ std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<
     if (r2 <= 0) continue;
     const double along = normal.dot(y);
     const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
-    const double beta = along / std::sqrt(r2);
-    // Bilinear (soft) binning, as in Johnson's spin images: each point's weight is shared
-    // between the four nearest bin centres, so bin values change smoothly as the centre or the
-    // sampling moves, and quantisation flips less.
-    const double fa = std::clamp(alpha / rho * na - 0.5, 0.0, na - 1.0);
-    const double fb = std::clamp((beta + 1.0) * 0.5 * nb - 0.5, 0.0, nb - 1.0);
-    const int a0 = std::min(static_cast<int>(fa), na - 1),
-              b0 = std::min(static_cast<int>(fb), nb - 1);
-    const int a1 = std::min(a0 + 1, na - 1), b1 = std::min(b0 + 1, nb - 1);
-    const double ta = fa - a0, tb = fb - b0, w = measure.weights[i];
-    image[static_cast<std::size_t>(a0) * nb + b0] += w * (1 - ta) * (1 - tb);
-    image[static_cast<std::size_t>(a0) * nb + b1] += w * (1 - ta) * tb;
-    image[static_cast<std::size_t>(a1) * nb + b0] += w * ta * (1 - tb);
-    image[static_cast<std::size_t>(a1) * nb + b1] += w * ta * tb;
-    total += w;
+    add_to_image(image, alpha / rho, along / std::sqrt(r2), measure.weights[i], options);
+    total += measure.weights[i];
   }
   if (total > 0)
     for (double& v : image) v /= total;

@@ -1,12 +1,18 @@
 #include "test_support.h"
 
+#include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/TriangleMesh.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/blocked_range.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <numeric>
 #include <random>
+
+#include "shapeprint/io/read_scan_poses.h"
+#include "shapeprint/io/read_surface.h"
 
 #ifndef SHAPEPRINT_DEFAULT_DATA_DIR
 #define SHAPEPRINT_DEFAULT_DATA_DIR ""
@@ -96,6 +102,89 @@ Surface with_noise(const Surface& surface, double sigma, std::uint64_t seed) {
   Surface out = surface;
   for (auto& v : out.vertices) v += Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
   return out;
+}
+
+Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vector3d& direction) {
+  const Eigen::Vector3d axis = direction.normalized();
+  std::vector<std::pair<double, int>> order;  // (height of the centroid, triangle)
+  std::vector<double> area(surface.triangles.size());
+  double total = 0;
+  for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+    const auto& f = surface.triangles[t];
+    const Eigen::Vector3d &a = surface.vertices[f[0]], &b = surface.vertices[f[1]],
+                          &c = surface.vertices[f[2]];
+    area[t] = 0.5 * (b - a).cross(c - a).norm();
+    total += area[t];
+    order.emplace_back(axis.dot(a + b + c) / 3.0, static_cast<int>(t));
+  }
+  std::sort(order.begin(), order.end());
+  Surface out;
+  out.name = surface.name + " (cropped)";
+  std::vector<int> index(surface.vertices.size(), -1);
+  double kept = 0;
+  for (const auto& [height, t] : order) {
+    if (kept >= area_fraction * total) break;
+    kept += area[t];
+    Eigen::Vector3i face;
+    for (int k = 0; k < 3; ++k) {
+      int& v = index[surface.triangles[t][k]];
+      if (v < 0) {
+        v = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(surface.vertices[surface.triangles[t][k]]);
+      }
+      face[k] = v;
+    }
+    out.triangles.push_back(face);
+  }
+  return out;
+}
+
+double overlap_fraction(const std::vector<Eigen::Vector3d>& a,
+                        const std::vector<Eigen::Vector3d>& b, double radius) {
+  if (a.empty()) return 0.0;
+  Eigen::MatrixXd points(3, static_cast<Eigen::Index>(b.size()));
+  for (std::size_t i = 0; i < b.size(); ++i) points.col(static_cast<Eigen::Index>(i)) = b[i];
+  const open3d::geometry::KDTreeFlann tree(points);
+  const std::size_t near = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, a.size()), std::size_t{0},
+      [&](const auto& range, std::size_t count) {
+        std::vector<int> index;
+        std::vector<double> distance2;
+        for (std::size_t i = range.begin(); i != range.end(); ++i)
+          if (tree.SearchKNN(a[i], 1, index, distance2) > 0 && distance2[0] <= radius * radius)
+            ++count;
+        return count;
+      },
+      std::plus<>());
+  return static_cast<double>(near) / static_cast<double>(a.size());
+}
+
+double normal_agreement(const Surface& cloud, const std::vector<Eigen::Vector3d>& points,
+                        const std::vector<Eigen::Vector3d>& normals) {
+  Eigen::MatrixXd matrix(3, static_cast<Eigen::Index>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) matrix.col(static_cast<Eigen::Index>(i)) = points[i];
+  const open3d::geometry::KDTreeFlann tree(matrix);
+  std::size_t agree = 0;
+  std::vector<int> index;
+  std::vector<double> distance2;
+  for (std::size_t i = 0; i < cloud.vertices.size(); ++i)
+    if (tree.SearchKNN(cloud.vertices[i], 1, index, distance2) > 0 &&
+        cloud.normals[i].dot(normals[index[0]]) > 0)
+      ++agree;
+  return cloud.vertices.empty() ? 0.0 : static_cast<double>(agree) / cloud.vertices.size();
+}
+
+std::vector<PosedScan> bunny_scans(const std::string& data_dir) {
+  const std::string folder = data_dir + "/bunny/scans/";
+  std::vector<PosedScan> scans;
+  for (const ScanPose& pose : read_scan_poses(folder + "bun.conf")) {
+    PosedScan s;
+    s.name = std::filesystem::path(pose.file).stem().string();
+    s.scan = read_surface(folder + pose.file);
+    s.to_world = pose.to_world;
+    scans.push_back(std::move(s));
+  }
+  return scans;
 }
 
 }  // namespace shapeprint::fixtures

@@ -34,6 +34,26 @@ Surface decimated(const Surface& surface, double fraction);
 /// Vertices displaced along a random direction by N(0, sigma^2) per coordinate.
 Surface with_noise(const Surface& surface, double sigma, std::uint64_t seed);
 
+/// The part of a mesh on one side of a plane (normal `direction`), placed so that it keeps about
+/// `area_fraction` of the area (whole triangles, chosen by their centroids).
+Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vector3d& direction);
+
+/// Fraction of the points `a` that have a point of `b` within `radius` (both in one frame).
+double overlap_fraction(const std::vector<Eigen::Vector3d>& a,
+                        const std::vector<Eigen::Vector3d>& b, double radius);
+
+/// Fraction of the cloud's normals within 90 degrees of the normal at the nearest of `points`.
+double normal_agreement(const Surface& cloud, const std::vector<Eigen::Vector3d>& points,
+                        const std::vector<Eigen::Vector3d>& normals);
+
+/// The Stanford bunny range scans with their ground-truth poses (bun.conf), in .conf order.
+struct PosedScan {
+  std::string name;
+  Surface scan;                 ///< in its own scanner frame, as read
+  Eigen::Isometry3d to_world;  ///< into the frame of bun_zipper.ply
+};
+std::vector<PosedScan> bunny_scans(const std::string& data_dir);
+
 }  // namespace shapeprint::fixtures
 
 /// Inside a TEST: resolves `var` to the data file or skips (fails under CI) when data is missing.

@@ -25,7 +25,8 @@ struct ShapeSignatures {
   double area = 0.0;
   std::vector<SurfacePoint> samples;     ///< shingle centres p_i
   std::vector<Eigen::Vector3d> normals;  ///< n_i used for each spin image (after any flip)
-  std::vector<Signature> signatures;     ///< quantised spin images
+  std::vector<std::vector<double>> images;  ///< spin images (area fractions per bin)
+  std::vector<Signature> signatures;     ///< their codes (quantised or sign projections)
   std::vector<std::uint64_t> hashes;     ///< Rabin hashes of the signatures
 };
 

@@ -15,9 +15,9 @@ struct ParameterRequest {
   std::optional<double> delta;               ///< absolute sample spacing
   std::optional<double> rho;                 ///< absolute shingle radius
   double delta_fraction = 0.01;              ///< default delta = 1 % of the diagonal
-  double rho_fraction = 0.2;                 ///< default rho = 20 % of the diagonal
+  double rho_fraction = 0.25;                ///< default rho = 25 % of the diagonal
   std::optional<double> quadrature_spacing;  ///< default rho / 25 (~2000 points per shingle)
-  std::optional<double> normal_radius;       ///< default 1.5 delta
+  std::optional<double> normal_radius;       ///< default rho / 4
   FingerprintParams base;                    ///< all other fields are taken from here
 };
 

@@ -118,3 +118,26 @@ TEST(Cli, IncompatibleFingerprintsAreAnErrorNotANumber) {
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find("m 100 vs 200"), std::string::npos) << r.err;
 }
+
+TEST(Cli, SignProjectionCodesAreRecordedAndNotMixedWithQuantised) {
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/fourleg_398.off");
+  const fs::path lsh = scratch() / "lsh", plain = scratch() / "plain";
+  ASSERT_EQ(run("fingerprint " + a + " -q --m 100 --signature sign-projections --projection-bits 20"
+                " --alpha-bins 8 --beta-bins 8 -o " + lsh.string())
+                .status,
+            0);
+  ASSERT_EQ(run("fingerprint " + a + " -q --m 100 --alpha-bins 8 --beta-bins 8 -o " +
+                plain.string())
+                .status,
+            0);
+  CliRun info = run("info " + (lsh / "fourleg_398.fp").string() + " --json");
+  ASSERT_EQ(info.status, 0) << info.err;
+  const auto header = nlohmann::json::parse(info.out)["parameters"];
+  EXPECT_EQ(header["signature_code"], "sign-projections");
+  EXPECT_EQ(header["projection_bits"], 20);
+  CliRun r = run("compare " + (lsh / "fourleg_398.fp").string() + " " +
+                 (plain / "fourleg_398.fp").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("signature_code"), std::string::npos) << r.err;
+  EXPECT_EQ(run("fingerprint " + a + " --signature md5").status == 0, false);
+}

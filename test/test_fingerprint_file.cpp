@@ -80,12 +80,29 @@ TEST(FingerprintFile, RoundTripKeepsEverything) {
     EXPECT_EQ(back.entries[j].centre, fp.entries[j].centre);
   }
   EXPECT_DOUBLE_EQ(estimate_resemblance(back, fp).resemblance, 1.0);
-  // Header: magic, version 1, little-endian.
+  // Header: magic, version 2, little-endian.
   std::string bytes = read_bytes(p);
   EXPECT_EQ(bytes.substr(0, 7), "SHPPRNT");
-  EXPECT_EQ(bytes[8], 1);
+  EXPECT_EQ(bytes[8], 2);
   EXPECT_EQ(bytes[9], 0);
   EXPECT_EQ(bytes.size(), 8u + 4 + 84 + 4 + fp.name.size() + 24 + 4 + 64u * 44 + 8);
+}
+
+TEST(FingerprintFile, SignatureCodeRoundTripsAndMustAgree) {
+  auto p = scratch("lsh.fp");
+  Fingerprint fp = sample_fingerprint(32, 1);
+  fp.params.signature_code = SignatureCode::SignProjections;
+  fp.params.projection_bits = 20;
+  write_fingerprint(fp, p.string());
+  const Fingerprint back = read_fingerprint(p.string());
+  EXPECT_EQ(back.params.signature_code, SignatureCode::SignProjections);
+  EXPECT_EQ(back.params.projection_bits, 20);
+  try {
+    estimate_resemblance(back, sample_fingerprint(32, 1));
+    FAIL() << "compared a sign-projections fingerprint with a quantised one";
+  } catch (const IncompatibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("signature_code"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FingerprintFile, CorruptByteFailsChecksum) {
@@ -109,9 +126,9 @@ TEST(FingerprintFile, OtherVersionIsRefused) {
   auto p = scratch("version.fp");
   write_fingerprint(sample_fingerprint(32, 1), p.string());
   std::string bytes = read_bytes(p);
-  bytes[8] = 2;
+  bytes[8] = 1;
   write_bytes(p, bytes);
-  expect_read_error(p, "version 2");
+  expect_read_error(p, "version 1");
 }
 
 TEST(FingerprintFile, NotAFingerprint) {
@@ -134,7 +151,7 @@ TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
 
 TEST(FingerprintFile, JsonHasHeaderAndEntries) {
   auto j = to_json(sample_fingerprint(16, 1), true);
-  EXPECT_EQ(j["format_version"], 1);
+  EXPECT_EQ(j["format_version"], 2);
   EXPECT_EQ(j["parameters"]["m"], 16);
   EXPECT_EQ(j["entries"].size(), 16u);
   EXPECT_TRUE(j["entries"][0].contains("centre"));

@@ -185,3 +185,20 @@ TEST(ReadSurface, ExplicitViewpointAndXyzClouds) {
   EXPECT_EQ(cloud.vertices.size(), 900u);
   for (const auto& n : cloud.normals) ASSERT_LT(n.z(), -0.99);
 }
+
+TEST(ReadSurface, EveryBunnyScanGetsNormalsFacingLikeTheMesh) {
+  // Single-view scans are oriented along their dominant normal axis; propagation alone flipped
+  // about a third of bun090 (normals agreeing with the mesh: 0.69).
+  SHAPEPRINT_REQUIRE_DATA(mesh_path, "bunny/reconstruction/bun_zipper.ply");
+  const Surface mesh = read_surface(mesh_path);
+  std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
+  for (const auto& f : mesh.triangles) {
+    const Eigen::Vector3d n =
+        (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
+    for (int k = 0; k < 3; ++k) normals[f[k]] += n;
+  }
+  for (const auto& s : fixtures::bunny_scans(fixtures::data_dir())) {
+    const Surface posed = fixtures::transformed(s.scan, s.to_world);
+    EXPECT_GT(fixtures::normal_agreement(posed, mesh.vertices, normals), 0.98) << s.name;
+  }
+}

@@ -123,8 +123,8 @@ FingerprintParams read_params(ByteReader& r, const std::string& path) {
   p.m = static_cast<int>(r.u32());
   if (!(p.delta > 0) || !(p.rho > 0) || p.m <= 0 || p.m > 1'000'000 || p.rabin_bits < 8 ||
       p.rabin_bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
-      p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16 || p.projection_bits < 1 ||
-      p.projection_bits > 64)
+      p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16 || p.projection_bits > 64 ||
+      (p.signature_code == SignatureCode::SignProjections && p.projection_bits < 1))
     throw InputError(path, "fingerprint header holds invalid parameters");
   return p;
 }
@@ -241,7 +241,8 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
   check("bits_per_bin", a.spin.bits_per_bin, b.spin.bits_per_bin);
   check("bin_step", a.spin.bin_step, b.spin.bin_step);
   check("signature_code", to_string(a.signature_code), to_string(b.signature_code));
-  check("projection_bits", a.projection_bits, b.projection_bits);
+  if (a.signature_code == SignatureCode::SignProjections)
+    check("projection_bits", a.projection_bits, b.projection_bits);
   check("flip_normals", a.flip_normals, b.flip_normals);
   check("rabin_bits", a.rabin_bits, b.rabin_bits);
   check("rabin_polynomial", a.rabin_polynomial, b.rabin_polynomial);

@@ -8,7 +8,7 @@
 
 namespace shapeprint {
 
-constexpr std::uint32_t kFingerprintFormatVersion = 1;
+constexpr std::uint32_t kFingerprintFormatVersion = 2;
 
 /// Writes atomically (to a temporary file, then renamed). Throws InputError on I/O failure.
 void write_fingerprint(const Fingerprint& fingerprint, const std::string& path);

@@ -85,7 +85,8 @@ TEST(FingerprintFile, RoundTripKeepsEverything) {
   EXPECT_EQ(bytes.substr(0, 7), "SHPPRNT");
   EXPECT_EQ(bytes[8], 2);
   EXPECT_EQ(bytes[9], 0);
-  EXPECT_EQ(bytes.size(), 8u + 4 + 84 + 4 + fp.name.size() + 24 + 4 + 64u * 44 + 8);
+  // magic, version, scale count, name; per scale header, summary, count, entries; checksum.
+  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 84 + 24 + 4 + 64u * 44 + 8);
 }
 
 TEST(FingerprintFile, SignatureCodeRoundTripsAndMustAgree) {
@@ -103,6 +104,25 @@ TEST(FingerprintFile, SignatureCodeRoundTripsAndMustAgree) {
   } catch (const IncompatibleError& e) {
     EXPECT_NE(std::string(e.what()).find("signature_code"), std::string::npos) << e.what();
   }
+}
+
+TEST(FingerprintFile, MultiScaleFilesKeepEveryScaleAndCompareScaleByScale) {
+  auto p = scratch("multi.fp");
+  std::vector<Fingerprint> scales = {sample_fingerprint(32, 1), sample_fingerprint(32, 2)};
+  scales[1].params.rho *= 2;
+  write_fingerprint(scales, p.string());
+  const auto back = read_fingerprint_scales(p.string());
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].params.rho, scales[1].params.rho);
+  EXPECT_EQ(back[1].entries[5].hash, scales[1].entries[5].hash);
+  const MultiScaleEstimate self = estimate_resemblance(back, scales);
+  EXPECT_DOUBLE_EQ(self.combined, 1.0);
+  EXPECT_EQ(self.m, 64);
+  // A single-scale reader refuses it; a single-scale fingerprint does not compare with it.
+  expect_read_error(p, "multi-scale");
+  EXPECT_THROW(estimate_resemblance(back, {scales[0]}), IncompatibleError);
+  // The same scales in the other order are not comparable (rho differs scale by scale).
+  EXPECT_THROW(estimate_resemblance(back, {scales[1], scales[0]}), IncompatibleError);
 }
 
 TEST(FingerprintFile, CorruptByteFailsChecksum) {

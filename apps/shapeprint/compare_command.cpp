@@ -16,18 +16,29 @@ struct CompareCommand {
 };
 
 void run(const CompareCommand& c) {
-  const Fingerprint a = read_fingerprint(c.a);
-  const Fingerprint b = read_fingerprint(c.b);
-  const ResemblanceEstimate r = estimate_resemblance(a, b);
+  const std::vector<Fingerprint> a = read_fingerprint_scales(c.a);
+  const std::vector<Fingerprint> b = read_fingerprint_scales(c.b);
+  const MultiScaleEstimate r = estimate_resemblance(a, b);
   if (c.json) {
-    print_json({{"a", c.a},
-                {"b", c.b},
-                {"resemblance", r.resemblance},
-                {"matches", r.matches},
-                {"m", r.m}});
-  } else {
-    std::printf("%.4f\t(%d of %d min-hashes agree)\n", r.resemblance, r.matches, r.m);
+    nlohmann::json out = {
+        {"a", c.a}, {"b", c.b}, {"resemblance", r.combined}, {"matches", r.matches}, {"m", r.m}};
+    if (a.size() > 1) {
+      nlohmann::json scales = nlohmann::json::array();
+      for (std::size_t s = 0; s < a.size(); ++s)
+        scales.push_back({{"rho", a[s].params.rho},
+                          {"resemblance", r.scales[s].resemblance},
+                          {"matches", r.scales[s].matches},
+                          {"m", r.scales[s].m}});
+      out["scales"] = scales;
+    }
+    print_json(out);
+    return;
   }
+  std::printf("%.4f\t(%d of %d min-hashes agree)\n", r.combined, r.matches, r.m);
+  if (a.size() > 1)
+    for (std::size_t s = 0; s < a.size(); ++s)
+      std::printf("  rho %-10.6g %.4f\t(%d of %d)\n", a[s].params.rho, r.scales[s].resemblance,
+                  r.scales[s].matches, r.scales[s].m);
 }
 
 }  // namespace
@@ -37,7 +48,7 @@ void register_compare_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("compare", "estimate the resemblance of two fingerprints");
   sub->add_option("a", c->a, "first .fp file")->required();
   sub->add_option("b", c->b, "second .fp file")->required();
-  sub->add_flag("--json", c->json, "print {resemblance, matches, m} as JSON");
+  sub->add_flag("--json", c->json, "print {resemblance, matches, m[, scales]} as JSON");
   sub->callback([c] { run(*c); });
 }
 

@@ -19,21 +19,35 @@ struct ExactCommand {
 void run(const ExactCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   std::vector<Surface> surfaces = read_surfaces({c.a, c.b}, c.shape);
-  const FingerprintParams params = c.shape.resolve(surfaces);
-  const ShapeSignatures sa = compute_signatures(surfaces[0], params);
-  const ShapeSignatures sb = compute_signatures(surfaces[1], params);
-  const double r = exact_resemblance(sa.signatures, sb.signatures);
-  if (c.json) {
-    print_json({{"a", c.a},
-                {"b", c.b},
-                {"resemblance", r},
-                {"shingles_a", sa.signatures.size()},
-                {"shingles_b", sb.signatures.size()},
-                {"parameters", to_json(params)}});
-  } else {
-    std::printf("%.4f\t(exact, %zu and %zu shingles)\n", r, sa.signatures.size(),
-                sb.signatures.size());
+  const std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
+  // Per scale; several scales combine as their mean, like compare's multi-scale estimate.
+  nlohmann::json per_scale = nlohmann::json::array();
+  double sum = 0;
+  std::size_t shingles_a = 0, shingles_b = 0;
+  for (const FingerprintParams& params : scales) {
+    const ShapeSignatures sa = compute_signatures(surfaces[0], params);
+    const ShapeSignatures sb = compute_signatures(surfaces[1], params);
+    const double r = exact_resemblance(sa.signatures, sb.signatures);
+    sum += r;
+    shingles_a = sa.signatures.size(), shingles_b = sb.signatures.size();
+    per_scale.push_back({{"rho", params.rho}, {"resemblance", r}});
   }
+  const double r = sum / static_cast<double>(scales.size());
+  if (c.json) {
+    nlohmann::json out = {{"a", c.a},
+                          {"b", c.b},
+                          {"resemblance", r},
+                          {"shingles_a", shingles_a},
+                          {"shingles_b", shingles_b},
+                          {"parameters", to_json(scales[0])}};
+    if (scales.size() > 1) out["scales"] = per_scale;
+    print_json(out);
+    return;
+  }
+  std::printf("%.4f\t(exact, %zu and %zu shingles)\n", r, shingles_a, shingles_b);
+  if (scales.size() > 1)
+    for (const auto& s : per_scale)
+      std::printf("  rho %-10.6g %.4f\n", s["rho"].get<double>(), s["resemblance"].get<double>());
 }
 
 }  // namespace

@@ -21,23 +21,26 @@ void run(const FingerprintCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   if (!c.output_dir.empty()) std::filesystem::create_directories(c.output_dir);
   std::vector<Surface> surfaces = read_surfaces(c.inputs, c.shape);
-  const FingerprintParams params = c.shape.resolve(surfaces);
-  std::vector<Fingerprint> fingerprints = fingerprint_surfaces(surfaces, params, !c.shape.quiet);
+  const std::vector<std::vector<Fingerprint>> fingerprints =
+      fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet);
   nlohmann::json written = nlohmann::json::array();
   for (std::size_t i = 0; i < fingerprints.size(); ++i) {
     std::filesystem::path dir = c.output_dir.empty()
                                     ? std::filesystem::path(c.inputs[i]).parent_path()
                                     : std::filesystem::path(c.output_dir);
-    const std::string path = (dir / (fingerprints[i].name + ".fp")).string();
-    write_fingerprint(fingerprints[i], path);
-    nlohmann::json summary = to_json(fingerprints[i], false);
+    const std::vector<Fingerprint>& scales = fingerprints[i];
+    const std::string path = (dir / (scales[0].name + ".fp")).string();
+    write_fingerprint(scales, path);
+    nlohmann::json summary = to_json(scales, false);
     summary["input"] = c.inputs[i];
     summary["output"] = path;
     written.push_back(summary);
     if (!c.json && !c.shape.quiet)
-      std::fprintf(stderr, "%s -> %s (%llu shingles, %llu distinct)\n", c.inputs[i].c_str(),
-                   path.c_str(), static_cast<unsigned long long>(fingerprints[i].num_shingles),
-                   static_cast<unsigned long long>(fingerprints[i].num_distinct));
+      std::fprintf(stderr, "%s -> %s (%llu shingles, %llu distinct%s)\n", c.inputs[i].c_str(),
+                   path.c_str(), static_cast<unsigned long long>(scales[0].num_shingles),
+                   static_cast<unsigned long long>(scales[0].num_distinct),
+                   scales.size() > 1 ? (", " + std::to_string(scales.size()) + " scales").c_str()
+                                     : "");
   }
   if (c.json) print_json(written);
 }

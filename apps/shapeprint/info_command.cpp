@@ -15,16 +15,23 @@ struct InfoCommand {
   bool entries = false;
 };
 
+void print_scale(const Fingerprint& fp);
+
 void run(const InfoCommand& c) {
-  const Fingerprint fp = read_fingerprint(c.path);
+  const std::vector<Fingerprint> scales = read_fingerprint_scales(c.path);
   if (c.json) {
-    print_json(to_json(fp, c.entries));
+    print_json(to_json(scales, c.entries));
     return;
   }
+  std::printf("file            %s (format version %u, %zu scale%s)\n", c.path.c_str(),
+              kFingerprintFormatVersion, scales.size(), scales.size() > 1 ? "s" : "");
+  std::printf("shape           %s\n", scales[0].name.c_str());
+  for (const Fingerprint& fp : scales) print_scale(fp);
+}
+
+void print_scale(const Fingerprint& fp) {
   const FingerprintParams& p = fp.params;
-  std::printf("file            %s (format version %u)\n", c.path.c_str(),
-              kFingerprintFormatVersion);
-  std::printf("shape           %s\n", fp.name.c_str());
+  std::printf("-- scale rho = %.6g\n", p.rho);
   std::printf("area            %.6g\n", fp.area);
   std::printf("shingles        %llu (%llu distinct signatures)\n",
               static_cast<unsigned long long>(fp.num_shingles),
@@ -34,9 +41,13 @@ void run(const InfoCommand& c) {
               p.repulsion_iterations);
   std::printf("quadrature      spacing %.6g, normal radius %.6g\n", p.quadrature_spacing,
               p.normal_radius);
-  std::printf("spin image      %d x %d bins, %d bits per bin, step %.4g%s\n", p.spin.alpha_bins,
-              p.spin.beta_bins, p.spin.bits_per_bin, p.spin.bin_step,
-              p.flip_normals ? ", normals flipped" : "");
+  std::printf("spin image      %d x %d bins, %s, %s\n", p.spin.alpha_bins, p.spin.beta_bins,
+              p.signature_code == SignatureCode::SignProjections
+                  ? (std::to_string(p.projection_bits) + " sign-projection bits").c_str()
+                  : (std::to_string(p.spin.bits_per_bin) + " bits per bin, step " +
+                     std::to_string(p.spin.bin_step))
+                        .c_str(),
+              p.flip_normals ? "normals flipped (complement)" : "normals as read");
   std::printf("rabin           k = %d, polynomial x^%d + 0x%llx\n", p.rabin_bits, p.rabin_bits,
               static_cast<unsigned long long>(p.rabin_polynomial));
   std::printf("min-hash        m = %d, seed %llu\n", p.m, static_cast<unsigned long long>(p.seed));

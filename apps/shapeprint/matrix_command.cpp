@@ -21,13 +21,13 @@ struct MatrixCommand {
 };
 
 /// Reads .fp files as they are; fingerprints every other file with parameters shared by all.
-std::vector<Fingerprint> load_fingerprints(const MatrixCommand& c) {
-  std::vector<Fingerprint> out(c.files.size());
+std::vector<std::vector<Fingerprint>> load_fingerprints(const MatrixCommand& c) {
+  std::vector<std::vector<Fingerprint>> out(c.files.size());
   std::vector<std::string> shape_paths;
   std::vector<std::size_t> shape_slots;
   for (std::size_t i = 0; i < c.files.size(); ++i) {
     if (is_fingerprint_file(c.files[i])) {
-      out[i] = read_fingerprint(c.files[i]);
+      out[i] = read_fingerprint_scales(c.files[i]);
     } else {
       shape_paths.push_back(c.files[i]);
       shape_slots.push_back(i);
@@ -35,8 +35,7 @@ std::vector<Fingerprint> load_fingerprints(const MatrixCommand& c) {
   }
   if (!shape_paths.empty()) {
     std::vector<Surface> surfaces = read_surfaces(shape_paths, c.shape);
-    std::vector<Fingerprint> made =
-        fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet);
+    auto made = fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet);
     for (std::size_t k = 0; k < made.size(); ++k) out[shape_slots[k]] = std::move(made[k]);
   }
   return out;
@@ -51,14 +50,14 @@ std::string csv_field(const std::string& s) {
 
 void run(const MatrixCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
-  const std::vector<Fingerprint> fps = load_fingerprints(c);
+  const std::vector<std::vector<Fingerprint>> fps = load_fingerprints(c);
   const std::size_t n = fps.size();
   std::vector<std::string> names;
-  for (const auto& fp : fps) names.push_back(fp.name);
+  for (const auto& fp : fps) names.push_back(fp[0].name);
   std::vector<std::vector<double>> r(n, std::vector<double>(n, 1.0));
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
-      r[i][j] = r[j][i] = estimate_resemblance(fps[i], fps[j]).resemblance;
+      r[i][j] = r[j][i] = estimate_resemblance(fps[i], fps[j]).combined;
 
   if (!c.csv.empty()) {
     std::ofstream out(c.csv);
@@ -73,7 +72,10 @@ void run(const MatrixCommand& c) {
   }
   if (!c.png.empty())
     write_heatmap_png(c.png,
-                      "estimated resemblance (m = " + std::to_string(fps.front().params.m) + ")",
+                      "estimated resemblance (m = " + std::to_string(fps.front()[0].params.m) +
+                          (fps.front().size() > 1
+                               ? ", mean of " + std::to_string(fps.front().size()) + " scales)"
+                               : ")"),
                       names, r);
   if (c.json) {
     print_json({{"names", names}, {"resemblance", r}});

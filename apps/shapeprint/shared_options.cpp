@@ -23,8 +23,10 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--delta", o.request.delta,
                "sample spacing (length, file units); default 1% of the bounding-box diagonal")
       ->check(CLI::PositiveNumber);
-  c.add_option("--rho", o.request.rho,
-               "shingle radius (length, file units); default 25% of the bounding-box diagonal")
+  c.add_option("--rho", o.rhos,
+               "shingle radius (length, file units); default 25% of the bounding-box diagonal. "
+               "Several values make a multi-scale fingerprint (one scale per radius)")
+      ->expected(1, 16)
       ->check(CLI::PositiveNumber);
   c.add_option("--m", b.m, "fingerprint length (permutations)")
       ->capture_default_str()
@@ -75,14 +77,14 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_flag("-q,--quiet", o.quiet, "no progress or parameter report on stderr");
 }
 
-FingerprintParams ShapeOptions::resolve(const std::vector<Surface>& surfaces) const {
+std::vector<FingerprintParams> ShapeOptions::resolve(const std::vector<Surface>& surfaces) const {
   ParameterRequest r = request;
   r.base.sampler = sampler_from_string(sampler);
   r.base.signature_code = signature_code_from_string(signature_code);
   std::vector<const Surface*> pointers;
   for (const Surface& s : surfaces) pointers.push_back(&s);
   const double diagonal = reference_diagonal(pointers);
-  FingerprintParams p = resolve_parameters(r, diagonal);
+  std::vector<FingerprintParams> scales = resolve_scales(r, rhos, diagonal);
   double smallest = diagonal;
   for (const Surface& s : surfaces) smallest = std::min(smallest, bounding_box_diagonal(s));
   if (!quiet && smallest * 10 < diagonal)
@@ -90,10 +92,13 @@ FingerprintParams ShapeOptions::resolve(const std::vector<Surface>& surfaces) co
                  "warning: shape sizes differ by %.0fx; delta and rho are shared absolute lengths, "
                  "so check that the files use the same units\n",
                  diagonal / smallest);
-  if (!quiet)
-    std::fprintf(stderr, "parameters: delta %.6g, rho %.6g (reference diagonal %.6g), m %d\n",
-                 p.delta, p.rho, diagonal, p.m);
-  return p;
+  if (!quiet) {
+    std::string rho_list;
+    for (const auto& p : scales) rho_list += (rho_list.empty() ? "" : ", ") + std::to_string(p.rho);
+    std::fprintf(stderr, "parameters: delta %.6g, rho %s (reference diagonal %.6g), m %d\n",
+                 scales[0].delta, rho_list.c_str(), diagonal, scales[0].m);
+  }
+  return scales;
 }
 
 ReadOptions ShapeOptions::read_options() const {
@@ -122,21 +127,26 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
   return surfaces;
 }
 
-std::vector<Fingerprint> fingerprint_surfaces(const std::vector<Surface>& surfaces,
-                                              const FingerprintParams& params, bool show_progress) {
-  std::vector<Fingerprint> out(surfaces.size());
+std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
+    const std::vector<Surface>& surfaces, const std::vector<FingerprintParams>& scales,
+    bool show_progress) {
+  std::vector<std::vector<Fingerprint>> out(surfaces.size(),
+                                            std::vector<Fingerprint>(scales.size()));
   if (surfaces.size() == 1) {
     // One shape: progress over its shingles, shown only when there are many of them.
-    const std::size_t expected =
-        sample_count(surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), params.delta);
+    const std::size_t per_scale = sample_count(
+        surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), scales[0].delta);
+    const std::size_t expected = per_scale * scales.size();
     ProgressBar bar("shingles", expected, show_progress && expected > kLongShapeShingles);
-    out[0] = fingerprint_surface(surfaces[0], params, nullptr,
-                                 [&](std::size_t done, std::size_t) { bar.advance(done); });
+    for (std::size_t s = 0; s < scales.size(); ++s)
+      out[0][s] = fingerprint_surface(surfaces[0], scales[s], nullptr,
+                                      [&](std::size_t done, std::size_t) { bar.advance(done); });
     return out;
   }
   ProgressBar progress("fingerprinting", surfaces.size(), show_progress);
   tbb::parallel_for(std::size_t{0}, surfaces.size(), [&](std::size_t i) {
-    out[i] = fingerprint_surface(surfaces[i], params);
+    for (std::size_t s = 0; s < scales.size(); ++s)
+      out[i][s] = fingerprint_surface(surfaces[i], scales[s]);
     progress.advance();
   });
   progress.finish();

@@ -23,8 +23,10 @@ struct ShapeOptions {
   int jobs = 0;                   // 0 = all cores
   bool quiet = false;
 
-  /// The absolute parameters for `surfaces` (prints them on stderr unless quiet).
-  FingerprintParams resolve(const std::vector<Surface>& surfaces) const;
+  std::vector<double> rhos;  // --rho: one value, or several for a multi-scale fingerprint
+
+  /// The absolute parameters for `surfaces`, one set per scale (printed on stderr unless quiet).
+  std::vector<FingerprintParams> resolve(const std::vector<Surface>& surfaces) const;
   ReadOptions read_options() const;
 };
 
@@ -38,9 +40,11 @@ std::shared_ptr<void> limit_threads(int jobs);
 std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
                                    const ShapeOptions& options);
 
-/// Fingerprints `surfaces` in parallel with `params`, with a progress bar.
-std::vector<Fingerprint> fingerprint_surfaces(const std::vector<Surface>& surfaces,
-                                              const FingerprintParams& params, bool show_progress);
+/// Fingerprints `surfaces` in parallel at every scale of `scales`, with a progress bar: one
+/// vector of scales per surface.
+std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
+    const std::vector<Surface>& surfaces, const std::vector<FingerprintParams>& scales,
+    bool show_progress);
 
 bool is_fingerprint_file(const std::string& path);
 

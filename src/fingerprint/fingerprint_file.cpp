@@ -139,24 +139,30 @@ std::string read_whole_file(const std::string& path) {
 
 }  // namespace
 
-void write_fingerprint(const Fingerprint& fp, const std::string& path) {
+void write_fingerprint(const std::vector<Fingerprint>& scales, const std::string& path) {
+  if (scales.empty()) throw std::invalid_argument("a fingerprint file needs at least one scale");
   ByteWriter w;
   for (char c : kMagic) w.u8(static_cast<std::uint8_t>(c));
   w.u32(kFingerprintFormatVersion);
-  write_params(w, fp.params);
-  w.u32(static_cast<std::uint32_t>(fp.name.size()));
-  w.bytes(fp.name);
-  w.u64(fp.num_shingles);
-  w.u64(fp.num_distinct);
-  w.f64(fp.area);
-  w.u32(static_cast<std::uint32_t>(fp.entries.size()));
-  for (const MinHashEntry& e : fp.entries) {
-    w.u64(e.hash);
-    w.u32(e.occurrence);
-    w.u32(e.multiplicity);
-    w.u32(e.shingle);
-    for (int i = 0; i < 3; ++i) w.f32(e.centre[i]);
-    for (int i = 0; i < 3; ++i) w.f32(e.normal[i]);
+  w.u32(static_cast<std::uint32_t>(scales.size()));
+  w.u32(static_cast<std::uint32_t>(scales[0].name.size()));
+  w.bytes(scales[0].name);
+  for (const Fingerprint& fp : scales) {
+    if (fp.name != scales[0].name)
+      throw std::invalid_argument("the scales of one fingerprint file must be of one shape");
+    write_params(w, fp.params);
+    w.u64(fp.num_shingles);
+    w.u64(fp.num_distinct);
+    w.f64(fp.area);
+    w.u32(static_cast<std::uint32_t>(fp.entries.size()));
+    for (const MinHashEntry& e : fp.entries) {
+      w.u64(e.hash);
+      w.u32(e.occurrence);
+      w.u32(e.multiplicity);
+      w.u32(e.shingle);
+      for (int i = 0; i < 3; ++i) w.f32(e.centre[i]);
+      for (int i = 0; i < 3; ++i) w.f32(e.normal[i]);
+    }
   }
   w.u64(fnv1a64(w.buffer(), w.buffer().size()));
 
@@ -171,51 +177,67 @@ void write_fingerprint(const Fingerprint& fp, const std::string& path) {
   if (ec) throw InputError(path, "cannot write the fingerprint file: " + ec.message());
 }
 
-Fingerprint read_fingerprint(const std::string& path) {
+void write_fingerprint(const Fingerprint& fp, const std::string& path) {
+  write_fingerprint(std::vector<Fingerprint>{fp}, path);
+}
+
+std::vector<Fingerprint> read_fingerprint_scales(const std::string& path) {
   const std::string data = read_whole_file(path);
   if (data.size() < sizeof(kMagic) + 4 || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
     throw InputError(path, "not a shapeprint fingerprint (bad magic)");
-  ByteReader r(data, data.size(), path);
+  if (data.size() < sizeof(kMagic) + 4 + 8) throw InputError(path, "fingerprint file is truncated");
+  ByteReader r(data, data.size() - 8, path);
   r.bytes(sizeof(kMagic));
   const std::uint32_t version = r.u32();
   if (version != kFingerprintFormatVersion)
     throw InputError(path, "fingerprint format version " + std::to_string(version) +
                                " is not supported (this build reads version " +
                                std::to_string(kFingerprintFormatVersion) + ")");
-  if (data.size() < 8) throw InputError(path, "fingerprint file is truncated");
-  Fingerprint fp;
-  fp.params = read_params(r, path);
+  const std::uint32_t scale_count = r.u32();
+  if (scale_count == 0 || scale_count > 64)
+    throw InputError(path, "fingerprint file is corrupt (" + std::to_string(scale_count) +
+                               " scales)");
   const std::uint32_t name_length = r.u32();
   if (name_length > 4096) throw InputError(path, "fingerprint file is corrupt (name length)");
-  fp.name = r.bytes(name_length);
-  fp.num_shingles = r.u64();
-  fp.num_distinct = r.u64();
-  fp.area = r.f64();
-  const std::uint32_t count = r.u32();
-  if (count != static_cast<std::uint32_t>(fp.params.m))
-    throw InputError(path, "fingerprint file is corrupt (" + std::to_string(count) +
-                               " entries, header says m = " + std::to_string(fp.params.m) + ")");
-  const std::size_t body_end = r.position() + static_cast<std::size_t>(count) * kEntryBytes;
-  if (body_end + 8 > data.size()) throw InputError(path, "fingerprint file is truncated");
-  if (body_end + 8 < data.size()) throw InputError(path, "fingerprint file has trailing bytes");
-  ByteReader checksum_reader(data, data.size(), path);
-  checksum_reader.bytes(body_end);
-  if (checksum_reader.u64() != fnv1a64(data, body_end))
-    throw InputError(path, "fingerprint checksum mismatch (file is corrupt)");
-
-  const MinHashFamily family(fp.params.m, fp.params.seed);
-  fp.entries.resize(count);
-  for (std::uint32_t j = 0; j < count; ++j) {
-    MinHashEntry& e = fp.entries[j];
-    e.hash = r.u64();
-    e.occurrence = r.u32();
-    e.multiplicity = r.u32();
-    e.shingle = r.u32();
-    for (int i = 0; i < 3; ++i) e.centre[i] = r.f32();
-    for (int i = 0; i < 3; ++i) e.normal[i] = r.f32();
-    e.rank = family.rank(static_cast<int>(j), occurrence_key(e.hash, e.occurrence));
+  const std::string name = r.bytes(name_length);
+  std::vector<Fingerprint> scales(scale_count);
+  for (Fingerprint& fp : scales) {
+    fp.name = name;
+    fp.params = read_params(r, path);
+    fp.num_shingles = r.u64();
+    fp.num_distinct = r.u64();
+    fp.area = r.f64();
+    const std::uint32_t count = r.u32();
+    if (count != static_cast<std::uint32_t>(fp.params.m))
+      throw InputError(path, "fingerprint file is corrupt (" + std::to_string(count) +
+                                 " entries, header says m = " + std::to_string(fp.params.m) + ")");
+    const MinHashFamily family(fp.params.m, fp.params.seed);
+    fp.entries.resize(count);
+    for (std::uint32_t j = 0; j < count; ++j) {
+      MinHashEntry& e = fp.entries[j];
+      e.hash = r.u64();
+      e.occurrence = r.u32();
+      e.multiplicity = r.u32();
+      e.shingle = r.u32();
+      for (int i = 0; i < 3; ++i) e.centre[i] = r.f32();
+      for (int i = 0; i < 3; ++i) e.normal[i] = r.f32();
+      e.rank = family.rank(static_cast<int>(j), occurrence_key(e.hash, e.occurrence));
+    }
   }
-  return fp;
+  if (r.position() != data.size() - 8) throw InputError(path, "fingerprint file has trailing bytes");
+  ByteReader checksum(data, data.size(), path);
+  checksum.bytes(data.size() - 8);
+  if (checksum.u64() != fnv1a64(data, data.size() - 8))
+    throw InputError(path, "fingerprint checksum mismatch (file is corrupt)");
+  return scales;
+}
+
+Fingerprint read_fingerprint(const std::string& path) {
+  std::vector<Fingerprint> scales = read_fingerprint_scales(path);
+  if (scales.size() != 1)
+    throw InputError(path, "holds a multi-scale fingerprint (" + std::to_string(scales.size()) +
+                               " scales) where one scale is expected");
+  return std::move(scales[0]);
 }
 
 std::vector<std::string> parameter_differences(const FingerprintParams& a,
@@ -299,6 +321,15 @@ nlohmann::json to_json(const Fingerprint& fp, bool with_entries) {
     j["entries"] = entries;
   }
   return j;
+}
+
+nlohmann::json to_json(const std::vector<Fingerprint>& scales, bool with_entries) {
+  if (scales.size() == 1) return to_json(scales[0], with_entries);
+  nlohmann::json list = nlohmann::json::array();
+  for (const Fingerprint& fp : scales) list.push_back(to_json(fp, with_entries));
+  return {{"format_version", kFingerprintFormatVersion},
+          {"name", scales.empty() ? "" : scales[0].name},
+          {"scales", list}};
 }
 
 }  // namespace shapeprint

@@ -5,6 +5,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "shapeprint/util/error.h"
+
 namespace shapeprint {
 
 ResemblanceEstimate estimate_resemblance(const Fingerprint& a, const Fingerprint& b) {
@@ -20,6 +22,22 @@ ResemblanceEstimate estimate_resemblance(const Fingerprint& a, const Fingerprint
   }
   est.resemblance = est.m > 0 ? static_cast<double>(est.matches) / est.m : 0.0;
   return est;
+}
+
+MultiScaleEstimate estimate_resemblance(const std::vector<Fingerprint>& a,
+                                        const std::vector<Fingerprint>& b) {
+  if (a.size() != b.size() || a.empty())
+    throw IncompatibleError("fingerprints '" + (a.empty() ? "" : a[0].name) + "' and '" +
+                            (b.empty() ? "" : b[0].name) + "' have " + std::to_string(a.size()) +
+                            " and " + std::to_string(b.size()) + " scales");
+  MultiScaleEstimate out;
+  for (std::size_t s = 0; s < a.size(); ++s) {
+    out.scales.push_back(estimate_resemblance(a[s], b[s]));
+    out.matches += out.scales.back().matches;
+    out.m += out.scales.back().m;
+  }
+  out.combined = out.m > 0 ? static_cast<double>(out.matches) / out.m : 0.0;
+  return out;
 }
 
 double exact_resemblance(const std::vector<Signature>& a, const std::vector<Signature>& b) {

@@ -41,6 +41,19 @@ FingerprintParams resolve_parameters(const ParameterRequest& request, double ref
   return p;
 }
 
+std::vector<FingerprintParams> resolve_scales(const ParameterRequest& request,
+                                              const std::vector<double>& rhos,
+                                              double reference_diagonal) {
+  if (rhos.empty()) return {resolve_parameters(request, reference_diagonal)};
+  std::vector<FingerprintParams> scales;
+  for (double rho : rhos) {
+    ParameterRequest one = request;
+    one.rho = rho;
+    scales.push_back(resolve_parameters(one, reference_diagonal));
+  }
+  return scales;
+}
+
 double reference_diagonal(const std::vector<const Surface*>& surfaces) {
   double diagonal = 0.0;
   for (const Surface* s : surfaces) diagonal = std::max(diagonal, bounding_box_diagonal(*s));

@@ -10,14 +10,23 @@ namespace shapeprint {
 
 constexpr std::uint32_t kFingerprintFormatVersion = 2;
 
-/// Writes atomically (to a temporary file, then renamed). Throws InputError on I/O failure.
+/// Writes a multi-scale fingerprint: one fingerprint per shingle radius (paper, Section 5.1), all
+/// of one shape. Atomic (a temporary file, then renamed). Throws InputError on I/O failure and
+/// std::invalid_argument for no scales or scales of different shapes.
+void write_fingerprint(const std::vector<Fingerprint>& scales, const std::string& path);
 void write_fingerprint(const Fingerprint& fingerprint, const std::string& path);
 
-/// Throws InputError for a missing file, bad magic, another format version, truncation, a
-/// checksum mismatch or an invalid header.
+/// Every scale in the file, in the order written. Throws InputError for a missing file, bad
+/// magic, another format version, truncation, a checksum mismatch or an invalid header.
+std::vector<Fingerprint> read_fingerprint_scales(const std::string& path);
+
+/// A single-scale fingerprint; throws InputError when the file holds several scales.
 Fingerprint read_fingerprint(const std::string& path);
 
 /// Header, summary and (when `with_entries`) the m entries as JSON.
 nlohmann::json to_json(const Fingerprint& fingerprint, bool with_entries);
+
+/// One scale: as above. Several: format_version, name, and "scales", a list of the above.
+nlohmann::json to_json(const std::vector<Fingerprint>& scales, bool with_entries);
 
 }  // namespace shapeprint

@@ -21,7 +21,21 @@ struct ResemblanceEstimate {
 /// Section 4 applies directly. Throws IncompatibleError for differing headers.
 ResemblanceEstimate estimate_resemblance(const Fingerprint& a, const Fingerprint& b);
 
-/// A signature: the quantised spin image's bytes.
+/// A multi-scale estimate (paper, Section 5.1): one estimate per shingle radius, and their mean,
+/// which is the combined matches / (scales x m).
+struct MultiScaleEstimate {
+  std::vector<ResemblanceEstimate> scales;
+  double combined = 0.0;
+  int matches = 0;  ///< summed over scales
+  int m = 0;        ///< summed over scales
+};
+
+/// Compares scale by scale; both need the same number of scales, each pair comparable (else
+/// IncompatibleError).
+MultiScaleEstimate estimate_resemblance(const std::vector<Fingerprint>& a,
+                                        const std::vector<Fingerprint>& b);
+
+/// A signature: the code string of a spin image (quantised bins or sign projections).
 using Signature = std::vector<std::uint8_t>;
 
 /// Exact multiset resemblance sum_s min(m1, m2) / sum_s max(m1, m2); 0 when both are empty.

@@ -25,6 +25,12 @@ struct ParameterRequest {
 /// Throws std::invalid_argument for non-positive lengths or rho <= delta.
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal);
 
+/// A multi-scale parameter set: one per shingle radius in `rhos` (every other field shared), or
+/// just resolve_parameters(request, ...) when `rhos` is empty.
+std::vector<FingerprintParams> resolve_scales(const ParameterRequest& request,
+                                              const std::vector<double>& rhos,
+                                              double reference_diagonal);
+
 /// The diagonal relative defaults refer to: the largest bounding-box diagonal among `surfaces`, so
 /// partial scans of one object share the scale of its most complete view.
 double reference_diagonal(const std::vector<const Surface*>& surfaces);

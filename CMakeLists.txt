@@ -35,7 +35,9 @@ add_library(shapeprint
   src/fingerprint/fingerprint_file.cpp
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
+  src/applications/authenticate.cpp
   src/util/heatmap.cpp
+  src/util/line_plot.cpp
   src/util/statistics.cpp
 )
 target_include_directories(shapeprint PUBLIC include)
@@ -51,6 +53,7 @@ add_executable(shapeprint_cli
   apps/shapeprint/exact_command.cpp
   apps/shapeprint/matrix_command.cpp
   apps/shapeprint/info_command.cpp
+  apps/shapeprint/verify_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
 target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)

@@ -22,6 +22,7 @@
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "shapeprint/util/heatmap.h"
+#include "shapeprint/util/line_plot.h"
 #include "shapeprint/util/statistics.h"
 #include "test_support.h"
 
@@ -173,6 +174,164 @@ void scans_experiment(const std::string& data, const FingerprintParams& p, const
   }
 }
 
+Surface scaled(Surface s, double factor) {
+  for (auto& v : s.vertices) v *= factor;
+  return s;
+}
+
+// Figure 6: poses of articulated objects, all scaled to a unit diagonal, against rho.
+void articulation_experiment(const std::string& data, const FingerprintParams& base,
+                             const std::vector<double>& rho_fractions, const std::string& out) {
+  struct Object {
+    std::string name;
+    std::vector<std::string> files;
+  };
+  const std::vector<Object> objects = {
+      {"horse",
+       {"sumner_horse/horse_ref.obj", "sumner_horse/horse-01.obj", "sumner_horse/horse-02.obj",
+        "sumner_horse/horse-03.obj"}},
+      {"cat", {"tosca/cat0.off", "tosca/cat1.off"}},
+      {"wolf", {"tosca/wolf0.off", "tosca/wolf1.off", "tosca/wolf2.off"}}};
+  std::vector<std::pair<int, Surface>> poses;  // (object, pose scaled to unit diagonal)
+  for (int o = 0; o < static_cast<int>(objects.size()); ++o) {
+    double factor = 0;
+    for (const auto& f : objects[o].files) {
+      Surface s = read_surface(data + "/articulated/" + f);
+      if (factor == 0) factor = 1.0 / bounding_box_diagonal(s);
+      poses.emplace_back(o, scaled(std::move(s), factor));
+    }
+  }
+  std::printf("\n## Articulation (Figure 6)\n\nPoses of %zu objects (horse 4, cat 2, wolf 3), each "
+              "object scaled to a unit bounding-box diagonal; delta %.3g; rho as a fraction of "
+              "the diagonal. 'same' = the smallest resemblance between two poses of the object, "
+              "'other' = the largest between one of its poses and any other object's pose.\n\n",
+              objects.size(), base.delta);
+  std::printf("| rho | object | same (estimate) | same (exact) | other (estimate) | same / other |\n"
+              "|---|---|---|---|---|---|\n");
+  std::vector<PlotSeries> plot;
+  for (const auto& o : objects) {
+    plot.push_back({o.name + " poses, estimate", {}, {}, false});
+    plot.push_back({o.name + " poses, exact", {}, {}, true});
+  }
+  plot.push_back({"any other object (max)", {}, {}, false});
+  const std::size_t n = poses.size();
+  // Multi-scale: matches summed over all rho values (the mean of the per-scale estimates).
+  std::vector<std::vector<double>> combined(n, std::vector<double>(n, 0.0));
+  auto report = [&](const std::string& rho_label, const std::vector<std::vector<double>>& est,
+                    const std::vector<std::vector<double>>* exact, double x) {
+    double worst_ratio = 1e9, other_all = 0;
+    for (int o = 0; o < static_cast<int>(objects.size()); ++o) {
+      double same = 1, same_exact = 1, other = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+          if (i == j || poses[i].first != o) continue;
+          if (poses[j].first == o) {
+            same = std::min(same, est[i][j]);
+            if (exact) same_exact = std::min(same_exact, (*exact)[i][j]);
+          } else {
+            other = std::max(other, est[i][j]);
+          }
+        }
+      const double ratio = same / std::max(other, 1e-3);
+      worst_ratio = std::min(worst_ratio, ratio);
+      other_all = std::max(other_all, other);
+      std::printf("| %s | %s | %.3f | %s | %.3f | %.1f |\n", rho_label.c_str(),
+                  objects[o].name.c_str(), same,
+                  exact ? format("%.3f", same_exact).c_str() : "-", other, ratio);
+      if (exact) {
+        plot[2 * o].x.push_back(x), plot[2 * o].y.push_back(same);
+        plot[2 * o + 1].x.push_back(x), plot[2 * o + 1].y.push_back(same_exact);
+      }
+    }
+    if (exact) plot.back().x.push_back(x), plot.back().y.push_back(other_all);
+    return worst_ratio;
+  };
+  std::vector<double> ratios;
+  for (double fraction : rho_fractions) {
+    ParameterRequest r;
+    r.base = base;
+    r.delta = base.delta;
+    r.rho = fraction;
+    const FingerprintParams p = resolve_parameters(r, 1.0);
+    std::vector<Measured> m;
+    for (std::size_t i = 0; i < n; ++i) m.push_back(measure(std::to_string(i), poses[i].second, p));
+    std::vector<std::vector<double>> est(n, std::vector<double>(n, 1.0)), exact = est;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        est[i][j] = est[j][i] =
+            estimate_resemblance(m[i].fingerprint, m[j].fingerprint).resemblance;
+        exact[i][j] = exact[j][i] =
+            exact_resemblance(m[i].signatures.signatures, m[j].signatures.signatures);
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) combined[i][j] += est[i][j] / rho_fractions.size();
+    ratios.push_back(report(format("%.2f", fraction), est, &exact, fraction));
+  }
+  const double multi = report("all (multi-scale)", combined, nullptr, 0);
+  std::printf("\n");
+  std::string per_rho;
+  for (std::size_t k = 0; k < ratios.size(); ++k)
+    per_rho += format(" rho %.2f: %.1f;", rho_fractions[k], ratios[k]);
+  const double best = *std::max_element(ratios.begin(), ratios.end());
+  pass_line("poses resemble each other >= 3x more than any other object (best single rho)",
+            best >= 3, "worst object's ratio per rho:" + per_rho);
+  pass_line("the same with the multi-scale fingerprint over all rho", multi >= 3,
+            format("worst ratio %.1f", multi));
+  if (!out.empty())
+    write_line_plot_png(out + "/articulation.png", "resemblance of poses against rho",
+                        "rho / bounding-box diagonal", "resemblance", plot);
+}
+
+// A mesh against modified copies of itself, and the floor of unrelated objects.
+void robustness_experiment(const std::string& data, const FingerprintParams& base_request) {
+  const Surface mesh = read_surface(data + "/bunny/reconstruction/bun_zipper.ply");
+  const double diagonal = bounding_box_diagonal(mesh);
+  ParameterRequest r;
+  r.base = base_request;
+  const FingerprintParams p = resolve_parameters(r, diagonal);
+  const Measured original = measure("bunny", mesh, p);
+  std::printf("\n## Robustness\n\n`bun_zipper.ply` against modified copies; default delta "
+              "%.4g and rho %.4g (1 %% and 25 %% of the diagonal %.4g); m %d.\n\n"
+              "| condition | estimate | exact |\n|---|---|---|\n",
+              p.delta, p.rho, diagonal, p.m);
+  auto row = [&](const std::string& name, const Surface& s) {
+    const Measured m = measure(name, s, p);
+    const double e = estimate_resemblance(original.fingerprint, m.fingerprint).resemblance;
+    std::printf("| %s | %.3f | %.3f |\n", name.c_str(), e,
+                exact_resemblance(original.signatures.signatures, m.signatures.signatures));
+    std::fflush(stdout);
+    return e;
+  };
+  row("rigid motion + reordering",
+      fixtures::shuffled(fixtures::transformed(mesh, fixtures::random_rigid_motion(3, 0.3)), 4));
+  std::map<double, double> noise;
+  for (double level : {0.001, 0.005, 0.01})
+    noise[level] = row(format("Gaussian noise %.1f %% of the diagonal", 100 * level),
+                       fixtures::with_noise(mesh, level * diagonal, 9));
+  row("decimated to 50 % of the triangles", fixtures::decimated(mesh, 0.5));
+  row("decimated to 25 % of the triangles", fixtures::decimated(mesh, 0.25));
+  row("bun_zipper_res2 (Stanford's own decimation, 16k triangles)",
+      read_surface(data + "/bunny/reconstruction/bun_zipper_res2.ply"));
+  row("cropped to 75 % of the area", fixtures::cropped(mesh, 0.75, Eigen::Vector3d(0, 1, 0)));
+  row("cropped to 50 % of the area", fixtures::cropped(mesh, 0.5, Eigen::Vector3d(0, 1, 0)));
+  std::vector<double> floor;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(data + "/retrieval/shrec07_watertight")) {
+    if (entry.path().extension() != ".off") continue;
+    Surface s = read_surface(entry.path().string());
+    s = scaled(std::move(s), diagonal / bounding_box_diagonal(s));
+    floor.push_back(
+        estimate_resemblance(original.fingerprint, fingerprint_surface(s, p)).resemblance);
+  }
+  std::sort(floor.begin(), floor.end());
+  std::printf("| floor: the 40 SHREC'07 models at the bunny's size (median / max) | %.3f / %.3f "
+              "| - |\n\n",
+              floor[floor.size() / 2], floor.back());
+  pass_line("0.5 % noise stays clearly above the unrelated floor (>= 2x its maximum)",
+            noise[0.005] >= 2 * floor.back(),
+            format("0.5 %% noise %.3f vs floor max %.3f", noise[0.005], floor.back()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -193,6 +352,8 @@ int main(int argc, char** argv) {
   app.add_option("--bits-per-bin", base.spin.bits_per_bin);
   app.add_option("--bin-step", base.spin.bin_step);
   app.add_option("--overlap-radius", overlap_radius, "fraction of the diagonal");
+  std::vector<double> rho_fractions = {0.05, 0.1, 0.15, 0.2, 0.25};
+  app.add_option("--rho-fractions", rho_fractions, "articulation: rho values (of the diagonal)");
   CLI11_PARSE(app, argc, argv);
   base.signature_code = signature_code_from_string(code);
 
@@ -210,4 +371,10 @@ int main(int argc, char** argv) {
     if (normal_radius > 0) r.normal_radius = normal_radius;
     scans_experiment(data, resolve_parameters(r, 1.0), out, overlap_radius);
   }
+  FingerprintParams relative = base;
+  relative.delta = 0.01;  // of the unit diagonal
+  if (experiments.find("articulation") != std::string::npos)
+    articulation_experiment(data, relative, rho_fractions, out);
+  if (experiments.find("robustness") != std::string::npos)
+    robustness_experiment(data, base);
 }

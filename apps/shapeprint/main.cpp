@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   shapeprint::cli::register_exact_command(app);
   shapeprint::cli::register_matrix_command(app);
   shapeprint::cli::register_info_command(app);
+  shapeprint::cli::register_verify_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -46,16 +46,16 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--normal-radius", o.request.normal_radius,
                "radius of the smoothed sample normal; default rho/4")
       ->check(CLI::PositiveNumber);
-  c.add_option("--alpha-bins", b.spin.alpha_bins, "spin-image bins over alpha")
+  CLI::Option* alpha = c.add_option("--alpha-bins", b.spin.alpha_bins, "spin-image bins over alpha")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  c.add_option("--beta-bins", b.spin.beta_bins, "spin-image bins over beta")
+  CLI::Option* beta = c.add_option("--beta-bins", b.spin.beta_bins, "spin-image bins over beta")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  c.add_option("--bits-per-bin", b.spin.bits_per_bin, "quantised bits per spin-image bin")
+  CLI::Option* bits = c.add_option("--bits-per-bin", b.spin.bits_per_bin, "quantised bits per spin-image bin")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
-  c.add_option("--bin-step", b.spin.bin_step, "quantisation step in units of the mean bin mass")
+  CLI::Option* step = c.add_option("--bin-step", b.spin.bin_step, "quantisation step in units of the mean bin mass")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c.add_option("--signature", o.signature_code,
@@ -68,6 +68,13 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--rabin-bits", b.rabin_bits, "k, bits of each Rabin hash")
       ->capture_default_str()
       ->check(CLI::Range(8, 64));
+  c.add_flag("--fragile", o.fragile,
+             "authentication preset: 8 x 12 bins, 3 bits per bin, step 0.5, default rho 5% of the "
+             "diagonal (see verify)")
+      ->excludes(alpha)
+      ->excludes(beta)
+      ->excludes(bits)
+      ->excludes(step);
   c.add_flag("--flip-normals", b.flip_normals,
              "flip normals before spin images (complement fingerprint)");
   c.add_option("--viewpoint", o.viewpoint,
@@ -81,6 +88,7 @@ std::vector<FingerprintParams> ShapeOptions::resolve(const std::vector<Surface>&
   ParameterRequest r = request;
   r.base.sampler = sampler_from_string(sampler);
   r.base.signature_code = signature_code_from_string(signature_code);
+  if (fragile) make_fragile(r);
   std::vector<const Surface*> pointers;
   for (const Surface& s : surfaces) pointers.push_back(&s);
   const double diagonal = reference_diagonal(pointers);

@@ -24,6 +24,7 @@ struct ShapeOptions {
   bool quiet = false;
 
   std::vector<double> rhos;  // --rho: one value, or several for a multi-scale fingerprint
+  bool fragile = false;      // --fragile: the authentication preset
 
   /// The absolute parameters for `surfaces`, one set per scale (printed on stderr unless quiet).
   std::vector<FingerprintParams> resolve(const std::vector<Surface>& surfaces) const;

@@ -21,6 +21,14 @@ double round_significant(double x) {
 
 }  // namespace
 
+void make_fragile(ParameterRequest& request) {
+  request.base.spin.alpha_bins = 8;
+  request.base.spin.beta_bins = 12;
+  request.base.spin.bits_per_bin = 3;
+  request.base.spin.bin_step = 0.5;
+  request.rho_fraction = 0.05;
+}
+
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal) {
   FingerprintParams p = request.base;
   p.delta = request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));

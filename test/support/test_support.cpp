@@ -139,6 +139,39 @@ Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vecto
   return out;
 }
 
+Surface displaced_region(const Surface& mesh, int centre, double area_fraction, double amplitude,
+                         std::vector<bool>* moved) {
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<double> vertex_area(nv, 0.0);
+  std::vector<Eigen::Vector3d> normal(nv, Eigen::Vector3d::Zero());
+  double total = 0;
+  for (const auto& f : mesh.triangles) {
+    const Eigen::Vector3d n = (mesh.vertices[f[1]] - mesh.vertices[f[0]])
+                                  .cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
+    for (int k = 0; k < 3; ++k) vertex_area[f[k]] += n.norm() / 6, normal[f[k]] += n;
+    total += n.norm() / 2;
+  }
+  std::vector<int> order(nv);
+  std::iota(order.begin(), order.end(), 0);
+  const Eigen::Vector3d c = mesh.vertices[centre];
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return (mesh.vertices[a] - c).squaredNorm() < (mesh.vertices[b] - c).squaredNorm();
+  });
+  double covered = 0;
+  std::size_t count = 0;
+  while (count < nv && covered < area_fraction * total) covered += vertex_area[order[count++]];
+  const double radius = (mesh.vertices[order[count - 1]] - c).norm();
+  Surface out = mesh;
+  if (moved) moved->assign(nv, false);
+  for (std::size_t k = 0; k < count; ++k) {
+    const int v = order[k];
+    const double t = (mesh.vertices[v] - c).norm() / radius;
+    out.vertices[v] += amplitude * 0.5 * (1 + std::cos(M_PI * t)) * normal[v].normalized();
+    if (moved) (*moved)[v] = true;
+  }
+  return out;
+}
+
 double overlap_fraction(const std::vector<Eigen::Vector3d>& a,
                         const std::vector<Eigen::Vector3d>& b, double radius) {
   if (a.empty()) return 0.0;

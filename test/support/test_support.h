@@ -38,6 +38,12 @@ Surface with_noise(const Surface& surface, double sigma, std::uint64_t seed);
 /// `area_fraction` of the area (whole triangles, chosen by their centroids).
 Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vector3d& direction);
 
+/// A local edit: the vertices nearest to vertex `centre` that carry about `area_fraction` of the
+/// area, pushed along their normals by a smooth bump of height `amplitude` (zero at the rim).
+/// `moved` (if given) flags the displaced vertices.
+Surface displaced_region(const Surface& mesh, int centre, double area_fraction, double amplitude,
+                         std::vector<bool>* moved = nullptr);
+
 /// Fraction of the points `a` that have a point of `b` within `radius` (both in one frame).
 double overlap_fraction(const std::vector<Eigen::Vector3d>& a,
                         const std::vector<Eigen::Vector3d>& b, double radius);

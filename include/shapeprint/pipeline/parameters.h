@@ -21,6 +21,11 @@ struct ParameterRequest {
   FingerprintParams base;                    ///< all other fields are taken from here
 };
 
+/// The fragile preset for mesh authentication (paper, Section 5): finer spin images (8 x 12 bins,
+/// 3 bits per bin, step 0.5) and a default rho of 5 % of the diagonal, so that noise changes
+/// most signatures while an edit changes only the shingles that touch it.
+void make_fragile(ParameterRequest& request);
+
 /// Resolves `request` against `reference_diagonal` (use reference_diagonal() for several shapes).
 /// Throws std::invalid_argument for non-positive lengths or rho <= delta.
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal);

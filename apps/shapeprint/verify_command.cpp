@@ -1,0 +1,77 @@
+// shapeprint verify ORIGINAL.fp SUSPECT: mesh authentication against a (fragile) fingerprint.
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "shapeprint/applications/authenticate.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shared_options.h"
+
+namespace shapeprint::cli {
+namespace {
+
+struct VerifyCommand {
+  std::string original, suspect, regions;
+  bool json = false;
+  int jobs = 0;
+};
+
+void run(const VerifyCommand& c) {
+  auto threads = limit_threads(c.jobs);
+  const Fingerprint original = read_fingerprint(c.original);
+  const Surface suspect = read_surface(c.suspect);
+  const Authentication a = authenticate(original, suspect);
+  std::size_t counts[3] = {0, 0, 0};
+  for (RegionStatus s : a.vertex_status) ++counts[static_cast<int>(s)];
+  const double n = static_cast<double>(a.vertex_status.size());
+  if (!c.regions.empty()) {
+    // Green: unchanged; red: changed; grey: not covered by any winning shingle.
+    std::vector<Eigen::Vector3d> colours;
+    for (RegionStatus s : a.vertex_status)
+      colours.push_back(s == RegionStatus::Unchanged ? Eigen::Vector3d(0.1, 0.75, 0.2)
+                        : s == RegionStatus::Changed ? Eigen::Vector3d(0.85, 0.1, 0.1)
+                                                     : Eigen::Vector3d(0.6, 0.6, 0.6));
+    write_surface(suspect, c.regions, colours);
+  }
+  const double unchanged = counts[1] / n, changed = counts[2] / n, unknown = counts[0] / n;
+  if (c.json) {
+    nlohmann::json out = {{"original", c.original},
+                          {"suspect", c.suspect},
+                          {"resemblance", a.resemblance.resemblance},
+                          {"matches", a.resemblance.matches},
+                          {"m", a.resemblance.m},
+                          {"unchanged_vertices", unchanged},
+                          {"changed_vertices", changed},
+                          {"unknown_vertices", unknown}};
+    if (!c.regions.empty()) out["regions"] = c.regions;
+    print_json(out);
+    return;
+  }
+  std::printf("%.4f\t(%d of %d min-hashes agree)\n", a.resemblance.resemblance,
+              a.resemblance.matches, a.resemblance.m);
+  std::printf("vertices: %.1f %% unchanged, %.1f %% changed, %.1f %% not covered\n",
+              100 * unchanged, 100 * changed, 100 * unknown);
+  if (!c.regions.empty()) std::printf("regions written to %s\n", c.regions.c_str());
+}
+
+}  // namespace
+
+void register_verify_command(CLI::App& app) {
+  auto c = std::make_shared<VerifyCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "verify",
+      "authenticate a mesh against a fingerprint of the original (make it with fingerprint "
+      "--fragile): resemblance, and which regions are unchanged");
+  sub->add_option("original", c->original, ".fp file of the original mesh")->required();
+  sub->add_option("suspect", c->suspect, "the mesh to check")->required();
+  sub->add_option("-o,--regions", c->regions,
+                  "write the suspect with per-vertex colours: green unchanged, red changed, grey "
+                  "not covered (PLY)");
+  sub->add_flag("--json", c->json,
+                "print {resemblance, matches, m, unchanged_vertices, changed_vertices, "
+                "unknown_vertices} as JSON");
+  sub->add_option("-j,--jobs", c->jobs, "worker threads (0 = all cores)")->capture_default_str();
+  sub->callback([c] { run(*c); });
+}
+
+}  // namespace shapeprint::cli

@@ -1,0 +1,105 @@
+#include "shapeprint/util/line_plot.h"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+
+void write_line_plot_png(const std::string& path, const std::string& title,
+                         const std::string& x_label, const std::string& y_label,
+                         const std::vector<PlotSeries>& series) {
+  static const std::array<std::array<double, 3>, 7> palette = {{{0.12, 0.47, 0.71},
+                                                                {0.84, 0.15, 0.16},
+                                                                {0.17, 0.63, 0.17},
+                                                                {0.58, 0.40, 0.74},
+                                                                {1.00, 0.50, 0.05},
+                                                                {0.55, 0.34, 0.29},
+                                                                {0.50, 0.50, 0.50}}};
+  double x_max = 0, y_max = 0;
+  for (const auto& s : series)
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      x_max = std::max(x_max, s.x[i]), y_max = std::max(y_max, s.y[i]);
+  x_max = x_max > 0 ? x_max * 1.05 : 1.0;
+  y_max = std::max(0.1, std::ceil(y_max * 10 + 0.5) / 10);
+  const double left = 70, right = 230, top = 40, bottom = 55, w = 480, h = 320;
+  const int width = static_cast<int>(left + w + right), height = static_cast<int>(top + h + bottom);
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  auto px = [&](double x) { return left + x / x_max * w; };
+  auto py = [&](double y) { return top + h - y / y_max * h; };
+  auto text = [&](double x, double y, const std::string& s, double size) {
+    cairo_set_font_size(cr, size);
+    cairo_move_to(cr, x, y);
+    cairo_show_text(cr, s.c_str());
+  };
+
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  text(left, 24, title, 15);
+  // Axes, ticks and grid.
+  cairo_set_line_width(cr, 1);
+  char label[32];
+  for (int k = 0; k <= 5; ++k) {
+    const double y = y_max * k / 5, x = x_max * k / 5;
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, left, py(y));
+    cairo_line_to(cr, left + w, py(y));
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    std::snprintf(label, sizeof label, "%.2f", y);
+    text(left - 40, py(y) + 4, label, 11);
+    std::snprintf(label, sizeof label, "%.3g", x);
+    text(px(x) - 10, top + h + 16, label, 11);
+  }
+  cairo_rectangle(cr, left, top, w, h);
+  cairo_stroke(cr);
+  text(left + w / 2 - 30, top + h + 40, x_label, 12);
+  cairo_save(cr);
+  cairo_move_to(cr, 18, top + h / 2 + 40);
+  cairo_rotate(cr, -M_PI / 2);
+  cairo_set_font_size(cr, 12);
+  cairo_show_text(cr, y_label.c_str());
+  cairo_restore(cr);
+
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const auto& s = series[k];
+    const auto& c = palette[k % palette.size()];
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    cairo_set_line_width(cr, 2);
+    const double dash[] = {6, 4};
+    cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (i == 0)
+        cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
+      else
+        cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
+    }
+    cairo_stroke(cr);
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      cairo_arc(cr, px(s.x[i]), py(s.y[i]), 3, 0, 2 * M_PI);
+      cairo_fill(cr);
+    }
+    const double ly = top + 14 + 20 * static_cast<double>(k);
+    cairo_move_to(cr, left + w + 15, ly - 4);
+    cairo_line_to(cr, left + w + 45, ly - 4);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, dash, 0, 0);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text(left + w + 52, ly, s.label, 11);
+  }
+  cairo_destroy(cr);
+  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw InputError(path, std::string("cannot write the PNG: ") + cairo_status_to_string(status));
+}
+
+}  // namespace shapeprint

@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <numeric>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -42,6 +42,15 @@ Measured measure(const std::string& name, const Surface& surface, const Fingerpr
   m.signatures = compute_signatures(surface, p);
   m.fingerprint = make_fingerprint(m.signatures, p, name);
   return m;
+}
+
+std::vector<Signature> rare_only(const std::vector<Signature>& s, std::size_t max_count) {
+  std::map<Signature, std::size_t> count;
+  for (const auto& x : s) ++count[x];
+  std::vector<Signature> out;
+  for (const auto& x : s)
+    if (count[x] <= max_count) out.push_back(x);
+  return out;
 }
 
 double set_resemblance(const std::vector<Signature>& a, const std::vector<Signature>& b) {
@@ -107,12 +116,13 @@ void scans_experiment(const std::string& data, const FingerprintParams& p, const
   Matrix estimate(n, std::vector<double>(n, 1.0)), exact = estimate, overlap = estimate;
   std::vector<double> est_pairs, exact_pairs, overlap_pairs, positives, negatives;
   std::string non_overlapping;
+  std::map<std::size_t, std::pair<std::vector<double>, std::vector<double>>> rare;
   std::vector<double> set_positives, set_negatives, set_pairs;
   double worst_error = 0;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double e = estimate_resemblance(measured[i].fingerprint, measured[j].fingerprint)
-                           .resemblance;
+      const double e =
+          estimate_resemblance(measured[i].fingerprint, measured[j].fingerprint).resemblance;
       const double x =
           exact_resemblance(measured[i].signatures.signatures, measured[j].signatures.signatures);
       const double o = std::min(fixtures::overlap_fraction(world[i], world[j], radius),
@@ -127,17 +137,26 @@ void scans_experiment(const std::string& data, const FingerprintParams& p, const
       if (o >= 0.3) positives.push_back(e);
       if (o < 0.05) negatives.push_back(e);
       if (o < 0.05) non_overlapping += " " + names[i] + "/" + names[j] + format("(%.3f)", e);
-      const double sr = set_resemblance(measured[i].signatures.signatures,
-                                        measured[j].signatures.signatures);
+      const double sr =
+          set_resemblance(measured[i].signatures.signatures, measured[j].signatures.signatures);
       set_pairs.push_back(sr);
+      for (std::size_t t : {1, 2, 4}) {
+        const double rr = exact_resemblance(rare_only(measured[i].signatures.signatures, t),
+                                            rare_only(measured[j].signatures.signatures, t));
+        if (o >= 0.3) rare[t].first.push_back(rr);
+        if (o < 0.05) rare[t].second.push_back(rr);
+      }
       if (o >= 0.3) set_positives.push_back(sr);
       if (o < 0.05) set_negatives.push_back(sr);
     }
-  std::printf("\n## Partial scans (Figure 5)\n\n%zu shapes (the 10 scans and the full mesh), "
-              "delta %.4g, rho %.4g, m %d; overlap radius %.4g (%.2f %% of the diagonal %.4g)\n",
-              n, p.delta, p.rho, p.m, radius, 100 * overlap_radius_fraction, diagonal);
-  std::printf("\nFraction of each scan's normals within 90 degrees of the mesh's (orientation "
-              "check):%s\n", orientation.c_str());
+  std::printf(
+      "\n## Partial scans (Figure 5)\n\n%zu shapes (the 10 scans and the full mesh), "
+      "delta %.4g, rho %.4g, m %d; overlap radius %.4g (%.2f %% of the diagonal %.4g)\n",
+      n, p.delta, p.rho, p.m, radius, 100 * overlap_radius_fraction, diagonal);
+  std::printf(
+      "\nFraction of each scan's normals within 90 degrees of the mesh's (orientation "
+      "check):%s\n",
+      orientation.c_str());
   print_matrix("Estimated resemblance", names, estimate);
   print_matrix("Exact resemblance", names, exact);
   print_matrix("True overlap", names, overlap);
@@ -152,8 +171,13 @@ void scans_experiment(const std::string& data, const FingerprintParams& p, const
               spearman_correlation(est_pairs, overlap_pairs),
               spearman_correlation(exact_pairs, overlap_pairs));
   std::printf("- non-overlapping pairs (estimate):%s\n", non_overlapping.c_str());
+  for (auto& [t, pn] : rare)
+    std::printf(
+        "- exact resemblance of signatures occurring <= %zu times in their shape: AUC %.3f\n", t,
+        roc_auc(pn.first, pn.second));
   std::printf("- distinct-code (set) resemblance: AUC %.3f, Spearman %.3f\n",
-              roc_auc(set_positives, set_negatives), spearman_correlation(set_pairs, overlap_pairs));
+              roc_auc(set_positives, set_negatives),
+              spearman_correlation(set_pairs, overlap_pairs));
   int partners_ok = 0;
   std::string partners;
   for (std::size_t i = 0; i + 1 < n; ++i) {
@@ -201,19 +225,22 @@ void articulation_experiment(const std::string& data, const FingerprintParams& b
       poses.emplace_back(o, scaled(std::move(s), factor));
     }
   }
-  std::printf("\n## Articulation (Figure 6)\n\nPoses of %zu objects (horse 4, cat 2, wolf 3), each "
-              "object scaled to a unit bounding-box diagonal; delta %.3g; rho as a fraction of "
-              "the diagonal. 'same' = the smallest resemblance between two poses of the object, "
-              "'other' = the largest between one of its poses and any other object's pose.\n\n",
-              objects.size(), base.delta);
-  std::printf("| rho | object | same (estimate) | same (exact) | other (estimate) | same / other |\n"
-              "|---|---|---|---|---|---|\n");
+  std::printf(
+      "\n## Articulation (Figure 6)\n\nPoses of %zu objects (horse 4, cat 2, wolf 3), each "
+      "object scaled to a unit bounding-box diagonal; delta %.3g; rho as a fraction of "
+      "the diagonal. 'same' = the smallest resemblance between two poses of the object, "
+      "'other' = the largest between one of its poses and any other object's pose.\n\n",
+      objects.size(), base.delta);
+  std::printf(
+      "| rho | object | same (estimate) | same (exact) | other (estimate) | same / other |\n"
+      "|---|---|---|---|---|---|\n");
   std::vector<PlotSeries> plot;
   for (const auto& o : objects) {
-    plot.push_back({o.name + " poses, estimate", {}, {}, false});
-    plot.push_back({o.name + " poses, exact", {}, {}, true});
+    const int colour = static_cast<int>(plot.size() / 2);
+    plot.push_back({o.name + " poses, estimate", {}, {}, false, colour});
+    plot.push_back({o.name + " poses, exact", {}, {}, true, colour});
   }
-  plot.push_back({"any other object (max)", {}, {}, false});
+  plot.push_back({"any other object (max)", {}, {}, false, 6});
   const std::size_t n = poses.size();
   // Multi-scale: matches summed over all rho values (the mean of the per-scale estimates).
   std::vector<std::vector<double>> combined(n, std::vector<double>(n, 0.0));
@@ -236,8 +263,8 @@ void articulation_experiment(const std::string& data, const FingerprintParams& b
       worst_ratio = std::min(worst_ratio, ratio);
       other_all = std::max(other_all, other);
       std::printf("| %s | %s | %.3f | %s | %.3f | %.1f |\n", rho_label.c_str(),
-                  objects[o].name.c_str(), same,
-                  exact ? format("%.3f", same_exact).c_str() : "-", other, ratio);
+                  objects[o].name.c_str(), same, exact ? format("%.3f", same_exact).c_str() : "-",
+                  other, ratio);
       if (exact) {
         plot[2 * o].x.push_back(x), plot[2 * o].y.push_back(same);
         plot[2 * o + 1].x.push_back(x), plot[2 * o + 1].y.push_back(same_exact);
@@ -290,10 +317,11 @@ void robustness_experiment(const std::string& data, const FingerprintParams& bas
   r.base = base_request;
   const FingerprintParams p = resolve_parameters(r, diagonal);
   const Measured original = measure("bunny", mesh, p);
-  std::printf("\n## Robustness\n\n`bun_zipper.ply` against modified copies; default delta "
-              "%.4g and rho %.4g (1 %% and 25 %% of the diagonal %.4g); m %d.\n\n"
-              "| condition | estimate | exact |\n|---|---|---|\n",
-              p.delta, p.rho, diagonal, p.m);
+  std::printf(
+      "\n## Robustness\n\n`bun_zipper.ply` against modified copies; default delta "
+      "%.4g and rho %.4g (1 %% and 25 %% of the diagonal %.4g); m %d.\n\n"
+      "| condition | estimate | exact |\n|---|---|---|\n",
+      p.delta, p.rho, diagonal, p.m);
   auto row = [&](const std::string& name, const Surface& s) {
     const Measured m = measure(name, s, p);
     const double e = estimate_resemblance(original.fingerprint, m.fingerprint).resemblance;
@@ -324,9 +352,10 @@ void robustness_experiment(const std::string& data, const FingerprintParams& bas
         estimate_resemblance(original.fingerprint, fingerprint_surface(s, p)).resemblance);
   }
   std::sort(floor.begin(), floor.end());
-  std::printf("| floor: the 40 SHREC'07 models at the bunny's size (median / max) | %.3f / %.3f "
-              "| - |\n\n",
-              floor[floor.size() / 2], floor.back());
+  std::printf(
+      "| floor: the 40 SHREC'07 models at the bunny's size (median / max) | %.3f / %.3f "
+      "| - |\n\n",
+      floor[floor.size() / 2], floor.back());
   pass_line("0.5 % noise stays clearly above the unrelated floor (>= 2x its maximum)",
             noise[0.005] >= 2 * floor.back(),
             format("0.5 %% noise %.3f vs floor max %.3f", noise[0.005], floor.back()));
@@ -375,6 +404,5 @@ int main(int argc, char** argv) {
   relative.delta = 0.01;  // of the unit diagonal
   if (experiments.find("articulation") != std::string::npos)
     articulation_experiment(data, relative, rho_fractions, out);
-  if (experiments.find("robustness") != std::string::npos)
-    robustness_experiment(data, base);
+  if (experiments.find("robustness") != std::string::npos) robustness_experiment(data, base);
 }

@@ -79,7 +79,8 @@ int main(int argc, char** argv) {
         std::size_t best = 0;
         for (std::size_t j = 1; j < pb.size(); ++j)
           if ((pb[j] - pa[i]).squaredNorm() < (pb[best] - pa[i]).squaredNorm()) best = j;
-        if ((pb[best] - pa[i]).norm() < 0.5 * delta) corr.push_back({&A.images[i], &B.images[best]});
+        if ((pb[best] - pa[i]).norm() < 0.5 * delta)
+          corr.push_back({&A.images[i], &B.images[best]});
         const std::size_t j = rng() % pb.size();
         if ((pb[j] - pa[i]).norm() > rho) rand.push_back({&A.images[i], &B.images[j]});
       }

@@ -122,14 +122,16 @@ TEST(Cli, IncompatibleFingerprintsAreAnErrorNotANumber) {
 TEST(Cli, SignProjectionCodesAreRecordedAndNotMixedWithQuantised) {
   SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/fourleg_398.off");
   const fs::path lsh = scratch() / "lsh", plain = scratch() / "plain";
-  ASSERT_EQ(run("fingerprint " + a + " -q --m 100 --signature sign-projections --projection-bits 20"
-                " --alpha-bins 8 --beta-bins 8 -o " + lsh.string())
+  ASSERT_EQ(run("fingerprint " + a +
+                " -q --m 100 --signature sign-projections --projection-bits 20"
+                " --alpha-bins 8 --beta-bins 8 -o " +
+                lsh.string())
                 .status,
             0);
-  ASSERT_EQ(run("fingerprint " + a + " -q --m 100 --alpha-bins 8 --beta-bins 8 -o " +
-                plain.string())
-                .status,
-            0);
+  ASSERT_EQ(
+      run("fingerprint " + a + " -q --m 100 --alpha-bins 8 --beta-bins 8 -o " + plain.string())
+          .status,
+      0);
   CliRun info = run("info " + (lsh / "fourleg_398.fp").string() + " --json");
   ASSERT_EQ(info.status, 0) << info.err;
   const auto header = nlohmann::json::parse(info.out)["parameters"];

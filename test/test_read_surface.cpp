@@ -193,8 +193,8 @@ TEST(ReadSurface, EveryBunnyScanGetsNormalsFacingLikeTheMesh) {
   const Surface mesh = read_surface(mesh_path);
   std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
   for (const auto& f : mesh.triangles) {
-    const Eigen::Vector3d n =
-        (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
+    const Eigen::Vector3d n = (mesh.vertices[f[1]] - mesh.vertices[f[0]])
+                                  .cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
     for (int k = 0; k < 3; ++k) normals[f[k]] += n;
   }
   for (const auto& s : fixtures::bunny_scans(fixtures::data_dir())) {

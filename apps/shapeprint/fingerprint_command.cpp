@@ -36,11 +36,11 @@ void run(const FingerprintCommand& c) {
     summary["output"] = path;
     written.push_back(summary);
     if (!c.json && !c.shape.quiet)
-      std::fprintf(stderr, "%s -> %s (%llu shingles, %llu distinct%s)\n", c.inputs[i].c_str(),
-                   path.c_str(), static_cast<unsigned long long>(scales[0].num_shingles),
-                   static_cast<unsigned long long>(scales[0].num_distinct),
-                   scales.size() > 1 ? (", " + std::to_string(scales.size()) + " scales").c_str()
-                                     : "");
+      std::fprintf(
+          stderr, "%s -> %s (%llu shingles, %llu distinct%s)\n", c.inputs[i].c_str(), path.c_str(),
+          static_cast<unsigned long long>(scales[0].num_shingles),
+          static_cast<unsigned long long>(scales[0].num_distinct),
+          scales.size() > 1 ? (", " + std::to_string(scales.size()) + " scales").c_str() : "");
   }
   if (c.json) print_json(written);
 }

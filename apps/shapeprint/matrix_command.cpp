@@ -71,12 +71,12 @@ void run(const MatrixCommand& c) {
     if (!out) throw InputError(c.csv, "cannot write the CSV file");
   }
   if (!c.png.empty())
-    write_heatmap_png(c.png,
-                      "estimated resemblance (m = " + std::to_string(fps.front()[0].params.m) +
-                          (fps.front().size() > 1
-                               ? ", mean of " + std::to_string(fps.front().size()) + " scales)"
-                               : ")"),
-                      names, r);
+    write_heatmap_png(
+        c.png,
+        "estimated resemblance (m = " + std::to_string(fps.front()[0].params.m) +
+            (fps.front().size() > 1 ? ", mean of " + std::to_string(fps.front().size()) + " scales)"
+                                    : ")"),
+        names, r);
   if (c.json) {
     print_json({{"names", names}, {"resemblance", r}});
     return;

@@ -47,17 +47,19 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
                "radius of the smoothed sample normal; default rho/4")
       ->check(CLI::PositiveNumber);
   CLI::Option* alpha = c.add_option("--alpha-bins", b.spin.alpha_bins, "spin-image bins over alpha")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 64));
+                           ->capture_default_str()
+                           ->check(CLI::Range(1, 64));
   CLI::Option* beta = c.add_option("--beta-bins", b.spin.beta_bins, "spin-image bins over beta")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 64));
-  CLI::Option* bits = c.add_option("--bits-per-bin", b.spin.bits_per_bin, "quantised bits per spin-image bin")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 16));
-  CLI::Option* step = c.add_option("--bin-step", b.spin.bin_step, "quantisation step in units of the mean bin mass")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+                          ->capture_default_str()
+                          ->check(CLI::Range(1, 64));
+  CLI::Option* bits =
+      c.add_option("--bits-per-bin", b.spin.bits_per_bin, "quantised bits per spin-image bin")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 16));
+  CLI::Option* step =
+      c.add_option("--bin-step", b.spin.bin_step, "quantisation step in units of the mean bin mass")
+          ->capture_default_str()
+          ->check(CLI::PositiveNumber);
   c.add_option("--signature", o.signature_code,
                "signature code: quantised (bins quantised, exact) or sign-projections (LSH)")
       ->capture_default_str()
@@ -142,8 +144,8 @@ std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
                                             std::vector<Fingerprint>(scales.size()));
   if (surfaces.size() == 1) {
     // One shape: progress over its shingles, shown only when there are many of them.
-    const std::size_t per_scale = sample_count(
-        surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), scales[0].delta);
+    const std::size_t per_scale =
+        sample_count(surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), scales[0].delta);
     const std::size_t expected = per_scale * scales.size();
     ProgressBar bar("shingles", expected, show_progress && expected > kLongShapeShingles);
     for (std::size_t s = 0; s < scales.size(); ++s)

@@ -195,8 +195,8 @@ std::vector<Fingerprint> read_fingerprint_scales(const std::string& path) {
                                std::to_string(kFingerprintFormatVersion) + ")");
   const std::uint32_t scale_count = r.u32();
   if (scale_count == 0 || scale_count > 64)
-    throw InputError(path, "fingerprint file is corrupt (" + std::to_string(scale_count) +
-                               " scales)");
+    throw InputError(path,
+                     "fingerprint file is corrupt (" + std::to_string(scale_count) + " scales)");
   const std::uint32_t name_length = r.u32();
   if (name_length > 4096) throw InputError(path, "fingerprint file is corrupt (name length)");
   const std::string name = r.bytes(name_length);
@@ -224,7 +224,8 @@ std::vector<Fingerprint> read_fingerprint_scales(const std::string& path) {
       e.rank = family.rank(static_cast<int>(j), occurrence_key(e.hash, e.occurrence));
     }
   }
-  if (r.position() != data.size() - 8) throw InputError(path, "fingerprint file has trailing bytes");
+  if (r.position() != data.size() - 8)
+    throw InputError(path, "fingerprint file has trailing bytes");
   ByteReader checksum(data, data.size(), path);
   checksum.bytes(data.size() - 8);
   if (checksum.u64() != fnv1a64(data, data.size() - 8))

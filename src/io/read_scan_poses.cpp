@@ -20,8 +20,8 @@ std::vector<ScanPose> read_scan_poses(const std::string& path) {
     ScanPose pose;
     double t[3], q[4];
     if (!(fields >> pose.file >> t[0] >> t[1] >> t[2] >> q[0] >> q[1] >> q[2] >> q[3]))
-      throw InputError(path, "line " + std::to_string(number) +
-                                 ": expected 'bmesh FILE tx ty tz qx qy qz qw'");
+      throw InputError(
+          path, "line " + std::to_string(number) + ": expected 'bmesh FILE tx ty tz qx qy qz qw'");
     Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
     if (!std::isfinite(rotation.norm()) || rotation.norm() < 1e-9)
       throw InputError(path, "line " + std::to_string(number) + ": invalid quaternion");

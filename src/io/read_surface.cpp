@@ -1,7 +1,5 @@
 #include "shapeprint/io/read_surface.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/geometry/TriangleMesh.h>
@@ -9,6 +7,7 @@
 #include <open3d/io/TriangleMeshIO.h>
 #include <open3d/utility/Logging.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -110,7 +109,8 @@ void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
     mean += normal;
     scatter += normal * normal.transpose();
   }
-  Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(2);
+  Eigen::Vector3d axis =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(2);
   if (axis.dot(mean) < 0) axis = -axis;
   double along = 0;
   for (const auto& normal : cloud.normals_) along += std::abs(normal.dot(axis));

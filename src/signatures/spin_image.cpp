@@ -15,7 +15,8 @@ void add_to_image(std::vector<double>& image, double a, double beta, double w,
   const int na = options.alpha_bins, nb = options.beta_bins;
   const double fa = std::clamp(a * na - 0.5, 0.0, na - 1.0);
   const double fb = std::clamp((beta + 1.0) * 0.5 * nb - 0.5, 0.0, nb - 1.0);
-  const int a0 = std::min(static_cast<int>(fa), na - 1), b0 = std::min(static_cast<int>(fb), nb - 1);
+  const int a0 = std::min(static_cast<int>(fa), na - 1),
+            b0 = std::min(static_cast<int>(fb), nb - 1);
   const int a1 = std::min(a0 + 1, na - 1), b1 = std::min(b0 + 1, nb - 1);
   const double ta = fa - a0, tb = fb - b0;
   image[static_cast<std::size_t>(a0) * nb + b0] += w * (1 - ta) * (1 - tb);

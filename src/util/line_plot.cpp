@@ -25,7 +25,14 @@ void write_line_plot_png(const std::string& path, const std::string& title,
   for (const auto& s : series)
     for (std::size_t i = 0; i < s.x.size(); ++i)
       x_max = std::max(x_max, s.x[i]), y_max = std::max(y_max, s.y[i]);
-  x_max = x_max > 0 ? x_max * 1.05 : 1.0;
+  // Ticks at a round step (1, 2 or 5 times a power of ten), the axis ending on one.
+  const double raw = (x_max > 0 ? x_max : 1.0) / 5;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  const double x_step = raw <= power ? power : raw <= 2 * power ? 2 * power
+                                            : raw <= 5 * power ? 5 * power
+                                                               : 10 * power;
+  const int x_ticks = static_cast<int>(std::ceil((x_max > 0 ? x_max : 1.0) / x_step - 1e-9));
+  x_max = x_step * x_ticks;
   y_max = std::max(0.1, std::ceil(y_max * 10 + 0.5) / 10);
   const double left = 70, right = 230, top = 40, bottom = 55, w = 480, h = 320;
   const int width = static_cast<int>(left + w + right), height = static_cast<int>(top + h + bottom);
@@ -48,7 +55,7 @@ void write_line_plot_png(const std::string& path, const std::string& title,
   cairo_set_line_width(cr, 1);
   char label[32];
   for (int k = 0; k <= 5; ++k) {
-    const double y = y_max * k / 5, x = x_max * k / 5;
+    const double y = y_max * k / 5;
     cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
     cairo_move_to(cr, left, py(y));
     cairo_line_to(cr, left + w, py(y));
@@ -56,8 +63,10 @@ void write_line_plot_png(const std::string& path, const std::string& title,
     cairo_set_source_rgb(cr, 0, 0, 0);
     std::snprintf(label, sizeof label, "%.2f", y);
     text(left - 40, py(y) + 4, label, 11);
-    std::snprintf(label, sizeof label, "%.3g", x);
-    text(px(x) - 10, top + h + 16, label, 11);
+  }
+  for (int k = 0; k <= x_ticks; ++k) {
+    std::snprintf(label, sizeof label, "%.3g", x_step * k);
+    text(px(x_step * k) - 10, top + h + 16, label, 11);
   }
   cairo_rectangle(cr, left, top, w, h);
   cairo_stroke(cr);
@@ -71,7 +80,7 @@ void write_line_plot_png(const std::string& path, const std::string& title,
 
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
-    const auto& c = palette[k % palette.size()];
+    const auto& c = palette[(s.colour >= 0 ? s.colour : k) % palette.size()];
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
     cairo_set_line_width(cr, 2);
     const double dash[] = {6, 4};

@@ -2,8 +2,8 @@
 
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/TriangleMesh.h>
-#include <tbb/parallel_reduce.h>
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -195,7 +195,8 @@ double overlap_fraction(const std::vector<Eigen::Vector3d>& a,
 double normal_agreement(const Surface& cloud, const std::vector<Eigen::Vector3d>& points,
                         const std::vector<Eigen::Vector3d>& normals) {
   Eigen::MatrixXd matrix(3, static_cast<Eigen::Index>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) matrix.col(static_cast<Eigen::Index>(i)) = points[i];
+  for (std::size_t i = 0; i < points.size(); ++i)
+    matrix.col(static_cast<Eigen::Index>(i)) = points[i];
   const open3d::geometry::KDTreeFlann tree(matrix);
   std::size_t agree = 0;
   std::vector<int> index;

@@ -55,7 +55,7 @@ double normal_agreement(const Surface& cloud, const std::vector<Eigen::Vector3d>
 /// The Stanford bunny range scans with their ground-truth poses (bun.conf), in .conf order.
 struct PosedScan {
   std::string name;
-  Surface scan;                 ///< in its own scanner frame, as read
+  Surface scan;                ///< in its own scanner frame, as read
   Eigen::Isometry3d to_world;  ///< into the frame of bun_zipper.ply
 };
 std::vector<PosedScan> bunny_scans(const std::string& data_dir);

@@ -18,8 +18,8 @@ enum class RegionStatus : std::uint8_t {
 };
 
 struct Authentication {
-  ResemblanceEstimate resemblance;         ///< original vs suspect, with the original's header
-  Fingerprint suspect;                     ///< the suspect's fingerprint
+  ResemblanceEstimate resemblance;          ///< original vs suspect, with the original's header
+  Fingerprint suspect;                      ///< the suspect's fingerprint
   std::vector<RegionStatus> vertex_status;  ///< one per suspect vertex
 };
 

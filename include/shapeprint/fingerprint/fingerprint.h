@@ -27,7 +27,7 @@ struct FingerprintParams {
   double normal_radius = 0.0;       ///< radius of the smoothed normal at each sample
   SpinImageOptions spin;
   SignatureCode signature_code = SignatureCode::Quantised;  ///< how a spin image becomes bits
-  int projection_bits = 12;  ///< bits per signature for SignatureCode::SignProjections
+  int projection_bits = 12;   ///< bits per signature for SignatureCode::SignProjections
   bool flip_normals = false;  ///< complement fingerprint: normals flipped before spin images
   int rabin_bits = 64;        ///< k
   std::uint64_t rabin_polynomial = 0;  ///< x^k + this; 0 = the first irreducible of degree k

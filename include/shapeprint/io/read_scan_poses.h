@@ -9,8 +9,8 @@
 namespace shapeprint {
 
 struct ScanPose {
-  std::string file;              ///< as written in the .conf (relative to its folder)
-  Eigen::Isometry3d to_world;    ///< p_world = to_world * p_scan
+  std::string file;            ///< as written in the .conf (relative to its folder)
+  Eigen::Isometry3d to_world;  ///< p_world = to_world * p_scan
 };
 
 /// The poses in file order. Stanford's convention: p_world = R(q)^T p + t, R(q) the rotation of

@@ -23,11 +23,11 @@ struct StageTimes {
 
 struct ShapeSignatures {
   double area = 0.0;
-  std::vector<SurfacePoint> samples;     ///< shingle centres p_i
-  std::vector<Eigen::Vector3d> normals;  ///< n_i used for each spin image (after any flip)
+  std::vector<SurfacePoint> samples;        ///< shingle centres p_i
+  std::vector<Eigen::Vector3d> normals;     ///< n_i used for each spin image (after any flip)
   std::vector<std::vector<double>> images;  ///< spin images (area fractions per bin)
-  std::vector<Signature> signatures;     ///< their codes (quantised or sign projections)
-  std::vector<std::uint64_t> hashes;     ///< Rabin hashes of the signatures
+  std::vector<Signature> signatures;        ///< their codes (quantised or sign projections)
+  std::vector<std::uint64_t> hashes;        ///< Rabin hashes of the signatures
 };
 
 /// Called from worker threads as shingles are finished: (shingles just done, total shingles).

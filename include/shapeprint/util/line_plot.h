@@ -10,6 +10,7 @@ struct PlotSeries {
   std::string label;
   std::vector<double> x, y;  ///< equal sizes
   bool dashed = false;
+  int colour = -1;  ///< palette index; -1 = the series' position
 };
 
 /// Writes the series on axes from 0 past the largest x and y (y rounded up to a tenth), with a

@@ -128,3 +128,24 @@ TEST(ResemblanceReal, EstimateAgreesWithExactWithinChernoffBound) {
     EXPECT_NEAR(est, exact, chernoff_allowance(exact, p.m, eta)) << first << " vs " << second;
   }
 }
+
+TEST(ResemblanceReal, ComplementFingerprintMatchesTheOtherSideOfASurface) {
+  // The mating face of a fragment is the same surface with the normals reversed. Its complement
+  // fingerprint (normals flipped before the spin images) must resemble the original's ordinary
+  // one, and its ordinary fingerprint must not.
+  SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper_res2.ply");
+  const Surface bunny = read_surface(path);
+  Surface mating = bunny;
+  for (auto& t : mating.triangles) std::swap(t[1], t[2]);
+  FingerprintParams p = defaults_for({&bunny});
+  const Fingerprint original = fingerprint_surface(bunny, p);
+  const double plain = estimate_resemblance(original, fingerprint_surface(mating, p)).resemblance;
+  FingerprintParams flipped = p;
+  flipped.flip_normals = true;
+  const Fingerprint complement = fingerprint_surface(mating, flipped);
+  const double matched = estimate_resemblance(original, complement).resemblance;
+  RecordProperty("mating_plain", std::to_string(plain));
+  RecordProperty("mating_complement", std::to_string(matched));
+  EXPECT_GT(matched, 0.3);
+  EXPECT_GT(matched, 4 * plain);
+}

@@ -266,7 +266,8 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
   check("signature_code", to_string(a.signature_code), to_string(b.signature_code));
   if (a.signature_code == SignatureCode::SignProjections)
     check("projection_bits", a.projection_bits, b.projection_bits);
-  check("flip_normals", a.flip_normals, b.flip_normals);
+  // flip_normals is recorded but not compared: a complement fingerprint against an ordinary one
+  // is how complementary fragments are found (paper, Section 5).
   check("rabin_bits", a.rabin_bits, b.rabin_bits);
   check("rabin_polynomial", a.rabin_polynomial, b.rabin_polynomial);
   check("m", a.m, b.m);

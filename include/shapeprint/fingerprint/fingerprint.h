@@ -36,7 +36,8 @@ struct FingerprintParams {
   bool operator==(const FingerprintParams&) const = default;
 };
 
-/// Names and values of the fields where `a` and `b` differ, e.g. "rho 0.01 vs 0.02".
+/// Names and values of the fields where `a` and `b` differ, e.g. "rho 0.01 vs 0.02". Every
+/// field counts except flip_normals (complement and ordinary fingerprints are meant to meet).
 std::vector<std::string> parameter_differences(const FingerprintParams& a,
                                                const FingerprintParams& b);
 

@@ -41,11 +41,9 @@ TEST(Authenticate, OnePercentNoiseDestroysFragileResemblance) {
   EXPECT_LT(a.resemblance.resemblance, 0.05);
 }
 
-TEST(Authenticate, EditedRegionIsNotReportedUnchanged) {
-  // A bump over 10 % of the area. Its vertices must mostly be flagged changed or uncovered.
-  // (The other half of localisation, untouched vertices reported unchanged, is not reached: the
-  // sampling is seeded from distances to the area centroid, which the edit moves, so every
-  // sample and signature changes — see docs/accuracy.md.)
+TEST(Authenticate, LocalEditIsLocalised) {
+  // A bump over 10 % of the area: most of its vertices must be flagged changed (or uncovered),
+  // most of the others reported unchanged. This needs sampling seeded by local geometry only.
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper_res2.ply");
   const Surface mesh = read_surface(path);
   const double diagonal = bounding_box_diagonal(mesh);
@@ -67,5 +65,6 @@ TEST(Authenticate, EditedRegionIsNotReportedUnchanged) {
   RecordProperty("untouched_vertices_unchanged",
                  std::to_string(static_cast<double>(kept_unchanged) / kept_count));
   EXPECT_GT(static_cast<double>(moved_flagged) / moved_count, 0.5);
-  EXPECT_LT(a.resemblance.resemblance, 0.9);
+  EXPECT_GT(static_cast<double>(kept_unchanged) / kept_count, 0.5);
+  EXPECT_LT(a.resemblance.resemblance, 0.95);
 }

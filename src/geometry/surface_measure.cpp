@@ -34,22 +34,66 @@ Eigen::MatrixXd as_matrix(const std::vector<Eigen::Vector3d>& points) {
   return m;
 }
 
-/// Keys and phases from each node's distance r to the area centroid, which neither rigid motion
-/// nor reordering changes: key = hash of floor(r / q), phase = frac(r / q). The quantum q is
-/// coarse (the quadrature spacing), so float rounding of a re-saved file (~1e-7) almost never
-/// moves a node to another shell and shifts its phase by only ~1e-5.
+/// Keys and phases from each node's distances r1 <= r2 to its two nearest *anchors*: key = hash
+/// of floor(r1 / q) and floor(r2 / q), phase = frac(r1 / q), with q the (coarse) key quantum.
+/// Anchors are the nodes where the bulge s = |x - local centroid within R| is largest within R (R =
+/// 4 q), a property of the surface near them alone, so neither rigid motion nor reordering changes
+/// the keys, float rounding of a re-saved file (~1e-7) shifts phases by only ~1e-5, and an edit
+/// changes keys only near it. A surface without anchors (a plane, a sphere) falls back to its
+/// area centroid as the only anchor.
 void assign_keys(const std::vector<Eigen::Vector3d>& positions, SurfaceMeasure& measure) {
   const int nodes = static_cast<int>(positions.size());
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (int i = 0; i < nodes; ++i) centroid += measure.node_areas[i] * positions[i];
   measure.centroid = centroid / measure.area;
+
+  const double radius = 4 * measure.key_quantum;
+  const Eigen::MatrixXd matrix = as_matrix(positions);
+  const open3d::geometry::KDTreeFlann tree(matrix);
+  std::vector<double> bulge(nodes);
+  tbb::parallel_for(0, nodes, [&](int i) {
+    std::vector<int> index;
+    std::vector<double> d2;
+    tree.SearchRadius(positions[i], radius, index, d2);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double weight = 0;
+    for (int j : index)
+      sum += measure.node_areas[j] * positions[j], weight += measure.node_areas[j];
+    bulge[i] = weight > 0 ? (positions[i] - sum / weight).norm() : 0.0;
+  });
+  std::vector<char> is_anchor(nodes, 0);
+  tbb::parallel_for(0, nodes, [&](int i) {
+    std::vector<int> index;
+    std::vector<double> d2;
+    tree.SearchRadius(positions[i], radius, index, d2);
+    // A margin, so that two nodes tied up to float rounding are both not anchors, whatever the
+    // order of the file: a strict comparison would pick one by rounding.
+    const double margin = 1e-9 * radius;
+    bool top = bulge[i] > margin;
+    for (int j : index)
+      if (j != i && bulge[j] > bulge[i] - margin) top = false;
+    is_anchor[i] = top;
+  });
+  std::vector<Eigen::Vector3d> anchors;
+  for (int i = 0; i < nodes; ++i)
+    if (is_anchor[i]) anchors.push_back(positions[i]);
+  if (anchors.empty()) anchors.push_back(measure.centroid);
+  const Eigen::MatrixXd anchor_matrix = as_matrix(anchors);
+  const open3d::geometry::KDTreeFlann anchor_tree(anchor_matrix);
+
   measure.node_keys.resize(nodes);
   measure.node_phases.resize(nodes);
   tbb::parallel_for(0, nodes, [&](int i) {
-    const double r = (positions[i] - measure.centroid).norm() / measure.key_quantum;
-    const double shell = std::floor(r);
-    measure.node_phases[i] = r - shell;
-    measure.node_keys[i] = mix64(static_cast<std::uint64_t>(shell));
+    // The distances to the two nearest anchors: the second tells apart the nodes at one distance
+    // from the first, so few nodes share a key (and with it their generator).
+    std::vector<int> index(2);
+    std::vector<double> d2(2);
+    const int found = anchor_tree.SearchKNN(positions[i], 2, index, d2);
+    const double r1 = std::sqrt(d2[0]) / measure.key_quantum;
+    const double r2 = found > 1 ? std::sqrt(d2[1]) / measure.key_quantum : 0.0;
+    measure.node_phases[i] = r1 - std::floor(r1);
+    measure.node_keys[i] =
+        hash_combine(mix64(static_cast<std::uint64_t>(r1)), static_cast<std::uint64_t>(r2));
   });
 }
 

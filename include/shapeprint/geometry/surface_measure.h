@@ -33,8 +33,10 @@ struct SurfaceMeasure {
   std::vector<int> node;                 ///< graph node of each point
 
   /// Rigid- and order-invariant description of each node, used to seed its random draws:
-  /// `node_keys` hashes the node's distance to the area centroid, quantised to `key_quantum`;
-  /// `node_phases` in [0, 1) is the continuous remainder, which tells apart the nodes of a shell.
+  /// `node_keys` hashes the node's distances to its two nearest anchors (nodes where the surface
+  /// bulges most within 4 key quanta), quantised to `key_quantum`; `node_phases` in [0, 1) is the
+  /// continuous remainder, which tells apart the nodes of a shell. Both depend only on the
+  /// surface near the node, so an edit leaves the draws elsewhere unchanged.
   std::vector<std::uint64_t> node_keys;
   std::vector<double> node_phases;
   std::vector<double> node_areas;      ///< area of each node

@@ -63,6 +63,13 @@ void assign_keys(const std::vector<Eigen::Vector3d>& positions, SurfaceMeasure& 
   });
   std::vector<char> is_anchor(nodes, 0);
   tbb::parallel_for(0, nodes, [&](int i) {
+    // A node beaten by a graph neighbour inside the ball is no maximum within R: a cheap filter
+    // that spares most nodes the second ball search.
+    for (int e = measure.adjacency_offsets[i]; e < measure.adjacency_offsets[i + 1]; ++e) {
+      const int j = measure.adjacency[e];
+      if (bulge[j] > bulge[i] && (positions[j] - positions[i]).squaredNorm() <= radius * radius)
+        return;
+    }
     std::vector<int> index;
     std::vector<double> d2;
     tree.SearchRadius(positions[i], radius, index, d2);
@@ -113,7 +120,6 @@ void build_mesh_measure(const Surface& surface, const SurfaceMeasureOptions& opt
         1, static_cast<int>(std::lround(std::sqrt(measure.node_areas[t]) / options.spacing)));
   });
   measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
-  assign_keys(centres, measure);
 
   std::vector<int> first(nt + 1, 0);
   for (int t = 0; t < nt; ++t) first[t + 1] = first[t] + splits[t] * splits[t];
@@ -176,6 +182,7 @@ void build_mesh_measure(const Surface& surface, const SurfaceMeasureOptions& opt
     i = j;
   }
   build_csr(nt, links, measure);
+  assign_keys(centres, measure);
 }
 
 void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& options,
@@ -222,8 +229,8 @@ void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& op
       if (std::sqrt(knn_d2[i][j]) <= link_length) links.emplace_back(i, knn[i][j]);
   }
   measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
-  assign_keys(surface.vertices, measure);
   build_csr(np, links, measure);
+  assign_keys(surface.vertices, measure);
 }
 
 }  // namespace

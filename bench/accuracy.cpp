@@ -94,18 +94,13 @@ void scans_experiment(const std::string& data, const FingerprintParams& p, const
   std::vector<std::string> names;
   std::vector<std::vector<Eigen::Vector3d>> world;
   std::vector<Measured> measured;
-  std::vector<Eigen::Vector3d> mesh_normals(full.vertices.size(), Eigen::Vector3d::Zero());
-  for (const auto& f : full.triangles) {
-    const Eigen::Vector3d n = (full.vertices[f[1]] - full.vertices[f[0]])
-                                  .cross(full.vertices[f[2]] - full.vertices[f[0]]);
-    for (int k = 0; k < 3; ++k) mesh_normals[f[k]] += n;
-  }
+  const std::vector<Eigen::Vector3d> mesh_normals = fixtures::vertex_normals(full);
   std::string orientation;
   for (auto& s : fixtures::bunny_scans(data)) {
     const Surface posed = fixtures::transformed(s.scan, s.to_world);
     orientation += format(" %.2f", fixtures::normal_agreement(posed, full.vertices, mesh_normals));
     names.push_back(s.name);
-    world.push_back(fixtures::transformed(s.scan, s.to_world).vertices);
+    world.push_back(posed.vertices);
     measured.push_back(measure(s.name, s.scan, p));
   }
   names.push_back("bunny");

@@ -15,20 +15,6 @@ struct InfoCommand {
   bool entries = false;
 };
 
-void print_scale(const Fingerprint& fp);
-
-void run(const InfoCommand& c) {
-  const std::vector<Fingerprint> scales = read_fingerprint_scales(c.path);
-  if (c.json) {
-    print_json(to_json(scales, c.entries));
-    return;
-  }
-  std::printf("file            %s (format version %u, %zu scale%s)\n", c.path.c_str(),
-              kFingerprintFormatVersion, scales.size(), scales.size() > 1 ? "s" : "");
-  std::printf("shape           %s\n", scales[0].name.c_str());
-  for (const Fingerprint& fp : scales) print_scale(fp);
-}
-
 void print_scale(const Fingerprint& fp) {
   const FingerprintParams& p = fp.params;
   std::printf("-- scale rho = %.6g\n", p.rho);
@@ -51,6 +37,18 @@ void print_scale(const Fingerprint& fp) {
   std::printf("rabin           k = %d, polynomial x^%d + 0x%llx\n", p.rabin_bits, p.rabin_bits,
               static_cast<unsigned long long>(p.rabin_polynomial));
   std::printf("min-hash        m = %d, seed %llu\n", p.m, static_cast<unsigned long long>(p.seed));
+}
+
+void run(const InfoCommand& c) {
+  const std::vector<Fingerprint> scales = read_fingerprint_scales(c.path);
+  if (c.json) {
+    print_json(to_json(scales, c.entries));
+    return;
+  }
+  std::printf("file            %s (format version %u, %zu scale%s)\n", c.path.c_str(),
+              kFingerprintFormatVersion, scales.size(), scales.size() > 1 ? "s" : "");
+  std::printf("shape           %s\n", scales[0].name.c_str());
+  for (const Fingerprint& fp : scales) print_scale(fp);
 }
 
 }  // namespace

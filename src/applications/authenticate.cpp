@@ -9,7 +9,6 @@ namespace shapeprint {
 Authentication authenticate(const Fingerprint& original, const Surface& suspect) {
   Authentication out;
   out.suspect = fingerprint_surface(suspect, original.params);
-  out.suspect.name = shape_name(suspect.name);
   out.resemblance = estimate_resemblance(original, out.suspect);
 
   Eigen::MatrixXd points(3, static_cast<Eigen::Index>(suspect.vertices.size()));

@@ -139,17 +139,28 @@ Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vecto
   return out;
 }
 
+std::vector<Eigen::Vector3d> vertex_normals(const Surface& mesh) {
+  std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
+  for (const auto& f : mesh.triangles) {
+    const Eigen::Vector3d n = (mesh.vertices[f[1]] - mesh.vertices[f[0]])
+                                  .cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
+    for (int k = 0; k < 3; ++k) normals[f[k]] += n;
+  }
+  return normals;
+}
+
 Surface displaced_region(const Surface& mesh, int centre, double area_fraction, double amplitude,
                          std::vector<bool>* moved) {
   const std::size_t nv = mesh.vertices.size();
   std::vector<double> vertex_area(nv, 0.0);
-  std::vector<Eigen::Vector3d> normal(nv, Eigen::Vector3d::Zero());
+  const std::vector<Eigen::Vector3d> normal = vertex_normals(mesh);
   double total = 0;
   for (const auto& f : mesh.triangles) {
-    const Eigen::Vector3d n = (mesh.vertices[f[1]] - mesh.vertices[f[0]])
-                                  .cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
-    for (int k = 0; k < 3; ++k) vertex_area[f[k]] += n.norm() / 6, normal[f[k]] += n;
-    total += n.norm() / 2;
+    const double area = 0.5 * (mesh.vertices[f[1]] - mesh.vertices[f[0]])
+                                  .cross(mesh.vertices[f[2]] - mesh.vertices[f[0]])
+                                  .norm();
+    for (int k = 0; k < 3; ++k) vertex_area[f[k]] += area / 3;
+    total += area;
   }
   std::vector<int> order(nv);
   std::iota(order.begin(), order.end(), 0);

@@ -14,6 +14,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(SQLite3 REQUIRED)
+find_package(PostgreSQL REQUIRED)
 
 add_library(shapeprint
   src/util/error.cpp
@@ -21,6 +23,7 @@ add_library(shapeprint
   src/util/invariant_random.cpp
   src/io/read_surface.cpp
   src/io/read_scan_poses.cpp
+  src/io/read_labels.cpp
   src/geometry/surface.cpp
   src/geometry/surface_measure.cpp
   src/geometry/closest_point.cpp
@@ -36,13 +39,19 @@ add_library(shapeprint
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
   src/applications/authenticate.cpp
+  src/retrieval/lsh_bands.cpp
+  src/retrieval/packed_fingerprints.cpp
+  src/store/fingerprint_store.cpp
+  src/store/store_rows.cpp
+  src/store/sqlite_store.cpp
+  src/store/postgres_store.cpp
   src/util/heatmap.cpp
   src/util/line_plot.cpp
   src/util/statistics.cpp
 )
 target_include_directories(shapeprint PUBLIC include)
 target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nlohmann_json::nlohmann_json
-                      PRIVATE PkgConfig::CAIRO)
+                      PRIVATE PkgConfig::CAIRO SQLite::SQLite3 PostgreSQL::PostgreSQL)
 target_compile_options(shapeprint PRIVATE -Wall -Wextra)
 
 add_executable(shapeprint_cli
@@ -54,15 +63,22 @@ add_executable(shapeprint_cli
   apps/shapeprint/matrix_command.cpp
   apps/shapeprint/info_command.cpp
   apps/shapeprint/verify_command.cpp
+  apps/shapeprint/db_command.cpp
+  apps/shapeprint/db_shared.cpp
+  apps/shapeprint/db_init_command.cpp
+  apps/shapeprint/db_add_command.cpp
+  apps/shapeprint/db_query_command.cpp
+  apps/shapeprint/db_manage_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
 target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)
 
 # Helpers for tests and benchmarks (shared data location, shape perturbations).
 set(SHAPEPRINT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the shared real data")
-add_library(shapeprint_test_support STATIC test/support/test_support.cpp)
+add_library(shapeprint_test_support STATIC test/support/test_support.cpp
+            test/support/postgres_server.cpp)
 target_include_directories(shapeprint_test_support PUBLIC test/support)
-target_link_libraries(shapeprint_test_support PUBLIC shapeprint)
+target_link_libraries(shapeprint_test_support PUBLIC shapeprint PRIVATE PostgreSQL::PostgreSQL)
 target_compile_definitions(shapeprint_test_support PRIVATE
                            SHAPEPRINT_DEFAULT_DATA_DIR="${SHAPEPRINT_DATA_DIR}")
 

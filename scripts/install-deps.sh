@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libopen3d-dev libtbb-dev libcli11-dev nlohmann-json3-dev
-  libsqlite3-dev libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libsqlite3-dev libpq-dev postgresql libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-demo
 )
 

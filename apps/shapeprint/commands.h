@@ -11,5 +11,6 @@ void register_exact_command(CLI::App& app);
 void register_matrix_command(CLI::App& app);
 void register_info_command(CLI::App& app);
 void register_verify_command(CLI::App& app);
+void register_db_command(CLI::App& app);
 
 }  // namespace shapeprint::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   shapeprint::cli::register_matrix_command(app);
   shapeprint::cli::register_info_command(app);
   shapeprint::cli::register_verify_command(app);
+  shapeprint::cli::register_db_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -86,11 +86,16 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_flag("-q,--quiet", o.quiet, "no progress or parameter report on stderr");
 }
 
-std::vector<FingerprintParams> ShapeOptions::resolve(const std::vector<Surface>& surfaces) const {
+ParameterRequest ShapeOptions::effective_request() const {
   ParameterRequest r = request;
   r.base.sampler = sampler_from_string(sampler);
   r.base.signature_code = signature_code_from_string(signature_code);
   if (fragile) make_fragile(r);
+  return r;
+}
+
+std::vector<FingerprintParams> ShapeOptions::resolve(const std::vector<Surface>& surfaces) const {
+  const ParameterRequest r = effective_request();
   std::vector<const Surface*> pointers;
   for (const Surface& s : surfaces) pointers.push_back(&s);
   const double diagonal = reference_diagonal(pointers);

@@ -26,6 +26,8 @@ struct ShapeOptions {
   std::vector<double> rhos;  // --rho: one value, or several for a multi-scale fingerprint
   bool fragile = false;      // --fragile: the authentication preset
 
+  /// The request with the sampler, signature code and --fragile preset applied (rhos not yet).
+  ParameterRequest effective_request() const;
   /// The absolute parameters for `surfaces`, one set per scale (printed on stderr unless quiet).
   std::vector<FingerprintParams> resolve(const std::vector<Surface>& surfaces) const;
   ReadOptions read_options() const;

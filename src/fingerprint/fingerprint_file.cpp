@@ -139,7 +139,30 @@ std::string read_whole_file(const std::string& path) {
 
 }  // namespace
 
-void write_fingerprint(const std::vector<Fingerprint>& scales, const std::string& path) {
+std::string encode_parameters(const FingerprintParams& params) {
+  ByteWriter w;
+  for (char c : kMagic) w.u8(static_cast<std::uint8_t>(c));
+  w.u32(kFingerprintFormatVersion);
+  write_params(w, params);
+  return std::move(w.buffer());
+}
+
+FingerprintParams decode_parameters(const std::string& bytes, const std::string& origin) {
+  if (bytes.size() < sizeof(kMagic) + 4 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
+    throw InputError(origin, "parameter block is not shapeprint's (bad magic)");
+  ByteReader r(bytes, bytes.size(), origin);
+  r.bytes(sizeof(kMagic));
+  const std::uint32_t version = r.u32();
+  if (version != kFingerprintFormatVersion)
+    throw InputError(origin, "parameters of fingerprint format version " + std::to_string(version) +
+                                 " are not supported (this build reads version " +
+                                 std::to_string(kFingerprintFormatVersion) + ")");
+  FingerprintParams p = read_params(r, origin);
+  if (r.position() != bytes.size()) throw InputError(origin, "parameter block has trailing bytes");
+  return p;
+}
+
+std::string encode_fingerprint(const std::vector<Fingerprint>& scales) {
   if (scales.empty()) throw std::invalid_argument("a fingerprint file needs at least one scale");
   ByteWriter w;
   for (char c : kMagic) w.u8(static_cast<std::uint8_t>(c));
@@ -165,11 +188,15 @@ void write_fingerprint(const std::vector<Fingerprint>& scales, const std::string
     }
   }
   w.u64(fnv1a64(w.buffer(), w.buffer().size()));
+  return std::move(w.buffer());
+}
 
+void write_fingerprint(const std::vector<Fingerprint>& scales, const std::string& path) {
+  const std::string bytes = encode_fingerprint(scales);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(w.buffer().data(), static_cast<std::streamsize>(w.buffer().size()));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (!out) throw InputError(path, "cannot write the fingerprint file");
   }
   std::error_code ec;
@@ -182,7 +209,10 @@ void write_fingerprint(const Fingerprint& fp, const std::string& path) {
 }
 
 std::vector<Fingerprint> read_fingerprint_scales(const std::string& path) {
-  const std::string data = read_whole_file(path);
+  return decode_fingerprint(read_whole_file(path), path);
+}
+
+std::vector<Fingerprint> decode_fingerprint(const std::string& data, const std::string& path) {
   if (data.size() < sizeof(kMagic) + 4 || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
     throw InputError(path, "not a shapeprint fingerprint (bad magic)");
   if (data.size() < sizeof(kMagic) + 4 + 8) throw InputError(path, "fingerprint file is truncated");

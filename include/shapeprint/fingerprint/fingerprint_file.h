@@ -23,6 +23,16 @@ std::vector<Fingerprint> read_fingerprint_scales(const std::string& path);
 /// A single-scale fingerprint; throws InputError when the file holds several scales.
 Fingerprint read_fingerprint(const std::string& path);
 
+/// The bytes of a .fp file (the layout of docs/file-format.md), and back. `origin` names the
+/// source (a file, or a database row) in the InputError thrown for any defect read_* reports.
+std::string encode_fingerprint(const std::vector<Fingerprint>& scales);
+std::vector<Fingerprint> decode_fingerprint(const std::string& bytes, const std::string& origin);
+
+/// One parameter header on its own (magic, format version, the per-scale parameter block): how a
+/// database records the parameters fixed at its creation.
+std::string encode_parameters(const FingerprintParams& params);
+FingerprintParams decode_parameters(const std::string& bytes, const std::string& origin);
+
 /// Header, summary and (when `with_entries`) the m entries as JSON.
 nlohmann::json to_json(const Fingerprint& fingerprint, bool with_entries);
 

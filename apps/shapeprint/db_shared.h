@@ -1,0 +1,25 @@
+// Steps shared by the `db` subcommands, `embed` and `evaluate`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/store/fingerprint_store.h"
+
+namespace shapeprint::cli {
+
+/// The fingerprint of `path` under the store's parameters: a .fp file checked against them, or a
+/// mesh/scan read, normalised as the store asks, and fingerprinted.
+Fingerprint fingerprint_for_store(const std::string& path, const FingerprintStore& store,
+                                  const ReadOptions& read);
+
+/// Adds the positional DB argument (an SQLite file, or a PostgreSQL URI or DSN).
+void add_db_argument(CLI::App& command, std::string& location);
+
+void register_db_init_command(CLI::App& db);
+void register_db_add_command(CLI::App& db);
+void register_db_query_command(CLI::App& db);
+void register_db_manage_commands(CLI::App& db);  // list, info, remove
+
+}  // namespace shapeprint::cli

@@ -1,0 +1,72 @@
+// The query side of a fingerprint collection: each fingerprint reduced to its m min-hash keys
+// (the winning hash tagged with its occurrence, see occurrence_key), stored row by row so that an
+// exhaustive query is one tight pass over memory, and an in-memory LSH banding index over them.
+// Both answer with the resemblance estimate of estimate_resemblance(): matching keys / m.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "shapeprint/fingerprint/fingerprint.h"
+#include "shapeprint/retrieval/lsh_bands.h"
+
+namespace shapeprint {
+
+/// The m keys of a fingerprint: occurrence_key(hash, occurrence) per component.
+std::vector<std::uint64_t> min_hash_keys(const Fingerprint& fingerprint);
+
+/// Matching components of two key vectors of equal length.
+int matching_keys(const std::uint64_t* a, const std::uint64_t* b, int m);
+
+struct Match {
+  std::int64_t id = 0;  ///< the caller's identifier of the stored fingerprint
+  int matches = 0;      ///< components that agree
+  double resemblance = 0.0;
+};
+
+/// Best first, ties by id; keeps those with resemblance >= `min_resemblance`, at most `top`.
+void rank_matches(std::vector<Match>& matches, std::size_t top, double min_resemblance);
+
+class PackedFingerprints {
+ public:
+  explicit PackedFingerprints(int m) : m_(m) {}
+
+  /// Appends one fingerprint's keys (keys.size() must be m).
+  void add(std::int64_t id, const std::vector<std::uint64_t>& keys);
+  std::size_t size() const { return ids_.size(); }
+  int m() const { return m_; }
+  std::int64_t id(std::size_t row) const { return ids_[row]; }
+  const std::uint64_t* keys(std::size_t row) const { return keys_.data() + row * m_; }
+
+  /// Every stored fingerprint compared with `query` (all cores), ranked by rank_matches().
+  std::vector<Match> query(const std::vector<std::uint64_t>& query, std::size_t top,
+                           double min_resemblance) const;
+
+  /// Only the given rows, e.g. an index's candidates.
+  std::vector<Match> rerank(const std::vector<std::uint64_t>& query,
+                            const std::vector<std::size_t>& rows, std::size_t top,
+                            double min_resemblance) const;
+
+ private:
+  int m_;
+  std::vector<std::int64_t> ids_;
+  std::vector<std::uint64_t> keys_;  // size() x m, row-major
+};
+
+/// An in-memory banding index over the rows of a PackedFingerprints.
+class LshIndex {
+ public:
+  explicit LshIndex(const LshBands& bands) : bands_(bands), tables_(bands.bands) {}
+
+  void add(std::size_t row, const std::vector<std::uint64_t>& keys);
+  /// Rows sharing at least one band bucket with `keys`, each once, ascending.
+  std::vector<std::size_t> candidates(const std::vector<std::uint64_t>& keys) const;
+  const LshBands& bands() const { return bands_; }
+
+ private:
+  LshBands bands_;
+  std::vector<std::unordered_map<std::uint64_t, std::vector<std::size_t>>> tables_;
+};
+
+}  // namespace shapeprint

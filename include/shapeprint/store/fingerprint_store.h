@@ -1,0 +1,99 @@
+// A shape database: fingerprints of a collection under parameters fixed when it was created,
+// with an LSH banding index kept next to them (paper, Figure 2 and Section 5, "Database
+// Classification and Retrieval"). Two backends with one schema (docs/database.md): an SQLite file
+// (embedded, the default) and a PostgreSQL database (shared server), chosen by the location.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shapeprint/fingerprint/fingerprint.h"
+#include "shapeprint/geometry/surface.h"
+#include "shapeprint/retrieval/lsh_bands.h"
+#include "shapeprint/retrieval/packed_fingerprints.h"
+
+namespace shapeprint {
+
+constexpr int kStoreSchemaVersion = 1;
+
+/// How shapes are scaled before fingerprinting. None keeps absolute lengths (partial matching
+/// of scans of one object, the paper's setting); the others make models in arbitrary units
+/// comparable: the shape scaled to a unit principal-axes bounding-box diagonal, or to unit area.
+enum class Normalization : std::uint8_t { None = 0, Diagonal = 1, Area = 2 };
+std::string to_string(Normalization n);
+/// "none", "diagonal" or "area"; throws std::invalid_argument otherwise.
+Normalization normalization_from_string(const std::string& name);
+
+/// The surface scaled as `mode` asks (a copy; None returns it unchanged). Throws InputError for a
+/// shape of zero size, and for Area on a point cloud (a cloud has no triangle area).
+Surface normalized(const Surface& surface, Normalization mode);
+
+/// What is fixed at creation.
+struct StoreHeader {
+  int schema_version = kStoreSchemaVersion;
+  FingerprintParams params;  ///< single scale; every stored fingerprint has exactly these
+  Normalization normalization = Normalization::None;
+  LshBands lsh;                ///< banding of the index
+  double lsh_threshold = 0.3;  ///< the resemblance the banding was chosen for
+};
+
+/// A stored shape without its fingerprint.
+struct ShapeRecord {
+  std::int64_t id = 0;
+  std::string name;    ///< unique in the store
+  std::string source;  ///< the path it was added from
+  std::string label;   ///< class label, may be empty
+  std::uint64_t shingles = 0;
+  double area = 0.0;  ///< after normalisation
+};
+
+struct StoredShape {
+  ShapeRecord record;
+  Fingerprint fingerprint;  ///< with the shingle locations of the min-hash winners
+};
+
+class FingerprintStore {
+ public:
+  virtual ~FingerprintStore() = default;
+
+  const StoreHeader& header() const { return header_; }
+  const std::string& location() const { return location_; }
+
+  /// Adds `shapes` in one transaction: all of them, or (on any error) none. Throws
+  /// IncompatibleError for a fingerprint with other parameters, InputError for a name already
+  /// stored. Waits for a concurrent writer rather than failing.
+  virtual void add(const std::vector<StoredShape>& shapes) = 0;
+  /// Removes the named shapes in one transaction; throws InputError (nothing removed) when a
+  /// name is not stored.
+  virtual void remove(const std::vector<std::string>& names) = 0;
+  virtual std::vector<ShapeRecord> list() = 0;
+  /// The shapes with these ids (all shapes when `ids` is empty), fingerprints decoded and checked.
+  virtual std::vector<StoredShape> load(const std::vector<std::int64_t>& ids) = 0;
+  /// Every stored fingerprint's min-hash keys, for an exhaustive query.
+  virtual PackedFingerprints load_keys() = 0;
+  /// Ids of the shapes sharing at least one LSH bucket with `keys` (the stored index).
+  virtual std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) = 0;
+
+  /// Throws IncompatibleError naming the store when `fingerprint` cannot be stored or queried here.
+  void require_compatible(const Fingerprint& fingerprint) const;
+
+ protected:
+  FingerprintStore(std::string location, StoreHeader header)
+      : location_(std::move(location)), header_(std::move(header)) {}
+  std::string location_;
+  StoreHeader header_;
+};
+
+/// True for a PostgreSQL connection URI (postgresql://, postgres://) or key=value DSN.
+bool is_server_location(const std::string& location);
+
+/// Creates an empty store; refuses (InputError) when one already exists there.
+std::unique_ptr<FingerprintStore> create_store(const std::string& location,
+                                               const StoreHeader& header);
+/// Opens an existing store; InputError for a missing, corrupt or foreign file, another schema
+/// version, an unreachable server.
+std::unique_ptr<FingerprintStore> open_store(const std::string& location);
+
+}  // namespace shapeprint

@@ -1,0 +1,73 @@
+#include "shapeprint/store/fingerprint_store.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "backends.h"
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+
+std::string to_string(Normalization n) {
+  switch (n) {
+    case Normalization::None:
+      return "none";
+    case Normalization::Diagonal:
+      return "diagonal";
+    case Normalization::Area:
+      return "area";
+  }
+  return "unknown";
+}
+
+Normalization normalization_from_string(const std::string& name) {
+  if (name == "none") return Normalization::None;
+  if (name == "diagonal") return Normalization::Diagonal;
+  if (name == "area") return Normalization::Area;
+  throw std::invalid_argument("unknown normalisation '" + name + "' (none, diagonal or area)");
+}
+
+Surface normalized(const Surface& surface, Normalization mode) {
+  if (mode == Normalization::None) return surface;
+  if (mode == Normalization::Area && surface.is_point_cloud())
+    throw InputError(surface.name,
+                     "a point cloud has no triangle area; use --normalize diagonal for scans");
+  const double size = mode == Normalization::Diagonal ? bounding_box_diagonal(surface)
+                                                      : std::sqrt(mesh_area(surface));
+  if (!(size > 0) || !std::isfinite(size))
+    throw InputError(surface.name, "shape has zero size and cannot be normalised");
+  Surface out = surface;
+  for (Eigen::Vector3d& v : out.vertices) v /= size;
+  return out;
+}
+
+void FingerprintStore::require_compatible(const Fingerprint& fp) const {
+  const std::vector<std::string> diff = parameter_differences(fp.params, header_.params);
+  if (diff.empty() && fp.entries.size() == static_cast<std::size_t>(header_.params.m)) return;
+  std::string message = "fingerprint '" + fp.name + "' was made with other parameters than " +
+                        location_ + " (database vs fingerprint):";
+  for (const std::string& d : parameter_differences(header_.params, fp.params))
+    message += " " + d + ";";
+  throw IncompatibleError(message);
+}
+
+bool is_server_location(const std::string& location) {
+  return location.rfind("postgresql://", 0) == 0 || location.rfind("postgres://", 0) == 0 ||
+         location.find("dbname=") != std::string::npos ||
+         location.find("host=") != std::string::npos;
+}
+
+std::unique_ptr<FingerprintStore> create_store(const std::string& location,
+                                               const StoreHeader& header) {
+  if (header.lsh.bands < 1 || header.lsh.rows < 1 ||
+      header.lsh.bands * header.lsh.rows > header.params.m)
+    throw std::invalid_argument("LSH bands x rows must be between 1 and m");
+  return is_server_location(location) ? create_postgres_store(location, header)
+                                      : create_sqlite_store(location, header);
+}
+
+std::unique_ptr<FingerprintStore> open_store(const std::string& location) {
+  return is_server_location(location) ? open_postgres_store(location) : open_sqlite_store(location);
+}
+
+}  // namespace shapeprint

@@ -1,0 +1,319 @@
+// The shared-server backend: the same schema in a PostgreSQL database, through libpq. Adds take
+// a SHARE ROW EXCLUSIVE lock on `shapes` inside their transaction, so concurrent writers queue.
+#include <libpq-fe.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "backends.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE shapeprint_header(
+  schema_version INTEGER NOT NULL, params BYTEA NOT NULL, normalization TEXT NOT NULL,
+  lsh_bands INTEGER NOT NULL, lsh_rows INTEGER NOT NULL, lsh_threshold DOUBLE PRECISION NOT NULL,
+  created TEXT NOT NULL);
+CREATE TABLE shapes(
+  id BIGINT GENERATED ALWAYS AS IDENTITY PRIMARY KEY, name TEXT NOT NULL UNIQUE,
+  source TEXT NOT NULL, label TEXT NOT NULL, shingles BIGINT NOT NULL,
+  area DOUBLE PRECISION NOT NULL, keys BYTEA NOT NULL, fingerprint BYTEA NOT NULL);
+CREATE TABLE lsh_buckets(
+  band INTEGER NOT NULL, bucket BIGINT NOT NULL, shape BIGINT NOT NULL REFERENCES shapes(id),
+  PRIMARY KEY(band, bucket, shape));
+CREATE INDEX lsh_buckets_by_shape ON lsh_buckets(shape);
+)sql";
+
+/// The location with any password replaced, fit for messages.
+std::string displayed(const std::string& location) {
+  std::string out = location;
+  const std::size_t scheme = out.find("://");
+  const std::size_t at = out.find('@');
+  if (scheme != std::string::npos && at != std::string::npos) {
+    const std::size_t colon = out.find(':', scheme + 3);
+    if (colon != std::string::npos && colon < at) out.replace(colon + 1, at - colon - 1, "***");
+  }
+  const std::size_t password = out.find("password=");
+  if (password != std::string::npos) {
+    const std::size_t end = out.find(' ', password);
+    out.replace(password + 9, (end == std::string::npos ? out.size() : end) - password - 9, "***");
+  }
+  return out;
+}
+
+using Result = std::unique_ptr<PGresult, decltype(&PQclear)>;
+
+/// One query parameter: text, or binary bytes (bytea).
+struct Param {
+  std::string value;
+  bool binary = false;
+};
+Param text(const std::string& v) { return {v, false}; }
+Param text(long long v) { return {std::to_string(v), false}; }
+Param bytes(const std::string& v) { return {v, true}; }
+
+class Connection {
+ public:
+  explicit Connection(const std::string& location)
+      : shown_(displayed(location)), pg_(PQconnectdb(location.c_str()), &PQfinish) {
+    if (PQstatus(pg_.get()) != CONNECTION_OK) {
+      std::string what = PQerrorMessage(pg_.get());
+      while (!what.empty() && (what.back() == '\n' || what.back() == ' ')) what.pop_back();
+      std::replace(what.begin(), what.end(), '\n', ' ');
+      throw InputError(shown_, "cannot connect to the PostgreSQL server: " + what);
+    }
+    exec("SET client_min_messages = warning", {}, "cannot configure the session");
+  }
+  const std::string& shown() const { return shown_; }
+
+  Result exec(const std::string& sql, const std::vector<Param>& params, const std::string& doing) {
+    std::vector<const char*> values;
+    std::vector<int> lengths, formats;
+    for (const Param& p : params) {
+      values.push_back(p.value.data());
+      lengths.push_back(static_cast<int>(p.value.size()));
+      formats.push_back(p.binary ? 1 : 0);
+    }
+    Result r(PQexecParams(pg_.get(), sql.c_str(), static_cast<int>(params.size()), nullptr,
+                          values.data(), lengths.data(), formats.data(), 0),
+             &PQclear);
+    const ExecStatusType status = PQresultStatus(r.get());
+    if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) {
+      std::string what = PQresultErrorMessage(r.get());
+      std::replace(what.begin(), what.end(), '\n', ' ');
+      while (!what.empty() && what.back() == ' ') what.pop_back();
+      throw InputError(shown_, doing + ": " + what);
+    }
+    return r;
+  }
+  void run(const std::string& sql, const std::string& doing) {
+    Result r(PQexec(pg_.get(), sql.c_str()), &PQclear);
+    const ExecStatusType status = PQresultStatus(r.get());
+    if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) {
+      std::string what = PQresultErrorMessage(r.get());
+      std::replace(what.begin(), what.end(), '\n', ' ');
+      throw InputError(shown_, doing + ": " + what);
+    }
+  }
+  bool has_store() {
+    Result r = exec("SELECT to_regclass('shapeprint_header') IS NOT NULL", {}, "cannot inspect");
+    return std::string(PQgetvalue(r.get(), 0, 0)) == "t";
+  }
+
+ private:
+  std::string shown_;
+  std::unique_ptr<PGconn, decltype(&PQfinish)> pg_;
+};
+
+/// BEGIN ... COMMIT, rolled back unless committed.
+class Transaction {
+ public:
+  explicit Transaction(Connection& c) : c_(c) { c_.run("BEGIN", "cannot start a transaction"); }
+  ~Transaction() {
+    if (!done_) try {
+        c_.run("ROLLBACK", "cannot roll back");
+      } catch (...) {
+      }
+  }
+  void commit() {
+    c_.run("COMMIT", "cannot commit");
+    done_ = true;
+  }
+
+ private:
+  Connection& c_;
+  bool done_ = false;
+};
+
+std::string cell(const Result& r, int row, int column) {
+  return std::string(PQgetvalue(r.get(), row, column), PQgetlength(r.get(), row, column));
+}
+
+std::string bytea_cell(const Result& r, int row, int column) {
+  std::size_t length = 0;
+  unsigned char* raw = PQunescapeBytea(
+      reinterpret_cast<const unsigned char*>(PQgetvalue(r.get(), row, column)), &length);
+  if (!raw) throw std::bad_alloc();
+  std::string out(reinterpret_cast<const char*>(raw), length);
+  PQfreemem(raw);
+  return out;
+}
+
+class PostgresStore final : public FingerprintStore {
+ public:
+  PostgresStore(std::unique_ptr<Connection> c, StoreHeader header)
+      : FingerprintStore(c->shown(), std::move(header)), c_(std::move(c)) {}
+
+  void add(const std::vector<StoredShape>& shapes) override {
+    for (const StoredShape& s : shapes) require_compatible(s.fingerprint);
+    Transaction t(*c_);
+    c_->run("LOCK TABLE shapes IN SHARE ROW EXCLUSIVE MODE", "cannot lock the shapes table");
+    for (const StoredShape& s : shapes) {
+      Result found = c_->exec("SELECT 1 FROM shapes WHERE name = $1", {text(s.record.name)},
+                              "cannot read the database");
+      if (PQntuples(found.get()) > 0)
+        throw InputError(location_, "shape '" + s.record.name +
+                                        "' is already stored (remove it first, or rename the "
+                                        "file); nothing was added");
+      const std::vector<std::uint64_t> keys = min_hash_keys(s.fingerprint);
+      Result inserted = c_->exec(
+          "INSERT INTO shapes(name, source, label, shingles, area, keys, fingerprint) "
+          "VALUES ($1, $2, $3, $4, $5, $6, $7) RETURNING id",
+          {text(s.record.name), text(s.record.source), text(s.record.label),
+           text(static_cast<long long>(s.fingerprint.num_shingles)), area_text(s.fingerprint.area),
+           bytes(pack_keys(keys)), bytes(encode_fingerprint({s.fingerprint}))},
+          "cannot store shape '" + s.record.name + "'");
+      const std::string id = cell(inserted, 0, 0);
+      const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
+      std::string bands_list, buckets_list;
+      for (std::size_t b = 0; b < buckets.size(); ++b) {
+        bands_list += (b ? "," : "") + std::to_string(b);
+        buckets_list += (b ? "," : "") + std::to_string(buckets[b]);
+      }
+      c_->exec(
+          "INSERT INTO lsh_buckets(band, bucket, shape) SELECT band, bucket, $3 FROM "
+          "unnest($1::int[], $2::bigint[]) AS u(band, bucket) ON CONFLICT DO NOTHING",
+          {text("{" + bands_list + "}"), text("{" + buckets_list + "}"), text(id)},
+          "cannot index shape '" + s.record.name + "'");
+    }
+    t.commit();
+  }
+
+  void remove(const std::vector<std::string>& names) override {
+    Transaction t(*c_);
+    c_->run("LOCK TABLE shapes IN SHARE ROW EXCLUSIVE MODE", "cannot lock the shapes table");
+    for (const std::string& name : names) {
+      Result found = c_->exec("SELECT id FROM shapes WHERE name = $1", {text(name)}, "cannot read");
+      if (PQntuples(found.get()) == 0)
+        throw InputError(location_, "no shape named '" + name + "' is stored; nothing was removed");
+      const std::string id = cell(found, 0, 0);
+      c_->exec("DELETE FROM lsh_buckets WHERE shape = $1", {text(id)}, "cannot remove " + name);
+      c_->exec("DELETE FROM shapes WHERE id = $1", {text(id)}, "cannot remove " + name);
+    }
+    t.commit();
+  }
+
+  std::vector<ShapeRecord> list() override {
+    Result r = c_->exec("SELECT id, name, source, label, shingles, area FROM shapes ORDER BY id",
+                        {}, "cannot read the database");
+    std::vector<ShapeRecord> out;
+    for (int i = 0; i < PQntuples(r.get()); ++i) out.push_back(record(r, i));
+    return out;
+  }
+
+  std::vector<StoredShape> load(const std::vector<std::int64_t>& ids) override {
+    const std::string columns =
+        "SELECT id, name, source, label, shingles, area, fingerprint FROM shapes";
+    std::vector<StoredShape> out;
+    auto read_rows = [&](const Result& r) {
+      for (int i = 0; i < PQntuples(r.get()); ++i) {
+        StoredShape shape{record(r, i), {}};
+        shape.fingerprint =
+            decode_stored_fingerprint(bytea_cell(r, i, 6), location_, shape.record.name);
+        out.push_back(std::move(shape));
+      }
+    };
+    if (ids.empty()) {
+      read_rows(c_->exec(columns + " ORDER BY id", {}, "cannot read the database"));
+      return out;
+    }
+    for (std::int64_t id : ids)
+      read_rows(c_->exec(columns + " WHERE id = $1", {text(static_cast<long long>(id))},
+                         "cannot read the database"));
+    return out;
+  }
+
+  PackedFingerprints load_keys() override {
+    PackedFingerprints packed(header_.params.m);
+    Result r =
+        c_->exec("SELECT id, name, keys FROM shapes ORDER BY id", {}, "cannot read the database");
+    for (int i = 0; i < PQntuples(r.get()); ++i)
+      packed.add(std::stoll(cell(r, i, 0)),
+                 unpack_keys(bytea_cell(r, i, 2), header_.params.m,
+                             location_ + ": shape '" + cell(r, i, 1) + "'"));
+    return packed;
+  }
+
+  std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) override {
+    const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
+    std::string bands_list, buckets_list;
+    for (std::size_t b = 0; b < buckets.size(); ++b) {
+      bands_list += (b ? "," : "") + std::to_string(b);
+      buckets_list += (b ? "," : "") + std::to_string(buckets[b]);
+    }
+    Result r = c_->exec(
+        "SELECT DISTINCT l.shape FROM lsh_buckets l JOIN unnest($1::int[], $2::bigint[]) AS "
+        "u(band, bucket) ON l.band = u.band AND l.bucket = u.bucket ORDER BY l.shape",
+        {text("{" + bands_list + "}"), text("{" + buckets_list + "}")},
+        "cannot read the LSH index");
+    std::vector<std::int64_t> out;
+    for (int i = 0; i < PQntuples(r.get()); ++i) out.push_back(std::stoll(cell(r, i, 0)));
+    return out;
+  }
+
+ private:
+  static Param area_text(double area) {
+    char buffer[40];
+    std::snprintf(buffer, sizeof buffer, "%.17g", area);
+    return text(std::string(buffer));
+  }
+  static ShapeRecord record(const Result& r, int i) {
+    return {std::stoll(cell(r, i, 0)),  cell(r, i, 1),           cell(r, i, 2), cell(r, i, 3),
+            std::stoull(cell(r, i, 4)), std::stod(cell(r, i, 5))};
+  }
+  std::unique_ptr<Connection> c_;
+};
+
+StoreHeader read_header(Connection& c) {
+  if (!c.has_store())
+    throw InputError(c.shown(), "not a shapeprint database (no shapeprint_header table)");
+  Result r = c.exec(
+      "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold FROM "
+      "shapeprint_header",
+      {}, "cannot read the database header");
+  if (PQntuples(r.get()) != 1)
+    throw InputError(
+        c.shown(), "database has " + std::to_string(PQntuples(r.get())) + " header rows (corrupt)");
+  return decode_header(std::stoll(cell(r, 0, 0)), bytea_cell(r, 0, 1), cell(r, 0, 2),
+                       std::stoll(cell(r, 0, 3)), std::stoll(cell(r, 0, 4)),
+                       std::stod(cell(r, 0, 5)), c.shown());
+}
+
+}  // namespace
+
+std::unique_ptr<FingerprintStore> create_postgres_store(const std::string& location,
+                                                        const StoreHeader& header) {
+  auto c = std::make_unique<Connection>(location);
+  {
+    Transaction t(*c);
+    // Two creators racing on one database: the second waits here, then sees the first's tables.
+    c->run("SELECT pg_advisory_xact_lock(7308626151397725556)", "cannot lock the database");
+    if (c->has_store())
+      throw InputError(c->shown(), "already holds a shapeprint database; refusing to replace it");
+    c->run(kSchema, "cannot create the tables");
+    char threshold[40];
+    std::snprintf(threshold, sizeof threshold, "%.17g", header.lsh_threshold);
+    c->exec(
+        "INSERT INTO shapeprint_header(schema_version, params, normalization, lsh_bands, "
+        "lsh_rows, lsh_threshold, created) VALUES ($1, $2, $3, $4, $5, $6, "
+        "to_char(now() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS\"Z\"'))",
+        {text(static_cast<long long>(header.schema_version)),
+         bytes(encode_parameters(header.params)), text(to_string(header.normalization)),
+         text(static_cast<long long>(header.lsh.bands)),
+         text(static_cast<long long>(header.lsh.rows)), text(std::string(threshold))},
+        "cannot write the header");
+    t.commit();
+  }
+  return std::make_unique<PostgresStore>(std::move(c), header);
+}
+
+std::unique_ptr<FingerprintStore> open_postgres_store(const std::string& location) {
+  auto c = std::make_unique<Connection>(location);
+  StoreHeader header = read_header(*c);
+  return std::make_unique<PostgresStore>(std::move(c), std::move(header));
+}
+
+}  // namespace shapeprint

@@ -1,0 +1,330 @@
+// The embedded backend: one SQLite file in WAL mode. Every change runs in a BEGIN IMMEDIATE
+// transaction, so a failed or interrupted batch leaves the file as it was and a second writer
+// waits (busy timeout) instead of failing.
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+
+#include "backends.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+namespace {
+
+constexpr int kBusyTimeoutMs = 60000;
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE shapeprint_header(
+  schema_version INTEGER NOT NULL, params BLOB NOT NULL, normalization TEXT NOT NULL,
+  lsh_bands INTEGER NOT NULL, lsh_rows INTEGER NOT NULL, lsh_threshold REAL NOT NULL,
+  created TEXT NOT NULL);
+CREATE TABLE shapes(
+  id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, source TEXT NOT NULL, label TEXT NOT NULL,
+  shingles INTEGER NOT NULL, area REAL NOT NULL, keys BLOB NOT NULL, fingerprint BLOB NOT NULL);
+CREATE TABLE lsh_buckets(
+  band INTEGER NOT NULL, bucket INTEGER NOT NULL, shape INTEGER NOT NULL REFERENCES shapes(id),
+  PRIMARY KEY(band, bucket, shape)) WITHOUT ROWID;
+CREATE INDEX lsh_buckets_by_shape ON lsh_buckets(shape);
+)sql";
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buffer;
+}
+
+class Connection {
+ public:
+  Connection(const std::string& path, int flags) : path_(path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+      const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      throw InputError(path, "cannot open the database: " + message);
+    }
+    sqlite3_extended_result_codes(db_, 1);
+    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+  }
+  ~Connection() { sqlite3_close(db_); }
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+
+  sqlite3* get() const { return db_; }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void fail(int code, const std::string& doing) const {
+    const int primary = code & 0xff;
+    std::string what = sqlite3_errmsg(db_);
+    if (primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT)
+      throw InputError(path_, "not a shapeprint database, or corrupt (" + what + ")");
+    if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
+      throw InputError(path_, "database is locked by another process (" + what + ")");
+    throw InputError(path_, doing + ": " + what);
+  }
+
+  void exec(const std::string& sql, const std::string& doing) const {
+    const int code = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr);
+    if (code != SQLITE_OK) fail(code, doing);
+  }
+
+ private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
+class Statement {
+ public:
+  Statement(const Connection& c, const char* sql) : c_(c) {
+    const int code = sqlite3_prepare_v2(c.get(), sql, -1, &s_, nullptr);
+    if (code != SQLITE_OK) {
+      const std::string what = sqlite3_errmsg(c.get());
+      if (what.find("no such table") != std::string::npos)
+        throw InputError(c.path(), "not a shapeprint database (" + what + ")");
+      c.fail(code, "cannot read the database");
+    }
+  }
+  ~Statement() { sqlite3_finalize(s_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, long long v) { return check(sqlite3_bind_int64(s_, i, v)); }
+  Statement& bind(int i, double v) { return check(sqlite3_bind_double(s_, i, v)); }
+  Statement& bind(int i, const std::string& v) {
+    return check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  Statement& bind_blob(int i, const std::string& v) {
+    return check(sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  /// True while rows come; `doing` names the operation in an error.
+  bool step(const std::string& doing) {
+    const int code = sqlite3_step(s_);
+    if (code == SQLITE_ROW) return true;
+    if (code == SQLITE_DONE) return false;
+    c_.fail(code, doing);
+  }
+  void reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+  long long integer(int i) const { return sqlite3_column_int64(s_, i); }
+  double real(int i) const { return sqlite3_column_double(s_, i); }
+  std::string text(int i) const {
+    const void* p = sqlite3_column_blob(s_, i);
+    return p ? std::string(static_cast<const char*>(p), sqlite3_column_bytes(s_, i)) : "";
+  }
+
+ private:
+  Statement& check(int code) {
+    if (code != SQLITE_OK) c_.fail(code, "cannot bind a value");
+    return *this;
+  }
+  const Connection& c_;
+  sqlite3_stmt* s_ = nullptr;
+};
+
+/// BEGIN IMMEDIATE ... COMMIT, rolled back unless committed.
+class Transaction {
+ public:
+  explicit Transaction(const Connection& c) : c_(c) { c_.exec("BEGIN IMMEDIATE", "cannot lock"); }
+  ~Transaction() {
+    if (!done_) sqlite3_exec(c_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+  void commit() {
+    c_.exec("COMMIT", "cannot commit");
+    done_ = true;
+  }
+
+ private:
+  const Connection& c_;
+  bool done_ = false;
+};
+
+StoreHeader read_header(const Connection& c) {
+  Statement s(c,
+              "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold "
+              "FROM shapeprint_header");
+  if (!s.step("cannot read the database header"))
+    throw InputError(c.path(), "database header is missing (not a shapeprint database)");
+  StoreHeader h = decode_header(s.integer(0), s.text(1), s.text(2), s.integer(3), s.integer(4),
+                                s.real(5), c.path());
+  if (s.step("cannot read the database header"))
+    throw InputError(c.path(), "database has several headers (corrupt)");
+  return h;
+}
+
+class SqliteStore final : public FingerprintStore {
+ public:
+  SqliteStore(std::unique_ptr<Connection> c, StoreHeader header)
+      : FingerprintStore(c->path(), std::move(header)), c_(std::move(c)) {}
+
+  void add(const std::vector<StoredShape>& shapes) override {
+    for (const StoredShape& s : shapes) require_compatible(s.fingerprint);
+    Transaction t(*c_);
+    Statement insert(*c_,
+                     "INSERT INTO shapes(name, source, label, shingles, area, keys, fingerprint) "
+                     "VALUES (?, ?, ?, ?, ?, ?, ?)");
+    Statement bucket(*c_,
+                     "INSERT OR IGNORE INTO lsh_buckets(band, bucket, shape) VALUES (?, ?, ?)");
+    Statement exists(*c_, "SELECT 1 FROM shapes WHERE name = ?");
+    for (const StoredShape& s : shapes) {
+      exists.reset();
+      exists.bind(1, s.record.name);
+      if (exists.step("cannot read the database"))
+        throw InputError(location_, "shape '" + s.record.name +
+                                        "' is already stored (remove it first, or rename the "
+                                        "file); nothing was added");
+      const std::vector<std::uint64_t> keys = min_hash_keys(s.fingerprint);
+      insert.reset();
+      insert.bind(1, s.record.name)
+          .bind(2, s.record.source)
+          .bind(3, s.record.label)
+          .bind(4, static_cast<long long>(s.fingerprint.num_shingles))
+          .bind(5, s.fingerprint.area)
+          .bind_blob(6, pack_keys(keys))
+          .bind_blob(7, encode_fingerprint({s.fingerprint}));
+      insert.step("cannot store shape '" + s.record.name + "'");
+      const long long id = sqlite3_last_insert_rowid(c_->get());
+      const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
+      for (std::size_t b = 0; b < buckets.size(); ++b) {
+        bucket.reset();
+        bucket.bind(1, static_cast<long long>(b)).bind(2, buckets[b]).bind(3, id);
+        bucket.step("cannot index shape '" + s.record.name + "'");
+      }
+    }
+    t.commit();
+  }
+
+  void remove(const std::vector<std::string>& names) override {
+    Transaction t(*c_);
+    Statement find(*c_, "SELECT id FROM shapes WHERE name = ?");
+    Statement drop_buckets(*c_, "DELETE FROM lsh_buckets WHERE shape = ?");
+    Statement drop_shape(*c_, "DELETE FROM shapes WHERE id = ?");
+    for (const std::string& name : names) {
+      find.reset();
+      find.bind(1, name);
+      if (!find.step("cannot read the database"))
+        throw InputError(location_, "no shape named '" + name + "' is stored; nothing was removed");
+      const long long id = find.integer(0);
+      drop_buckets.reset();
+      drop_buckets.bind(1, id).step("cannot remove '" + name + "'");
+      drop_shape.reset();
+      drop_shape.bind(1, id).step("cannot remove '" + name + "'");
+    }
+    t.commit();
+  }
+
+  std::vector<ShapeRecord> list() override {
+    Statement s(*c_, "SELECT id, name, source, label, shingles, area FROM shapes ORDER BY id");
+    std::vector<ShapeRecord> out;
+    while (s.step("cannot read the database")) out.push_back(record(s));
+    return out;
+  }
+
+  std::vector<StoredShape> load(const std::vector<std::int64_t>& ids) override {
+    std::vector<StoredShape> out;
+    const char* columns = "SELECT id, name, source, label, shingles, area, fingerprint FROM shapes";
+    auto read_rows = [&](Statement& s) {
+      while (s.step("cannot read the database")) {
+        StoredShape shape{record(s), {}};
+        shape.fingerprint = decode_stored_fingerprint(s.text(6), location_, shape.record.name);
+        out.push_back(std::move(shape));
+      }
+    };
+    if (ids.empty()) {
+      Statement s(*c_, (std::string(columns) + " ORDER BY id").c_str());
+      read_rows(s);
+      return out;
+    }
+    Statement s(*c_, (std::string(columns) + " WHERE id = ?").c_str());
+    for (std::int64_t id : ids) {
+      s.reset();
+      s.bind(1, static_cast<long long>(id));
+      read_rows(s);
+    }
+    return out;
+  }
+
+  PackedFingerprints load_keys() override {
+    PackedFingerprints packed(header_.params.m);
+    Statement s(*c_, "SELECT id, name, keys FROM shapes ORDER BY id");
+    while (s.step("cannot read the database"))
+      packed.add(s.integer(0), unpack_keys(s.text(2), header_.params.m,
+                                           location_ + ": shape '" + s.text(1) + "'"));
+    return packed;
+  }
+
+  std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) override {
+    Statement s(*c_, "SELECT shape FROM lsh_buckets WHERE band = ? AND bucket = ?");
+    const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
+    std::vector<std::int64_t> out;
+    for (std::size_t b = 0; b < buckets.size(); ++b) {
+      s.reset();
+      s.bind(1, static_cast<long long>(b)).bind(2, buckets[b]);
+      while (s.step("cannot read the LSH index")) out.push_back(s.integer(0));
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+ private:
+  static ShapeRecord record(const Statement& s) {
+    return {s.integer(0), s.text(1), s.text(2), s.text(3), static_cast<std::uint64_t>(s.integer(4)),
+            s.real(5)};
+  }
+  std::unique_ptr<Connection> c_;
+};
+
+void use_wal(const Connection& c) {
+  c.exec("PRAGMA journal_mode = WAL", "cannot switch to WAL mode");
+  c.exec("PRAGMA foreign_keys = ON", "cannot enable foreign keys");
+}
+
+}  // namespace
+
+std::unique_ptr<FingerprintStore> create_sqlite_store(const std::string& path,
+                                                      const StoreHeader& header) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec))
+    throw InputError(path, "already exists; refusing to replace it (remove it yourself first)");
+  try {
+    auto c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    use_wal(*c);
+    {
+      Transaction t(*c);
+      c->exec(kSchema, "cannot create the tables");
+      Statement s(*c,
+                  "INSERT INTO shapeprint_header(schema_version, params, normalization, "
+                  "lsh_bands, lsh_rows, lsh_threshold, created) VALUES (?, ?, ?, ?, ?, ?, ?)");
+      s.bind(1, static_cast<long long>(header.schema_version))
+          .bind_blob(2, encode_parameters(header.params))
+          .bind(3, to_string(header.normalization))
+          .bind(4, static_cast<long long>(header.lsh.bands))
+          .bind(5, static_cast<long long>(header.lsh.rows))
+          .bind(6, header.lsh_threshold)
+          .bind(7, utc_now());
+      s.step("cannot write the header");
+      t.commit();
+    }
+    return std::make_unique<SqliteStore>(std::move(c), header);
+  } catch (...) {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, ec);
+    throw;
+  }
+}
+
+std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw InputError(path, "no such database (create one with: shapeprint db init " + path + ")");
+  auto c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE);
+  use_wal(*c);
+  StoreHeader header = read_header(*c);
+  return std::make_unique<SqliteStore>(std::move(c), std::move(header));
+}
+
+}  // namespace shapeprint

@@ -1,0 +1,271 @@
+// The shape database: the same contract on both backends (SQLite file, PostgreSQL server) —
+// parameters fixed at creation, all-or-nothing batches, an LSH index that finds what an
+// exhaustive pass finds, clear errors on corrupt or foreign stores.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "postgres_server.h"
+#include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/store/fingerprint_store.h"
+#include "shapeprint/util/error.h"
+
+using namespace shapeprint;
+namespace fs = std::filesystem;
+
+namespace {
+
+FingerprintParams small_params() {
+  FingerprintParams p;
+  p.delta = 0.01;
+  p.rho = 0.25;
+  p.quadrature_spacing = 0.01;
+  p.normal_radius = 0.0625;
+  p.m = 200;
+  return p;
+}
+
+StoreHeader small_header() {
+  StoreHeader h;
+  h.params = small_params();
+  h.normalization = Normalization::Diagonal;
+  h.lsh = choose_lsh_bands(h.params.m, h.lsh_threshold);
+  return h;
+}
+
+/// A fingerprint whose components each equal `base`'s with probability `shared` (else random).
+Fingerprint synthetic(const std::string& name, std::uint64_t seed,
+                      const Fingerprint* base = nullptr, double shared = 0.0,
+                      const FingerprintParams& p = small_params()) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Fingerprint fp;
+  fp.params = p;
+  fp.name = name;
+  fp.num_shingles = 500;
+  fp.num_distinct = 400;
+  fp.area = 1.0;
+  fp.entries.resize(p.m);
+  for (int j = 0; j < p.m; ++j) {
+    MinHashEntry& e = fp.entries[j];
+    if (base && u(rng) < shared) {
+      e = base->entries[j];
+      continue;
+    }
+    e.hash = rng();
+    e.occurrence = 1;
+    e.multiplicity = 1 + rng() % 3;
+    e.shingle = static_cast<std::uint32_t>(rng() % 500);
+    e.centre = Eigen::Vector3f(u(rng), u(rng), u(rng));
+    e.normal = Eigen::Vector3f(0, 0, 1);
+  }
+  return fp;
+}
+
+StoredShape stored(Fingerprint fp, const std::string& label = "") {
+  StoredShape s;
+  s.record.name = fp.name;
+  s.record.source = "/data/" + fp.name + ".off";
+  s.record.label = label;
+  s.fingerprint = std::move(fp);
+  return s;
+}
+
+std::vector<std::string> names(FingerprintStore& store) {
+  std::vector<std::string> out;
+  for (const ShapeRecord& r : store.list()) out.push_back(r.name);
+  return out;
+}
+
+std::string scratch_file(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint_store_test_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
+  return p.string();
+}
+
+class Store : public testing::TestWithParam<std::string> {
+ protected:
+  /// A location where no store exists yet.
+  std::string fresh_location() {
+    if (GetParam() == "sqlite") return scratch_file("store_" + std::to_string(++count_) + ".db");
+    return fixtures::PostgresServer::instance().create_database();
+  }
+  int count_ = 0;
+};
+
+}  // namespace
+
+TEST_P(Store, KeepsWhatIsAddedAndRemovesByName) {
+  const std::string where = fresh_location();
+  {
+    auto store = create_store(where, small_header());
+    const Fingerprint a = synthetic("a", 1);
+    store->add({stored(a, "cup"), stored(synthetic("b", 2), "cup"), stored(synthetic("c", 3))});
+  }
+  auto store = open_store(where);  // everything survives reopening
+  EXPECT_EQ(store->header().params, small_params());
+  EXPECT_EQ(store->header().normalization, Normalization::Diagonal);
+  EXPECT_EQ(names(*store), (std::vector<std::string>{"a", "b", "c"}));
+  const std::vector<ShapeRecord> records = store->list();
+  EXPECT_EQ(records[0].label, "cup");
+  EXPECT_EQ(records[2].label, "");
+  EXPECT_EQ(records[1].source, "/data/b.off");
+
+  const std::vector<StoredShape> loaded = store->load({records[0].id});
+  ASSERT_EQ(loaded.size(), 1u);
+  const Fingerprint expected = synthetic("a", 1);
+  EXPECT_EQ(estimate_resemblance(loaded[0].fingerprint, expected).matches, 200);
+  EXPECT_EQ(loaded[0].fingerprint.entries[7].centre, expected.entries[7].centre);  // locations kept
+
+  store->remove({"b"});
+  EXPECT_EQ(names(*store), (std::vector<std::string>{"a", "c"}));
+  EXPECT_THROW(store->remove({"c", "nope"}), InputError);
+  EXPECT_EQ(names(*store), (std::vector<std::string>{"a", "c"}));  // all or nothing
+}
+
+TEST_P(Store, RefusesFingerprintsWithOtherParameters) {
+  auto store = create_store(fresh_location(), small_header());
+  FingerprintParams other = small_params();
+  other.rho = 0.2;
+  try {
+    store->add({stored(synthetic("a", 1)), stored(synthetic("x", 2, nullptr, 0, other))});
+    FAIL() << "accepted a fingerprint with another rho";
+  } catch (const IncompatibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("rho"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'x'"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(store->list().empty());
+}
+
+TEST_P(Store, FailedBatchLeavesTheStoreAsItWas) {
+  auto store = create_store(fresh_location(), small_header());
+  store->add({stored(synthetic("a", 1))});
+  try {
+    store->add({stored(synthetic("b", 2)), stored(synthetic("a", 3))});
+    FAIL() << "stored a second 'a'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'a' is already stored"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(names(*store), (std::vector<std::string>{"a"}));
+}
+
+TEST_P(Store, CreateNeverReplacesAnExistingStore) {
+  const std::string where = fresh_location();
+  create_store(where, small_header())->add({stored(synthetic("a", 1))});
+  EXPECT_THROW(create_store(where, small_header()), InputError);
+  EXPECT_EQ(names(*open_store(where)), (std::vector<std::string>{"a"}));
+}
+
+TEST_P(Store, IndexFindsEveryShapeTheExhaustivePassFindsAboveTheThreshold) {
+  auto store = create_store(fresh_location(), small_header());
+  const Fingerprint query = synthetic("query", 99);
+  std::vector<StoredShape> batch;
+  for (int i = 0; i < 300; ++i)
+    batch.push_back(stored(synthetic("s" + std::to_string(i), 1000 + i, &query, i / 300.0)));
+  store->add(batch);
+
+  const std::vector<std::uint64_t> keys = min_hash_keys(query);
+  const std::vector<Match> exhaustive = store->load_keys().query(keys, 1000, 0.5);
+  ASSERT_GT(exhaustive.size(), 100u);
+  const std::vector<std::int64_t> candidates = store->lsh_candidates(keys);
+  for (const Match& m : exhaustive)
+    EXPECT_TRUE(std::binary_search(candidates.begin(), candidates.end(), m.id))
+        << "missed id " << m.id << " at resemblance " << m.resemblance;
+  // The index prunes: shapes sharing little with the query are rarely candidates.
+  EXPECT_LT(candidates.size(), 250u);
+  // Estimates agree with the fingerprints' own estimator.
+  const std::vector<StoredShape> best = store->load({exhaustive[0].id});
+  EXPECT_DOUBLE_EQ(exhaustive[0].resemblance,
+                   estimate_resemblance(best[0].fingerprint, query).resemblance);
+}
+
+TEST_P(Store, ConcurrentWritersBothSucceed) {
+  const std::string where = fresh_location();
+  create_store(where, small_header());
+  auto writer = [&](const std::string& prefix) {
+    auto store = open_store(where);  // its own connection, as another process would have
+    for (int i = 0; i < 15; ++i)
+      store->add(
+          {stored(synthetic(prefix + std::to_string(i), std::hash<std::string>{}(prefix) + i))});
+  };
+  std::thread one(writer, "p"), two(writer, "q");
+  one.join();
+  two.join();
+  EXPECT_EQ(open_store(where)->list().size(), 30u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Store, testing::Values("sqlite", "postgres"),
+                         [](const auto& info) { return info.param; });
+
+TEST(SqliteStore, NamesTheFileForMissingCorruptAndForeignFiles) {
+  auto message = [](const std::string& path) {
+    try {
+      open_store(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string missing = scratch_file("missing.db");
+  EXPECT_NE(message(missing).find(missing + ": no such database"), std::string::npos);
+
+  const std::string garbage = scratch_file("garbage.db");
+  std::ofstream(garbage) << std::string(8192, 'x');
+  EXPECT_NE(message(garbage).find("not a shapeprint database"), std::string::npos)
+      << message(garbage);
+
+  const std::string foreign = scratch_file("foreign.db");
+  sqlite3* db = nullptr;
+  sqlite3_open(foreign.c_str(), &db);
+  sqlite3_exec(db, "CREATE TABLE t(x)", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  EXPECT_NE(message(foreign).find(foreign + ": not a shapeprint database"), std::string::npos)
+      << message(foreign);
+}
+
+TEST(SqliteStore, RefusesAnotherSchemaVersionAndCorruptRows) {
+  const std::string path = scratch_file("tampered.db");
+  create_store(path, small_header())->add({stored(synthetic("a", 1))});
+  auto exec = [&](const char* sql) {
+    sqlite3* db = nullptr;
+    sqlite3_open(path.c_str(), &db);
+    ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  };
+  // The first winner's (random) hash zeroed inside the stored fingerprint: caught by the
+  // checksum, naming the shape. It starts at byte 133: 20 + name + 84 parameters + 28 summary.
+  exec(
+      "UPDATE shapes SET fingerprint = substr(fingerprint, 1, 133) || zeroblob(8) || "
+      "substr(fingerprint, 142)");
+  try {
+    open_store(path)->load({});
+    FAIL() << "loaded a corrupt fingerprint";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("shape 'a'"), std::string::npos) << e.what();
+  }
+  exec("UPDATE shapeprint_header SET schema_version = 99");
+  try {
+    open_store(path);
+    FAIL() << "opened schema version 99";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema version 99"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PostgresStore, UnreachableServerIsAClearError) {
+  try {
+    open_store("postgresql://nobody@127.0.0.1:1/none?connect_timeout=2");
+    FAIL() << "connected to nothing";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot connect to the PostgreSQL server"),
+              std::string::npos)
+        << e.what();
+  }
+}

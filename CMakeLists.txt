@@ -41,12 +41,16 @@ add_library(shapeprint
   src/applications/authenticate.cpp
   src/retrieval/lsh_bands.cpp
   src/retrieval/packed_fingerprints.cpp
+  src/retrieval/classical_mds.cpp
+  src/retrieval/retrieval_scores.cpp
   src/store/fingerprint_store.cpp
   src/store/store_rows.cpp
   src/store/sqlite_store.cpp
   src/store/postgres_store.cpp
   src/util/heatmap.cpp
   src/util/line_plot.cpp
+  src/util/palette.cpp
+  src/util/scatter_plot.cpp
   src/util/statistics.cpp
 )
 target_include_directories(shapeprint PUBLIC include)
@@ -69,6 +73,8 @@ add_executable(shapeprint_cli
   apps/shapeprint/db_add_command.cpp
   apps/shapeprint/db_query_command.cpp
   apps/shapeprint/db_manage_command.cpp
+  apps/shapeprint/embed_command.cpp
+  apps/shapeprint/evaluate_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
 target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)

@@ -12,5 +12,7 @@ void register_matrix_command(CLI::App& app);
 void register_info_command(CLI::App& app);
 void register_verify_command(CLI::App& app);
 void register_db_command(CLI::App& app);
+void register_embed_command(CLI::App& app);
+void register_evaluate_command(CLI::App& app);
 
 }  // namespace shapeprint::cli

@@ -14,6 +14,15 @@ namespace shapeprint::cli {
 Fingerprint fingerprint_for_store(const std::string& path, const FingerprintStore& store,
                                   const ReadOptions& read);
 
+/// Every stored shape and the estimated resemblance of every pair; labels from `labels_path` (a
+/// labels TSV, when not empty) replace the stored ones for the shapes it names.
+struct Collection {
+  std::vector<ShapeRecord> shapes;
+  std::vector<std::vector<double>> resemblance;
+  int m = 0;
+};
+Collection load_collection(const std::string& location, const std::string& labels_path);
+
 /// Adds the positional DB argument (an SQLite file, or a PostgreSQL URI or DSN).
 void add_db_argument(CLI::App& command, std::string& location);
 

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   shapeprint::cli::register_info_command(app);
   shapeprint::cli::register_verify_command(app);
   shapeprint::cli::register_db_command(app);
+  shapeprint::cli::register_embed_command(app);
+  shapeprint::cli::register_evaluate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -81,6 +81,16 @@ std::vector<Match> PackedFingerprints::rerank(const std::vector<std::uint64_t>& 
   return out;
 }
 
+std::vector<std::vector<double>> resemblance_matrix(const PackedFingerprints& f) {
+  const std::size_t n = f.size();
+  std::vector<std::vector<double>> r(n, std::vector<double>(n, 1.0));
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i) r[i][j] = static_cast<double>(matching_keys(f.keys(i), f.keys(j), f.m())) / f.m();
+  });
+  return r;
+}
+
 void LshIndex::add(std::size_t row, const std::vector<std::uint64_t>& keys) {
   const std::vector<std::uint64_t> buckets = band_keys(keys, bands_);
   for (int b = 0; b < bands_.bands; ++b) tables_[b][buckets[b]].push_back(row);

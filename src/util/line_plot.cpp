@@ -3,24 +3,17 @@
 #include <cairo.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 
 #include "shapeprint/util/error.h"
+#include "shapeprint/util/palette.h"
 
 namespace shapeprint {
 
 void write_line_plot_png(const std::string& path, const std::string& title,
                          const std::string& x_label, const std::string& y_label,
                          const std::vector<PlotSeries>& series) {
-  static const std::array<std::array<double, 3>, 7> palette = {{{0.12, 0.47, 0.71},
-                                                                {0.84, 0.15, 0.16},
-                                                                {0.17, 0.63, 0.17},
-                                                                {0.58, 0.40, 0.74},
-                                                                {1.00, 0.50, 0.05},
-                                                                {0.55, 0.34, 0.29},
-                                                                {0.50, 0.50, 0.50}}};
   double x_max = 0, y_max = 0;
   for (const auto& s : series)
     for (std::size_t i = 0; i < s.x.size(); ++i)
@@ -28,9 +21,10 @@ void write_line_plot_png(const std::string& path, const std::string& title,
   // Ticks at a round step (1, 2 or 5 times a power of ten), the axis ending on one.
   const double raw = (x_max > 0 ? x_max : 1.0) / 5;
   const double power = std::pow(10.0, std::floor(std::log10(raw)));
-  const double x_step = raw <= power ? power : raw <= 2 * power ? 2 * power
-                                            : raw <= 5 * power ? 5 * power
-                                                               : 10 * power;
+  const double x_step = raw <= power       ? power
+                        : raw <= 2 * power ? 2 * power
+                        : raw <= 5 * power ? 5 * power
+                                           : 10 * power;
   const int x_ticks = static_cast<int>(std::ceil((x_max > 0 ? x_max : 1.0) / x_step - 1e-9));
   x_max = x_step * x_ticks;
   y_max = std::max(0.1, std::ceil(y_max * 10 + 0.5) / 10);
@@ -80,7 +74,7 @@ void write_line_plot_png(const std::string& path, const std::string& title,
 
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
-    const auto& c = palette[(s.colour >= 0 ? s.colour : k) % palette.size()];
+    const auto c = categorical_colour(s.colour >= 0 ? s.colour : static_cast<int>(k));
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
     cairo_set_line_width(cr, 2);
     const double dash[] = {6, 4};

@@ -54,6 +54,9 @@ class PackedFingerprints {
   std::vector<std::uint64_t> keys_;  // size() x m, row-major
 };
 
+/// Estimated resemblance of every pair of rows (all cores): n x n, ones on the diagonal.
+std::vector<std::vector<double>> resemblance_matrix(const PackedFingerprints& fingerprints);
+
 /// An in-memory banding index over the rows of a PackedFingerprints.
 class LshIndex {
  public:

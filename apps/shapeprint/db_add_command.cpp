@@ -35,7 +35,7 @@ void run(const AddCommand& c) {
     read.viewpoint = Eigen::Vector3d(c.viewpoint[0], c.viewpoint[1], c.viewpoint[2]);
 
   std::vector<StoredShape> shapes(c.files.size());
-  ProgressBar progress("fingerprinting", c.files.size(), !c.quiet);
+  ProgressBar progress("fingerprinting", c.files.size(), !c.quiet && c.files.size() > 1);
   tbb::parallel_for(std::size_t{0}, c.files.size(), [&](std::size_t i) {
     StoredShape& s = shapes[i];
     s.fingerprint = fingerprint_for_store(c.files[i], *store, read);

@@ -1,0 +1,154 @@
+// The database commands end to end on real meshes: db init/add/list/query/remove, embed,
+// evaluate; both query paths agree; failures are one-line errors that leave the store intact;
+// two processes adding at once both succeed.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "postgres_server.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  const fs::path err_file =
+      fs::temp_directory_path() / ("shapeprint_db_cli_stderr_" + std::to_string(getpid()));
+  const std::string command = std::string(SHAPEPRINT_CLI) + " " + args + " 2>" + err_file.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  std::ifstream in(err_file);
+  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {WEXITSTATUS(status), out, err};
+}
+
+fs::path scratch() {
+  fs::path dir = fs::temp_directory_path() / ("shapeprint_db_cli_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::size_t count_lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
+
+/// db init with small fingerprints, then the two fourlegs and a cup with their labels.
+void fill(const std::string& db, const std::string& data) {
+  CliRun init = run("db init " + db + " --normalize diagonal --m 300 -q");
+  ASSERT_EQ(init.status, 0) << init.err;
+  const std::string dir = data + "/retrieval/shrec07_watertight/";
+  CliRun add = run("db add " + db + " " + dir + "fourleg_398.off " + dir + "fourleg_386.off " +
+                   dir + "cup_033.off --labels " + data + "/labels.tsv -q");
+  ASSERT_EQ(add.status, 0) << add.err;
+}
+
+}  // namespace
+
+TEST(DbCli, StoresQueriesAndEvaluatesRealMeshes) {
+  SHAPEPRINT_REQUIRE_DATA(labels, "labels.tsv");
+  const std::string data = fs::path(labels).parent_path().string();
+  const std::string db = (scratch() / "shapes.db").string();
+  fill(db, data);
+
+  CliRun list = run("db list " + db + " --json");
+  ASSERT_EQ(list.status, 0) << list.err;
+  auto shapes = nlohmann::json::parse(list.out);
+  ASSERT_EQ(shapes.size(), 3u);
+  EXPECT_EQ(shapes[0]["label"], "fourleg");
+  EXPECT_EQ(shapes[2]["label"], "cup");
+
+  // A stored shape, re-read and fingerprinted again, finds itself first at resemblance 1, then
+  // the other fourleg above the cup; the index and the exhaustive pass give the same answer.
+  const std::string query = data + "/retrieval/shrec07_watertight/fourleg_398.off";
+  CliRun all = run("db query " + db + " " + query + " --json --method exhaustive");
+  ASSERT_EQ(all.status, 0) << all.err;
+  auto results = nlohmann::json::parse(all.out);
+  ASSERT_EQ(results.size(), 3u);
+  EXPECT_EQ(results[0]["name"], "fourleg_398");
+  EXPECT_DOUBLE_EQ(results[0]["resemblance"].get<double>(), 1.0);
+  EXPECT_EQ(results[0]["label"], "fourleg");
+  EXPECT_EQ(results[1]["name"], "fourleg_386");
+  EXPECT_GT(results[1]["resemblance"].get<double>(), results[2]["resemblance"].get<double>());
+  CliRun indexed = run("db query " + db + " " + query + " --json --method index --min 0.3");
+  CliRun scanned = run("db query " + db + " " + query + " --json --method exhaustive --min 0.3");
+  ASSERT_EQ(indexed.status, 0) << indexed.err;
+  EXPECT_EQ(indexed.out, scanned.out);
+
+  CliRun eval = run("evaluate " + db + " --json");
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  auto scores = nlohmann::json::parse(eval.out);
+  for (const char* key : {"nn", "first_tier", "second_tier", "e_measure", "dcg"}) {
+    ASSERT_TRUE(scores.contains(key)) << key;
+    EXPECT_GE(scores[key].get<double>(), 0.0);
+    EXPECT_LE(scores[key].get<double>(), 1.0);
+  }
+  EXPECT_EQ(scores["per_class"]["fourleg"]["nn"], 1.0);  // the cup is alone: not a query
+  EXPECT_EQ(scores["queries"], 2);
+
+  const std::string png = (fs::path(db).parent_path() / "embed.png").string();
+  CliRun embed = run("embed " + db + " --png " + png);
+  ASSERT_EQ(embed.status, 0) << embed.err;
+  EXPECT_GT(fs::file_size(png), 1000u);
+
+  ASSERT_EQ(run("db remove " + db + " cup_033").status, 0);
+  EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 2u);
+}
+
+TEST(DbCli, FailuresAreOneLineErrorsAndLoseNothing) {
+  SHAPEPRINT_REQUIRE_DATA(labels, "labels.tsv");
+  const std::string data = fs::path(labels).parent_path().string();
+  const fs::path dir = scratch();
+  const std::string db = (dir / "shapes.db").string();
+  fill(db, data);
+  auto expect_error = [&](const std::string& args, const std::string& needle) {
+    CliRun r = run(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_EQ(count_lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  };
+  const std::string mesh = data + "/retrieval/shrec07_watertight/fourleg_398.off";
+  expect_error("db add " + db + " " + mesh, "'fourleg_398' is already stored");
+  expect_error("db init " + db + " --normalize diagonal", db + ": already exists");
+  // A fingerprint made with other parameters is refused when added and when queried.
+  const std::string fp = (dir / "fourleg_398.fp").string();
+  ASSERT_EQ(run("fingerprint " + mesh + " -o " + dir.string() + " --m 200 -q").status, 0);
+  expect_error("db add " + db + " " + fp, "other parameters");
+  expect_error("db query " + db + " " + fp, "other parameters");
+  const std::string garbage = (dir / "garbage.db").string();
+  std::ofstream(garbage) << std::string(5000, 'z');
+  expect_error("db list " + garbage, garbage + ": not a shapeprint database");
+  expect_error("db query " + (dir / "missing.db").string() + " " + mesh, "no such database");
+  expect_error("db init " + (dir / "absolute.db").string(), "give --delta and --rho");
+  EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 3u);
+}
+
+TEST(DbCli, TwoProcessesAddingAtOnceBothSucceed) {
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/teddy_172.off");
+  SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/cup_034.off");
+  std::vector<std::string> locations = {
+      (scratch() / "shared.db").string(),
+      shapeprint::fixtures::PostgresServer::instance().create_database()};
+  for (const std::string& db : locations) {
+    ASSERT_EQ(run("db init '" + db + "' --normalize diagonal --m 200 -q").status, 0) << db;
+    const std::string cli = SHAPEPRINT_CLI;
+    const std::string both = "(" + cli + " db add '" + db + "' " + a + " -q -j 1 & " + cli +
+                             " db add '" + db + "' " + b + " -q -j 1 & wait %1 && wait %2)";
+    EXPECT_EQ(std::system(("bash -c \"" + both + "\"").c_str()), 0) << db;
+    CliRun list = run("db list '" + db + "' --json");
+    ASSERT_EQ(list.status, 0) << list.err;
+    EXPECT_EQ(nlohmann::json::parse(list.out).size(), 2u) << db;
+  }
+}

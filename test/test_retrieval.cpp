@@ -103,3 +103,23 @@ TEST(RetrievalScores, UnlabelledShapesAndSingletonClassesAreNotQueries) {
   EXPECT_EQ(e.overall.queries, 2u);
   EXPECT_DOUBLE_EQ(e.overall.nn, 1.0);
 }
+
+TEST(LshIndex, FindsCloseRowsAndSkipsUnrelatedOnes) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int m = 400;
+  std::vector<std::uint64_t> query(m);
+  for (auto& k : query) k = rng();
+  PackedFingerprints packed(m);
+  for (int i = 0; i < 2000; ++i) {
+    // Rows 0..99 share 60 % of the query's components, the rest nothing.
+    std::vector<std::uint64_t> keys(m);
+    for (int j = 0; j < m; ++j) keys[j] = i < 100 && u(rng) < 0.6 ? query[j] : rng();
+    packed.add(i, keys);
+  }
+  const LshIndex index(packed, choose_lsh_bands(m, 0.3));
+  const std::vector<std::size_t> candidates = index.candidates(query);
+  std::vector<std::size_t> expected(100);
+  for (std::size_t i = 0; i < 100; ++i) expected[i] = i;
+  EXPECT_EQ(candidates, expected);
+}

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "shapeprint/fingerprint/fingerprint.h"
@@ -34,6 +33,7 @@ class PackedFingerprints {
 
   /// Appends one fingerprint's keys (keys.size() must be m).
   void add(std::int64_t id, const std::vector<std::uint64_t>& keys);
+  void reserve(std::size_t rows);
   std::size_t size() const { return ids_.size(); }
   int m() const { return m_; }
   std::int64_t id(std::size_t row) const { return ids_[row]; }
@@ -57,19 +57,20 @@ class PackedFingerprints {
 /// Estimated resemblance of every pair of rows (all cores): n x n, ones on the diagonal.
 std::vector<std::vector<double>> resemblance_matrix(const PackedFingerprints& fingerprints);
 
-/// An in-memory banding index over the rows of a PackedFingerprints.
+/// An in-memory banding index over all rows of a PackedFingerprints, built at once: per band, the
+/// rows' bucket keys sorted (12 bytes per row and band), so a query is b binary searches.
 class LshIndex {
  public:
-  explicit LshIndex(const LshBands& bands) : bands_(bands), tables_(bands.bands) {}
+  LshIndex(const PackedFingerprints& fingerprints, const LshBands& bands);
 
-  void add(std::size_t row, const std::vector<std::uint64_t>& keys);
   /// Rows sharing at least one band bucket with `keys`, each once, ascending.
   std::vector<std::size_t> candidates(const std::vector<std::uint64_t>& keys) const;
   const LshBands& bands() const { return bands_; }
 
  private:
   LshBands bands_;
-  std::vector<std::unordered_map<std::uint64_t, std::vector<std::size_t>>> tables_;
+  std::vector<std::vector<std::uint64_t>> buckets_;  // per band, sorted
+  std::vector<std::vector<std::uint32_t>> rows_;     // per band, the row of each bucket entry
 };
 
 }  // namespace shapeprint

@@ -1,0 +1,302 @@
+// Database retrieval at scale (issue 4): query latency of the exhaustive pass and of the LSH
+// banding index, the index's recall against the exhaustive answer for resemblance >= 0.3, and
+// the SQLite store's size on disk and add throughput. Prints markdown tables.
+//  1. synthetic, in memory: N fingerprints at m = 1000 (default N = 10^6, 8 GB of keys). Each
+//     component is, with probability 0.17, a value common to all fingerprints (a background
+//     resemblance of ~0.03, like unrelated real shapes), else random; each query has 10 planted
+//     relatives sharing 10 %, 20 %, ..., 100 % of its components.
+//  2. the SQLite store (the CLI's path), with --store-shapes synthetic shapes.
+//  3. the real labelled shapes of the shared data (labels.tsv), fingerprinted and stored.
+//
+//   build/bench/retrieval [--synthetic 1000000] [--queries 200] [--exhaustive-queries 30]
+//                         [--store-shapes 10000] [--no-real]
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <tbb/parallel_for.h>
+#include <random>
+
+#include "shapeprint/io/read_labels.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/store/fingerprint_store.h"
+#include "test_support.h"
+
+using namespace shapeprint;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct Latency {
+  std::vector<double> ms;
+  double median() const { return quantile(0.5); }
+  double p99() const { return quantile(0.99); }
+  double quantile(double q) const {
+    if (ms.empty()) return 0;
+    std::vector<double> v = ms;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+  }
+};
+
+/// Keys of a fingerprint: each component common (probability 0.17), copied from `base`
+/// (probability `shared`), or random.
+std::vector<std::uint64_t> synthetic_keys(std::mt19937_64& rng, int m,
+                                          const std::vector<std::uint64_t>& common,
+                                          const std::vector<std::uint64_t>* base, double shared) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::uint64_t> keys(m);
+  for (int j = 0; j < m; ++j) {
+    if (base && u(rng) < shared)
+      keys[j] = (*base)[j];
+    else
+      keys[j] = u(rng) < 0.17 ? common[j] : rng();
+  }
+  return keys;
+}
+
+struct Comparison {
+  Latency exhaustive, index;
+  std::size_t relevant = 0, found = 0;  // pairs >= 0.3 by the exhaustive pass; of those by index
+  double candidates = 0;                // mean candidates per indexed query
+};
+
+void print_comparison(const char* what, std::size_t n, const Comparison& c) {
+  std::printf("| %s | %zu | %.3f / %.3f | %.3f / %.3f | %.0f | %zu / %zu = %.4f |\n", what, n,
+              c.exhaustive.median(), c.exhaustive.p99(), c.index.median(), c.index.p99(),
+              c.candidates, c.found, c.relevant,
+              c.relevant ? static_cast<double>(c.found) / c.relevant : 1.0);
+}
+
+void synthetic_in_memory(std::size_t n, int queries, int exhaustive_queries) {
+  const int m = 1000;
+  std::mt19937_64 rng(11);
+  std::vector<std::uint64_t> common(m);
+  for (auto& c : common) c = rng();
+  std::vector<std::vector<std::uint64_t>> query_keys;
+  for (int q = 0; q < queries; ++q) query_keys.push_back(synthetic_keys(rng, m, common, nullptr, 0));
+  auto start = Clock::now();
+  PackedFingerprints packed(m);
+  packed.reserve(n);
+  const std::size_t planted = static_cast<std::size_t>(queries) * 10;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool relative = i < planted;
+    const double shared = relative ? 0.1 * static_cast<double>(i % 10 + 1) : 0.0;
+    packed.add(static_cast<std::int64_t>(i),
+               synthetic_keys(rng, m, common, relative ? &query_keys[i / 10] : nullptr, shared));
+  }
+  const double generate = seconds_since(start);
+  const LshBands bands = choose_lsh_bands(m, 0.3);
+  start = Clock::now();
+  const LshIndex index(packed, bands);
+  const double build = seconds_since(start);
+  std::fprintf(stderr, "generated %zu in %.1f s, index built in %.1f s\n", n, generate, build);
+
+  Comparison c;
+  for (int q = 0; q < queries; ++q) {
+    auto t = Clock::now();
+    const std::vector<std::size_t> candidates = index.candidates(query_keys[q]);
+    const std::vector<Match> indexed = packed.rerank(query_keys[q], candidates, n, 0.3);
+    c.index.ms.push_back(1e3 * seconds_since(t));
+    c.candidates += static_cast<double>(candidates.size()) / queries;
+    if (q < exhaustive_queries) {
+      t = Clock::now();
+      const std::vector<Match> all = packed.query(query_keys[q], n, 0.3);
+      c.exhaustive.ms.push_back(1e3 * seconds_since(t));
+      c.relevant += all.size();
+      for (const Match& x : all)
+        c.found += std::any_of(indexed.begin(), indexed.end(),
+                               [&](const Match& y) { return y.id == x.id; });
+    }
+  }
+  std::printf("\n## Synthetic fingerprints in memory (m = %d, LSH %d bands x %d rows)\n\n", m,
+              bands.bands, bands.rows);
+  std::printf("Generated in %.1f s; index built in %.1f s. Keys: %.2f GB; index: %.2f GB.\n\n",
+              generate, build, n * m * 8.0 / 1e9, n * bands.bands * 12.0 / 1e9);
+  std::printf(
+      "| collection | fingerprints | exhaustive ms (median / p99) | index ms (median / p99) | "
+      "mean candidates | recall at r >= 0.3 |\n|---|---|---|---|---|---|\n");
+  print_comparison("synthetic", n, c);
+  std::printf("\n(exhaustive: %d queries; index: %d queries; recall over the exhaustive ones)\n",
+              exhaustive_queries, queries);
+}
+
+Fingerprint as_fingerprint(const FingerprintParams& p, const std::string& name,
+                           const std::vector<std::uint64_t>& keys) {
+  Fingerprint fp;
+  fp.params = p;
+  fp.name = name;
+  fp.num_shingles = 1000;
+  fp.num_distinct = 900;
+  fp.area = 1;
+  fp.entries.resize(keys.size());
+  for (std::size_t j = 0; j < keys.size(); ++j) {
+    fp.entries[j].hash = keys[j];
+    fp.entries[j].multiplicity = 1;
+    fp.entries[j].shingle = static_cast<std::uint32_t>(j);
+    fp.entries[j].centre = Eigen::Vector3f(0.1f * j, 0.2f, 0.3f);
+    fp.entries[j].normal = Eigen::Vector3f(0, 0, 1);
+  }
+  return fp;
+}
+
+std::uintmax_t store_bytes(const std::string& path) {
+  std::uintmax_t total = 0;
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm"})
+    if (fs::exists(path + suffix, ec)) total += fs::file_size(path + suffix);
+  return total;
+}
+
+Comparison query_store(FingerprintStore& store, const std::vector<Fingerprint>& queries) {
+  Comparison c;
+  for (const Fingerprint& q : queries) {
+    const std::vector<std::uint64_t> keys = min_hash_keys(q);
+    auto t = Clock::now();
+    const std::vector<Match> all = store.load_keys().query(keys, 1u << 30, 0.3);
+    c.exhaustive.ms.push_back(1e3 * seconds_since(t));
+    t = Clock::now();
+    const std::vector<std::int64_t> ids = store.lsh_candidates(keys);
+    PackedFingerprints packed(store.header().params.m);
+    for (const StoredShape& s : store.load(ids)) packed.add(s.record.id, min_hash_keys(s.fingerprint));
+    std::vector<std::size_t> rows(packed.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i;
+    const std::vector<Match> indexed = packed.rerank(keys, rows, 1u << 30, 0.3);
+    c.index.ms.push_back(1e3 * seconds_since(t));
+    c.candidates += static_cast<double>(ids.size()) / queries.size();
+    c.relevant += all.size();
+    for (const Match& x : all)
+      c.found += std::any_of(indexed.begin(), indexed.end(),
+                             [&](const Match& y) { return y.id == x.id; });
+  }
+  return c;
+}
+
+void synthetic_store(std::size_t n) {
+  const std::string path = (fs::temp_directory_path() / "shapeprint_bench_store.db").string();
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
+  StoreHeader h;
+  h.params = resolve_parameters(ParameterRequest{}, 1.0);
+  h.normalization = Normalization::Diagonal;
+  h.lsh = choose_lsh_bands(h.params.m, h.lsh_threshold);
+  auto store = create_store(path, h);
+  std::mt19937_64 rng(5);
+  const int m = h.params.m;
+  std::vector<std::uint64_t> common(m);
+  for (auto& c : common) c = rng();
+  std::vector<Fingerprint> queries;
+  for (int q = 0; q < 20; ++q)
+    queries.push_back(as_fingerprint(h.params, "q" + std::to_string(q),
+                                     synthetic_keys(rng, m, common, nullptr, 0)));
+  const std::size_t batch = 500;
+  double add_seconds = 0;
+  for (std::size_t start = 0; start < n; start += batch) {
+    std::vector<StoredShape> shapes;
+    for (std::size_t i = start; i < std::min(n, start + batch); ++i) {
+      const bool relative = i < 200;
+      const std::vector<std::uint64_t> base = relative ? min_hash_keys(queries[i / 10]) : common;
+      StoredShape s;
+      s.record.name = "s" + std::to_string(i);
+      s.record.source = "/synthetic/" + s.record.name;
+      s.fingerprint = as_fingerprint(
+          h.params, s.record.name,
+          synthetic_keys(rng, m, common, relative ? &base : nullptr, 0.1 * (i % 10 + 1)));
+      shapes.push_back(std::move(s));
+    }
+    const auto t = Clock::now();
+    store->add(shapes);
+    add_seconds += seconds_since(t);
+  }
+  const Comparison c = query_store(*store, queries);
+  const std::uintmax_t bytes = store_bytes(path);
+  std::printf("\n## SQLite store, synthetic shapes (m = %d, LSH %d x %d)\n\n", m, h.lsh.bands,
+              h.lsh.rows);
+  std::printf("%zu shapes added in batches of %zu: %.0f shapes/s (storing only). On disk: %.1f MB, "
+              "%.1f kB per shape.\n\n",
+              n, batch, n / add_seconds, bytes / 1e6, bytes / 1e3 / n);
+  std::printf(
+      "| collection | fingerprints | exhaustive ms (median / p99) | index ms (median / p99) | "
+      "mean candidates | recall at r >= 0.3 |\n|---|---|---|---|---|---|\n");
+  print_comparison("SQLite, synthetic", n, c);
+  std::printf("\n(20 queries; exhaustive = read every stored key from the file, then scan)\n");
+}
+
+void real_shapes() {
+  const auto labels_file = fixtures::data_file("labels.tsv");
+  if (!labels_file) {
+    std::fprintf(stderr, "shared data missing: skipping the real shapes\n");
+    return;
+  }
+  const std::string dir = fs::path(*labels_file).parent_path().string();
+  const std::map<std::string, std::string> labels = read_labels(*labels_file);
+  std::vector<std::string> files;
+  {
+    std::ifstream in(*labels_file);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line))
+      if (!line.empty()) files.push_back(dir + "/" + line.substr(0, line.find('\t')));
+  }
+  const std::string path = (fs::temp_directory_path() / "shapeprint_bench_real.db").string();
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
+  StoreHeader h;
+  h.params = resolve_parameters(ParameterRequest{}, 1.0);
+  h.normalization = Normalization::Diagonal;
+  h.lsh = choose_lsh_bands(h.params.m, h.lsh_threshold);
+  auto store = create_store(path, h);
+  std::vector<StoredShape> shapes(files.size());
+  auto t = Clock::now();
+  tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
+    shapes[i].fingerprint =
+        fingerprint_surface(normalized(read_surface(files[i]), h.normalization), h.params);
+    shapes[i].fingerprint.name = shape_name(files[i]);
+    shapes[i].record.name = shapes[i].fingerprint.name;
+    shapes[i].record.source = files[i];
+    shapes[i].record.label = labels.at(shapes[i].record.name);
+  });
+  const double fingerprinting = seconds_since(t);
+  t = Clock::now();
+  store->add(shapes);
+  const double storing = seconds_since(t);
+  std::vector<Fingerprint> queries;
+  for (const StoredShape& s : shapes) queries.push_back(s.fingerprint);
+  const Comparison c = query_store(*store, queries);
+  std::printf("\n## Real shapes (the %zu labelled shapes of the shared data, normalised to unit "
+              "diagonal, default parameters)\n\n",
+              shapes.size());
+  std::printf("Fingerprinting %.1f s (%.2f shapes/s on all cores), storing %.3f s. On disk: %.2f MB.\n\n",
+              fingerprinting, shapes.size() / fingerprinting, storing, store_bytes(path) / 1e6);
+  std::printf(
+      "| collection | fingerprints | exhaustive ms (median / p99) | index ms (median / p99) | "
+      "mean candidates | recall at r >= 0.3 |\n|---|---|---|---|---|---|\n");
+  print_comparison("SQLite, real", shapes.size(), c);
+  std::printf("\n(every stored shape queried once; pairs with r >= 0.3 include each shape with itself)\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("retrieval benchmark: exhaustive vs LSH index, store size and throughput");
+  std::size_t synthetic = 1000000, store_shapes = 10000;
+  int queries = 200, exhaustive_queries = 30;
+  bool no_real = false;
+  app.add_option("--synthetic", synthetic, "in-memory synthetic fingerprints (0 = skip)");
+  app.add_option("--queries", queries, "queries against the synthetic collection");
+  app.add_option("--exhaustive-queries", exhaustive_queries, "of those, also run exhaustively");
+  app.add_option("--store-shapes", store_shapes, "synthetic shapes in the SQLite store (0 = skip)");
+  app.add_flag("--no-real", no_real, "skip the real shared shapes");
+  CLI11_PARSE(app, argc, argv);
+  if (synthetic > 0) synthetic_in_memory(synthetic, queries, std::min(queries, exhaustive_queries));
+  if (store_shapes > 0) synthetic_store(store_shapes);
+  if (!no_real) real_shapes();
+}

@@ -17,6 +17,7 @@ echo "# leave-one-out scores"
 mkdir -p docs/retrieval
 ./build/shapeprint evaluate "$db" --json > docs/retrieval/scores.json
 ./build/shapeprint embed "$db" --png docs/retrieval/embed.png --csv docs/retrieval/embed.csv
+./build/shapeprint embed "$db" --png docs/retrieval/embed_without_bunny.png --exclude-label bunny
 echo "# example queries"
 for q in articulated/sumner_horse/horse-02.obj retrieval/shrec07_watertight/cup_033.off \
          bunny/scans/bun045.ply; do

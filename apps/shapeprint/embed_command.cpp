@@ -1,5 +1,6 @@
 // shapeprint embed DB --png F [--csv F]: the shape space of a database (Figure 10): distances
 // 1 - r between all pairs, classical MDS to 2-D, drawn with class colours.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -15,11 +16,23 @@ namespace {
 
 struct EmbedCommand {
   std::string location, png, csv, labels;
+  std::vector<std::string> excluded;
   bool names = true;
 };
 
 void run(const EmbedCommand& c) {
-  const Collection col = load_collection(c.location, c.labels);
+  Collection all = load_collection(c.location, c.labels);
+  // Drop excluded classes: one dominant cluster squeezes the rest of the map into a corner.
+  Collection col;
+  col.m = all.m;
+  std::vector<std::size_t> kept;
+  for (std::size_t i = 0; i < all.shapes.size(); ++i)
+    if (std::find(c.excluded.begin(), c.excluded.end(), all.shapes[i].label) == c.excluded.end())
+      kept.push_back(i), col.shapes.push_back(all.shapes[i]);
+  for (std::size_t i : kept) {
+    col.resemblance.emplace_back();
+    for (std::size_t j : kept) col.resemblance.back().push_back(all.resemblance[i][j]);
+  }
   const Eigen::Index n = static_cast<Eigen::Index>(col.shapes.size());
   if (n < 3) throw InputError(c.location, "an embedding needs at least 3 stored shapes");
   Eigen::MatrixXd d(n, n);
@@ -62,6 +75,8 @@ void register_embed_command(CLI::App& app) {
   sub->add_option("--csv", c->csv, "coordinates as CSV: name,label,x,y");
   sub->add_option("--labels", c->labels, "labels TSV overriding the stored labels")
       ->check(CLI::ExistingFile);
+  sub->add_option("--exclude-label", c->excluded, "leave out the shapes of this class")
+      ->expected(1, -1);
   sub->add_flag("!--no-names", c->names, "do not write shape names next to the points");
   sub->callback([c] { run(*c); });
 }

@@ -25,7 +25,7 @@ target_compile_definitions(test_cli PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapep
 add_dependencies(test_cli shapeprint_cli)
 shapeprint_test(test_store)
 shapeprint_test(test_retrieval)
-target_link_libraries(test_store PRIVATE SQLite::SQLite3)
+target_link_libraries(test_store PRIVATE SQLite::SQLite3 PostgreSQL::PostgreSQL)
 shapeprint_test(test_db_cli)
 target_compile_definitions(test_db_cli PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")
 add_dependencies(test_db_cli shapeprint_cli)

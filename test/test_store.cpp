@@ -2,6 +2,7 @@
 // parameters fixed at creation, all-or-nothing batches, an LSH index that finds what an
 // exhaustive pass finds, clear errors on corrupt or foreign stores.
 #include <gtest/gtest.h>
+#include <libpq-fe.h>
 #include <sqlite3.h>
 
 #include <filesystem>
@@ -89,6 +90,29 @@ std::string scratch_file(const std::string& name) {
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
   return p.string();
 }
+
+/// Holds the write lock of a store the way another client's open write transaction does.
+class WriteLock {
+ public:
+  explicit WriteLock(const std::string& where) {
+    if (is_server_location(where)) {
+      pg_ = PQconnectdb(where.c_str());
+      PQclear(PQexec(pg_, "BEGIN"));
+      PQclear(PQexec(pg_, "LOCK TABLE shapes IN SHARE ROW EXCLUSIVE MODE"));
+    } else {
+      sqlite3_open(where.c_str(), &sqlite_);
+      sqlite3_exec(sqlite_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
+    }
+  }
+  ~WriteLock() {
+    if (pg_) PQfinish(pg_);  // closing the connection aborts its transaction
+    if (sqlite_) sqlite3_close(sqlite_);
+  }
+
+ private:
+  PGconn* pg_ = nullptr;
+  sqlite3* sqlite_ = nullptr;
+};
 
 class Store : public testing::TestWithParam<std::string> {
  protected:
@@ -199,6 +223,24 @@ TEST_P(Store, ConcurrentWritersBothSucceed) {
   one.join();
   two.join();
   EXPECT_EQ(open_store(where)->list().size(), 30u);
+}
+
+TEST_P(Store, AWriterHeldUpTooLongGetsALockedErrorAndTheStoreStaysIntact) {
+  const std::string where = fresh_location();
+  create_store(where, small_header())->add({stored(synthetic("a", 1))});
+  {
+    const WriteLock held(where);  // another client in the middle of a write transaction
+    StoreOptions impatient;
+    impatient.lock_timeout_seconds = 0.3;
+    try {
+      open_store(where, impatient)->add({stored(synthetic("b", 2))});
+      ADD_FAILURE() << "wrote through another writer's lock";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("locked by another process"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(names(*open_store(where)), (std::vector<std::string>{"a"}));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Store, testing::Values("sqlite", "postgres"),

@@ -10,11 +10,15 @@
 namespace shapeprint {
 
 std::unique_ptr<FingerprintStore> create_sqlite_store(const std::string& path,
-                                                      const StoreHeader& header);
-std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path);
+                                                      const StoreHeader& header,
+                                                      const StoreOptions& options);
+std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path,
+                                                    const StoreOptions& options);
 std::unique_ptr<FingerprintStore> create_postgres_store(const std::string& location,
-                                                        const StoreHeader& header);
-std::unique_ptr<FingerprintStore> open_postgres_store(const std::string& location);
+                                                        const StoreHeader& header,
+                                                        const StoreOptions& options);
+std::unique_ptr<FingerprintStore> open_postgres_store(const std::string& location,
+                                                      const StoreOptions& options);
 
 /// The m keys as 8 little-endian bytes each, and back (InputError naming `origin` on a bad size).
 std::string pack_keys(const std::vector<std::uint64_t>& keys);

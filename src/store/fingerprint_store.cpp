@@ -58,16 +58,19 @@ bool is_server_location(const std::string& location) {
 }
 
 std::unique_ptr<FingerprintStore> create_store(const std::string& location,
-                                               const StoreHeader& header) {
+                                               const StoreHeader& header,
+                                               const StoreOptions& options) {
   if (header.lsh.bands < 1 || header.lsh.rows < 1 ||
       header.lsh.bands * header.lsh.rows > header.params.m)
     throw std::invalid_argument("LSH bands x rows must be between 1 and m");
-  return is_server_location(location) ? create_postgres_store(location, header)
-                                      : create_sqlite_store(location, header);
+  return is_server_location(location) ? create_postgres_store(location, header, options)
+                                      : create_sqlite_store(location, header, options);
 }
 
-std::unique_ptr<FingerprintStore> open_store(const std::string& location) {
-  return is_server_location(location) ? open_postgres_store(location) : open_sqlite_store(location);
+std::unique_ptr<FingerprintStore> open_store(const std::string& location,
+                                             const StoreOptions& options) {
+  return is_server_location(location) ? open_postgres_store(location, options)
+                                      : open_sqlite_store(location, options);
 }
 
 }  // namespace shapeprint

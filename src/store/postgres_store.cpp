@@ -57,7 +57,7 @@ Param bytes(const std::string& v) { return {v, true}; }
 
 class Connection {
  public:
-  explicit Connection(const std::string& location)
+  Connection(const std::string& location, const StoreOptions& options)
       : shown_(displayed(location)), pg_(PQconnectdb(location.c_str()), &PQfinish) {
     if (PQstatus(pg_.get()) != CONNECTION_OK) {
       std::string what = PQerrorMessage(pg_.get());
@@ -66,6 +66,9 @@ class Connection {
       throw InputError(shown_, "cannot connect to the PostgreSQL server: " + what);
     }
     exec("SET client_min_messages = warning", {}, "cannot configure the session");
+    run("SET lock_timeout = " +
+            std::to_string(static_cast<long long>(1000 * options.lock_timeout_seconds)),
+        "cannot configure the session");
   }
   const std::string& shown() const { return shown_; }
 
@@ -80,23 +83,11 @@ class Connection {
     Result r(PQexecParams(pg_.get(), sql.c_str(), static_cast<int>(params.size()), nullptr,
                           values.data(), lengths.data(), formats.data(), 0),
              &PQclear);
-    const ExecStatusType status = PQresultStatus(r.get());
-    if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) {
-      std::string what = PQresultErrorMessage(r.get());
-      std::replace(what.begin(), what.end(), '\n', ' ');
-      while (!what.empty() && what.back() == ' ') what.pop_back();
-      throw InputError(shown_, doing + ": " + what);
-    }
+    check(r, doing);
     return r;
   }
   void run(const std::string& sql, const std::string& doing) {
-    Result r(PQexec(pg_.get(), sql.c_str()), &PQclear);
-    const ExecStatusType status = PQresultStatus(r.get());
-    if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) {
-      std::string what = PQresultErrorMessage(r.get());
-      std::replace(what.begin(), what.end(), '\n', ' ');
-      throw InputError(shown_, doing + ": " + what);
-    }
+    check(Result(PQexec(pg_.get(), sql.c_str()), &PQclear), doing);
   }
   bool has_store() {
     Result r = exec("SELECT to_regclass('shapeprint_header') IS NOT NULL", {}, "cannot inspect");
@@ -104,6 +95,18 @@ class Connection {
   }
 
  private:
+  void check(const Result& r, const std::string& doing) const {
+    const ExecStatusType status = PQresultStatus(r.get());
+    if (status == PGRES_COMMAND_OK || status == PGRES_TUPLES_OK) return;
+    const char* state = PQresultErrorField(r.get(), PG_DIAG_SQLSTATE);
+    if (state && std::string(state) == "55P03")  // lock_not_available
+      throw InputError(shown_, "database is locked by another process (" + doing + ")");
+    std::string what = PQresultErrorMessage(r.get());
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    while (!what.empty() && what.back() == ' ') what.pop_back();
+    throw InputError(shown_, doing + ": " + what);
+  }
+
   std::string shown_;
   std::unique_ptr<PGconn, decltype(&PQfinish)> pg_;
 };
@@ -285,8 +288,9 @@ StoreHeader read_header(Connection& c) {
 }  // namespace
 
 std::unique_ptr<FingerprintStore> create_postgres_store(const std::string& location,
-                                                        const StoreHeader& header) {
-  auto c = std::make_unique<Connection>(location);
+                                                        const StoreHeader& header,
+                                                        const StoreOptions& options) {
+  auto c = std::make_unique<Connection>(location, options);
   {
     Transaction t(*c);
     // Two creators racing on one database: the second waits here, then sees the first's tables.
@@ -310,8 +314,9 @@ std::unique_ptr<FingerprintStore> create_postgres_store(const std::string& locat
   return std::make_unique<PostgresStore>(std::move(c), header);
 }
 
-std::unique_ptr<FingerprintStore> open_postgres_store(const std::string& location) {
-  auto c = std::make_unique<Connection>(location);
+std::unique_ptr<FingerprintStore> open_postgres_store(const std::string& location,
+                                                      const StoreOptions& options) {
+  auto c = std::make_unique<Connection>(location, options);
   StoreHeader header = read_header(*c);
   return std::make_unique<PostgresStore>(std::move(c), std::move(header));
 }

@@ -15,8 +15,6 @@
 namespace shapeprint {
 namespace {
 
-constexpr int kBusyTimeoutMs = 60000;
-
 constexpr const char* kSchema = R"sql(
 CREATE TABLE shapeprint_header(
   schema_version INTEGER NOT NULL, params BLOB NOT NULL, normalization TEXT NOT NULL,
@@ -40,14 +38,14 @@ std::string utc_now() {
 
 class Connection {
  public:
-  Connection(const std::string& path, int flags) : path_(path) {
+  Connection(const std::string& path, int flags, const StoreOptions& options) : path_(path) {
     if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
       const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
       sqlite3_close(db_);
       throw InputError(path, "cannot open the database: " + message);
     }
     sqlite3_extended_result_codes(db_, 1);
-    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+    sqlite3_busy_timeout(db_, static_cast<int>(1000 * options.lock_timeout_seconds));
   }
   ~Connection() { sqlite3_close(db_); }
   Connection(const Connection&) = delete;
@@ -287,12 +285,14 @@ void use_wal(const Connection& c) {
 }  // namespace
 
 std::unique_ptr<FingerprintStore> create_sqlite_store(const std::string& path,
-                                                      const StoreHeader& header) {
+                                                      const StoreHeader& header,
+                                                      const StoreOptions& options) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec))
     throw InputError(path, "already exists; refusing to replace it (remove it yourself first)");
   try {
-    auto c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    auto c =
+        std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, options);
     use_wal(*c);
     {
       Transaction t(*c);
@@ -317,11 +317,12 @@ std::unique_ptr<FingerprintStore> create_sqlite_store(const std::string& path,
   }
 }
 
-std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path) {
+std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path,
+                                                    const StoreOptions& options) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw InputError(path, "no such database (create one with: shapeprint db init " + path + ")");
-  auto c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE);
+  auto c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE, options);
   use_wal(*c);
   StoreHeader header = read_header(*c);
   return std::make_unique<SqliteStore>(std::move(c), std::move(header));

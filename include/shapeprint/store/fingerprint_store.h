@@ -86,14 +86,23 @@ class FingerprintStore {
   StoreHeader header_;
 };
 
+/// How a connection behaves.
+struct StoreOptions {
+  /// How long a writer waits for another one to finish before giving up with an InputError
+  /// ("locked"). Adds hold the lock only while storing already computed fingerprints.
+  double lock_timeout_seconds = 60.0;
+};
+
 /// True for a PostgreSQL connection URI (postgresql://, postgres://) or key=value DSN.
 bool is_server_location(const std::string& location);
 
 /// Creates an empty store; refuses (InputError) when one already exists there.
 std::unique_ptr<FingerprintStore> create_store(const std::string& location,
-                                               const StoreHeader& header);
+                                               const StoreHeader& header,
+                                               const StoreOptions& options = {});
 /// Opens an existing store; InputError for a missing, corrupt or foreign file, another schema
 /// version, an unreachable server.
-std::unique_ptr<FingerprintStore> open_store(const std::string& location);
+std::unique_ptr<FingerprintStore> open_store(const std::string& location,
+                                             const StoreOptions& options = {});
 
 }  // namespace shapeprint

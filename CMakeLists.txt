@@ -47,9 +47,11 @@ add_library(shapeprint
   src/store/store_rows.cpp
   src/store/sqlite_store.cpp
   src/store/postgres_store.cpp
+  src/store/query_store.cpp
   src/util/heatmap.cpp
   src/util/line_plot.cpp
   src/util/palette.cpp
+  src/util/png_canvas.cpp
   src/util/scatter_plot.cpp
   src/util/statistics.cpp
 )

@@ -10,6 +10,8 @@
 //
 //   build/bench/retrieval [--synthetic 1000000] [--queries 200] [--exhaustive-queries 30]
 //                         [--store-shapes 10000] [--no-real]
+#include <tbb/parallel_for.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -17,7 +19,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <tbb/parallel_for.h>
 #include <random>
 
 #include "shapeprint/io/read_labels.h"
@@ -25,6 +26,7 @@
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "shapeprint/store/fingerprint_store.h"
+#include "shapeprint/store/query_store.h"
 #include "test_support.h"
 
 using namespace shapeprint;
@@ -84,7 +86,8 @@ void synthetic_in_memory(std::size_t n, int queries, int exhaustive_queries) {
   std::vector<std::uint64_t> common(m);
   for (auto& c : common) c = rng();
   std::vector<std::vector<std::uint64_t>> query_keys;
-  for (int q = 0; q < queries; ++q) query_keys.push_back(synthetic_keys(rng, m, common, nullptr, 0));
+  for (int q = 0; q < queries; ++q)
+    query_keys.push_back(synthetic_keys(rng, m, common, nullptr, 0));
   auto start = Clock::now();
   PackedFingerprints packed(m);
   packed.reserve(n);
@@ -158,37 +161,46 @@ std::uintmax_t store_bytes(const std::string& path) {
   return total;
 }
 
-Comparison query_store(FingerprintStore& store, const std::vector<Fingerprint>& queries) {
+/// What `db init --normalize diagonal` with default parameters creates.
+StoreHeader default_header() {
+  StoreHeader h;
+  h.params = resolve_parameters(ParameterRequest{}, 1.0);
+  h.normalization = Normalization::Diagonal;
+  h.lsh = choose_lsh_bands(h.params.m, h.lsh_threshold);
+  return h;
+}
+
+/// A new, empty SQLite file in the temporary folder.
+std::string fresh_store_path(const std::string& name) {
+  const std::string path = (fs::temp_directory_path() / name).string();
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
+  return path;
+}
+
+Comparison compare_paths(FingerprintStore& store, const std::vector<Fingerprint>& queries) {
   Comparison c;
   for (const Fingerprint& q : queries) {
     const std::vector<std::uint64_t> keys = min_hash_keys(q);
     auto t = Clock::now();
-    const std::vector<Match> all = store.load_keys().query(keys, 1u << 30, 0.3);
+    const std::vector<Match> all =
+        query_store(store, keys, 1u << 30, 0.3, QueryMethod::Exhaustive).matches;
     c.exhaustive.ms.push_back(1e3 * seconds_since(t));
     t = Clock::now();
-    const std::vector<std::int64_t> ids = store.lsh_candidates(keys);
-    PackedFingerprints packed(store.header().params.m);
-    for (const StoredShape& s : store.load(ids)) packed.add(s.record.id, min_hash_keys(s.fingerprint));
-    std::vector<std::size_t> rows(packed.size());
-    for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i;
-    const std::vector<Match> indexed = packed.rerank(keys, rows, 1u << 30, 0.3);
+    const StoreQueryResult index = query_store(store, keys, 1u << 30, 0.3, QueryMethod::Index);
+    const std::vector<Match>& indexed = index.matches;
     c.index.ms.push_back(1e3 * seconds_since(t));
-    c.candidates += static_cast<double>(ids.size()) / queries.size();
+    c.candidates += static_cast<double>(index.compared) / queries.size();
     c.relevant += all.size();
     for (const Match& x : all)
-      c.found += std::any_of(indexed.begin(), indexed.end(),
-                             [&](const Match& y) { return y.id == x.id; });
+      c.found +=
+          std::any_of(indexed.begin(), indexed.end(), [&](const Match& y) { return y.id == x.id; });
   }
   return c;
 }
 
 void synthetic_store(std::size_t n) {
-  const std::string path = (fs::temp_directory_path() / "shapeprint_bench_store.db").string();
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
-  StoreHeader h;
-  h.params = resolve_parameters(ParameterRequest{}, 1.0);
-  h.normalization = Normalization::Diagonal;
-  h.lsh = choose_lsh_bands(h.params.m, h.lsh_threshold);
+  const std::string path = fresh_store_path("shapeprint_bench_store.db");
+  const StoreHeader h = default_header();
   auto store = create_store(path, h);
   std::mt19937_64 rng(5);
   const int m = h.params.m;
@@ -217,13 +229,14 @@ void synthetic_store(std::size_t n) {
     store->add(shapes);
     add_seconds += seconds_since(t);
   }
-  const Comparison c = query_store(*store, queries);
+  const Comparison c = compare_paths(*store, queries);
   const std::uintmax_t bytes = store_bytes(path);
   std::printf("\n## SQLite store, synthetic shapes (m = %d, LSH %d x %d)\n\n", m, h.lsh.bands,
               h.lsh.rows);
-  std::printf("%zu shapes added in batches of %zu: %.0f shapes/s (storing only). On disk: %.1f MB, "
-              "%.1f kB per shape.\n\n",
-              n, batch, n / add_seconds, bytes / 1e6, bytes / 1e3 / n);
+  std::printf(
+      "%zu shapes added in batches of %zu: %.0f shapes/s (storing only). On disk: %.1f MB, "
+      "%.1f kB per shape.\n\n",
+      n, batch, n / add_seconds, bytes / 1e6, bytes / 1e3 / n);
   std::printf(
       "| collection | fingerprints | exhaustive ms (median / p99) | index ms (median / p99) | "
       "mean candidates | recall at r >= 0.3 |\n|---|---|---|---|---|---|\n");
@@ -247,12 +260,8 @@ void real_shapes() {
     while (std::getline(in, line))
       if (!line.empty()) files.push_back(dir + "/" + line.substr(0, line.find('\t')));
   }
-  const std::string path = (fs::temp_directory_path() / "shapeprint_bench_real.db").string();
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
-  StoreHeader h;
-  h.params = resolve_parameters(ParameterRequest{}, 1.0);
-  h.normalization = Normalization::Diagonal;
-  h.lsh = choose_lsh_bands(h.params.m, h.lsh_threshold);
+  const std::string path = fresh_store_path("shapeprint_bench_real.db");
+  const StoreHeader h = default_header();
   auto store = create_store(path, h);
   std::vector<StoredShape> shapes(files.size());
   auto t = Clock::now();
@@ -270,17 +279,20 @@ void real_shapes() {
   const double storing = seconds_since(t);
   std::vector<Fingerprint> queries;
   for (const StoredShape& s : shapes) queries.push_back(s.fingerprint);
-  const Comparison c = query_store(*store, queries);
-  std::printf("\n## Real shapes (the %zu labelled shapes of the shared data, normalised to unit "
-              "diagonal, default parameters)\n\n",
-              shapes.size());
-  std::printf("Fingerprinting %.1f s (%.2f shapes/s on all cores), storing %.3f s. On disk: %.2f MB.\n\n",
-              fingerprinting, shapes.size() / fingerprinting, storing, store_bytes(path) / 1e6);
+  const Comparison c = compare_paths(*store, queries);
+  std::printf(
+      "\n## Real shapes (the %zu labelled shapes of the shared data, normalised to unit "
+      "diagonal, default parameters)\n\n",
+      shapes.size());
+  std::printf(
+      "Fingerprinting %.1f s (%.2f shapes/s on all cores), storing %.3f s. On disk: %.2f MB.\n\n",
+      fingerprinting, shapes.size() / fingerprinting, storing, store_bytes(path) / 1e6);
   std::printf(
       "| collection | fingerprints | exhaustive ms (median / p99) | index ms (median / p99) | "
       "mean candidates | recall at r >= 0.3 |\n|---|---|---|---|---|---|\n");
   print_comparison("SQLite, real", shapes.size(), c);
-  std::printf("\n(every stored shape queried once; pairs with r >= 0.3 include each shape with itself)\n");
+  std::printf(
+      "\n(every stored shape queried once; pairs with r >= 0.3 include each shape with itself)\n");
 }
 
 }  // namespace

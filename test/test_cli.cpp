@@ -1,8 +1,6 @@
 // The command-line contract: subcommands, JSON keys, CSV layout, exit codes and error lines.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,23 +12,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out, err;
-};
+using shapeprint::fixtures::CliRun;
 
-CliRun run(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / "shapeprint_cli_stderr.txt";
-  const std::string command = std::string(SHAPEPRINT_CLI) + " " + args + " 2>" + err_file.string();
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  std::ifstream in(err_file);
-  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return {WEXITSTATUS(status), out, err};
-}
+CliRun run(const std::string& args) { return shapeprint::fixtures::run_cli(SHAPEPRINT_CLI, args); }
 
 fs::path scratch() {
   fs::path dir = fs::temp_directory_path() / "shapeprint_cli_test";

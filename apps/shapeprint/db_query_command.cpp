@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "db_shared.h"
+#include "shapeprint/store/query_store.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {
@@ -31,22 +32,10 @@ void run(const QueryCommand& c) {
   // exhaustive pass is sure to, so "auto" uses the index only when --min asks for no less.
   const bool use_index = c.method == "index" ||
                          (c.method == "auto" && c.min_resemblance >= store->header().lsh_threshold);
-  std::vector<Match> matches;
-  std::size_t candidates = 0;
-  if (use_index) {
-    const std::vector<std::int64_t> ids = store->lsh_candidates(keys);
-    candidates = ids.size();
-    PackedFingerprints packed(store->header().params.m);
-    for (const StoredShape& s : store->load(ids))
-      packed.add(s.record.id, min_hash_keys(s.fingerprint));
-    std::vector<std::size_t> rows(packed.size());
-    for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i;
-    matches = packed.rerank(keys, rows, c.top, c.min_resemblance);
-  } else {
-    const PackedFingerprints packed = store->load_keys();
-    candidates = packed.size();
-    matches = packed.query(keys, c.top, c.min_resemblance);
-  }
+  const StoreQueryResult result =
+      query_store(*store, keys, c.top, c.min_resemblance,
+                  use_index ? QueryMethod::Index : QueryMethod::Exhaustive);
+  const std::vector<Match>& matches = result.matches;
   std::vector<std::int64_t> ids;
   for (const Match& m : matches) ids.push_back(m.id);
   std::map<std::int64_t, ShapeRecord> records;
@@ -65,7 +54,7 @@ void run(const QueryCommand& c) {
     print_json(out);
     return;
   }
-  std::fprintf(stderr, "%s: %zu %s compared, m = %d\n", query.name.c_str(), candidates,
+  std::fprintf(stderr, "%s: %zu %s compared, m = %d\n", query.name.c_str(), result.compared,
                use_index ? "LSH candidates" : "stored fingerprints", store->header().params.m);
   for (std::size_t i = 0; i < matches.size(); ++i) {
     const ShapeRecord& r = records.at(matches[i].id);

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "shapeprint/util/error.h"
+#include "png_canvas.h"
 
 namespace shapeprint {
 namespace {
@@ -41,16 +41,9 @@ void write_heatmap_png(const std::string& path, const std::string& title,
   const int width = static_cast<int>(margin + n * cell + 90);
   const int height = static_cast<int>(top + n * cell + 20);
 
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_font_size(cr, 15);
-  cairo_move_to(cr, 10, 22);
-  cairo_show_text(cr, title.c_str());
+  PngCanvas canvas(width, height);
+  cairo_t* cr = canvas.cr();
+  canvas.text(10, 22, title, 15);
 
   cairo_set_font_size(cr, font);
   for (int i = 0; i < n; ++i) {
@@ -100,11 +93,7 @@ void write_heatmap_png(const std::string& path, const std::string& title,
   cairo_move_to(cr, bar_x + 20, top + bar_h);
   cairo_show_text(cr, "0.0");
 
-  cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_destroy(cr);
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw InputError(path, std::string("cannot write PNG: ") + cairo_status_to_string(status));
+  canvas.save(path);
 }
 
 }  // namespace shapeprint

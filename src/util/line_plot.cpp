@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "shapeprint/util/error.h"
+#include "png_canvas.h"
 #include "shapeprint/util/palette.h"
 
 namespace shapeprint {
@@ -30,17 +30,12 @@ void write_line_plot_png(const std::string& path, const std::string& title,
   y_max = std::max(0.1, std::ceil(y_max * 10 + 0.5) / 10);
   const double left = 70, right = 230, top = 40, bottom = 55, w = 480, h = 320;
   const int width = static_cast<int>(left + w + right), height = static_cast<int>(top + h + bottom);
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  PngCanvas canvas(width, height);
+  cairo_t* cr = canvas.cr();
   auto px = [&](double x) { return left + x / x_max * w; };
   auto py = [&](double y) { return top + h - y / y_max * h; };
   auto text = [&](double x, double y, const std::string& s, double size) {
-    cairo_set_font_size(cr, size);
-    cairo_move_to(cr, x, y);
-    cairo_show_text(cr, s.c_str());
+    canvas.text(x, y, s, size);
   };
 
   cairo_set_source_rgb(cr, 0, 0, 0);
@@ -98,11 +93,7 @@ void write_line_plot_png(const std::string& path, const std::string& title,
     cairo_set_source_rgb(cr, 0, 0, 0);
     text(left + w + 52, ly, s.label, 11);
   }
-  cairo_destroy(cr);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw InputError(path, std::string("cannot write the PNG: ") + cairo_status_to_string(status));
+  canvas.save(path);
 }
 
 }  // namespace shapeprint

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <map>
 
-#include "shapeprint/util/error.h"
+#include "png_canvas.h"
 #include "shapeprint/util/palette.h"
 
 namespace shapeprint {
@@ -30,15 +30,9 @@ void write_scatter_plot_png(const std::string& path, const std::string& title,
   const double cx = left + side / 2 - scale * (x0 + x1) / 2;
   const double cy = top + side / 2 + scale * (y0 + y1) / 2;
 
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_font_size(cr, 15);
-  cairo_move_to(cr, left, 28);
-  cairo_show_text(cr, title.c_str());
+  PngCanvas canvas(width, height);
+  cairo_t* cr = canvas.cr();
+  canvas.text(left, 28, title, 15);
   cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
   cairo_set_line_width(cr, 1);
   cairo_rectangle(cr, left - 20, top - 20, side + 40, side + 40);
@@ -64,15 +58,9 @@ void write_scatter_plot_png(const std::string& path, const std::string& title,
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
     cairo_arc(cr, left + side + 45, y - 4, 5, 0, 2 * M_PI);
     cairo_fill(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_move_to(cr, left + side + 56, y);
-    cairo_show_text(cr, name.empty() ? "(no label)" : name.c_str());
+    canvas.text(left + side + 56, y, name.empty() ? "(no label)" : name, 11);
   }
-  cairo_destroy(cr);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw InputError(path, std::string("cannot write the PNG: ") + cairo_status_to_string(status));
+  canvas.save(path);
 }
 
 }  // namespace shapeprint

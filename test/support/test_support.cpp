@@ -2,12 +2,17 @@
 
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/TriangleMesh.h>
+#include <sys/wait.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <random>
 
@@ -230,6 +235,21 @@ std::vector<PosedScan> bunny_scans(const std::string& data_dir) {
     scans.push_back(std::move(s));
   }
   return scans;
+}
+
+CliRun run_cli(const std::string& executable, const std::string& args) {
+  const std::filesystem::path err_file =
+      std::filesystem::temp_directory_path() /
+      ("shapeprint_cli_stderr_" + std::to_string(getpid()) + ".txt");
+  const std::string command = executable + " " + args + " 2>" + err_file.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  std::ifstream in(err_file);
+  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {WEXITSTATUS(status), out, err};
 }
 
 }  // namespace shapeprint::fixtures

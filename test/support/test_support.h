@@ -55,6 +55,14 @@ std::vector<Eigen::Vector3d> vertex_normals(const Surface& mesh);
 double normal_agreement(const Surface& cloud, const std::vector<Eigen::Vector3d>& points,
                         const std::vector<Eigen::Vector3d>& normals);
 
+/// What a command printed and how it exited.
+struct CliRun {
+  int status;            ///< exit code
+  std::string out, err;  ///< stdout and stderr
+};
+/// Runs `executable args` through the shell (so `args` may quote) and captures both streams.
+CliRun run_cli(const std::string& executable, const std::string& args);
+
 /// The Stanford bunny range scans with their ground-truth poses (bun.conf), in .conf order.
 struct PosedScan {
   std::string name;

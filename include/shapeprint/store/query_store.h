@@ -1,0 +1,24 @@
+// Querying a store: the shapes whose fingerprints most resemble a query's min-hash keys, by the
+// store's LSH index (candidates re-ranked exactly) or by an exhaustive pass over every one.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "shapeprint/store/fingerprint_store.h"
+
+namespace shapeprint {
+
+enum class QueryMethod { Index, Exhaustive };
+
+struct StoreQueryResult {
+  std::vector<Match> matches;  ///< best first (ids are the store's shape ids)
+  std::size_t compared = 0;    ///< fingerprints compared: LSH candidates, or all stored
+};
+
+/// At most `top` shapes with estimated resemblance >= `min_resemblance`. Both methods give the
+/// same estimate for a shape; the index may miss shapes (mostly below its threshold).
+StoreQueryResult query_store(FingerprintStore& store, const std::vector<std::uint64_t>& keys,
+                             std::size_t top, double min_resemblance, QueryMethod method);
+
+}  // namespace shapeprint

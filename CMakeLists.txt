@@ -39,6 +39,9 @@ add_library(shapeprint
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
   src/applications/authenticate.cpp
+  src/alignment/overlap_hints.cpp
+  src/alignment/register_pair.cpp
+  src/alignment/align_scans.cpp
   src/retrieval/lsh_bands.cpp
   src/retrieval/packed_fingerprints.cpp
   src/retrieval/classical_mds.cpp
@@ -77,6 +80,7 @@ add_executable(shapeprint_cli
   apps/shapeprint/db_manage_command.cpp
   apps/shapeprint/embed_command.cpp
   apps/shapeprint/evaluate_command.cpp
+  apps/shapeprint/overlap_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
 target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)

@@ -14,5 +14,6 @@ void register_verify_command(CLI::App& app);
 void register_db_command(CLI::App& app);
 void register_embed_command(CLI::App& app);
 void register_evaluate_command(CLI::App& app);
+void register_overlap_command(CLI::App& app);
 
 }  // namespace shapeprint::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   shapeprint::cli::register_db_command(app);
   shapeprint::cli::register_embed_command(app);
   shapeprint::cli::register_evaluate_command(app);
+  shapeprint::cli::register_overlap_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,133 @@
+// shapeprint overlap A B: where two shapes probably overlap (Figure 8), from the min-hash
+// components their fingerprints agree on — without aligning them.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/util/error.h"
+#include "shared_options.h"
+
+namespace shapeprint::cli {
+namespace {
+
+struct OverlapCommand {
+  std::string a, b, out;
+  bool json = false;
+  ShapeOptions shape;
+};
+
+const Eigen::Vector3d kHinted(0.95, 0.45, 0.05), kOther(0.65, 0.65, 0.65), kCentre(0.85, 0.1, 0.1);
+
+/// Writes NAME_overlap.ply (the shape, hinted region orange) and NAME_centres.ply (the matched
+/// shingle centres, red) into `dir`; returns the share of the shape's vertices in the region.
+double write_side(const std::string& dir, const std::string& name, const Surface* surface,
+                  const std::vector<Eigen::Vector3d>& centres,
+                  const std::vector<Eigen::Vector3d>& normals, double rho,
+                  std::vector<std::string>& written) {
+  Surface points;
+  points.name = name + " centres";
+  points.vertices = centres;
+  points.normals = normals;
+  const std::string centres_path = (std::filesystem::path(dir) / (name + "_centres.ply")).string();
+  write_surface(points, centres_path, std::vector<Eigen::Vector3d>(centres.size(), kCentre));
+  written.push_back(centres_path);
+  if (!surface) return -1;
+  const std::vector<bool> near = points_near(surface->vertices, centres, rho);
+  std::vector<Eigen::Vector3d> colours;
+  std::size_t inside = 0;
+  for (bool x : near) colours.push_back(x ? kHinted : kOther), inside += x;
+  const std::string path = (std::filesystem::path(dir) / (name + "_overlap.ply")).string();
+  write_surface(*surface, path, colours);
+  written.push_back(path);
+  return static_cast<double>(inside) / std::max<std::size_t>(1, near.size());
+}
+
+void run(const OverlapCommand& c) {
+  auto threads = limit_threads(c.shape.jobs);
+  // .fp files are taken as they are; shapes are fingerprinted with parameters shared by both.
+  std::vector<Fingerprint> fps(2);
+  std::vector<std::optional<Surface>> surfaces(2);
+  std::vector<std::string> paths = {c.a, c.b}, shape_paths;
+  for (int i = 0; i < 2; ++i)
+    if (is_fingerprint_file(paths[i]))
+      fps[i] = read_fingerprint(paths[i]);
+    else
+      shape_paths.push_back(paths[i]);
+  if (!shape_paths.empty()) {
+    std::vector<Surface> read = read_surfaces(shape_paths, c.shape);
+    const auto made = fingerprint_surfaces(read, c.shape.resolve(read), false);
+    for (int i = 0, k = 0; i < 2; ++i)
+      if (!is_fingerprint_file(paths[i])) {
+        if (made[k].size() != 1)
+          throw std::invalid_argument("overlap hints need a single-scale fingerprint: one --rho");
+        fps[i] = made[k][0];
+        surfaces[i] = std::move(read[k]);
+        ++k;
+      }
+  }
+  const OverlapHints hints = overlap_hints(fps[0], fps[1]);
+  std::vector<Eigen::Vector3d> ca, cb, na, nb;
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const MatchedShingle& m : hints.matches) {
+    ca.push_back(m.centre_a.cast<double>()), cb.push_back(m.centre_b.cast<double>());
+    na.push_back(m.normal_a.cast<double>()), nb.push_back(m.normal_b.cast<double>());
+    pairs.push_back({{"a", {m.centre_a.x(), m.centre_a.y(), m.centre_a.z()}},
+                     {"b", {m.centre_b.x(), m.centre_b.y(), m.centre_b.z()}}});
+  }
+  std::vector<std::string> written;
+  double share_a = -1, share_b = -1;
+  if (!c.out.empty()) {
+    std::filesystem::create_directories(c.out);
+    const double rho = fps[0].params.rho;
+    share_a =
+        write_side(c.out, fps[0].name, surfaces[0] ? &*surfaces[0] : nullptr, ca, na, rho, written);
+    share_b =
+        write_side(c.out, fps[1].name, surfaces[1] ? &*surfaces[1] : nullptr, cb, nb, rho, written);
+  }
+  if (c.json) {
+    nlohmann::json out = {{"a", c.a},
+                          {"b", c.b},
+                          {"resemblance", hints.resemblance.resemblance},
+                          {"matches", hints.resemblance.matches},
+                          {"m", hints.resemblance.m},
+                          {"pairs", pairs},
+                          {"files", written}};
+    if (share_a >= 0) out["region_fraction_a"] = share_a;
+    if (share_b >= 0) out["region_fraction_b"] = share_b;
+    print_json(out);
+    return;
+  }
+  std::printf("%.4f\t(%d of %d min-hashes agree; %zu matched shingle pairs)\n",
+              hints.resemblance.resemblance, hints.resemblance.matches, hints.resemblance.m,
+              hints.matches.size());
+  if (share_a >= 0)
+    std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fps[0].name.c_str(),
+                100 * share_a);
+  if (share_b >= 0)
+    std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fps[1].name.c_str(),
+                100 * share_b);
+  for (const std::string& f : written) std::printf("wrote %s\n", f.c_str());
+}
+
+}  // namespace
+
+void register_overlap_command(CLI::App& app) {
+  auto c = std::make_shared<OverlapCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "overlap", "where two shapes probably overlap: the shingles whose min-hashes agree");
+  sub->add_option("a", c->a, "mesh, scan or .fp file")->required();
+  sub->add_option("b", c->b, "mesh, scan or .fp file")->required();
+  sub->add_option("-o,--out", c->out,
+                  "folder for NAME_overlap.ply (the shape, likely overlap in orange: within rho of "
+                  "a matched shingle centre) and NAME_centres.ply (the matched centres)");
+  sub->add_flag("--json", c->json,
+                "print {resemblance, matches, m, pairs: [{a: [x,y,z], b: [x,y,z]}], files, "
+                "region_fraction_a/b}");
+  add_shape_options(*sub, c->shape);
+  sub->callback([c] { run(*c); });
+}
+
+}  // namespace shapeprint::cli

@@ -1,0 +1,57 @@
+// Automatic scan alignment (paper, Section 5 and Figure 7): fingerprints say which scans
+// probably overlap, so an expensive global registration is tried only where it is likely to
+// succeed. All pairs go into a max-heap keyed by resemblance; the best pair is registered
+// (register_pair, with features from its overlap hints); on success the two groups merge, the
+// merged fingerprint is the element-wise minimum of theirs (min-hash of the union, keeping each
+// winner's multiplicity and shingle location moved into the merged frame), and only the heap
+// entries of the merged group are recomputed. It stops when the heap is empty.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "shapeprint/alignment/register_pair.h"
+#include "shapeprint/fingerprint/fingerprint.h"
+#include "shapeprint/geometry/surface.h"
+
+namespace shapeprint {
+
+struct AlignmentOptions {
+  RegistrationOptions registration;
+  /// Points within this of a matched shingle centre form the hinted overlap; 0 = the
+  /// fingerprints' rho (a matched centre stands for its whole shingle).
+  double hint_radius = 0.0;
+  /// Pairs resembling less are never tried (they would rarely verify).
+  double min_resemblance = 0.01;
+};
+
+/// One global registration tried.
+struct RegistrationAttempt {
+  std::vector<int> source_scans, target_scans;  ///< the two groups
+  double resemblance = 0.0;                     ///< of their (merged) fingerprints
+  std::size_t hints = 0;                        ///< matched shingle pairs
+  PairRegistration result;
+};
+
+struct ScanAlignment {
+  /// Per scan: the rigid motion into the frame of the first (lowest-index) scan of its component.
+  std::vector<Eigen::Matrix4d> to_common;
+  std::vector<std::vector<int>> components;  ///< scan indices, each sorted; singletons included
+  std::vector<RegistrationAttempt> attempts;  ///< in the order tried
+};
+
+/// `fingerprints[i]` is scan i's, all comparable. Calls `on_attempt` (if set) after each
+/// registration. Throws std::invalid_argument for fewer than two scans or mismatched inputs.
+ScanAlignment align_scans(const std::vector<Surface>& scans,
+                          const std::vector<Fingerprint>& fingerprints,
+                          const AlignmentOptions& options,
+                          const std::function<void(const RegistrationAttempt&)>& on_attempt = {});
+
+/// The element-wise minimum of two comparable fingerprints (by permutation rank), `b`'s shingle
+/// locations moved by `b_to_a` into `a`'s frame: an estimate of the union's fingerprint.
+Fingerprint merge_fingerprints(const Fingerprint& a, const Fingerprint& b,
+                               const Eigen::Matrix4d& b_to_a);
+
+}  // namespace shapeprint

@@ -1,0 +1,33 @@
+// Overlap hints (paper, Section 5 and Figure 8): the min-hash components on which two
+// fingerprints agree were won by shingles that share a signature, so their centres mark where
+// the two shapes probably overlap — found without aligning anything.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "shapeprint/fingerprint/resemblance.h"
+
+namespace shapeprint {
+
+/// One agreeing component: the winning shingle of each fingerprint.
+struct MatchedShingle {
+  std::uint32_t shingle_a = 0, shingle_b = 0;  ///< sample indices on each shape
+  Eigen::Vector3f centre_a, centre_b;          ///< in each shape's own frame
+  Eigen::Vector3f normal_a, normal_b;
+};
+
+struct OverlapHints {
+  ResemblanceEstimate resemblance;
+  std::vector<MatchedShingle> matches;  ///< one per distinct pair of winning shingles
+};
+
+/// Throws IncompatibleError when the fingerprints cannot be compared.
+OverlapHints overlap_hints(const Fingerprint& a, const Fingerprint& b);
+
+/// Flags the `points` within `radius` of any of `centres`: the union of the matched shingles
+/// (balls of radius rho around their centres) on one shape.
+std::vector<bool> points_near(const std::vector<Eigen::Vector3d>& points,
+                              const std::vector<Eigen::Vector3d>& centres, double radius);
+
+}  // namespace shapeprint

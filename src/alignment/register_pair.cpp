@@ -1,0 +1,113 @@
+#include "shapeprint/alignment/register_pair.h"
+
+#include <open3d/geometry/KDTreeFlann.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/pipelines/registration/CorrespondenceChecker.h>
+#include <open3d/pipelines/registration/Feature.h>
+#include <open3d/pipelines/registration/Registration.h>
+#include <open3d/pipelines/registration/TransformationEstimation.h>
+#include <open3d/utility/Random.h>
+
+#include <mutex>
+
+namespace shapeprint {
+namespace {
+
+namespace reg = open3d::pipelines::registration;
+using open3d::geometry::PointCloud;
+
+struct Prepared {
+  std::shared_ptr<PointCloud> cloud;  // downsampled, with normals
+  std::shared_ptr<reg::Feature> features;
+  std::vector<std::size_t> hinted;    // indices into cloud
+};
+
+Prepared prepare(const Surface& s, const std::vector<bool>& region, const RegistrationOptions& o) {
+  PointCloud full;
+  full.points_ = s.vertices;
+  if (s.normals.size() == s.vertices.size()) full.normals_ = s.normals;
+  Prepared p;
+  p.cloud = full.VoxelDownSample(o.voxel_size);
+  if (!p.cloud->HasNormals())
+    p.cloud->EstimateNormals(
+        open3d::geometry::KDTreeSearchParamHybrid(o.normal_radius * o.voxel_size, 30));
+  p.cloud->NormalizeNormals();
+  p.features = reg::ComputeFPFHFeature(
+      *p.cloud, open3d::geometry::KDTreeSearchParamHybrid(o.feature_radius * o.voxel_size, 100));
+  if (region.size() == s.vertices.size()) {
+    // A downsampled point is hinted when the input point nearest to it is.
+    const open3d::geometry::KDTreeFlann tree(full);
+    std::vector<int> nearest(1);
+    std::vector<double> d2(1);
+    for (std::size_t i = 0; i < p.cloud->points_.size(); ++i)
+      if (tree.SearchKNN(p.cloud->points_[i], 1, nearest, d2) > 0 && region[nearest[0]])
+        p.hinted.push_back(i);
+  }
+  return p;
+}
+
+/// The sub-cloud and its features at `indices`.
+std::pair<std::shared_ptr<PointCloud>, reg::Feature> select(const Prepared& p,
+                                                           const std::vector<std::size_t>& indices) {
+  reg::Feature f;
+  f.Resize(static_cast<int>(p.features->Dimension()), static_cast<int>(indices.size()));
+  for (std::size_t k = 0; k < indices.size(); ++k) f.data_.col(k) = p.features->data_.col(indices[k]);
+  return {p.cloud->SelectByIndex(indices), f};
+}
+
+}  // namespace
+
+PairRegistration register_pair(const Surface& source, const Surface& target,
+                               const std::vector<bool>& source_region,
+                               const std::vector<bool>& target_region,
+                               const RegistrationOptions& o) {
+  const Prepared s = prepare(source, source_region, o);
+  const Prepared t = prepare(target, target_region, o);
+  PairRegistration out;
+  out.used_hints = s.hinted.size() >= o.min_hint_points && t.hinted.size() >= o.min_hint_points;
+  auto all = [](const Prepared& p) {
+    std::vector<std::size_t> v(p.cloud->points_.size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = i;
+    return v;
+  };
+  const auto [s_cloud, s_features] = select(s, out.used_hints ? s.hinted : all(s));
+  const auto [t_cloud, t_features] = select(t, out.used_hints ? t.hinted : all(t));
+
+  const double ransac_distance = o.ransac_distance * o.voxel_size;
+  const reg::CorrespondenceCheckerBasedOnEdgeLength edges(0.9);
+  const reg::CorrespondenceCheckerBasedOnDistance distance(ransac_distance);
+  reg::RegistrationResult global;
+  {
+    // Open3D's RANSAC draws from one global generator: seed it and keep others out meanwhile,
+    // so that a registration is reproducible.
+    static std::mutex generator;
+    const std::lock_guard<std::mutex> lock(generator);
+    open3d::utility::random::Seed(o.seed);
+    global = reg::RegistrationRANSACBasedOnFeatureMatching(
+        *s_cloud, *t_cloud, s_features, t_features, true, ransac_distance,
+        reg::TransformationEstimationPointToPoint(false), 3, {edges, distance},
+        reg::RANSACConvergenceCriteria(o.ransac_iterations, o.ransac_confidence));
+  }
+  const double icp_distance = o.icp_distance * o.voxel_size;
+  const reg::RegistrationResult refined =
+      reg::RegistrationICP(*s.cloud, *t.cloud, icp_distance, global.transformation_,
+                           reg::TransformationEstimationPointToPlane(),
+                           reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
+  const reg::RegistrationResult check =
+      reg::EvaluateRegistration(*s.cloud, *t.cloud, icp_distance, refined.transformation_);
+  out.source_to_target = refined.transformation_;
+  out.fitness = check.fitness_;
+  out.rmse = check.inlier_rmse_;
+  const Eigen::Matrix3d rotation = out.source_to_target.topLeftCorner<3, 3>();
+  std::size_t agreeing = 0;
+  for (const Eigen::Vector2i& pair : check.correspondence_set_)
+    agreeing += (rotation * s.cloud->normals_[pair[0]]).dot(t.cloud->normals_[pair[1]]) > M_SQRT1_2;
+  out.normal_agreement = check.correspondence_set_.empty()
+                             ? 0.0
+                             : static_cast<double>(agreeing) / check.correspondence_set_.size();
+  out.accepted = out.fitness >= o.min_fitness && out.rmse <= o.max_rmse * o.voxel_size &&
+                 out.normal_agreement >= o.min_normal_agreement;
+  return out;
+}
+
+}  // namespace shapeprint

@@ -56,6 +56,7 @@ add_library(shapeprint
   src/util/palette.cpp
   src/util/png_canvas.cpp
   src/util/scatter_plot.cpp
+  src/util/point_render.cpp
   src/util/statistics.cpp
 )
 target_include_directories(shapeprint PUBLIC include)
@@ -81,6 +82,7 @@ add_executable(shapeprint_cli
   apps/shapeprint/embed_command.cpp
   apps/shapeprint/evaluate_command.cpp
   apps/shapeprint/overlap_command.cpp
+  apps/shapeprint/align_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
 target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)

@@ -15,5 +15,6 @@ void register_db_command(CLI::App& app);
 void register_embed_command(CLI::App& app);
 void register_evaluate_command(CLI::App& app);
 void register_overlap_command(CLI::App& app);
+void register_align_command(CLI::App& app);
 
 }  // namespace shapeprint::cli

@@ -19,30 +19,40 @@ struct OverlapCommand {
   ShapeOptions shape;
 };
 
-const Eigen::Vector3d kHinted(0.95, 0.45, 0.05), kOther(0.65, 0.65, 0.65), kCentre(0.85, 0.1, 0.1);
+const Eigen::Vector3d kConsistent(0.95, 0.45, 0.05), kOtherMatch(0.98, 0.88, 0.55),
+    kOther(0.65, 0.65, 0.65), kCentre(0.85, 0.1, 0.1);
 
-/// Writes NAME_overlap.ply (the shape, hinted region orange) and NAME_centres.ply (the matched
-/// shingle centres, red) into `dir`; returns the share of the shape's vertices in the region.
+/// One side's matched shingle centres: all, and the geometrically consistent subset.
+struct Side {
+  std::vector<Eigen::Vector3d> all, all_normals, consistent;
+};
+
+/// Writes NAME_centres.ply (the consistent matched centres, red) and, when the shape is known,
+/// NAME_overlap.ply: the shape with the union of the consistent matched shingles (balls of rho
+/// around their centres) orange, that of the other matched shingles pale, the rest grey. Returns
+/// the share of the shape's vertices in the orange region (-1 without the shape).
 double write_side(const std::string& dir, const std::string& name, const Surface* surface,
-                  const std::vector<Eigen::Vector3d>& centres,
-                  const std::vector<Eigen::Vector3d>& normals, double rho,
-                  std::vector<std::string>& written) {
+                  const Side& side, double rho, std::vector<std::string>& written) {
   Surface points;
   points.name = name + " centres";
-  points.vertices = centres;
-  points.normals = normals;
+  points.vertices = side.consistent;
   const std::string centres_path = (std::filesystem::path(dir) / (name + "_centres.ply")).string();
-  write_surface(points, centres_path, std::vector<Eigen::Vector3d>(centres.size(), kCentre));
+  write_surface(points, centres_path,
+                std::vector<Eigen::Vector3d>(side.consistent.size(), kCentre));
   written.push_back(centres_path);
   if (!surface) return -1;
-  const std::vector<bool> near = points_near(surface->vertices, centres, rho);
+  const std::vector<bool> core = points_near(surface->vertices, side.consistent, rho);
+  const std::vector<bool> any = points_near(surface->vertices, side.all, rho);
   std::vector<Eigen::Vector3d> colours;
   std::size_t inside = 0;
-  for (bool x : near) colours.push_back(x ? kHinted : kOther), inside += x;
+  for (std::size_t i = 0; i < core.size(); ++i) {
+    colours.push_back(core[i] ? kConsistent : any[i] ? kOtherMatch : kOther);
+    inside += core[i];
+  }
   const std::string path = (std::filesystem::path(dir) / (name + "_overlap.ply")).string();
   write_surface(*surface, path, colours);
   written.push_back(path);
-  return static_cast<double>(inside) / std::max<std::size_t>(1, near.size());
+  return static_cast<double>(inside) / std::max<std::size_t>(1, core.size());
 }
 
 void run(const OverlapCommand& c) {
@@ -69,23 +79,30 @@ void run(const OverlapCommand& c) {
       }
   }
   const OverlapHints hints = overlap_hints(fps[0], fps[1]);
-  std::vector<Eigen::Vector3d> ca, cb, na, nb;
-  nlohmann::json pairs = nlohmann::json::array();
-  for (const MatchedShingle& m : hints.matches) {
-    ca.push_back(m.centre_a.cast<double>()), cb.push_back(m.centre_b.cast<double>());
-    na.push_back(m.normal_a.cast<double>()), nb.push_back(m.normal_b.cast<double>());
-    pairs.push_back({{"a", {m.centre_a.x(), m.centre_a.y(), m.centre_a.z()}},
-                     {"b", {m.centre_b.x(), m.centre_b.y(), m.centre_b.z()}}});
-  }
+  const double rho = fps[0].params.rho;
+  const std::vector<MatchedShingle> consistent = consistent_matches(hints.matches, rho / 2);
+  Side side_a, side_b;
+  auto pair_list = [](const std::vector<MatchedShingle>& matches) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const MatchedShingle& m : matches)
+      list.push_back({{"a", {m.centre_a.x(), m.centre_a.y(), m.centre_a.z()}},
+                      {"b", {m.centre_b.x(), m.centre_b.y(), m.centre_b.z()}}});
+    return list;
+  };
+  for (const MatchedShingle& m : hints.matches)
+    side_a.all.push_back(m.centre_a.cast<double>()),
+        side_b.all.push_back(m.centre_b.cast<double>());
+  for (const MatchedShingle& m : consistent)
+    side_a.consistent.push_back(m.centre_a.cast<double>()),
+        side_b.consistent.push_back(m.centre_b.cast<double>());
   std::vector<std::string> written;
   double share_a = -1, share_b = -1;
   if (!c.out.empty()) {
     std::filesystem::create_directories(c.out);
-    const double rho = fps[0].params.rho;
     share_a =
-        write_side(c.out, fps[0].name, surfaces[0] ? &*surfaces[0] : nullptr, ca, na, rho, written);
+        write_side(c.out, fps[0].name, surfaces[0] ? &*surfaces[0] : nullptr, side_a, rho, written);
     share_b =
-        write_side(c.out, fps[1].name, surfaces[1] ? &*surfaces[1] : nullptr, cb, nb, rho, written);
+        write_side(c.out, fps[1].name, surfaces[1] ? &*surfaces[1] : nullptr, side_b, rho, written);
   }
   if (c.json) {
     nlohmann::json out = {{"a", c.a},
@@ -93,16 +110,18 @@ void run(const OverlapCommand& c) {
                           {"resemblance", hints.resemblance.resemblance},
                           {"matches", hints.resemblance.matches},
                           {"m", hints.resemblance.m},
-                          {"pairs", pairs},
+                          {"pairs", pair_list(hints.matches)},
+                          {"consistent_pairs", pair_list(consistent)},
                           {"files", written}};
     if (share_a >= 0) out["region_fraction_a"] = share_a;
     if (share_b >= 0) out["region_fraction_b"] = share_b;
     print_json(out);
     return;
   }
-  std::printf("%.4f\t(%d of %d min-hashes agree; %zu matched shingle pairs)\n",
-              hints.resemblance.resemblance, hints.resemblance.matches, hints.resemblance.m,
-              hints.matches.size());
+  std::printf(
+      "%.4f\t(%d of %d min-hashes agree; %zu matched shingle pairs, %zu of them consistent)\n",
+      hints.resemblance.resemblance, hints.resemblance.matches, hints.resemblance.m,
+      hints.matches.size(), consistent.size());
   if (share_a >= 0)
     std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fps[0].name.c_str(),
                 100 * share_a);
@@ -121,11 +140,13 @@ void register_overlap_command(CLI::App& app) {
   sub->add_option("a", c->a, "mesh, scan or .fp file")->required();
   sub->add_option("b", c->b, "mesh, scan or .fp file")->required();
   sub->add_option("-o,--out", c->out,
-                  "folder for NAME_overlap.ply (the shape, likely overlap in orange: within rho of "
-                  "a matched shingle centre) and NAME_centres.ply (the matched centres)");
+                  "folder for NAME_overlap.ply (the shape; orange: within rho of a consistent "
+                  "matched shingle centre, pale: of another matched one) and NAME_centres.ply "
+                  "(the consistent matched centres)");
   sub->add_flag("--json", c->json,
-                "print {resemblance, matches, m, pairs: [{a: [x,y,z], b: [x,y,z]}], files, "
-                "region_fraction_a/b}");
+                "print {resemblance, matches, m, pairs: [{a: [x,y,z], b: [x,y,z]}], "
+                "consistent_pairs (those keeping their mutual distances within rho/2), files, "
+                "region_fraction_a/b (share in the consistent region)}");
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

@@ -16,15 +16,23 @@ namespace shapeprint::cli {
 namespace {
 // A single shape with more shingles than this takes long enough to deserve a progress bar.
 constexpr std::size_t kLongShapeShingles = 50000;
+std::string percent(double fraction) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g%%", 100 * fraction);
+  return buffer;
+}
+
 }  // namespace
 
 void add_shape_options(CLI::App& c, ShapeOptions& o) {
   FingerprintParams& b = o.request.base;
   c.add_option("--delta", o.request.delta,
-               "sample spacing (length, file units); default 1% of the bounding-box diagonal")
+               "sample spacing (length, file units); default " + percent(o.request.delta_fraction) +
+                   " of the bounding-box diagonal")
       ->check(CLI::PositiveNumber);
   c.add_option("--rho", o.rhos,
-               "shingle radius (length, file units); default 25% of the bounding-box diagonal. "
+               "shingle radius (length, file units); default " + percent(o.request.rho_fraction) +
+                   " of the bounding-box diagonal. "
                "Several values make a multi-scale fingerprint (one scale per radius)")
       ->expected(1, 16)
       ->check(CLI::PositiveNumber);

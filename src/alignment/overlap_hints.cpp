@@ -2,6 +2,8 @@
 
 #include <open3d/geometry/KDTreeFlann.h>
 
+#include <algorithm>
+#include <numeric>
 #include <set>
 
 namespace shapeprint {
@@ -17,6 +19,31 @@ OverlapHints overlap_hints(const Fingerprint& a, const Fingerprint& b) {
     if (!seen.insert({x.shingle, y.shingle}).second) continue;
     out.matches.push_back({x.shingle, y.shingle, x.centre, y.centre, x.normal, y.normal});
   }
+  return out;
+}
+
+std::vector<MatchedShingle> consistent_matches(const std::vector<MatchedShingle>& m,
+                                               double tolerance) {
+  const std::size_t n = m.size();
+  auto fits = [&](std::size_t i, std::size_t j) {
+    return std::abs((m[i].centre_a - m[j].centre_a).norm() -
+                    (m[i].centre_b - m[j].centre_b).norm()) <= tolerance;
+  };
+  std::vector<std::size_t> support(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (fits(i, j)) ++support[i], ++support[j];
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return support[x] > support[y]; });
+  std::vector<std::size_t> kept;
+  for (std::size_t i : order)
+    if (std::all_of(kept.begin(), kept.end(), [&](std::size_t k) { return fits(i, k); }))
+      kept.push_back(i);
+  std::sort(kept.begin(), kept.end());
+  std::vector<MatchedShingle> out;
+  for (std::size_t i : kept) out.push_back(m[i]);
   return out;
 }
 

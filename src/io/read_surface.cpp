@@ -85,7 +85,12 @@ void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
     return;
   }
   if (cloud.points_.size() > static_cast<std::size_t>(neighbours)) {
-    cloud.OrientNormalsConsistentTangentPlane(static_cast<std::size_t>(neighbours));
+    try {
+      cloud.OrientNormalsConsistentTangentPlane(static_cast<std::size_t>(neighbours));
+    } catch (const std::exception&) {
+      // Qhull cannot triangulate exactly coplanar points; their PCA normals already agree up to
+      // sign, which the outward rule below settles.
+    }
   }
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : cloud.points_) centroid += p;

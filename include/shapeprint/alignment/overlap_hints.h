@@ -25,6 +25,13 @@ struct OverlapHints {
 /// Throws IncompatibleError when the fingerprints cannot be compared.
 OverlapHints overlap_hints(const Fingerprint& a, const Fingerprint& b);
 
+/// The largest set of matches found (greedily, from the best-supported one) whose centres keep
+/// their mutual distances: | |a_i - a_j| - |b_i - b_j| | <= tolerance for every two of them.
+/// Chance matches scatter over both shapes and rarely fit one rigid motion, so this keeps the
+/// matches of the true overlap (a geometric-consistency filter, as in geometric hashing).
+std::vector<MatchedShingle> consistent_matches(const std::vector<MatchedShingle>& matches,
+                                               double tolerance);
+
 /// Flags the `points` within `radius` of any of `centres`: the union of the matched shingles
 /// (balls of radius rho around their centres) on one shape.
 std::vector<bool> points_near(const std::vector<Eigen::Vector3d>& points,

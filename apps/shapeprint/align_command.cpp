@@ -1,0 +1,186 @@
+// shapeprint align SCANS... -o DIR: automatic scan alignment (Figure 7). Fingerprints decide
+// which pairs are worth a global registration; see alignment/align_scans.h.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+
+#include "commands.h"
+#include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/util/error.h"
+#include "shapeprint/util/palette.h"
+#include "shapeprint/util/point_render.h"
+#include "shared_options.h"
+
+namespace shapeprint::cli {
+namespace {
+
+constexpr std::size_t kMinPoints = 100;
+
+struct AlignCommand {
+  std::vector<std::string> scans;
+  std::string out;
+  bool json = false;
+  double voxel = 0.0;
+  AlignmentOptions options;
+  ShapeOptions shape;
+};
+
+nlohmann::json rows(const Eigen::Matrix4d& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) out.push_back({m(i, 0), m(i, 1), m(i, 2), m(i, 3)});
+  return out;
+}
+
+std::string group_text(const std::vector<int>& scans, const std::vector<std::string>& names) {
+  std::string s = "{";
+  for (std::size_t k = 0; k < scans.size(); ++k) s += (k ? " " : "") + names[scans[k]];
+  return s + "}";
+}
+
+void run(const AlignCommand& c) {
+  auto threads = limit_threads(c.shape.jobs);
+  if (c.scans.size() < 2) throw std::invalid_argument("align needs at least two scans");
+  std::vector<std::string> names;
+  for (const std::string& p : c.scans) names.push_back(shape_name(p));
+  if (std::set<std::string>(names.begin(), names.end()).size() != names.size())
+    throw std::invalid_argument("two scans have the same file name; names must be unique");
+  const std::vector<Surface> surfaces = read_surfaces(c.scans, c.shape);
+  for (std::size_t i = 0; i < surfaces.size(); ++i)
+    if (surfaces[i].vertices.size() < kMinPoints)
+      throw InputError(c.scans[i], "has " + std::to_string(surfaces[i].vertices.size()) +
+                                       " points; alignment needs at least " +
+                                       std::to_string(kMinPoints));
+  const std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
+  if (scales.size() != 1) throw std::invalid_argument("align uses one scale: give one --rho");
+  const auto made = fingerprint_surfaces(surfaces, scales, !c.shape.quiet);
+  std::vector<Fingerprint> fps;
+  for (const auto& m : made) fps.push_back(m[0]);
+
+  AlignmentOptions options = c.options;
+  std::vector<const Surface*> pointers;
+  for (const Surface& s : surfaces) pointers.push_back(&s);
+  options.registration.voxel_size = c.voxel > 0 ? c.voxel : 0.01 * reference_diagonal(pointers);
+  std::filesystem::create_directories(c.out);
+  std::ofstream log(std::filesystem::path(c.out) / "log.tsv");
+  log << "attempt\tsource\ttarget\tresemblance\thints\tfitness\trmse\tnormal_agreement\taccepted\n";
+  int attempt_number = 0;
+  const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
+    ++attempt_number;
+    log << attempt_number << '\t' << group_text(t.source_scans, names) << '\t'
+        << group_text(t.target_scans, names) << '\t' << t.resemblance << '\t' << t.hints << '\t'
+        << t.result.fitness << '\t' << t.result.rmse << '\t' << t.result.normal_agreement << '\t'
+        << (t.result.accepted ? "yes" : "no") << '\n';
+    if (!c.shape.quiet)
+      std::fprintf(stderr,
+                   "registration %d: %s onto %s (resemblance %.3f): fitness %.3f, rmse %.3g: %s\n",
+                   attempt_number, group_text(t.source_scans, names).c_str(),
+                   group_text(t.target_scans, names).c_str(), t.resemblance, t.result.fitness,
+                   t.result.rmse, t.result.accepted ? "accepted" : "rejected");
+  });
+
+  // One coloured cloud per component, largest first; a picture of the largest.
+  std::vector<std::vector<int>> components = a.components;
+  std::stable_sort(components.begin(), components.end(),
+                   [](const auto& x, const auto& y) { return x.size() > y.size(); });
+  nlohmann::json files = nlohmann::json::array();
+  for (std::size_t k = 0; k < components.size(); ++k) {
+    Surface merged;
+    merged.name = "component " + std::to_string(k + 1);
+    std::vector<Eigen::Vector3d> colours;
+    std::vector<std::pair<std::string, Eigen::Vector3d>> legend;
+    for (int i : components[k]) {
+      const auto rgb = categorical_colour(i);
+      const Eigen::Vector3d colour(rgb[0], rgb[1], rgb[2]);
+      legend.push_back({names[i], colour});
+      const Eigen::Matrix3d r = a.to_common[i].topLeftCorner<3, 3>();
+      const Eigen::Vector3d t = a.to_common[i].topRightCorner<3, 1>();
+      for (std::size_t v = 0; v < surfaces[i].vertices.size(); ++v) {
+        merged.vertices.push_back(r * surfaces[i].vertices[v] + t);
+        if (surfaces[i].normals.size() == surfaces[i].vertices.size())
+          merged.normals.push_back(r * surfaces[i].normals[v]);
+        colours.push_back(colour);
+      }
+    }
+    if (merged.normals.size() != merged.vertices.size()) merged.normals.clear();
+    const std::string ply =
+        (std::filesystem::path(c.out) / ("component_" + std::to_string(k + 1) + ".ply")).string();
+    write_surface(merged, ply, colours);
+    files.push_back(ply);
+    if (k == 0) {
+      const std::string png = (std::filesystem::path(c.out) / "aligned.png").string();
+      write_point_render_png(png,
+                             "aligned scans (" + std::to_string(components[0].size()) + " of " +
+                                 std::to_string(surfaces.size()) + "), coloured by scan",
+                             merged.vertices, colours, legend);
+      files.push_back(png);
+    }
+  }
+
+  nlohmann::json transforms = nlohmann::json::object();
+  for (std::size_t i = 0; i < names.size(); ++i) transforms[names[i]] = rows(a.to_common[i]);
+  nlohmann::json comps = nlohmann::json::array();
+  for (const auto& comp : components) {
+    nlohmann::json list = nlohmann::json::array();
+    for (int i : comp) list.push_back(names[i]);
+    comps.push_back(list);
+  }
+  const nlohmann::json result = {
+      {"transforms", transforms},
+      {"components", comps},
+      {"registrations", a.attempts.size()},
+      {"accepted", components.size() ? surfaces.size() - components.size() : 0},
+      {"voxel", options.registration.voxel_size},
+      {"parameters", to_json(scales[0])},
+      {"files", files}};
+  std::ofstream(std::filesystem::path(c.out) / "alignment.json") << result.dump(2) << "\n";
+  if (c.json) {
+    print_json(result);
+    return;
+  }
+  std::printf("%zu registrations tried; %zu component(s)\n", a.attempts.size(), components.size());
+  for (const auto& comp : components) std::printf("  %s\n", group_text(comp, names).c_str());
+  if (components.size() > 1)
+    std::printf("scans in different components could not be joined (see %s/log.tsv)\n",
+                c.out.c_str());
+  std::printf("wrote %s/alignment.json, log.tsv, component_*.ply, aligned.png\n", c.out.c_str());
+}
+
+}  // namespace
+
+void register_align_command(CLI::App& app) {
+  auto c = std::make_shared<AlignCommand>();
+  // Scans overlap in parts, so shingles must be small enough to lie inside the overlap.
+  c->shape.request.rho_fraction = 0.07;
+  CLI::App* sub = app.add_subcommand(
+      "align",
+      "align range scans into one frame, registering only pairs that fingerprints "
+      "say overlap");
+  sub->add_option("scans", c->scans, "point clouds (or meshes), at least two")->required();
+  sub->add_option("-o,--out", c->out,
+                  "folder for alignment.json, log.tsv, component_K.ply (coloured by scan) and "
+                  "aligned.png")
+      ->required();
+  sub->add_flag("--json", c->json,
+                "print {transforms: {scan: 4x4 rows}, components, registrations, ...}");
+  sub->add_option("--voxel", c->voxel,
+                  "registration voxel (length); default 1% of the largest scan's diagonal")
+      ->check(CLI::PositiveNumber);
+  RegistrationOptions& r = c->options.registration;
+  sub->add_option("--min-fitness", r.min_fitness, "accept: share of the smaller cloud matched")
+      ->capture_default_str();
+  sub->add_option("--max-rmse", r.max_rmse, "accept: inlier RMSE at most this, in voxels")
+      ->capture_default_str();
+  sub->add_option("--min-normal-agreement", r.min_normal_agreement,
+                  "accept: share of inlier pairs with normals within 45 degrees")
+      ->capture_default_str();
+  sub->add_option("--min-resemblance", c->options.min_resemblance,
+                  "pairs resembling less are never registered")
+      ->capture_default_str();
+  add_shape_options(*sub, c->shape);
+  sub->callback([c] { run(*c); });
+}
+
+}  // namespace shapeprint::cli

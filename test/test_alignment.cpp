@@ -1,0 +1,204 @@
+// Overlap hints and automatic alignment on the Stanford bunny scans, against ground truth.
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/io/read_scan_poses.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/pipeline/parameters.h"
+#include "test_support.h"
+
+using namespace shapeprint;
+namespace fs = std::filesystem;
+
+namespace {
+
+FingerprintParams scan_params() {
+  ParameterRequest r;
+  r.delta = 0.003;
+  r.rho = 0.02;
+  return resolve_parameters(r, 1.0);
+}
+
+/// One scan of bun.conf with its ground-truth pose (reading all ten takes long).
+fixtures::PosedScan scan(const std::string& conf, const std::string& name) {
+  for (const ScanPose& pose : read_scan_poses(conf))
+    if (fs::path(pose.file).stem() == name)
+      return {name, read_surface((fs::path(conf).parent_path() / pose.file).string()),
+              pose.to_world};
+  throw std::runtime_error("no scan " + name);
+}
+
+double rotation_degrees(const Eigen::Matrix3d& r) {
+  return std::acos(std::clamp((r.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+}
+
+using fixtures::CliRun;
+CliRun run(const std::string& args) { return fixtures::run_cli(SHAPEPRINT_CLI, args); }
+
+}  // namespace
+
+TEST(OverlapHints, MatchedShinglesOfOverlappingScansCorrespondFarAboveChance) {
+  SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
+  const auto a = scan(conf, "bun000"), b = scan(conf, "bun045");
+  const FingerprintParams p = scan_params();
+  const OverlapHints hints =
+      overlap_hints(fingerprint_surface(a.scan, p), fingerprint_surface(b.scan, p));
+  ASSERT_GT(hints.matches.size(), 50u);
+  // In the true common frame, the two centres of a matched pair lie within rho of each other far
+  // more often than the centres of unrelated pairs (the same centres, paired off by a shift).
+  const std::size_t n = hints.matches.size();
+  auto share_close = [&](std::size_t shift) {
+    std::size_t close = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      close += (a.to_world * hints.matches[i].centre_a.cast<double>() -
+                b.to_world * hints.matches[(i + shift) % n].centre_b.cast<double>())
+                   .norm() < p.rho;
+    return static_cast<double>(close) / n;
+  };
+  const double matched = share_close(0);
+  double chance = 0;
+  for (std::size_t shift = 1; shift <= 20; ++shift) chance += share_close(shift * n / 21) / 20;
+  RecordProperty("matched_within_rho", std::to_string(matched));
+  RecordProperty("chance_within_rho", std::to_string(chance));
+  EXPECT_GT(matched, 3 * chance) << "matched " << matched << ", chance " << chance;
+
+  // The geometrically consistent ones are nearly all true correspondences.
+  const std::vector<MatchedShingle> kept = consistent_matches(hints.matches, p.rho / 2);
+  std::size_t kept_close = 0;
+  for (const MatchedShingle& m : kept)
+    kept_close +=
+        (a.to_world * m.centre_a.cast<double>() - b.to_world * m.centre_b.cast<double>()).norm() <
+        p.rho;
+  RecordProperty("consistent", std::to_string(kept.size()));
+  RecordProperty("consistent_within_rho", std::to_string(double(kept_close) / kept.size()));
+  EXPECT_GE(kept.size(), 10u);
+  EXPECT_GT(static_cast<double>(kept_close) / kept.size(), 0.9);
+}
+
+TEST(MergeFingerprints, IsTheElementwiseMinimumWithLocationsMoved) {
+  SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
+  const std::string dir = fs::path(conf).parent_path().string();
+  const FingerprintParams p = scan_params();
+  const Fingerprint a = fingerprint_surface(read_surface(dir + "/bun000.ply"), p);
+  const Fingerprint b = fingerprint_surface(read_surface(dir + "/bun045.ply"), p);
+  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
+  shift(0, 3) = 1.0;
+  const Fingerprint m = merge_fingerprints(a, b, shift);
+  for (std::size_t j = 0; j < m.entries.size(); ++j) {
+    const MinHashEntry& x = a.entries[j];
+    const MinHashEntry& y = b.entries[j];
+    EXPECT_EQ(m.entries[j].rank, std::min(x.rank, y.rank));
+    if (y.rank < x.rank) EXPECT_FLOAT_EQ(m.entries[j].centre.x(), y.centre.x() + 1.0f);
+  }
+  // The union resembles each part at least as much as the parts resemble each other.
+  const double ab = estimate_resemblance(a, b).resemblance;
+  EXPECT_GE(estimate_resemblance(m, a).resemblance, ab);
+  EXPECT_GE(estimate_resemblance(m, b).resemblance, ab);
+}
+
+TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
+  SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
+  SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper.ply");
+  const std::vector<ScanPose> all = read_scan_poses(conf);
+  auto name = [](const ScanPose& s) { return fs::path(s.file).stem().string(); };
+  std::string files;
+  for (const auto& s : all) files += " " + (fs::path(conf).parent_path() / s.file).string();
+  const fs::path out = fs::temp_directory_path() / ("shapeprint_align_" + std::to_string(getpid()));
+  const CliRun r = run("align" + files + " -o " + out.string() + " --json -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto result = nlohmann::json::parse(r.out);
+  ASSERT_EQ(result["components"].size(), 1u) << result["components"].dump();
+  const std::size_t n = all.size();
+  EXPECT_LE(result["registrations"].get<double>(), 1.5 * (n - 1));
+  RecordProperty("registrations", result["registrations"].get<int>());
+
+  const double diagonal = bounding_box_diagonal(read_surface(mesh));
+  auto matrix = [&](const std::string& name) {
+    Eigen::Matrix4d m;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) m(i, j) = result["transforms"][name][i][j];
+    return m;
+  };
+  const Eigen::Matrix4d first = matrix(name(all[0]));
+  double worst_rotation = 0, worst_translation = 0;
+  for (const auto& s : all) {
+    const Eigen::Matrix4d est = first.inverse() * matrix(name(s));
+    const Eigen::Matrix4d truth = (all[0].to_world.inverse() * s.to_world).matrix();
+    const double rotation =
+        rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>());
+    const double translation =
+        (est.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm() / diagonal;
+    EXPECT_LE(rotation, 2.0) << name(s);
+    EXPECT_LE(translation, 0.01) << name(s);
+    worst_rotation = std::max(worst_rotation, rotation);
+    worst_translation = std::max(worst_translation, translation);
+  }
+  RecordProperty("worst_rotation_degrees", std::to_string(worst_rotation));
+  RecordProperty("worst_translation_of_diagonal", std::to_string(worst_translation));
+  EXPECT_TRUE(fs::exists(out / "component_1.ply"));
+  EXPECT_TRUE(fs::exists(out / "aligned.png"));
+  EXPECT_TRUE(fs::exists(out / "log.tsv"));
+}
+
+TEST(AlignCli, BadInputIsReportedAndUnjoinableScansAreTheirOwnComponents) {
+  SHAPEPRINT_REQUIRE_DATA(a, "bunny/scans/bun000.ply");
+  SHAPEPRINT_REQUIRE_DATA(cup, "retrieval/shrec07_watertight/cup_033.off");
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint_align_bad_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  CliRun one = run("align " + a + " -o " + dir.string());
+  EXPECT_NE(one.status, 0);
+  EXPECT_NE(one.err.find("at least two"), std::string::npos) << one.err;
+
+  const std::string tiny = (dir / "tiny.xyz").string();
+  {
+    std::ofstream f(tiny);
+    for (int i = 0; i < 20; ++i) f << i * 0.001 << " " << (i % 5) * 0.001 << " 0\n";
+  }
+  CliRun small = run("align " + a + " " + tiny + " -o " + dir.string());
+  EXPECT_NE(small.status, 0);
+  EXPECT_NE(small.err.find(tiny), std::string::npos) << small.err;
+  EXPECT_NE(small.err.find("at least 100"), std::string::npos) << small.err;
+
+  // A bunny scan and a cup share nothing: both are listed, each its own component.
+  CliRun apart = run("align " + a + " " + cup + " -o " + dir.string() + " --json -q");
+  ASSERT_EQ(apart.status, 0) << apart.err;
+  const auto result = nlohmann::json::parse(apart.out);
+  EXPECT_EQ(result["components"].size(), 2u);
+  EXPECT_TRUE(result["transforms"].contains("bun000"));
+  EXPECT_TRUE(result["transforms"].contains("cup_033"));
+}
+
+TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {
+  SHAPEPRINT_REQUIRE_DATA(a, "bunny/scans/bun000.ply");
+  SHAPEPRINT_REQUIRE_DATA(b, "bunny/scans/bun180.ply");
+  SHAPEPRINT_REQUIRE_DATA(c, "bunny/scans/bun045.ply");
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint_overlap_" + std::to_string(getpid()));
+  auto overlap = [&](const std::string& x, const std::string& y) {
+    const CliRun r = run("overlap " + x + " " + y + " --delta 0.003 --rho 0.02 -o " + dir.string() +
+                         " --json -q");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto near = overlap(a, c);  // front and front-left views: 0.90 true overlap
+  ASSERT_GT(near["pairs"].size(), 0u);
+  EXPECT_EQ(near["pairs"][0]["a"].size(), 3u);
+  for (const auto& f : near["files"]) EXPECT_TRUE(fs::exists(f.get<std::string>())) << f;
+  EXPECT_EQ(near["files"].size(), 4u);
+  const auto far = overlap(a, b);  // front and back: 0.001 true overlap
+  // Chance matches exist, but the overlapping pair agrees on more min-hashes.
+  EXPECT_GT(near["resemblance"].get<double>(), far["resemblance"].get<double>());
+  EXPECT_LE(near["consistent_pairs"].size(), near["pairs"].size());
+  EXPECT_GT(near["region_fraction_a"].get<double>(), 0.0);
+  EXPECT_LE(near["region_fraction_a"].get<double>(), 1.0);
+}

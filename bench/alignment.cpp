@@ -4,8 +4,7 @@
 // fitness. Prints registrations tried, wall time, components and per-scan errors (rotation in
 // degrees, translation in % of the model's diagonal), relative to the first scan's frame.
 //
-//   build/bench/alignment [--delta 0.003] [--rho 0.02] [--voxel 0.0027] [--scans N] [--baseline]
-//                         [--ply merged.ply]
+//   build/bench/alignment [--delta D] [--rho R] [--voxel V] [--scans N] [--baseline]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -68,12 +67,12 @@ void report(const char* method, const std::vector<fixtures::PosedScan>& scans,
 
 int main(int argc, char** argv) {
   CLI::App app("fingerprint-guided scan alignment vs exhaustive pairwise registration");
-  double delta = 0.003, rho = 0.02, voxel = 0.0027;
+  double delta = 0, rho = 0, voxel = 0;  // 0: as `shapeprint align` chooses them
   std::size_t count = 0;
   bool baseline = false;
-  app.add_option("--delta", delta);
-  app.add_option("--rho", rho);
-  app.add_option("--voxel", voxel, "registration voxel (absolute)");
+  app.add_option("--delta", delta, "default 1 % of the largest scan's diagonal");
+  app.add_option("--rho", rho, "default 7 %");
+  app.add_option("--voxel", voxel, "registration voxel (absolute); default 1 %");
   app.add_option("--scans", count, "use the first N scans of bun.conf (0 = all)");
   app.add_flag("--baseline", baseline, "also register every pair");
   CLI11_PARSE(app, argc, argv);
@@ -83,14 +82,19 @@ int main(int argc, char** argv) {
   if (count > 0 && count < scans.size()) scans.resize(count);
   const double diag = bounding_box_diagonal(read_surface(data + "/bunny/reconstruction/bun_zipper.ply"));
 
-  ParameterRequest request;
-  request.delta = delta;
-  request.rho = rho;
-  const FingerprintParams params = resolve_parameters(request, 1.0);
-  AlignmentOptions options;
-  options.registration.voxel_size = voxel;
   std::vector<Surface> surfaces;
+  std::vector<const Surface*> pointers;
   for (const auto& s : scans) surfaces.push_back(s.scan);
+  for (const Surface& s : surfaces) pointers.push_back(&s);
+  const double reference = reference_diagonal(pointers);
+  ParameterRequest request;
+  request.rho_fraction = 0.07;  // as `shapeprint align`
+  if (delta > 0) request.delta = delta;
+  if (rho > 0) request.rho = rho;
+  const FingerprintParams params = resolve_parameters(request, reference);
+  delta = params.delta, rho = params.rho;
+  AlignmentOptions options;
+  options.registration.voxel_size = voxel = voxel > 0 ? voxel : 0.01 * reference;
 
   auto start = Clock::now();
   std::vector<Fingerprint> fps(scans.size());

@@ -83,6 +83,7 @@ add_executable(shapeprint_cli
   apps/shapeprint/evaluate_command.cpp
   apps/shapeprint/overlap_command.cpp
   apps/shapeprint/align_command.cpp
+  apps/shapeprint/fragments_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
 target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)

@@ -94,7 +94,7 @@ void scans_experiment(const std::string& data, const FingerprintParams& p, const
   std::vector<std::string> names;
   std::vector<std::vector<Eigen::Vector3d>> world;
   std::vector<Measured> measured;
-  const std::vector<Eigen::Vector3d> mesh_normals = fixtures::vertex_normals(full);
+  const std::vector<Eigen::Vector3d> mesh_normals = as_oriented_cloud(full).normals;
   std::string orientation;
   for (auto& s : fixtures::bunny_scans(data)) {
     const Surface posed = fixtures::transformed(s.scan, s.to_world);

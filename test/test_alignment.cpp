@@ -202,3 +202,41 @@ TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {
   EXPECT_GT(near["region_fraction_a"].get<double>(), 0.0);
   EXPECT_LE(near["region_fraction_a"].get<double>(), 1.0);
 }
+
+TEST(FragmentsCli, FitsTwoPiecesOfABrokenMeshBackTogether) {
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_172.off");
+  const Surface mesh = read_surface(path);
+  const fixtures::Fracture pieces = fixtures::fractured(mesh, 0.02);
+  ASSERT_GT(pieces.a.triangles.size(), 1000u);
+  ASSERT_GT(pieces.b.triangles.size(), 1000u);
+  const double diagonal = bounding_box_diagonal(mesh);
+  const Eigen::Isometry3d move_a = fixtures::random_rigid_motion(21, diagonal);
+  const Eigen::Isometry3d move_b = fixtures::random_rigid_motion(22, diagonal);
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint_fragments_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string a = (dir / "piece_a.ply").string(), b = (dir / "piece_b.ply").string();
+  write_surface(fixtures::transformed(pieces.a, move_a), a);
+  write_surface(fixtures::transformed(pieces.b, move_b), b);
+
+  const CliRun r = run("fragments " + a + " " + b + " --json -q -o " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const auto result = nlohmann::json::parse(r.out);
+  Eigen::Matrix4d est;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) est(i, j) = result["transform"][i][j];
+  const Eigen::Matrix4d truth = (move_a * move_b.inverse()).matrix();  // B's frame into A's
+  const double rotation =
+      rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>());
+  const double translation =
+      (est.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm() / diagonal;
+  RecordProperty("rotation_degrees", std::to_string(rotation));
+  RecordProperty("translation_of_diagonal", std::to_string(translation));
+  RecordProperty("complement_resemblance",
+                 std::to_string(result["complement_resemblance"].get<double>()));
+  EXPECT_LE(rotation, 2.0);
+  EXPECT_LE(translation, 0.01);
+  RecordProperty("plain_resemblance", std::to_string(result["plain_resemblance"].get<double>()));
+  EXPECT_TRUE(fs::exists(dir / "fitted.ply"));
+  EXPECT_TRUE(fs::exists(dir / "fitted.png"));
+}

@@ -126,7 +126,7 @@ TEST(ReadSurface, RangeScanBecomesCloudWithNormalsFacingTheScanner) {
   // bun000 is in the frame of the zippered mesh: its normals must agree with the mesh's
   // (outward) vertex normals at the nearest mesh vertex.
   Surface mesh = read_surface(mesh_path);
-  const std::vector<Eigen::Vector3d> vertex_normals = fixtures::vertex_normals(mesh);
+  const std::vector<Eigen::Vector3d> vertex_normals = as_oriented_cloud(mesh).normals;
   Eigen::MatrixXd pts(3, mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) pts.col(i) = mesh.vertices[i];
   open3d::geometry::KDTreeFlann tree(pts);
@@ -186,7 +186,7 @@ TEST(ReadSurface, EveryBunnyScanGetsNormalsFacingLikeTheMesh) {
   // about a third of bun090 (normals agreeing with the mesh: 0.69).
   SHAPEPRINT_REQUIRE_DATA(mesh_path, "bunny/reconstruction/bun_zipper.ply");
   const Surface mesh = read_surface(mesh_path);
-  const std::vector<Eigen::Vector3d> normals = fixtures::vertex_normals(mesh);
+  const std::vector<Eigen::Vector3d> normals = as_oriented_cloud(mesh).normals;
   for (const auto& s : fixtures::bunny_scans(fixtures::data_dir())) {
     const Surface posed = fixtures::transformed(s.scan, s.to_world);
     EXPECT_GT(fixtures::normal_agreement(posed, mesh.vertices, normals), 0.98) << s.name;

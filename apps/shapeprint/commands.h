@@ -16,5 +16,6 @@ void register_embed_command(CLI::App& app);
 void register_evaluate_command(CLI::App& app);
 void register_overlap_command(CLI::App& app);
 void register_align_command(CLI::App& app);
+void register_fragments_command(CLI::App& app);
 
 }  // namespace shapeprint::cli

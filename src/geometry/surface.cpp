@@ -20,4 +20,21 @@ double mesh_area(const Surface& surface) {
   return area;
 }
 
+Surface as_oriented_cloud(const Surface& surface) {
+  if (surface.is_point_cloud()) return surface;
+  Surface cloud;
+  cloud.name = surface.name;
+  cloud.vertices = surface.vertices;
+  cloud.normals.assign(surface.vertices.size(), Eigen::Vector3d::Zero());
+  for (const Eigen::Vector3i& t : surface.triangles) {
+    const Eigen::Vector3d& a = surface.vertices[t[0]];
+    // The cross product's length is twice the area: an area weight for free.
+    const Eigen::Vector3d n = (surface.vertices[t[1]] - a).cross(surface.vertices[t[2]] - a);
+    for (int k = 0; k < 3; ++k) cloud.normals[t[k]] += n;
+  }
+  for (Eigen::Vector3d& n : cloud.normals)
+    if (n.norm() > 0) n.normalize();
+  return cloud;
+}
+
 }  // namespace shapeprint

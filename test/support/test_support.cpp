@@ -7,6 +7,7 @@
 #include <tbb/parallel_reduce.h>
 #include <unistd.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -144,21 +145,11 @@ Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vecto
   return out;
 }
 
-std::vector<Eigen::Vector3d> vertex_normals(const Surface& mesh) {
-  std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
-  for (const auto& f : mesh.triangles) {
-    const Eigen::Vector3d n = (mesh.vertices[f[1]] - mesh.vertices[f[0]])
-                                  .cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
-    for (int k = 0; k < 3; ++k) normals[f[k]] += n;
-  }
-  return normals;
-}
-
 Surface displaced_region(const Surface& mesh, int centre, double area_fraction, double amplitude,
                          std::vector<bool>* moved) {
   const std::size_t nv = mesh.vertices.size();
   std::vector<double> vertex_area(nv, 0.0);
-  const std::vector<Eigen::Vector3d> normal = vertex_normals(mesh);
+  const std::vector<Eigen::Vector3d> normal = as_oriented_cloud(mesh).normals;
   double total = 0;
   for (const auto& f : mesh.triangles) {
     const double area = 0.5 * (mesh.vertices[f[1]] - mesh.vertices[f[0]])
@@ -182,7 +173,7 @@ Surface displaced_region(const Surface& mesh, int centre, double area_fraction, 
   for (std::size_t k = 0; k < count; ++k) {
     const int v = order[k];
     const double t = (mesh.vertices[v] - c).norm() / radius;
-    out.vertices[v] += amplitude * 0.5 * (1 + std::cos(M_PI * t)) * normal[v].normalized();
+    out.vertices[v] += amplitude * 0.5 * (1 + std::cos(M_PI * t)) * normal[v];
     if (moved) (*moved)[v] = true;
   }
   return out;
@@ -250,6 +241,113 @@ CliRun run_cli(const std::string& executable, const std::string& args) {
   std::ifstream in(err_file);
   std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return {WEXITSTATUS(status), out, err};
+}
+
+namespace {
+
+/// Whether `p` is inside the closed `mesh`: the parity of a ray's crossings (Moller-Trumbore).
+bool inside(const Surface& mesh, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.5773, 0.6121, 0.5407).normalized();
+  int crossings = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[t[0]], e1 = mesh.vertices[t[1]] - a,
+                          e2 = mesh.vertices[t[2]] - a;
+    const Eigen::Vector3d q = dir.cross(e2);
+    const double det = e1.dot(q);
+    if (std::abs(det) < 1e-14) continue;
+    const Eigen::Vector3d s = p - a;
+    const double u = s.dot(q) / det;
+    if (u < 0 || u > 1) continue;
+    const Eigen::Vector3d r = s.cross(e1);
+    const double v = dir.dot(r) / det;
+    if (v < 0 || u + v > 1) continue;
+    if (e2.dot(r) / det > 0) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
+/// The triangles `keep` of `mesh` plus `extra` (vertices, triangles), with vertices renumbered.
+Surface piece(const Surface& mesh, const std::vector<bool>& keep,
+              const std::vector<Eigen::Vector3d>& extra_vertices,
+              const std::vector<Eigen::Vector3i>& extra_triangles) {
+  Surface out;
+  out.name = mesh.name;
+  std::vector<int> index(mesh.vertices.size(), -1);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    if (!keep[f]) continue;
+    Eigen::Vector3i t;
+    for (int k = 0; k < 3; ++k) {
+      int& slot = index[mesh.triangles[f][k]];
+      if (slot < 0)
+        slot = static_cast<int>(out.vertices.size()),
+        out.vertices.push_back(mesh.vertices[mesh.triangles[f][k]]);
+      t[k] = slot;
+    }
+    out.triangles.push_back(t);
+  }
+  std::vector<int> extra_index(extra_vertices.size(), -1);
+  for (const Eigen::Vector3i& e : extra_triangles) {
+    Eigen::Vector3i t;
+    for (int k = 0; k < 3; ++k) {
+      int& slot = extra_index[e[k]];
+      if (slot < 0)
+        slot = static_cast<int>(out.vertices.size()), out.vertices.push_back(extra_vertices[e[k]]);
+      t[k] = slot;
+    }
+    out.triangles.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+Fracture fractured(const Surface& mesh, double roughness) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& v : mesh.vertices) c += v;
+  c /= static_cast<double>(mesh.vertices.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& v : mesh.vertices) scatter += (v - c) * (v - c).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter);
+  const Eigen::Vector3d n = pca.eigenvectors().col(2), e1 = pca.eigenvectors().col(1),
+                        e2 = n.cross(e1);
+  const double d = bounding_box_diagonal(mesh), amplitude = roughness * d;
+  auto height = [&](double u, double v) {
+    return amplitude *
+           (std::sin(2 * M_PI * u / (0.23 * d)) + std::sin(2 * M_PI * v / (0.31 * d) + 1) +
+            0.5 * std::sin(2 * M_PI * (u + v) / (0.17 * d) + 2)) /
+           2.5;
+  };
+  // The fracture face: the height field on a grid, cells whose corners all lie inside the mesh.
+  const int cells = 120;
+  const double step = d / cells;
+  std::vector<Eigen::Vector3d> grid;
+  std::vector<char> in;
+  for (int i = 0; i <= cells; ++i)
+    for (int j = 0; j <= cells; ++j) {
+      const double u = (i - cells / 2) * step, v = (j - cells / 2) * step;
+      grid.push_back(c + u * e1 + v * e2 + height(u, v) * n);
+      in.push_back(inside(mesh, grid.back()));
+    }
+  auto at = [&](int i, int j) { return i * (cells + 1) + j; };
+  std::vector<Eigen::Vector3i> up, down;  // face normal +n (B's) and -n (A's)
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j) {
+      const int q00 = at(i, j), q10 = at(i + 1, j), q11 = at(i + 1, j + 1), q01 = at(i, j + 1);
+      if (!(in[q00] && in[q10] && in[q11] && in[q01])) continue;
+      up.push_back({q00, q10, q11}), up.push_back({q00, q11, q01});
+      down.push_back({q00, q11, q10}), down.push_back({q00, q01, q11});
+    }
+  std::vector<bool> above(mesh.triangles.size()), below(mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Eigen::Vector3d x =
+        (mesh.vertices[mesh.triangles[f][0]] + mesh.vertices[mesh.triangles[f][1]] +
+         mesh.vertices[mesh.triangles[f][2]]) /
+            3 -
+        c;
+    above[f] = n.dot(x) > height(e1.dot(x), e2.dot(x));
+    below[f] = !above[f];
+  }
+  return {piece(mesh, above, grid, down), piece(mesh, below, grid, up)};
 }
 
 }  // namespace shapeprint::fixtures

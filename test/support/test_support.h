@@ -48,12 +48,20 @@ Surface displaced_region(const Surface& mesh, int centre, double area_fraction, 
 double overlap_fraction(const std::vector<Eigen::Vector3d>& a,
                         const std::vector<Eigen::Vector3d>& b, double radius);
 
-/// Area-weighted vertex normals of a mesh (unnormalised sums of the triangles' cross products).
-std::vector<Eigen::Vector3d> vertex_normals(const Surface& mesh);
 
 /// Fraction of the cloud's normals within 90 degrees of the normal at the nearest of `points`.
 double normal_agreement(const Surface& cloud, const std::vector<Eigen::Vector3d>& points,
                         const std::vector<Eigen::Vector3d>& normals);
+
+/// A closed mesh broken in two along a rough surface: a height field of sines (amplitude
+/// `roughness` times the diagonal) across the middle of the longest axis. Each fragment is its
+/// part of the shell plus the fracture face (the height field where it lies inside the mesh),
+/// facing out of the fragment: B's face is A's with the opposite orientation. Both stay in the
+/// mesh's frame and are left open where face and shell meet (they are not stitched).
+struct Fracture {
+  Surface a, b;
+};
+Fracture fractured(const Surface& closed_mesh, double roughness);
 
 /// What a command printed and how it exited.
 struct CliRun {

@@ -23,4 +23,8 @@ double bounding_box_diagonal(const Surface& surface);
 /// Total triangle area (meshes only; clouds get theirs from SurfaceMeasure).
 double mesh_area(const Surface& surface);
 
+/// The surface as points with outward unit normals: a cloud as it is; a mesh's vertices with
+/// area-weighted normals of their triangles (oriented by the file's winding).
+Surface as_oriented_cloud(const Surface& surface);
+
 }  // namespace shapeprint

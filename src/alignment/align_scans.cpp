@@ -87,8 +87,9 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
 
   std::vector<Group> groups;
   for (std::size_t i = 0; i < scans.size(); ++i)
-    groups.push_back({{static_cast<int>(i)}, {Eigen::Matrix4d::Identity()}, scans[i],
-                      fingerprints[i], true});
+    // Registration needs outward normals: a mesh's from its triangles.
+    groups.push_back({{static_cast<int>(i)}, {Eigen::Matrix4d::Identity()},
+                      as_oriented_cloud(scans[i]), fingerprints[i], true});
   std::priority_queue<Candidate> heap;
   auto push = [&](int a, int b) {
     const double r = estimate_resemblance(groups[a].fingerprint, groups[b].fingerprint).resemblance;

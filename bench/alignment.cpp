@@ -5,12 +5,13 @@
 // degrees, translation in % of the model's diagonal), relative to the first scan's frame.
 //
 //   build/bench/alignment [--delta D] [--rho R] [--voxel V] [--scans N] [--baseline]
+#include <tbb/parallel_for.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <tbb/parallel_for.h>
 
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/io/read_surface.h"
@@ -50,12 +51,14 @@ void report(const char* method, const std::vector<fixtures::PosedScan>& scans,
     for (int i : c) std::printf(" %s", scans[i].name.c_str());
     std::printf(" }");
   }
-  std::printf("\n\n| scan | rotation error (deg) | translation error (%% of diagonal) |\n|---|---|---|\n");
-  const auto& first = *std::find_if(comps.begin(), comps.end(),
-                                    [](const auto& c) { return c.front() == 0; });
+  std::printf(
+      "\n\n| scan | rotation error (deg) | translation error (%% of diagonal) |\n|---|---|---|\n");
+  const auto& first =
+      *std::find_if(comps.begin(), comps.end(), [](const auto& c) { return c.front() == 0; });
   for (int i : first) {
     const Errors e = pose_error(poses[i], poses[0], scans[i].to_world, scans[0].to_world, diag);
-    worst_r = std::max(worst_r, e.rotation_degrees), worst_t = std::max(worst_t, e.translation_percent);
+    worst_r = std::max(worst_r, e.rotation_degrees),
+    worst_t = std::max(worst_t, e.translation_percent);
     std::printf("| %s | %.3f | %.3f |\n", scans[i].name.c_str(), e.rotation_degrees,
                 e.translation_percent);
   }
@@ -80,7 +83,8 @@ int main(int argc, char** argv) {
   if (data.empty()) return std::fprintf(stderr, "shared data missing\n"), 1;
   std::vector<fixtures::PosedScan> scans = fixtures::bunny_scans(data);
   if (count > 0 && count < scans.size()) scans.resize(count);
-  const double diag = bounding_box_diagonal(read_surface(data + "/bunny/reconstruction/bun_zipper.ply"));
+  const double diag =
+      bounding_box_diagonal(read_surface(data + "/bunny/reconstruction/bun_zipper.ply"));
 
   std::vector<Surface> surfaces;
   std::vector<const Surface*> pointers;
@@ -103,8 +107,8 @@ int main(int argc, char** argv) {
   const double fingerprinting = std::chrono::duration<double>(Clock::now() - start).count();
   const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
     std::fprintf(stderr, "tried r=%.3f hints=%zu: fitness %.3f rmse %.5f normals %.3f %s %s\n",
-                 t.resemblance, t.hints, t.result.fitness, t.result.rmse,
-                 t.result.normal_agreement, t.result.used_hints ? "hinted" : "whole",
+                 t.resemblance, t.hints, t.result.fitness, t.result.rmse, t.result.normal_agreement,
+                 t.result.used_hints ? "hinted" : "whole",
                  t.result.accepted ? "ACCEPTED" : "rejected");
   });
   const double guided = std::chrono::duration<double>(Clock::now() - start).count();
@@ -125,21 +129,26 @@ int main(int argc, char** argv) {
   std::size_t tried = 0;
   for (std::size_t i = 0; i < scans.size(); ++i)
     for (std::size_t j = i + 1; j < scans.size(); ++j) {
-      const PairRegistration r = register_pair(surfaces[i], surfaces[j], {}, {}, options.registration);
+      const PairRegistration r =
+          register_pair(surfaces[i], surfaces[j], {}, {}, options.registration);
       ++tried;
       const Errors e = pose_error(r.source_to_target, Eigen::Matrix4d::Identity(),
                                   scans[i].to_world, scans[j].to_world, diag);
-      std::fprintf(stderr, "pair %s %s: fitness %.3f rmse %.5f normals %.3f -> %s (error %.2f deg, %.2f %%)\n",
-                   scans[i].name.c_str(), scans[j].name.c_str(), r.fitness, r.rmse,
-                   r.normal_agreement, r.accepted ? "accepted" : "rejected", e.rotation_degrees,
-                   e.translation_percent);
+      std::fprintf(
+          stderr,
+          "pair %s %s: fitness %.3f rmse %.5f normals %.3f -> %s (error %.2f deg, %.2f %%)\n",
+          scans[i].name.c_str(), scans[j].name.c_str(), r.fitness, r.rmse, r.normal_agreement,
+          r.accepted ? "accepted" : "rejected", e.rotation_degrees, e.translation_percent);
       if (r.accepted) edges.push_back({r.fitness, int(i), int(j), r.source_to_target});
     }
   // Maximum spanning forest by fitness; poses by walking it from each component's first scan.
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.fitness > y.fitness; });
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& x, const Edge& y) { return x.fitness > y.fitness; });
   std::vector<int> parent(scans.size());
   for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = int(i);
-  std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  std::function<int(int)> find = [&](int x) {
+    return parent[x] == x ? x : parent[x] = find(parent[x]);
+  };
   std::vector<std::vector<std::pair<int, Eigen::Matrix4d>>> tree(scans.size());
   for (const Edge& e : edges)
     if (find(e.a) != find(e.b)) {

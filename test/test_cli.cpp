@@ -25,10 +25,9 @@ fs::path scratch() {
 }  // namespace
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub :
-       {"fingerprint", "compare", "exact", "matrix", "info", "verify", "db", "db init", "db add",
-        "db query", "db list", "db info", "db remove", "embed", "evaluate", "overlap", "align",
-        "fragments"}) {
+  for (const char* sub : {"fingerprint", "compare", "exact", "matrix", "info", "verify", "db",
+                          "db init", "db add", "db query", "db list", "db info", "db remove",
+                          "embed", "evaluate", "overlap", "align", "fragments"}) {
     CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("--"), std::string::npos) << sub;

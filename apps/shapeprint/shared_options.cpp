@@ -33,7 +33,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--rho", o.rhos,
                "shingle radius (length, file units); default " + percent(o.request.rho_fraction) +
                    " of the bounding-box diagonal. "
-               "Several values make a multi-scale fingerprint (one scale per radius)")
+                   "Several values make a multi-scale fingerprint (one scale per radius)")
       ->expected(1, 16)
       ->check(CLI::PositiveNumber);
   c.add_option("--m", b.m, "fingerprint length (permutations)")

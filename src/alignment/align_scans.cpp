@@ -88,15 +88,19 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
   std::vector<Group> groups;
   for (std::size_t i = 0; i < scans.size(); ++i)
     // Registration needs outward normals: a mesh's from its triangles.
-    groups.push_back({{static_cast<int>(i)}, {Eigen::Matrix4d::Identity()},
-                      as_oriented_cloud(scans[i]), fingerprints[i], true});
+    groups.push_back({{static_cast<int>(i)},
+                      {Eigen::Matrix4d::Identity()},
+                      as_oriented_cloud(scans[i]),
+                      fingerprints[i],
+                      true});
   std::priority_queue<Candidate> heap;
   auto push = [&](int a, int b) {
     const double r = estimate_resemblance(groups[a].fingerprint, groups[b].fingerprint).resemblance;
     if (r >= options.min_resemblance) heap.push({r, std::min(a, b), std::max(a, b)});
   };
   for (std::size_t a = 0; a < groups.size(); ++a)
-    for (std::size_t b = a + 1; b < groups.size(); ++b) push(static_cast<int>(a), static_cast<int>(b));
+    for (std::size_t b = a + 1; b < groups.size(); ++b)
+      push(static_cast<int>(a), static_cast<int>(b));
 
   ScanAlignment out;
   while (!heap.empty()) {
@@ -106,7 +110,8 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     // The group with fewer points moves onto the other.
     const bool a_is_source = groups[c.a].cloud.vertices.size() <= groups[c.b].cloud.vertices.size();
     const int source = a_is_source ? c.a : c.b, target = a_is_source ? c.b : c.a;
-    const OverlapHints hints = overlap_hints(groups[source].fingerprint, groups[target].fingerprint);
+    const OverlapHints hints =
+        overlap_hints(groups[source].fingerprint, groups[target].fingerprint);
     RegistrationAttempt attempt;
     attempt.source_scans = groups[source].scans;
     attempt.target_scans = groups[target].scans;

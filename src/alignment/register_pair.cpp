@@ -19,7 +19,7 @@ using open3d::geometry::PointCloud;
 struct Prepared {
   std::shared_ptr<PointCloud> cloud;  // downsampled, with normals
   std::shared_ptr<reg::Feature> features;
-  std::vector<std::size_t> hinted;    // indices into cloud
+  std::vector<std::size_t> hinted;  // indices into cloud
 };
 
 Prepared prepare(const Surface& s, const std::vector<bool>& region, const RegistrationOptions& o) {
@@ -47,11 +47,12 @@ Prepared prepare(const Surface& s, const std::vector<bool>& region, const Regist
 }
 
 /// The sub-cloud and its features at `indices`.
-std::pair<std::shared_ptr<PointCloud>, reg::Feature> select(const Prepared& p,
-                                                           const std::vector<std::size_t>& indices) {
+std::pair<std::shared_ptr<PointCloud>, reg::Feature> select(
+    const Prepared& p, const std::vector<std::size_t>& indices) {
   reg::Feature f;
   f.Resize(static_cast<int>(p.features->Dimension()), static_cast<int>(indices.size()));
-  for (std::size_t k = 0; k < indices.size(); ++k) f.data_.col(k) = p.features->data_.col(indices[k]);
+  for (std::size_t k = 0; k < indices.size(); ++k)
+    f.data_.col(k) = p.features->data_.col(indices[k]);
   return {p.cloud->SelectByIndex(indices), f};
 }
 
@@ -89,10 +90,9 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
         reg::RANSACConvergenceCriteria(o.ransac_iterations, o.ransac_confidence));
   }
   const double icp_distance = o.icp_distance * o.voxel_size;
-  const reg::RegistrationResult refined =
-      reg::RegistrationICP(*s.cloud, *t.cloud, icp_distance, global.transformation_,
-                           reg::TransformationEstimationPointToPlane(),
-                           reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
+  const reg::RegistrationResult refined = reg::RegistrationICP(
+      *s.cloud, *t.cloud, icp_distance, global.transformation_,
+      reg::TransformationEstimationPointToPlane(), reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
   const reg::RegistrationResult check =
       reg::EvaluateRegistration(*s.cloud, *t.cloud, icp_distance, refined.transformation_);
   out.source_to_target = refined.transformation_;

@@ -112,9 +112,8 @@ LshIndex::LshIndex(const PackedFingerprints& f, const LshBands& bands)
     std::vector<std::uint32_t> order(n);
     for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
     const std::vector<std::uint64_t>& k = keys_by_band[b];
-    std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-      return k[x] != k[y] ? k[x] < k[y] : x < y;
-    });
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t x, std::uint32_t y) { return k[x] != k[y] ? k[x] < k[y] : x < y; });
     buckets_[b].resize(n);
     for (std::size_t i = 0; i < n; ++i) buckets_[b][i] = k[order[i]];
     rows_[b] = std::move(order);

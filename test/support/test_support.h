@@ -48,7 +48,6 @@ Surface displaced_region(const Surface& mesh, int centre, double area_fraction, 
 double overlap_fraction(const std::vector<Eigen::Vector3d>& a,
                         const std::vector<Eigen::Vector3d>& b, double radius);
 
-
 /// Fraction of the cloud's normals within 90 degrees of the normal at the nearest of `points`.
 double normal_agreement(const Surface& cloud, const std::vector<Eigen::Vector3d>& points,
                         const std::vector<Eigen::Vector3d>& normals);

@@ -38,7 +38,7 @@ struct RegistrationAttempt {
 struct ScanAlignment {
   /// Per scan: the rigid motion into the frame of the first (lowest-index) scan of its component.
   std::vector<Eigen::Matrix4d> to_common;
-  std::vector<std::vector<int>> components;  ///< scan indices, each sorted; singletons included
+  std::vector<std::vector<int>> components;   ///< scan indices, each sorted; singletons included
   std::vector<RegistrationAttempt> attempts;  ///< in the order tried
 };
 

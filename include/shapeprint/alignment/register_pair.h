@@ -13,14 +13,14 @@ namespace shapeprint {
 
 /// Lengths are in voxels (multiples of voxel_size), so one set of defaults fits any scale.
 struct RegistrationOptions {
-  double voxel_size = 0.0;        ///< downsampling voxel, absolute; set it (e.g. 1 % of the diagonal)
-  double feature_radius = 5.0;    ///< FPFH radius
-  double normal_radius = 2.0;     ///< radius of normals estimated for clouds without them
-  double ransac_distance = 1.5;   ///< inlier distance of RANSAC
+  double voxel_size = 0.0;      ///< downsampling voxel, absolute; set it (e.g. 1 % of the diagonal)
+  double feature_radius = 5.0;  ///< FPFH radius
+  double normal_radius = 2.0;   ///< radius of normals estimated for clouds without them
+  double ransac_distance = 1.5;    ///< inlier distance of RANSAC
   int ransac_iterations = 200000;  ///< RANSAC iterations at most
   double ransac_confidence = 0.999;
-  double icp_distance = 1.0;      ///< correspondence distance of the ICP refinement and of fitness
-  double min_fitness = 0.2;  ///< accept: share of the smaller cloud within icp_distance ...
+  double icp_distance = 1.0;  ///< correspondence distance of the ICP refinement and of fitness
+  double min_fitness = 0.2;   ///< accept: share of the smaller cloud within icp_distance ...
   /// ... with an inlier RMSE at most this. Surfaces laid together in a wrong pose still find
   /// partners within icp_distance, but at distances spread over the whole range (RMSE near
   /// 0.58 icp_distance); a right pose leaves only scanner noise. On the bunny scan pairs
@@ -29,13 +29,13 @@ struct RegistrationOptions {
   /// ... and at least this share of the inlier pairs with normals within 45 degrees.
   double min_normal_agreement = 0.8;
   std::size_t min_hint_points = 100;  ///< fewer hinted points: take features from the whole cloud
-  int seed = 1;                   ///< RANSAC's random seed (Open3D's global generator)
+  int seed = 1;                       ///< RANSAC's random seed (Open3D's global generator)
 };
 
 struct PairRegistration {
   Eigen::Matrix4d source_to_target = Eigen::Matrix4d::Identity();
-  double fitness = 0.0;  ///< share of the source's (downsampled) points with a partner
-  double rmse = 0.0;     ///< of those partners, absolute length
+  double fitness = 0.0;           ///< share of the source's (downsampled) points with a partner
+  double rmse = 0.0;              ///< of those partners, absolute length
   double normal_agreement = 0.0;  ///< share of the partners whose normals agree within 45 deg
   bool used_hints = false;
   bool accepted = false;

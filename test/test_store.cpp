@@ -196,7 +196,7 @@ TEST_P(Store, IndexFindsEveryShapeTheExhaustivePassFindsAboveTheThreshold) {
   store->add(batch);
 
   const std::vector<std::uint64_t> keys = min_hash_keys(query);
-  const std::vector<Match> exhaustive = store->load_keys().query(keys, 1000, 0.5);
+  const std::vector<Match> exhaustive = store->load_keys({}).query(keys, 1000, 0.5);
   ASSERT_GT(exhaustive.size(), 100u);
   const std::vector<std::int64_t> candidates = store->lsh_candidates(keys);
   for (const Match& m : exhaustive)

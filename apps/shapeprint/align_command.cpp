@@ -1,5 +1,6 @@
 // shapeprint align SCANS... -o DIR: automatic scan alignment (Figure 7). Fingerprints decide
 // which pairs are worth a global registration; see alignment/align_scans.h.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -131,7 +132,8 @@ void run(const AlignCommand& c) {
       {"transforms", transforms},
       {"components", comps},
       {"registrations", a.attempts.size()},
-      {"accepted", components.size() ? surfaces.size() - components.size() : 0},
+      {"accepted", std::count_if(a.attempts.begin(), a.attempts.end(),
+                                 [](const RegistrationAttempt& t) { return t.result.accepted; })},
       {"voxel", options.registration.voxel_size},
       {"parameters", to_json(scales[0])},
       {"files", files}};

@@ -14,10 +14,9 @@ Fingerprint fingerprint_for_store(const std::string& path, const FingerprintStor
     store.require_compatible(fp);
     return fp;
   }
-  const Surface surface = normalized(read_surface(path, read), store.header().normalization);
-  Fingerprint fp = fingerprint_surface(surface, store.header().params);
-  fp.name = shape_name(path);
-  return fp;
+  // fingerprint_surface names the fingerprint after the file the surface was read from.
+  return fingerprint_surface(normalized(read_surface(path, read), store.header().normalization),
+                             store.header().params);
 }
 
 Collection load_collection(const std::string& location, const std::string& labels_path) {

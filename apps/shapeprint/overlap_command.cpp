@@ -24,7 +24,7 @@ const Eigen::Vector3d kConsistent(0.95, 0.45, 0.05), kOtherMatch(0.98, 0.88, 0.5
 
 /// One side's matched shingle centres: all, and the geometrically consistent subset.
 struct Side {
-  std::vector<Eigen::Vector3d> all, all_normals, consistent;
+  std::vector<Eigen::Vector3d> all, consistent;
 };
 
 /// Writes NAME_centres.ply (the consistent matched centres, red) and, when the shape is known,

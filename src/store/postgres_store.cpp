@@ -131,6 +131,24 @@ class Transaction {
   bool done_ = false;
 };
 
+/// A PostgreSQL array literal, e.g. {1,2,3}.
+template <class T>
+std::string array_literal(const std::vector<T>& values) {
+  std::string out = "{";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) out += ',';
+    out += std::to_string(values[i]);
+  }
+  return out + "}";
+}
+
+/// The band numbers 0 .. b-1, to pair with a fingerprint's bucket keys.
+std::vector<int> band_numbers(std::size_t bands) {
+  std::vector<int> out(bands);
+  for (std::size_t b = 0; b < bands; ++b) out[b] = static_cast<int>(b);
+  return out;
+}
+
 std::string cell(const Result& r, int row, int column) {
   return std::string(PQgetvalue(r.get(), row, column), PQgetlength(r.get(), row, column));
 }
@@ -171,15 +189,11 @@ class PostgresStore final : public FingerprintStore {
           "cannot store shape '" + s.record.name + "'");
       const std::string id = cell(inserted, 0, 0);
       const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
-      std::string bands_list, buckets_list;
-      for (std::size_t b = 0; b < buckets.size(); ++b) {
-        bands_list += (b ? "," : "") + std::to_string(b);
-        buckets_list += (b ? "," : "") + std::to_string(buckets[b]);
-      }
       c_->exec(
           "INSERT INTO lsh_buckets(band, bucket, shape) SELECT band, bucket, $3 FROM "
           "unnest($1::int[], $2::bigint[]) AS u(band, bucket) ON CONFLICT DO NOTHING",
-          {text("{" + bands_list + "}"), text("{" + buckets_list + "}"), text(id)},
+          {text(array_literal(band_numbers(buckets.size()))), text(array_literal(buckets)),
+           text(id)},
           "cannot index shape '" + s.record.name + "'");
     }
     t.commit();
@@ -229,10 +243,15 @@ class PostgresStore final : public FingerprintStore {
     return out;
   }
 
-  PackedFingerprints load_keys() override {
+  PackedFingerprints load_keys(const std::vector<std::int64_t>& ids) override {
     PackedFingerprints packed(header_.params.m);
-    Result r =
-        c_->exec("SELECT id, name, keys FROM shapes ORDER BY id", {}, "cannot read the database");
+    const Result r = ids.empty()
+                         ? c_->exec("SELECT id, name, keys FROM shapes ORDER BY id", {},
+                                    "cannot read the database")
+                         : c_->exec(
+                               "SELECT id, name, keys FROM shapes WHERE id = ANY($1::bigint[]) "
+                               "ORDER BY id",
+                               {text(array_literal(ids))}, "cannot read the database");
     for (int i = 0; i < PQntuples(r.get()); ++i)
       packed.add(std::stoll(cell(r, i, 0)),
                  unpack_keys(bytea_cell(r, i, 2), header_.params.m,
@@ -242,15 +261,10 @@ class PostgresStore final : public FingerprintStore {
 
   std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) override {
     const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
-    std::string bands_list, buckets_list;
-    for (std::size_t b = 0; b < buckets.size(); ++b) {
-      bands_list += (b ? "," : "") + std::to_string(b);
-      buckets_list += (b ? "," : "") + std::to_string(buckets[b]);
-    }
     Result r = c_->exec(
         "SELECT DISTINCT l.shape FROM lsh_buckets l JOIN unnest($1::int[], $2::bigint[]) AS "
         "u(band, bucket) ON l.band = u.band AND l.bucket = u.bucket ORDER BY l.shape",
-        {text("{" + bands_list + "}"), text("{" + buckets_list + "}")},
+        {text(array_literal(band_numbers(buckets.size()))), text(array_literal(buckets))},
         "cannot read the LSH index");
     std::vector<std::int64_t> out;
     for (int i = 0; i < PQntuples(r.get()); ++i) out.push_back(std::stoll(cell(r, i, 0)));

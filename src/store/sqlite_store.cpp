@@ -246,12 +246,24 @@ class SqliteStore final : public FingerprintStore {
     return out;
   }
 
-  PackedFingerprints load_keys() override {
+  PackedFingerprints load_keys(const std::vector<std::int64_t>& ids) override {
     PackedFingerprints packed(header_.params.m);
-    Statement s(*c_, "SELECT id, name, keys FROM shapes ORDER BY id");
-    while (s.step("cannot read the database"))
-      packed.add(s.integer(0), unpack_keys(s.text(2), header_.params.m,
-                                           location_ + ": shape '" + s.text(1) + "'"));
+    auto read_rows = [&](Statement& s) {
+      while (s.step("cannot read the database"))
+        packed.add(s.integer(0), unpack_keys(s.text(2), header_.params.m,
+                                             location_ + ": shape '" + s.text(1) + "'"));
+    };
+    if (ids.empty()) {
+      Statement s(*c_, "SELECT id, name, keys FROM shapes ORDER BY id");
+      read_rows(s);
+      return packed;
+    }
+    Statement s(*c_, "SELECT id, name, keys FROM shapes WHERE id = ?");
+    for (std::int64_t id : ids) {
+      s.reset();
+      s.bind(1, static_cast<long long>(id));
+      read_rows(s);
+    }
     return packed;
   }
 

@@ -71,8 +71,9 @@ class FingerprintStore {
   virtual std::vector<ShapeRecord> list() = 0;
   /// The shapes with these ids (all shapes when `ids` is empty), fingerprints decoded and checked.
   virtual std::vector<StoredShape> load(const std::vector<std::int64_t>& ids) = 0;
-  /// Every stored fingerprint's min-hash keys, for an exhaustive query.
-  virtual PackedFingerprints load_keys() = 0;
+  /// The min-hash keys of the shapes with these ids (of every shape when `ids` is empty): what
+  /// a query compares, without decoding whole fingerprints.
+  virtual PackedFingerprints load_keys(const std::vector<std::int64_t>& ids) = 0;
   /// Ids of the shapes sharing at least one LSH bucket with `keys` (the stored index).
   virtual std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) = 0;
 

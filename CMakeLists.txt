@@ -25,6 +25,7 @@ add_library(shapeprint
   src/io/read_scan_poses.cpp
   src/io/read_labels.cpp
   src/geometry/surface.cpp
+  src/geometry/point_grid.cpp
   src/geometry/surface_measure.cpp
   src/geometry/closest_point.cpp
   src/sampling/sample_surface.cpp

@@ -10,3 +10,21 @@ add_executable(retrieval retrieval.cpp)
 target_link_libraries(retrieval PRIVATE shapeprint shapeprint_test_support CLI11::CLI11)
 add_executable(alignment alignment.cpp)
 target_link_libraries(alignment PRIVATE shapeprint shapeprint_test_support CLI11::CLI11)
+add_executable(scaling scaling.cpp)
+target_link_libraries(scaling PRIVATE shapeprint shapeprint_test_support CLI11::CLI11)
+
+# Peer benchmark against PCL's spin images: built only when PCL is installed
+# (scripts/install-peers.sh); neither the library nor the tests need it.
+# PCL's own CMake package drags in VTK (whose Debian config fails without MPI), so the headers
+# and the four libraries the benchmark uses are looked up directly.
+find_path(PCL_HEADERS pcl/features/spin_image.h PATH_SUFFIXES pcl-1.13 pcl-1.12)
+find_library(PCL_FEATURES pcl_features)
+find_library(PCL_COMMON pcl_common)
+find_library(PCL_SEARCH pcl_search)
+find_library(PCL_KDTREE pcl_kdtree)
+if(PCL_HEADERS AND PCL_FEATURES AND PCL_COMMON AND PCL_SEARCH AND PCL_KDTREE)
+  add_executable(spin_image_peer spin_image_peer.cpp)
+  target_include_directories(spin_image_peer SYSTEM PRIVATE ${PCL_HEADERS})
+  target_link_libraries(spin_image_peer PRIVATE shapeprint shapeprint_test_support CLI11::CLI11
+                        ${PCL_FEATURES} ${PCL_SEARCH} ${PCL_KDTREE} ${PCL_COMMON})
+endif()

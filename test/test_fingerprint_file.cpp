@@ -80,13 +80,14 @@ TEST(FingerprintFile, RoundTripKeepsEverything) {
     EXPECT_EQ(back.entries[j].centre, fp.entries[j].centre);
   }
   EXPECT_DOUBLE_EQ(estimate_resemblance(back, fp).resemblance, 1.0);
-  // Header: magic, version 2, little-endian.
+  EXPECT_EQ(back.params.algorithm, kAlgorithmVersion);
+  // Header: magic, version 3, little-endian.
   std::string bytes = read_bytes(p);
   EXPECT_EQ(bytes.substr(0, 7), "SHPPRNT");
-  EXPECT_EQ(bytes[8], 2);
+  EXPECT_EQ(bytes[8], 3);
   EXPECT_EQ(bytes[9], 0);
   // magic, version, scale count, name; per scale header, summary, count, entries; checksum.
-  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 84 + 24 + 4 + 64u * 44 + 8);
+  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 88 + 24 + 4 + 64u * 44 + 8);
 }
 
 TEST(FingerprintFile, SignatureCodeRoundTripsAndMustAgree) {
@@ -151,6 +152,30 @@ TEST(FingerprintFile, OtherVersionIsRefused) {
   expect_read_error(p, "version 1");
 }
 
+TEST(FingerprintFile, VersionTwoFileIsReadAsTheOldAlgorithmAndRefusesNewFingerprints) {
+  // A version 2 file is the version 3 layout without the algorithm field after m.
+  const Fingerprint fp = sample_fingerprint(32, 1);
+  std::string bytes = encode_fingerprint({fp});
+  const std::size_t algorithm_at = 8 + 4 + 4 + 4 + fp.name.size() + 84;
+  bytes.erase(algorithm_at, 4);
+  bytes[8] = 2;
+  bytes.resize(bytes.size() - 8);
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64, docs/file-format.md
+  for (char c : bytes) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ULL;
+  for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>(h >> (8 * i) & 0xff));
+  auto p = scratch("version2.fp");
+  write_bytes(p, bytes);
+  const Fingerprint old = read_fingerprint(p.string());
+  EXPECT_EQ(old.params.algorithm, 1u);
+  EXPECT_EQ(old.entries.size(), fp.entries.size());
+  try {
+    estimate_resemblance(old, fp);
+    FAIL() << "compared fingerprints of different algorithm versions";
+  } catch (const IncompatibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("algorithm 1 vs 2"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FingerprintFile, NotAFingerprint) {
   auto p = scratch("text.fp");
   write_bytes(p, "hello world, this is not a fingerprint");
@@ -171,7 +196,8 @@ TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
 
 TEST(FingerprintFile, JsonHasHeaderAndEntries) {
   auto j = to_json(sample_fingerprint(16, 1), true);
-  EXPECT_EQ(j["format_version"], 2);
+  EXPECT_EQ(j["format_version"], 3);
+  EXPECT_EQ(j["parameters"]["algorithm"], kAlgorithmVersion);
   EXPECT_EQ(j["parameters"]["m"], 16);
   EXPECT_EQ(j["entries"].size(), 16u);
   EXPECT_TRUE(j["entries"][0].contains("centre"));

@@ -39,8 +39,8 @@ void expect_single_sheet(const Surface& s) {
   SurfaceMeasure measure = build_surface_measure(s, o);
   ShingleExtractor extractor(measure);
   const double rho = 0.2;  // the ball reaches 0.05 across the gap into the other sheet
-  SurfacePoint centre = project_to_surface(s, measure, Eigen::Vector3d(0.5, 0.5, 0.0));
-  std::vector<int> shingle = extractor.extract(centre, rho);
+  SurfacePoint centre = project_to_surface(measure, Eigen::Vector3d(0.5, 0.5, 0.0));
+  const std::vector<int>& shingle = extractor.extract(centre, rho);
   ASSERT_FALSE(shingle.empty());
   double area = 0;
   for (int i : shingle) {
@@ -74,18 +74,13 @@ TEST(Shingle, HorseLegsAreSeparatePieces) {
   ShingleExtractor extractor(measure);
   const double rho = 0.08 * bounding_box_diagonal(horse);
   std::size_t shingles_with_dropped_parts = 0;
-  for (int t = 0; t < measure.num_nodes(); t += 97) {
-    SurfacePoint centre;
-    centre.node = t;
-    const auto& tri = horse.triangles[t];
-    centre.position =
-        (horse.vertices[tri[0]] + horse.vertices[tri[1]] + horse.vertices[tri[2]]) / 3;
-    std::vector<int> ball;
-    std::vector<double> d2;
-    measure.tree->SearchRadius(centre.position, rho, ball, d2);
-    std::vector<int> shingle = extractor.extract(centre, rho);
-    EXPECT_LE(shingle.size(), ball.size());
-    shingles_with_dropped_parts += shingle.size() < ball.size();
+  for (int i = 0; i < measure.num_points(); i += 97) {
+    const SurfacePoint centre{measure.points[i], measure.normals[i], i};
+    std::size_t ball = 0;
+    measure.grid.visit_ball(centre.position, rho, [&](int, double) { ++ball; });
+    const std::vector<int>& shingle = extractor.extract(centre, rho);
+    EXPECT_LE(shingle.size(), ball);
+    shingles_with_dropped_parts += shingle.size() < ball;
   }
   EXPECT_GT(shingles_with_dropped_parts, 0u);  // legs, ears: some balls hold several pieces
 }

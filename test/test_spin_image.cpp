@@ -23,8 +23,8 @@ Patch patch_at(const Surface& s, const Eigen::Vector3d& where, double rho, doubl
   o.spacing = spacing;
   SurfaceMeasure measure = build_surface_measure(s, o);
   ShingleExtractor extractor(measure);
-  SurfacePoint c = project_to_surface(s, measure, where);
-  std::vector<int> shingle = extractor.extract(c, rho);
+  SurfacePoint c = project_to_surface(measure, where);
+  const std::vector<int>& shingle = extractor.extract(c, rho);
   Eigen::Vector3d n = shingle_normal(measure, shingle, c.position, rho / 4, c.normal);
   Patch p;
   p.image = spin_image(measure, shingle, c.position, n, rho, options);

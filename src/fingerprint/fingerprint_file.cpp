@@ -95,9 +95,12 @@ void write_params(ByteWriter& w, const FingerprintParams& p) {
   w.u32(static_cast<std::uint32_t>(p.rabin_bits));
   w.u64(p.rabin_polynomial);
   w.u32(static_cast<std::uint32_t>(p.m));
+  w.u32(p.algorithm);
 }
 
-FingerprintParams read_params(ByteReader& r, const std::string& path) {
+/// Version 2 files predate the algorithm field: their signatures came from algorithm 1.
+FingerprintParams read_params(ByteReader& r, std::uint32_t format_version,
+                              const std::string& path) {
   FingerprintParams p;
   p.seed = r.u64();
   p.delta = r.f64();
@@ -121,12 +124,19 @@ FingerprintParams read_params(ByteReader& r, const std::string& path) {
   p.rabin_bits = static_cast<int>(r.u32());
   p.rabin_polynomial = r.u64();
   p.m = static_cast<int>(r.u32());
+  p.algorithm = format_version >= 3 ? r.u32() : 1;
   if (!(p.delta > 0) || !(p.rho > 0) || p.m <= 0 || p.m > 1'000'000 || p.rabin_bits < 8 ||
       p.rabin_bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
       p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16 || p.projection_bits > 64 ||
-      (p.signature_code == SignatureCode::SignProjections && p.projection_bits < 1))
+      (p.signature_code == SignatureCode::SignProjections && p.projection_bits < 1) ||
+      p.algorithm < 1 || p.algorithm > kAlgorithmVersion)
     throw InputError(path, "fingerprint header holds invalid parameters");
   return p;
+}
+
+std::string readable_versions() {
+  return std::to_string(kOldestReadableFormatVersion) + " to " +
+         std::to_string(kFingerprintFormatVersion);
 }
 
 std::string read_whole_file(const std::string& path) {
@@ -153,11 +163,11 @@ FingerprintParams decode_parameters(const std::string& bytes, const std::string&
   ByteReader r(bytes, bytes.size(), origin);
   r.bytes(sizeof(kMagic));
   const std::uint32_t version = r.u32();
-  if (version != kFingerprintFormatVersion)
+  if (version < kOldestReadableFormatVersion || version > kFingerprintFormatVersion)
     throw InputError(origin, "parameters of fingerprint format version " + std::to_string(version) +
-                                 " are not supported (this build reads version " +
-                                 std::to_string(kFingerprintFormatVersion) + ")");
-  FingerprintParams p = read_params(r, origin);
+                                 " are not supported (this build reads versions " +
+                                 readable_versions() + ")");
+  FingerprintParams p = read_params(r, version, origin);
   if (r.position() != bytes.size()) throw InputError(origin, "parameter block has trailing bytes");
   return p;
 }
@@ -219,10 +229,10 @@ std::vector<Fingerprint> decode_fingerprint(const std::string& data, const std::
   ByteReader r(data, data.size() - 8, path);
   r.bytes(sizeof(kMagic));
   const std::uint32_t version = r.u32();
-  if (version != kFingerprintFormatVersion)
+  if (version < kOldestReadableFormatVersion || version > kFingerprintFormatVersion)
     throw InputError(path, "fingerprint format version " + std::to_string(version) +
-                               " is not supported (this build reads version " +
-                               std::to_string(kFingerprintFormatVersion) + ")");
+                               " is not supported (this build reads versions " +
+                               readable_versions() + ")");
   const std::uint32_t scale_count = r.u32();
   if (scale_count == 0 || scale_count > 64)
     throw InputError(path,
@@ -233,7 +243,7 @@ std::vector<Fingerprint> decode_fingerprint(const std::string& data, const std::
   std::vector<Fingerprint> scales(scale_count);
   for (Fingerprint& fp : scales) {
     fp.name = name;
-    fp.params = read_params(r, path);
+    fp.params = read_params(r, version, path);
     fp.num_shingles = r.u64();
     fp.num_distinct = r.u64();
     fp.area = r.f64();
@@ -301,6 +311,7 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
   check("rabin_bits", a.rabin_bits, b.rabin_bits);
   check("rabin_polynomial", a.rabin_polynomial, b.rabin_polynomial);
   check("m", a.m, b.m);
+  check("algorithm", a.algorithm, b.algorithm);
   return out;
 }
 
@@ -331,7 +342,8 @@ nlohmann::json to_json(const FingerprintParams& p) {
           {"flip_normals", p.flip_normals},
           {"rabin_bits", p.rabin_bits},
           {"rabin_polynomial", p.rabin_polynomial},
-          {"m", p.m}};
+          {"m", p.m},
+          {"algorithm", p.algorithm}};
 }
 
 nlohmann::json to_json(const Fingerprint& fp, bool with_entries) {

@@ -1,276 +1,381 @@
 #include "shapeprint/geometry/surface_measure.h"
 
+#include <open3d/geometry/KDTreeFlann.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <numeric>
+#include <stdexcept>
 
+#include "shapeprint/util/error.h"
 #include "shapeprint/util/invariant_random.h"
 
 namespace shapeprint {
 namespace {
 
-/// Turns one-sided neighbour pairs into a symmetric CSR graph without duplicates.
-void build_csr(int num_nodes, std::vector<std::pair<int, int>>& edges, SurfaceMeasure& measure) {
-  std::size_t one_way = edges.size();
-  edges.reserve(2 * one_way);
-  for (std::size_t i = 0; i < one_way; ++i) edges.emplace_back(edges[i].second, edges[i].first);
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  measure.adjacency_offsets.assign(num_nodes + 1, 0);
-  for (const auto& e : edges) ++measure.adjacency_offsets[e.first + 1];
-  std::partial_sum(measure.adjacency_offsets.begin(), measure.adjacency_offsets.end(),
-                   measure.adjacency_offsets.begin());
-  measure.adjacency.resize(edges.size());
-  for (std::size_t i = 0; i < edges.size(); ++i) measure.adjacency[i] = edges[i].second;
-}
+/// Disjoint sets with path halving. The representative of a set is its smallest member, so the
+/// partition, not the order of the unions, decides the result.
+class DisjointSets {
+ public:
+  explicit DisjointSets(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int find(int x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
 
-Eigen::MatrixXd as_matrix(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::MatrixXd m(3, points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) m.col(i) = points[i];
-  return m;
-}
+ private:
+  std::vector<int> parent_;
+};
 
-/// Keys and phases from each node's distances r1 <= r2 to its two nearest *anchors*: key = hash
-/// of floor(r1 / q) and floor(r2 / q), phase = frac(r1 / q), with q the (coarse) key quantum.
-/// Anchors are the nodes where the bulge s = |x - local centroid within R| is largest within R (R =
-/// 4 q), a property of the surface near them alone, so neither rigid motion nor reordering changes
-/// the keys, float rounding of a re-saved file (~1e-7) shifts phases by only ~1e-5, and an edit
-/// changes keys only near it. A surface without anchors (a plane, a sphere) falls back to its
-/// area centroid as the only anchor.
-void assign_keys(const std::vector<Eigen::Vector3d>& positions, SurfaceMeasure& measure) {
-  const int nodes = static_cast<int>(positions.size());
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (int i = 0; i < nodes; ++i) centroid += measure.node_areas[i] * positions[i];
-  measure.centroid = centroid / measure.area;
+/// What the measure is built from: cloud points, mesh vertices (each carrying a third of the area
+/// of its small triangles) and the points of split triangles. Elements are connected by `links`
+/// (mesh edges, near cloud points) and within `groups` (the corners and points of one split
+/// triangle, all mutually connected).
+struct Elements {
+  std::vector<Eigen::Vector3d> positions;    ///< where the element sits
+  std::vector<double> weights;               ///< area it carries (0 for a bare vertex)
+  std::vector<Eigen::Vector3d> moments;      ///< sum of area x quadrature position
+  std::vector<Eigen::Vector3d> normal_sums;  ///< sum of area x unit normal
+  std::vector<std::pair<int, int>> links;
+  std::vector<int> group_offsets{0};
+  std::vector<int> group_members;
 
-  const double radius = 4 * measure.key_quantum;
-  const Eigen::MatrixXd matrix = as_matrix(positions);
-  const open3d::geometry::KDTreeFlann tree(matrix);
-  std::vector<double> bulge(nodes);
-  tbb::parallel_for(0, nodes, [&](int i) {
-    std::vector<int> index;
-    std::vector<double> d2;
-    tree.SearchRadius(positions[i], radius, index, d2);
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double weight = 0;
-    for (int j : index)
-      sum += measure.node_areas[j] * positions[j], weight += measure.node_areas[j];
-    bulge[i] = weight > 0 ? (positions[i] - sum / weight).norm() : 0.0;
-  });
-  std::vector<char> is_anchor(nodes, 0);
-  tbb::parallel_for(0, nodes, [&](int i) {
-    // A node beaten by a graph neighbour inside the ball is no maximum within R: a cheap filter
-    // that spares most nodes the second ball search.
-    for (int e = measure.adjacency_offsets[i]; e < measure.adjacency_offsets[i + 1]; ++e) {
-      const int j = measure.adjacency[e];
-      if (bulge[j] > bulge[i] && (positions[j] - positions[i]).squaredNorm() <= radius * radius)
-        return;
+  int add(const Eigen::Vector3d& p, double w, const Eigen::Vector3d& n) {
+    positions.push_back(p);
+    weights.push_back(w);
+    moments.push_back(w * p);
+    normal_sums.push_back(w * n);
+    return static_cast<int>(positions.size()) - 1;
+  }
+};
+
+Elements mesh_elements(const Surface& surface, double spacing) {
+  Elements e;
+  const int nv = static_cast<int>(surface.vertices.size());
+  e.positions = surface.vertices;
+  e.weights.assign(nv, 0.0);
+  e.moments.assign(nv, Eigen::Vector3d::Zero());
+  e.normal_sums.assign(nv, Eigen::Vector3d::Zero());
+  e.links.reserve(3 * surface.triangles.size());
+  for (int t = 0; t < static_cast<int>(surface.triangles.size()); ++t) {
+    const Eigen::Vector3i& tri = surface.triangles[t];
+    const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]],
+                          &c = surface.vertices[tri[2]];
+    const Eigen::Vector3d cross = (b - a).cross(c - a);
+    const double area = 0.5 * cross.norm();
+    if (!(area > 0)) continue;
+    const Eigen::Vector3d normal = cross.normalized();
+    const double size = std::sqrt(area) / spacing;
+    if (size < 0.5) {
+      // Each corner takes the third of the triangle nearest to it (its barycentric dual cell,
+      // whose centroid is (22 a + 7 b + 7 c) / 36).
+      for (int k = 0; k < 3; ++k) {
+        const int v = tri[k];
+        const Eigen::Vector3d& p = surface.vertices[v];
+        const Eigen::Vector3d& q = surface.vertices[tri[(k + 1) % 3]];
+        const Eigen::Vector3d& r = surface.vertices[tri[(k + 2) % 3]];
+        e.weights[v] += area / 3;
+        e.moments[v] += (area / 3) * (22 * p + 7 * q + 7 * r) / 36;
+        e.normal_sums[v] += (area / 3) * normal;
+        e.links.emplace_back(v, tri[(k + 1) % 3]);
+      }
+      continue;
     }
-    std::vector<int> index;
-    std::vector<double> d2;
-    tree.SearchRadius(positions[i], radius, index, d2);
-    // A margin, so that two nodes tied up to float rounding are both not anchors, whatever the
-    // order of the file: a strict comparison would pick one by rounding.
-    const double margin = 1e-9 * radius;
-    bool top = bulge[i] > margin;
-    for (int j : index)
-      if (j != i && bulge[j] > bulge[i] - margin) top = false;
-    is_anchor[i] = top;
-  });
-  std::vector<Eigen::Vector3d> anchors;
-  for (int i = 0; i < nodes; ++i)
-    if (is_anchor[i]) anchors.push_back(positions[i]);
-  if (anchors.empty()) anchors.push_back(measure.centroid);
-  const Eigen::MatrixXd anchor_matrix = as_matrix(anchors);
-  const open3d::geometry::KDTreeFlann anchor_tree(anchor_matrix);
-
-  measure.node_keys.resize(nodes);
-  measure.node_phases.resize(nodes);
-  tbb::parallel_for(0, nodes, [&](int i) {
-    // The distances to the two nearest anchors: the second tells apart the nodes at one distance
-    // from the first, so few nodes share a key (and with it their generator).
-    std::vector<int> index(2);
-    std::vector<double> d2(2);
-    const int found = anchor_tree.SearchKNN(positions[i], 2, index, d2);
-    const double r1 = std::sqrt(d2[0]) / measure.key_quantum;
-    const double r2 = found > 1 ? std::sqrt(d2[1]) / measure.key_quantum : 0.0;
-    measure.node_phases[i] = r1 - std::floor(r1);
-    measure.node_keys[i] =
-        hash_combine(mix64(static_cast<std::uint64_t>(r1)), static_cast<std::uint64_t>(r2));
-  });
-}
-
-void build_mesh_measure(const Surface& surface, const SurfaceMeasureOptions& options,
-                        SurfaceMeasure& measure) {
-  const int nt = static_cast<int>(surface.triangles.size());
-  measure.node_areas.resize(nt);
-  std::vector<Eigen::Vector3d> centres(nt);
-  std::vector<int> splits(nt);
-  tbb::parallel_for(0, nt, [&](int t) {
-    const auto& tri = surface.triangles[t];
-    const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]],
-                          &c = surface.vertices[tri[2]];
-    measure.node_areas[t] = 0.5 * (b - a).cross(c - a).norm();
-    centres[t] = (a + b + c) / 3.0;
-    splits[t] = std::max(
-        1, static_cast<int>(std::lround(std::sqrt(measure.node_areas[t]) / options.spacing)));
-  });
-  measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
-
-  std::vector<int> first(nt + 1, 0);
-  for (int t = 0; t < nt; ++t) first[t + 1] = first[t] + splits[t] * splits[t];
-  const int np = first[nt];
-  measure.points.resize(np);
-  measure.normals.resize(np);
-  measure.weights.resize(np);
-  measure.node.resize(np);
-  tbb::parallel_for(0, nt, [&](int t) {
-    const auto& tri = surface.triangles[t];
-    const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]],
-                          &c = surface.vertices[tri[2]];
-    const Eigen::Vector3d normal = triangle_normal(surface, t);
-    const int k = splits[t];
-    const double weight = measure.node_areas[t] / (k * k);
-    int out = first[t];
     // Sub-triangle centroids of the k x k split, in barycentric steps of 1/(3k): the upright
-    // sub-triangles have (i, j) with i + j <= k - 1, the inverted ones i + j <= k - 2.
+    // sub-triangles have (i, j) with i + j <= k - 1, the inverted ones i + j <= k - 2. The rule
+    // is symmetric in the corners, so it does not depend on vertex order.
+    const int k = std::max(1, static_cast<int>(std::lround(size)));
+    const double weight = area / (static_cast<double>(k) * k);
+    for (int m = 0; m < 3; ++m) e.group_members.push_back(tri[m]);
     auto emit = [&](double u, double v) {
-      measure.points[out] = a + u * (b - a) + v * (c - a);
-      measure.normals[out] = normal;
-      measure.weights[out] = weight;
-      measure.node[out] = t;
-      ++out;
+      e.group_members.push_back(e.add(a + u * (b - a) + v * (c - a), weight, normal));
     };
     for (int i = 0; i < k; ++i)
       for (int j = 0; i + j < k; ++j) {
         emit((3 * i + 1) / (3.0 * k), (3 * j + 1) / (3.0 * k));
         if (i + j < k - 1) emit((3 * i + 2) / (3.0 * k), (3 * j + 2) / (3.0 * k));
       }
-  });
-
-  measure.vertex_normals.assign(surface.vertices.size(), Eigen::Vector3d::Zero());
-  for (int t = 0; t < nt; ++t) {
-    const auto& tri = surface.triangles[t];
-    const Eigen::Vector3d weighted = measure.node_areas[t] * triangle_normal(surface, t);
-    for (int k = 0; k < 3; ++k) measure.vertex_normals[tri[k]] += weighted;
+    e.group_offsets.push_back(static_cast<int>(e.group_members.size()));
   }
-  for (auto& n : measure.vertex_normals) n.normalize();
-
-  // Triangles sharing an edge are adjacent.
-  std::vector<std::pair<std::uint64_t, int>> edge_owner;
-  edge_owner.reserve(3 * nt);
-  for (int t = 0; t < nt; ++t) {
-    const auto& tri = surface.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      auto lo = static_cast<std::uint64_t>(std::min(tri[k], tri[(k + 1) % 3]));
-      auto hi = static_cast<std::uint64_t>(std::max(tri[k], tri[(k + 1) % 3]));
-      edge_owner.emplace_back((lo << 32) | hi, t);
-    }
-  }
-  std::sort(edge_owner.begin(), edge_owner.end());
-  std::vector<std::pair<int, int>> links;
-  for (std::size_t i = 0; i < edge_owner.size();) {
-    std::size_t j = i;
-    while (j < edge_owner.size() && edge_owner[j].first == edge_owner[i].first) ++j;
-    for (std::size_t a = i; a < j; ++a)
-      for (std::size_t b = a + 1; b < j; ++b)
-        links.emplace_back(edge_owner[a].second, edge_owner[b].second);
-    i = j;
-  }
-  build_csr(nt, links, measure);
-  assign_keys(centres, measure);
+  return e;
 }
 
-void build_cloud_measure(const Surface& surface, const SurfaceMeasureOptions& options,
-                         SurfaceMeasure& measure) {
-  const int np = static_cast<int>(surface.vertices.size());
-  const int k = std::min(options.cloud_neighbours, np - 1);
-  const Eigen::MatrixXd coordinates = as_matrix(surface.vertices);  // the tree keeps a view
-  open3d::geometry::KDTreeFlann tree(coordinates);
-  std::vector<std::vector<int>> knn(np);
-  std::vector<std::vector<double>> knn_d2(np);
-  tbb::parallel_for(0, np, [&](int i) {
-    tree.SearchKNN(surface.vertices[i], k + 1, knn[i], knn_d2[i]);  // includes i itself
-  });
-  std::vector<double> nearest(np);
-  for (int i = 0; i < np; ++i) nearest[i] = std::sqrt(knn_d2[i].size() > 1 ? knn_d2[i][1] : 0.0);
-  std::nth_element(nearest.begin(), nearest.begin() + np / 2, nearest.end());
-  const double link_length = options.cloud_link_factor * nearest[np / 2];
-  measure.cloud_smoothing_radius = link_length;
-
-  // Each point stands for 1 / (local density), the density estimated with the kernel
-  // 1 - d^2/L^2 over the disc of radius L = link length (its integral over the plane is
-  // pi L^2 / 2). A smooth kernel avoids the lattice error a plain count has on range grids.
-  std::vector<double> kernel_sum(np);
-  tbb::parallel_for(0, np, [&](int i) {
-    std::vector<int> idx;
-    std::vector<double> d2;
-    tree.SearchRadius(surface.vertices[i], link_length, idx, d2);
+/// Cloud points, each standing for 1 / (local density), the density estimated with the kernel
+/// 1 - d^2/L^2 over the disc of radius L = the link length (its integral over the plane is
+/// pi L^2 / 2): a smooth kernel avoids the lattice error a plain count has on range grids.
+Elements cloud_elements(const Surface& surface, const SurfaceMeasureOptions& options,
+                        double& link_length) {
+  const std::vector<Eigen::Vector3d>& points = surface.vertices;
+  const int n = static_cast<int>(points.size());
+  link_length = options.cloud_link_factor * median_neighbour_distance(points);
+  if (!(link_length > 0)) throw InputError(surface.name, "most points of the cloud coincide");
+  const PointGrid grid(points, link_length);
+  std::vector<double> kernel_sum(n);
+  std::vector<std::vector<int>> near(n);
+  tbb::parallel_for(0, n, [&](int i) {
     double sum = 0;
-    for (double d : d2) sum += std::max(0.0, 1.0 - d / (link_length * link_length));
+    grid.visit_ball(points[i], link_length, [&](int j, double d2) {
+      sum += std::max(0.0, 1.0 - d2 / (link_length * link_length));
+      if (j > i) near[i].push_back(j);
+    });
     kernel_sum[i] = std::max(sum, 1.0);
   });
-
-  measure.points = surface.vertices;
-  measure.normals = surface.normals;
-  measure.weights.resize(np);
-  measure.node.resize(np);
-  measure.node_areas.resize(np);
-  std::vector<std::pair<int, int>> links;
-  for (int i = 0; i < np; ++i) {
-    measure.weights[i] = 0.5 * M_PI * link_length * link_length / kernel_sum[i];
-    measure.node[i] = i;
-    measure.node_areas[i] = measure.weights[i];
-    for (std::size_t j = 1; j < knn[i].size(); ++j)
-      if (std::sqrt(knn_d2[i][j]) <= link_length) links.emplace_back(i, knn[i][j]);
+  Elements e;
+  for (int i = 0; i < n; ++i) {
+    e.add(points[i], 0.5 * M_PI * link_length * link_length / kernel_sum[i], surface.normals[i]);
+    for (int j : near[i]) e.links.emplace_back(i, j);
   }
-  measure.area = std::accumulate(measure.node_areas.begin(), measure.node_areas.end(), 0.0);
-  build_csr(np, links, measure);
-  assign_keys(surface.vertices, measure);
+  return e;
+}
+
+/// Principal axes (rows) and area centroid of the elements: the frame the cells are laid out in.
+/// Axis signs and order do not matter: cells of side s at multiples of s map onto themselves.
+Eigen::Matrix3d principal_axes(const Elements& e, Eigen::Vector3d& centroid, double& area) {
+  area = std::accumulate(e.weights.begin(), e.weights.end(), 0.0);
+  centroid = Eigen::Vector3d::Zero();
+  for (const auto& m : e.moments) centroid += m;
+  centroid /= area;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < e.weights.size(); ++i) {
+    if (!(e.weights[i] > 0)) continue;
+    const Eigen::Vector3d d = e.moments[i] / e.weights[i] - centroid;
+    scatter += e.weights[i] * d * d.transpose();
+  }
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().transpose();
+}
+
+std::uint64_t pack_cell(const Eigen::Array3d& q) {
+  constexpr double kLimit = 1 << 20;
+  if ((q.abs() >= kLimit).any())
+    throw std::invalid_argument(
+        "quadrature spacing too small for the surface (more than 2^20 points along an axis)");
+  const Eigen::Array3i c = q.floor().cast<int>() + (1 << 20);
+  return (static_cast<std::uint64_t>(c.x()) << 42) | (static_cast<std::uint64_t>(c.y()) << 21) |
+         static_cast<std::uint64_t>(c.z());
+}
+
+/// Unites the elements that are connected and share a cell: linked ones, and with `groups` also
+/// the members of a group.
+void unite_within_cells(const Elements& e, const std::vector<std::uint64_t>& cell, bool groups,
+                        DisjointSets& sets) {
+  for (const auto& [a, b] : e.links)
+    if (cell[a] == cell[b]) sets.unite(a, b);
+  if (!groups) return;
+  std::vector<std::pair<std::uint64_t, int>> members;
+  for (std::size_t g = 0; g + 1 < e.group_offsets.size(); ++g) {
+    members.clear();
+    for (int k = e.group_offsets[g]; k < e.group_offsets[g + 1]; ++k)
+      members.emplace_back(cell[e.group_members[k]], e.group_members[k]);
+    std::sort(members.begin(), members.end());
+    for (std::size_t k = 1; k < members.size(); ++k)
+      if (members[k].first == members[k - 1].first)
+        sets.unite(members[k].second, members[k - 1].second);
+  }
+}
+
+/// Keys and phases from each point's distances r1 <= r2 to its two nearest *anchors*: key = hash
+/// of floor(r1 / q) and floor(r2 / q), phase = frac((r1 + sqrt(2) r2) / q), with q the key quantum.
+/// Anchors are the points where the bulge s = |x - local centroid within R| is largest within R (R
+/// = 4 q), a property of the surface near them alone, so neither rigid motion nor reordering
+/// changes the keys, float rounding of a re-saved file (~1e-7) shifts phases by only ~1e-5, and an
+/// edit changes keys only near it. A surface without anchors (a plane, a sphere) falls back to its
+/// area centroid as the only anchor.
+void assign_keys(SurfaceMeasure& measure) {
+  const std::vector<Eigen::Vector3d>& positions = measure.points;
+  const int n = measure.num_points();
+  const double radius = 4 * measure.key_quantum;
+  std::vector<double> bulge(n);
+  tbb::parallel_for(0, n, [&](int i) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double weight = 0;
+    measure.grid.visit_ball(positions[i], radius, [&](int j, double) {
+      sum += measure.weights[j] * positions[j], weight += measure.weights[j];
+    });
+    bulge[i] = weight > 0 ? (positions[i] - sum / weight).norm() : 0.0;
+  });
+  std::vector<char> is_anchor(n, 0);
+  tbb::parallel_for(0, n, [&](int i) {
+    // A margin, so that two points tied up to float rounding are both not anchors, whatever the
+    // order of the file: a strict comparison would pick one by rounding.
+    const double margin = 1e-9 * radius;
+    bool top = bulge[i] > margin;
+    measure.grid.visit_ball(positions[i], radius, [&](int j, double) {
+      if (j != i && bulge[j] > bulge[i] - margin) top = false;
+    });
+    is_anchor[i] = top;
+  });
+  Eigen::MatrixXd anchors(3, std::count(is_anchor.begin(), is_anchor.end(), 1));
+  for (int i = 0, k = 0; i < n; ++i)
+    if (is_anchor[i]) anchors.col(k++) = positions[i];
+  if (anchors.cols() == 0) anchors = measure.centroid;
+  const open3d::geometry::KDTreeFlann anchor_tree(anchors);
+
+  measure.keys.resize(n);
+  measure.phases.resize(n);
+  tbb::parallel_for(0, n, [&](int i) {
+    // The distances to the two nearest anchors: the second tells apart the points at one
+    // distance from the first, so few points share a key (and with it their generator).
+    std::vector<int> index(2);
+    std::vector<double> d2(2);
+    const int found = anchor_tree.SearchKNN(positions[i], 2, index, d2);
+    const double r1 = std::sqrt(d2[0]) / measure.key_quantum;
+    const double r2 = found > 1 ? std::sqrt(d2[1]) / measure.key_quantum : 0.0;
+    const double phase = r1 + std::numbers::sqrt2 * r2;  // no lattice of points shares it
+    measure.phases[i] = phase - std::floor(phase);
+    measure.keys[i] =
+        hash_combine(mix64(static_cast<std::uint64_t>(r1)), static_cast<std::uint64_t>(r2));
+  });
+}
+
+/// Merges the elements into quadrature points (one per connected piece of a fine cell) and groups
+/// those into patches (connected pieces of a coarse cell), with the patch graph and balls.
+void aggregate(const Elements& e, double spacing, int cells_per_patch, SurfaceMeasure& measure) {
+  const int n = static_cast<int>(e.positions.size());
+  Eigen::Vector3d centroid;
+  const Eigen::Matrix3d axes = principal_axes(e, centroid, measure.area);
+  measure.centroid = centroid;
+  std::vector<std::uint64_t> fine(n), coarse(n);
+  tbb::parallel_for(0, n, [&](int i) {
+    const Eigen::Array3d q = (axes * (e.positions[i] - centroid)).array() / spacing;
+    fine[i] = pack_cell(q);
+    coarse[i] = pack_cell((q / cells_per_patch).floor());
+  });
+  DisjointSets fine_sets(n), coarse_sets(n);
+  // The points of split triangles stay as they are: then a coarse mesh's quadrature depends on
+  // its triangles alone, not on where the cells fall, and an edit elsewhere cannot move them.
+  unite_within_cells(e, fine, false, fine_sets);
+  unite_within_cells(e, coarse, true, coarse_sets);
+
+  // Patches: the coarse sets, numbered by representative.
+  std::vector<int> patch_of_root(n, -1);
+  std::vector<int> element_patch(n);
+  int patches = 0;
+  for (int i = 0; i < n; ++i) {
+    const int root = coarse_sets.find(i);
+    if (patch_of_root[root] < 0) patch_of_root[root] = patches++;
+    element_patch[i] = patch_of_root[root];
+  }
+  // Points: the fine sets that carry area, summed.
+  std::vector<int> point_of_root(n, -1);
+  std::vector<double> weight;
+  std::vector<Eigen::Vector3d> moment, normal_sum;
+  std::vector<int> point_patch;
+  for (int i = 0; i < n; ++i) {
+    if (!(e.weights[i] > 0)) continue;
+    const int root = fine_sets.find(i);
+    if (point_of_root[root] < 0) {
+      point_of_root[root] = static_cast<int>(weight.size());
+      weight.push_back(0);
+      moment.emplace_back(Eigen::Vector3d::Zero());
+      normal_sum.emplace_back(Eigen::Vector3d::Zero());
+      point_patch.push_back(element_patch[i]);
+    }
+    const int p = point_of_root[root];
+    weight[p] += e.weights[i];
+    moment[p] += e.moments[i];
+    normal_sum[p] += e.normal_sums[i];
+  }
+  // Points in patch order.
+  const int np = static_cast<int>(weight.size());
+  measure.patch_points.assign(patches + 1, 0);
+  for (int p : point_patch) ++measure.patch_points[p + 1];
+  std::partial_sum(measure.patch_points.begin(), measure.patch_points.end(),
+                   measure.patch_points.begin());
+  std::vector<int> next(measure.patch_points.begin(), measure.patch_points.end() - 1);
+  measure.points.resize(np);
+  measure.normals.resize(np);
+  measure.weights.resize(np);
+  measure.patch.resize(np);
+  for (int p = 0; p < np; ++p) {
+    const int slot = next[point_patch[p]]++;
+    measure.points[slot] = moment[p] / weight[p];
+    const double length = normal_sum[p].norm();
+    // Opposite sides of a fold inside one cell cancel: such a point has no normal.
+    measure.normals[slot] =
+        length > 0 ? Eigen::Vector3d(normal_sum[p] / length) : Eigen::Vector3d::Zero();
+    measure.weights[slot] = weight[p];
+    measure.patch[slot] = point_patch[p];
+  }
+
+  // Patch balls: centred at the patch's area centroid (its elements' mean when it has no area),
+  // wide enough for every point and element of the patch.
+  measure.patch_centres.assign(patches, Eigen::Vector3d::Zero());
+  measure.patch_radii.assign(patches, 0.0);
+  std::vector<double> patch_weight(patches, 0.0);
+  std::vector<int> patch_elements(patches, 0);
+  std::vector<Eigen::Vector3d> element_mean(patches, Eigen::Vector3d::Zero());
+  for (int p = 0; p < np; ++p) {
+    measure.patch_centres[measure.patch[p]] += measure.weights[p] * measure.points[p];
+    patch_weight[measure.patch[p]] += measure.weights[p];
+  }
+  for (int i = 0; i < n; ++i)
+    element_mean[element_patch[i]] += e.positions[i], ++patch_elements[element_patch[i]];
+  for (int q = 0; q < patches; ++q)
+    measure.patch_centres[q] = patch_weight[q] > 0
+                                   ? Eigen::Vector3d(measure.patch_centres[q] / patch_weight[q])
+                                   : Eigen::Vector3d(element_mean[q] / patch_elements[q]);
+  auto widen = [&](int q, const Eigen::Vector3d& x) {
+    measure.patch_radii[q] =
+        std::max(measure.patch_radii[q], (x - measure.patch_centres[q]).norm());
+  };
+  for (int p = 0; p < np; ++p) widen(measure.patch[p], measure.points[p]);
+  for (int i = 0; i < n; ++i) widen(element_patch[i], e.positions[i]);
+
+  // Patch graph: patches holding two connected elements touch.
+  std::vector<std::pair<int, int>> touching;
+  auto touch = [&](int a, int b) {
+    if (a != b) touching.emplace_back(a, b), touching.emplace_back(b, a);
+  };
+  for (const auto& [a, b] : e.links) touch(element_patch[a], element_patch[b]);
+  std::vector<int> group_patches;
+  for (std::size_t g = 0; g + 1 < e.group_offsets.size(); ++g) {
+    group_patches.clear();
+    for (int k = e.group_offsets[g]; k < e.group_offsets[g + 1]; ++k)
+      group_patches.push_back(element_patch[e.group_members[k]]);
+    std::sort(group_patches.begin(), group_patches.end());
+    group_patches.erase(std::unique(group_patches.begin(), group_patches.end()),
+                        group_patches.end());
+    for (std::size_t a = 0; a < group_patches.size(); ++a)
+      for (std::size_t b = a + 1; b < group_patches.size(); ++b)
+        touch(group_patches[a], group_patches[b]);
+  }
+  std::sort(touching.begin(), touching.end());
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+  measure.patch_offsets.assign(patches + 1, 0);
+  for (const auto& t : touching) ++measure.patch_offsets[t.first + 1];
+  std::partial_sum(measure.patch_offsets.begin(), measure.patch_offsets.end(),
+                   measure.patch_offsets.begin());
+  measure.patch_adjacency.resize(touching.size());
+  for (std::size_t k = 0; k < touching.size(); ++k) measure.patch_adjacency[k] = touching[k].second;
 }
 
 }  // namespace
 
-Eigen::Vector3d random_point_in_triangle(const Surface& surface, int t, double u, double v) {
-  const auto& tri = surface.triangles[t];
-  std::array<int, 3> corner{tri[0], tri[1], tri[2]};
-  std::array<double, 3> opposite;
-  for (int k = 0; k < 3; ++k)
-    opposite[k] =
-        (surface.vertices[corner[(k + 1) % 3]] - surface.vertices[corner[(k + 2) % 3]]).norm();
-  // Rotate (keeping the winding) so the corner facing the longest edge comes first.
-  int first =
-      static_cast<int>(std::max_element(opposite.begin(), opposite.end()) - opposite.begin());
-  std::rotate(corner.begin(), corner.begin() + first, corner.end());
-  if (u + v > 1.0) {
-    u = 1.0 - u;
-    v = 1.0 - v;
-  }
-  const Eigen::Vector3d& a = surface.vertices[corner[0]];
-  return a + u * (surface.vertices[corner[1]] - a) + v * (surface.vertices[corner[2]] - a);
-}
-
-Eigen::Vector3d triangle_normal(const Surface& surface, int t) {
-  const auto& tri = surface.triangles[t];
-  const Eigen::Vector3d& a = surface.vertices[tri[0]];
-  return (surface.vertices[tri[1]] - a).cross(surface.vertices[tri[2]] - a).normalized();
-}
-
 SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options) {
+  if (!(options.spacing > 0)) throw std::invalid_argument("quadrature spacing must be positive");
   SurfaceMeasure measure;
-  measure.key_quantum =
-      options.spacing > 0 ? options.spacing : bounding_box_diagonal(surface) * 1e-3;
-  if (surface.is_point_cloud()) {
-    build_cloud_measure(surface, options, measure);
-  } else {
-    build_mesh_measure(surface, options, measure);
-  }
-  measure.tree_data = as_matrix(measure.points);
-  measure.tree = std::make_unique<open3d::geometry::KDTreeFlann>(measure.tree_data);
+  measure.key_quantum = options.spacing;
+  const int cells_per_patch =
+      options.patch_size > 0
+          ? std::max(1, static_cast<int>(std::lround(options.patch_size / options.spacing)))
+          : 6;
+  double link_length = 0;
+  const Elements elements = surface.is_point_cloud() ? cloud_elements(surface, options, link_length)
+                                                     : mesh_elements(surface, options.spacing);
+  aggregate(elements, options.spacing, cells_per_patch, measure);
+  // The projection kernel spans a few quadrature points (and a cloud's link length).
+  measure.smoothing_radius = std::max(2.0 * options.spacing, link_length);
+  measure.grid = PointGrid(measure.points, measure.smoothing_radius);
+  assign_keys(measure);
   return measure;
 }
 

@@ -1,19 +1,22 @@
 #include "shapeprint/io/read_surface.h"
 
-#include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/io/PointCloudIO.h>
 #include <open3d/io/TriangleMeshIO.h>
 #include <open3d/utility/Logging.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <queue>
 #include <sstream>
+#include <tuple>
 
+#include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/util/error.h"
 
 namespace shapeprint {
@@ -77,34 +80,83 @@ constexpr double kPropagatedMeanNormal = 0.15;
 // scans: about 0.75).
 constexpr double kSingleViewMeanNormal = 0.6;
 
+/// Unoriented PCA normals over each point's k nearest points (itself included), and for each
+/// point its nearest neighbours (up to 6), the graph the orientation is propagated over.
+std::vector<Eigen::Vector3d> pca_normals(const std::vector<Eigen::Vector3d>& points, int k,
+                                         std::vector<std::vector<int>>& neighbours) {
+  const int n = static_cast<int>(points.size());
+  const PointGrid grid(points, 2 * median_neighbour_distance(points));
+  std::vector<Eigen::Vector3d> normals(n);
+  neighbours.assign(n, {});
+  tbb::parallel_for(0, n, [&](int i) {
+    std::vector<std::pair<double, int>> near;
+    grid.nearest_k(points[i], k, near);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& [d2, j] : near) mean += points[j];
+    mean /= static_cast<double>(near.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const auto& [d2, j] : near) scatter += (points[j] - mean) * (points[j] - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+    solver.computeDirect(scatter);
+    normals[i] = solver.eigenvectors().col(0).normalized();
+    for (std::size_t m = 0; m < near.size() && neighbours[i].size() < 6; ++m)
+      if (near[m].second != i) neighbours[i].push_back(near[m].second);
+  });
+  return normals;
+}
+
+/// Hoppe's orientation: propagate along a minimum spanning tree of the neighbour graph, weighted
+/// 1 - |n_i . n_j| so that the walk crosses where normals agree; each connected piece is then
+/// turned to face away from the cloud's centroid on the whole.
+void propagate_orientation(const std::vector<Eigen::Vector3d>& points,
+                           const std::vector<std::vector<int>>& neighbours,
+                           std::vector<Eigen::Vector3d>& normals) {
+  const int n = static_cast<int>(points.size());
+  std::vector<std::vector<int>> graph = neighbours;
+  for (int i = 0; i < n; ++i)
+    for (int j : neighbours[i]) graph[j].push_back(i);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centroid += p;
+  centroid /= n;
+  std::vector<char> done(n, 0);
+  using Edge = std::tuple<double, int, int>;  // weight, to, from
+  std::priority_queue<Edge, std::vector<Edge>, std::greater<>> heap;
+  std::vector<int> piece;
+  for (int start = 0; start < n; ++start) {
+    if (done[start]) continue;
+    piece.clear();
+    heap.emplace(0.0, start, start);
+    while (!heap.empty()) {
+      const auto [w, to, from] = heap.top();
+      heap.pop();
+      if (done[to]) continue;
+      done[to] = 1;
+      piece.push_back(to);
+      if (normals[to].dot(normals[from]) < 0) normals[to] = -normals[to];
+      for (int next : graph[to])
+        if (!done[next]) heap.emplace(1.0 - std::abs(normals[to].dot(normals[next])), next, to);
+    }
+    double outward = 0;
+    for (int i : piece) outward += normals[i].dot(points[i] - centroid);
+    if (outward < 0)
+      for (int i : piece) normals[i] = -normals[i];
+  }
+}
+
 void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
                           const std::optional<Eigen::Vector3d>& viewpoint, int neighbours) {
-  cloud.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(neighbours));
+  std::vector<std::vector<int>> graph;
+  cloud.normals_ = pca_normals(cloud.points_, neighbours, graph);
   if (viewpoint) {
-    cloud.OrientNormalsTowardsCameraLocation(*viewpoint);
+    for (std::size_t i = 0; i < cloud.points_.size(); ++i)
+      if (cloud.normals_[i].dot(*viewpoint - cloud.points_[i]) < 0)
+        cloud.normals_[i] = -cloud.normals_[i];
     return;
   }
-  if (cloud.points_.size() > static_cast<std::size_t>(neighbours)) {
-    try {
-      cloud.OrientNormalsConsistentTangentPlane(static_cast<std::size_t>(neighbours));
-    } catch (const std::exception&) {
-      // Qhull cannot triangulate exactly coplanar points; their PCA normals already agree up to
-      // sign, which the outward rule below settles.
-    }
-  }
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : cloud.points_) centroid += p;
-  centroid /= static_cast<double>(cloud.points_.size());
-  std::size_t outward = 0;
-  for (std::size_t i = 0; i < cloud.points_.size(); ++i) {
-    if (cloud.normals_[i].dot(cloud.points_[i] - centroid) > 0) ++outward;
-  }
-  if (2 * outward < cloud.points_.size()) {
-    for (auto& n : cloud.normals_) n = -n;
-  }
+  propagate_orientation(cloud.points_, graph, cloud.normals_);
   // A closed surface's normals sum to about zero; a single-view range scan's do not, and every
-  // point of it faces the scanner. Propagation over the k-NN graph can flip whole regions of a
-  // scan across thin parts (ears) or gaps, so a cloud that looks like a single view gets each
+  // point of it faces the scanner. Propagation over the neighbour graph can flip whole regions of
+  // a scan across thin parts (ears) or gaps, so a cloud that looks like a single view gets each
   // normal oriented along the dominant normal axis instead: the view direction, up to
   // perspective.
   const double n = static_cast<double>(cloud.normals_.size());
@@ -120,7 +172,8 @@ void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
   double along = 0;
   for (const auto& normal : cloud.normals_) along += std::abs(normal.dot(axis));
   if (mean.norm() > kPropagatedMeanNormal * n && along > kSingleViewMeanNormal * n)
-    cloud.OrientNormalsToAlignWithDirection(axis);
+    for (auto& normal : cloud.normals_)
+      if (normal.dot(axis) < 0) normal = -normal;
 }
 
 Surface read_cloud(const std::string& path, const std::string& ext, const ReadOptions& options) {

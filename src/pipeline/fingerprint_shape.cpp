@@ -41,6 +41,7 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
     StageTimer timer(times ? &times->sampling : nullptr);
     SurfaceMeasureOptions measure_options;
     measure_options.spacing = params.quadrature_spacing;
+    measure_options.patch_size = params.rho / 4;
     measure = build_surface_measure(surface, measure_options);
     SamplingOptions sampling;
     sampling.delta = params.delta;
@@ -66,7 +67,7 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         const SurfacePoint& p = out.samples[i];
-        const std::vector<int> shingle = extractors.local().extract(p, params.rho);
+        const std::vector<int>& shingle = extractors.local().extract(p, params.rho);
         Eigen::Vector3d normal =
             shingle_normal(measure, shingle, p.position, params.normal_radius, p.normal);
         if (params.flip_normals) normal = -normal;

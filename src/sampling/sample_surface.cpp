@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/util/invariant_random.h"
 
 namespace shapeprint {
@@ -18,72 +19,85 @@ namespace {
 
 constexpr std::uint64_t kPlacementPurpose = 0x5a3b;
 
-std::vector<SurfacePoint> random_placement(const Surface& surface, const SurfaceMeasure& measure,
+/// A unit tangent at point i that turns with the shape: towards the nearest anchor-like feature
+/// (the area centroid of the points within the key radius), or any perpendicular on a flat spot.
+Eigen::Vector3d tangent_direction(const SurfaceMeasure& measure, int i) {
+  const Eigen::Vector3d& n = measure.normals[i];
+  if (n.isZero()) return n;  // a fold without a normal: no tangent plane to draw in
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double weight = 0;
+  measure.grid.visit_ball(measure.points[i], 4 * measure.key_quantum, [&](int j, double) {
+    sum += measure.weights[j] * measure.points[j], weight += measure.weights[j];
+  });
+  Eigen::Vector3d t = sum / weight - measure.points[i];
+  t -= t.dot(n) * n;
+  if (t.norm() > 1e-9 * measure.key_quantum) return t.normalized();
+  return n.unitOrthogonal();
+}
+
+std::vector<SurfacePoint> random_placement(const SurfaceMeasure& measure,
                                            const SamplingOptions& options) {
   const double expected = static_cast<double>(sample_count(measure.area, options.delta));
-  const int nodes = measure.num_nodes();
-  std::vector<std::vector<SurfacePoint>> per_node(nodes);
-  tbb::parallel_for(0, nodes, [&](int t) {
-    ElementRng rng = element_rng(options.seed, measure.node_keys[t], kPlacementPurpose);
-    // Stochastic rounding of the expected count; the phase shifts the uniform draw so nodes that
-    // share a key (and so a generator) still round independently.
-    const double lambda = expected * measure.node_areas[t] / measure.area;
-    const double u = std::fmod(uniform01(rng) + measure.node_phases[t], 1.0);
+  const int points = measure.num_points();
+  std::vector<std::vector<SurfacePoint>> per_point(points);
+  tbb::parallel_for(0, points, [&](int i) {
+    ElementRng rng = element_rng(options.seed, measure.keys[i], kPlacementPurpose);
+    // Stochastic rounding of the expected count; the phase shifts the uniform draw so points
+    // that share a key (and so a generator) still round differently. It is not stretched: every
+    // point has a rounding threshold, so a shift of the draws by e makes about e of all points
+    // (not of the samples) gain or lose one, and float rounding of a re-saved file must stay
+    // harmless.
+    const double lambda = expected * measure.weights[i] / measure.area;
+    const double phase = measure.phases[i];
+    const double u = std::fmod(uniform01(rng) + phase, 1.0);
     const int count = static_cast<int>(lambda) + (u < lambda - std::floor(lambda) ? 1 : 0);
-    for (int i = 0; i < count; ++i) {
-      SurfacePoint p;
-      p.node = t;
-      if (surface.is_point_cloud()) {
-        p.position = measure.points[t];
-        p.normal = measure.normals[t];
-      } else {
-        // The phase also shifts the position draws, so the nodes of a shell differ.
-        const double phase = measure.node_phases[t];
-        const double bu = std::fmod(uniform01(rng) + phase, 1.0);
-        const double bv = std::fmod(uniform01(rng) + 0.6180339887498949 * phase, 1.0);
-        p.position = random_point_in_triangle(surface, t, bu, bv);
-        p.normal = triangle_normal(surface, t);
-      }
-      per_node[t].push_back(p);
+    if (count == 0) return;
+    // Each sample lands in the disc of the point's area around it, at a polar position measured
+    // from a direction fixed by the surface, so the draw turns with the shape.
+    const Eigen::Vector3d t = tangent_direction(measure, i);
+    const Eigen::Vector3d b = measure.normals[i].cross(t);
+    const double reach = std::sqrt(measure.weights[i] / M_PI);
+    for (int k = 0; k < count; ++k) {
+      const double r = reach * std::sqrt(std::fmod(uniform01(rng) + phase, 1.0));
+      const double angle = 2 * M_PI * std::fmod(uniform01(rng) + 0.6180339887498949 * phase, 1.0);
+      per_point[i].push_back(project_to_surface(
+          measure, measure.points[i] + r * (std::cos(angle) * t + std::sin(angle) * b)));
     }
   });
-  // Order by key, not by file order, so every later step sees the same sequence.
-  std::vector<int> order(nodes);
-  for (int t = 0; t < nodes; ++t) order[t] = t;
+  // Order by key, not by file order, so every later step sees the same sequence. Two anchors
+  // nearest to each other share key and phase; their areas tell them apart.
+  std::vector<int> order(points);
+  for (int i = 0; i < points; ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return std::tie(measure.node_keys[a], measure.node_phases[a]) <
-           std::tie(measure.node_keys[b], measure.node_phases[b]);
+    return std::tie(measure.keys[a], measure.phases[a], measure.weights[a]) <
+           std::tie(measure.keys[b], measure.phases[b], measure.weights[b]);
   });
   std::vector<SurfacePoint> samples;
-  for (int t : order) samples.insert(samples.end(), per_node[t].begin(), per_node[t].end());
+  for (int i : order) samples.insert(samples.end(), per_point[i].begin(), per_point[i].end());
   return samples;
 }
 
 /// One Jacobi step of Turk's repulsion: every sample is pushed by neighbours closer than 2 delta
 /// (force falling linearly to zero), moved in its tangent plane and projected back on the surface.
-void repulse(const Surface& surface, const SurfaceMeasure& measure, double delta,
-             std::vector<SurfacePoint>& samples) {
+void repulse(const SurfaceMeasure& measure, double delta, std::vector<SurfacePoint>& samples) {
   const double radius = 2.0 * delta;
-  Eigen::MatrixXd positions(3, samples.size());
-  for (std::size_t i = 0; i < samples.size(); ++i) positions.col(i) = samples[i].position;
-  open3d::geometry::KDTreeFlann tree(positions);
+  std::vector<Eigen::Vector3d> positions(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) positions[i] = samples[i].position;
+  const PointGrid grid(positions, radius);
   std::vector<SurfacePoint> moved(samples.size());
   tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) {
-    std::vector<int> idx;
-    std::vector<double> d2;
     const SurfacePoint& s = samples[i];
-    tree.SearchRadius(s.position, radius, idx, d2);
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-      if (static_cast<std::size_t>(idx[k]) == i || d2[k] <= 0) continue;
-      double d = std::sqrt(d2[k]);
-      force += (1.0 - d / radius) * (s.position - samples[idx[k]].position) / d;
-    }
+    grid.visit_ball(s.position, radius, [&](int j, double d2) {
+      if (static_cast<std::size_t>(j) == i || d2 <= 0) return;
+      const double d = std::sqrt(d2);
+      force += (1.0 - d / radius) * (s.position - positions[j]) / d;
+    });
     force -= force.dot(s.normal) * s.normal;
     Eigen::Vector3d step = 0.5 * delta * force;
     double length = step.norm();
     if (length > 0.5 * delta) step *= 0.5 * delta / length;
-    moved[i] = project_to_surface(surface, measure, s.position + step);
+    moved[i] = project_to_surface(measure, s.position + step);
   });
   samples.swap(moved);
 }
@@ -101,7 +115,7 @@ std::vector<SurfacePoint> poisson_disk(const Surface& surface, const SurfaceMeas
   auto cloud = mesh.SamplePointsPoissonDisk(sample_count(measure.area, options.delta), 5.0);
   std::vector<SurfacePoint> samples(cloud->points_.size());
   tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) {
-    samples[i] = project_to_surface(surface, measure, cloud->points_[i]);
+    samples[i] = project_to_surface(measure, cloud->points_[i]);
   });
   return samples;
 }
@@ -126,9 +140,9 @@ std::vector<SurfacePoint> sample_surface(const Surface& surface, const SurfaceMe
                                          const SamplingOptions& options) {
   if (!(options.delta > 0)) throw std::invalid_argument("sample spacing delta must be positive");
   if (options.method == Sampler::PoissonDisk) return poisson_disk(surface, measure, options);
-  std::vector<SurfacePoint> samples = random_placement(surface, measure, options);
+  std::vector<SurfacePoint> samples = random_placement(measure, options);
   for (int it = 0; it < options.repulsion_iterations; ++it)
-    repulse(surface, measure, options.delta, samples);
+    repulse(measure, options.delta, samples);
   return samples;
 }
 

@@ -15,6 +15,12 @@
 
 namespace shapeprint {
 
+/// Version of the pipeline that turns a surface into signatures. Raise it whenever the same input
+/// and parameters would give other signatures, so that old and new fingerprints refuse to meet.
+/// 1: per-triangle quadrature, kd-tree shingles (format version 2 files). 2: quadrature merged
+/// per cell (independent of tessellation), patch-graph shingles, projection onto the measure.
+constexpr std::uint32_t kAlgorithmVersion = 2;
+
 /// Every parameter of the pipeline, with lengths absolute (file units). Fill `delta` and `rho`
 /// (or use resolve_parameters()) before computing.
 struct FingerprintParams {
@@ -32,6 +38,7 @@ struct FingerprintParams {
   int rabin_bits = 64;        ///< k
   std::uint64_t rabin_polynomial = 0;  ///< x^k + this; 0 = the first irreducible of degree k
   int m = 1000;                        ///< fingerprint length (number of permutations)
+  std::uint32_t algorithm = kAlgorithmVersion;  ///< pipeline version that made the signatures
 
   bool operator==(const FingerprintParams&) const = default;
 };

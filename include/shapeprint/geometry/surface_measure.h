@@ -1,72 +1,67 @@
-// The surface as a measure: dense area-weighted quadrature points, grouped into graph nodes
-// (triangles of a mesh, points of a cloud) whose adjacency tells which parts are connected.
-// Spin images integrate over these points, so they do not depend on how the surface is meshed.
+// The surface as a measure: area-weighted quadrature points at a fixed spacing, whatever the
+// tessellation, grouped into connected patches whose adjacency tells which parts of the surface
+// touch. Spin images integrate over these points; shingles walk the patch graph.
 #pragma once
-
-#include <open3d/geometry/KDTreeFlann.h>
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
+#include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/geometry/surface.h"
 
 namespace shapeprint {
 
 struct SurfaceMeasureOptions {
-  /// Target spacing of the quadrature points on a mesh (absolute length, > 0). A triangle is
-  /// split into k x k similar sub-triangles, k = max(1, round(sqrt(area) / spacing)), with one
-  /// point at each sub-triangle's centroid: a deterministic, stratified rule that is symmetric
-  /// in the corners, so it does not depend on vertex order or position in space.
+  /// Spacing of the quadrature points (absolute length, > 0). A triangle at least half this
+  /// wide is split into k x k similar sub-triangles, k = max(1, round(sqrt(area) / spacing)),
+  /// with one point at each sub-triangle's centroid; smaller triangles (and cloud points) are
+  /// merged, per cell of side `spacing` and connected piece, into one point at their area
+  /// centroid. So a finer mesh of the same surface gets about the same points.
   double spacing = 0.0;
-  /// Clouds: neighbours used for the connectivity graph.
-  int cloud_neighbours = 8;
+  /// Side of the cells that group points into patches (the shingles' connectivity unit), rounded
+  /// to a whole number of spacings; <= 0: 6 spacings (rho / 4 at the default spacing rho / 25).
+  double patch_size = 0.0;
   /// Clouds: two points are linked when closer than this times the median neighbour distance.
   double cloud_link_factor = 3.0;
 };
 
 struct SurfaceMeasure {
-  std::vector<Eigen::Vector3d> points;   ///< quadrature points
+  // Quadrature points, grouped by patch: patch p holds points [patch_points[p], patch_points[p+1]).
+  std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Vector3d> normals;  ///< unit normal at each point
-  std::vector<double> weights;           ///< area represented by each point
-  std::vector<int> node;                 ///< graph node of each point
+  std::vector<double> weights;           ///< area each point stands for
+  std::vector<int> patch;                ///< patch of each point
 
-  /// Rigid- and order-invariant description of each node, used to seed its random draws:
-  /// `node_keys` hashes the node's distances to its two nearest anchors (nodes where the surface
-  /// bulges most within 4 key quanta), quantised to `key_quantum`; `node_phases` in [0, 1) is the
-  /// continuous remainder, which tells apart the nodes of a shell. Both depend only on the
-  /// surface near the node, so an edit leaves the draws elsewhere unchanged.
-  std::vector<std::uint64_t> node_keys;
-  std::vector<double> node_phases;
-  std::vector<double> node_areas;      ///< area of each node
-  std::vector<int> adjacency_offsets;  ///< CSR: neighbours of node i are
-  std::vector<int> adjacency;          ///<   adjacency[offsets[i] .. offsets[i+1])
+  /// Rigid- and order-invariant description of each point, used to seed its random draws:
+  /// `keys` hashes the point's distances to its two nearest anchors (points where the surface
+  /// bulges most within 4 key quanta), quantised to `key_quantum`; `phases` in [0, 1) is a
+  /// continuous remainder of both, which tells apart the points of a shell. Both depend only on the
+  /// surface near the point, so an edit leaves the draws elsewhere unchanged.
+  std::vector<std::uint64_t> keys;
+  std::vector<double> phases;
 
-  /// Meshes: area-weighted vertex normals, interpolated across triangles so that the normal of a
-  /// projected point varies continuously (a face normal jumps at every edge).
-  std::vector<Eigen::Vector3d> vertex_normals;
-  /// Clouds: radius of the kernel that smooths positions and normals when projecting.
-  double cloud_smoothing_radius = 0.0;
+  // Patches: connected pieces of the surface inside one cell of side `patch_size`, linked when
+  // they touch (CSR adjacency), each with a ball that holds all its points.
+  std::vector<int> patch_points;
+  std::vector<int> patch_offsets;
+  std::vector<int> patch_adjacency;
+  std::vector<Eigen::Vector3d> patch_centres;
+  std::vector<double> patch_radii;
 
   double area = 0.0;                                   ///< total area
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< area-weighted centroid
-  double key_quantum = 0.0;   ///< shell width of the keys (the quadrature spacing)
-  Eigen::MatrixXd tree_data;  ///< 3 x N copy of `points`; Open3D's tree only views its data
-  std::unique_ptr<open3d::geometry::KDTreeFlann> tree;  ///< over `points`
+  double key_quantum = 0.0;       ///< shell width of the keys (the quadrature spacing)
+  double smoothing_radius = 0.0;  ///< kernel radius of the projection onto the surface
+  PointGrid grid;                 ///< over `points`, cells of side `smoothing_radius`
 
-  int num_nodes() const { return static_cast<int>(node_keys.size()); }
+  int num_points() const { return static_cast<int>(points.size()); }
+  int num_patches() const { return static_cast<int>(patch_radii.size()); }
 };
 
-/// Builds the measure. For a mesh, nodes are triangles linked across shared edges; for a cloud,
-/// nodes are the points, linked to their near neighbours (see options).
+/// Builds the measure. Cells are laid out in the surface's principal-axes frame centred at its
+/// area centroid, so a rigid motion of the input does not change them. Mesh pieces are connected
+/// through shared vertices; cloud points when closer than the link length (see options).
 SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options);
-
-/// A uniformly random point of triangle `t`, drawn in a frame fixed by the triangle's own shape
-/// (corners ordered by the length of the opposite edge), so the draw survives vertex reordering.
-Eigen::Vector3d random_point_in_triangle(const Surface& surface, int t, double u, double v);
-
-/// Unit normal of triangle `t` (right-hand rule on the stored winding).
-Eigen::Vector3d triangle_normal(const Surface& surface, int t);
 
 }  // namespace shapeprint

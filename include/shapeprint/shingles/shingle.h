@@ -15,17 +15,17 @@ class ShingleExtractor {
   explicit ShingleExtractor(const SurfaceMeasure& measure);
 
   /// Indices of the quadrature points of the shingle around `centre`: the points within `rho`
-  /// whose node is reachable from `centre.node` through nodes that themselves reach into the ball.
-  std::vector<int> extract(const SurfacePoint& centre, double rho);
+  /// of patches reachable from the patch of `centre.node` through patches that reach into the
+  /// ball. Connectivity is thus resolved at the patch size (SurfaceMeasureOptions::patch_size).
+  /// The result stays valid until the next call.
+  const std::vector<int>& extract(const SurfacePoint& centre, double rho);
 
  private:
   const SurfaceMeasure& measure_;
-  std::vector<std::uint32_t> in_ball_;  // == stamp_ when the node has a point in the ball
-  std::vector<std::uint32_t> reached_;  // == stamp_ when the search reached the node
+  std::vector<std::uint32_t> reached_;  // == stamp_ when the search reached the patch
   std::uint32_t stamp_ = 0;
-  std::vector<int> ball_;
-  std::vector<double> ball_d2_;
   std::vector<int> queue_;
+  std::vector<int> shingle_;
 };
 
 }  // namespace shapeprint

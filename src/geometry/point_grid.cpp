@@ -7,57 +7,38 @@
 #include <limits>
 #include <numeric>
 
-#include "shapeprint/util/invariant_random.h"
-
 namespace shapeprint {
 
 PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell) : points_(points) {
   if (points_.empty()) return;
   Eigen::Array3d lo = points_[0].array(), hi = lo;
   for (const auto& p : points_) lo = lo.min(p.array()), hi = hi.max(p.array());
-  constexpr double kMaxCells = 1 << 20;
-  cell = std::max({cell, (hi - lo).maxCoeff() / kMaxCells, std::numeric_limits<double>::min()});
+  const double budget = std::max(8.0 * points_.size(), 32768.0);
+  const Eigen::Array3d span = hi - lo;
+  cell = std::max(cell, span.maxCoeff() * 1e-9 + std::numeric_limits<double>::min());
+  // Grow the cell until the box fits the budget.
+  while (((span / cell).floor() + 1).prod() > budget) cell *= 1.26;
   inverse_cell_ = 1.0 / cell;
   origin_ = lo;
-  extent_ = ((hi - lo) * inverse_cell_).floor().cast<int>();
+  cells_ = (span * inverse_cell_).floor().cast<int>() + 1;
 
   const int n = static_cast<int>(points_.size());
-  std::vector<std::pair<std::uint64_t, int>> keyed(n);
+  std::vector<int> cell_of(n);
+  begin_.assign(static_cast<std::size_t>(cells_.prod()) + 1, 0);
   for (int i = 0; i < n; ++i) {
     const Eigen::Array3i c =
-        ((points_[i].array() - origin_) * inverse_cell_).floor().cast<int>().min(extent_);
-    keyed[i] = {pack(c.x(), c.y(), c.z()), i};
+        ((points_[i].array() - origin_) * inverse_cell_).floor().cast<int>().min(cells_ - 1);
+    cell_of[i] = (c.x() * cells_[1] + c.y()) * cells_[2] + c.z();
+    ++begin_[cell_of[i] + 1];
   }
-  std::sort(keyed.begin(), keyed.end());
+  std::partial_sum(begin_.begin(), begin_.end(), begin_.begin());
+  std::vector<int> next(begin_.begin(), begin_.end() - 1);
   sorted_.resize(n);
   order_.resize(n);
-  std::vector<std::uint64_t> cells;
-  for (int k = 0; k < n; ++k) {
-    sorted_[k] = points_[keyed[k].second];
-    order_[k] = keyed[k].second;
-    if (k == 0 || keyed[k].first != keyed[k - 1].first) {
-      cells.push_back(keyed[k].first);
-      begin_.push_back(k);
-    }
-  }
-  begin_.push_back(n);
-  std::size_t capacity = 16;
-  while (capacity < 2 * cells.size()) capacity *= 2;
-  mask_ = capacity - 1;
-  table_keys_.assign(capacity, std::numeric_limits<std::uint64_t>::max());
-  table_slots_.assign(capacity, -1);
-  for (int s = 0; s < static_cast<int>(cells.size()); ++s) {
-    std::uint64_t h = mix64(cells[s]) & mask_;
-    while (table_slots_[h] >= 0) h = (h + 1) & mask_;
-    table_keys_[h] = cells[s];
-    table_slots_[h] = s;
-  }
-}
-
-int PointGrid::find(std::uint64_t key) const {
-  for (std::uint64_t h = mix64(key) & mask_;; h = (h + 1) & mask_) {
-    if (table_slots_[h] < 0) return -1;
-    if (table_keys_[h] == key) return table_slots_[h];
+  for (int i = 0; i < n; ++i) {
+    const int k = next[cell_of[i]]++;
+    sorted_[k] = points_[i];
+    order_[k] = i;
   }
 }
 

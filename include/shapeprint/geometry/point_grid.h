@@ -5,7 +5,6 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -14,8 +13,8 @@ namespace shapeprint {
 class PointGrid {
  public:
   PointGrid() = default;
-  /// Indexes `points` (copied) in cells of side `cell` (> 0). The cell grows if the points span
-  /// more than 2^20 cells along an axis.
+  /// Indexes `points` (copied) in cells of side `cell` (> 0). The cell grows where the box of
+  /// the points would need more than max(8 n, 2^15) cells, so memory stays linear.
   PointGrid(const std::vector<Eigen::Vector3d>& points, double cell);
 
   /// Calls visit(index, squared distance) for every point within `radius` of `p`.
@@ -25,16 +24,16 @@ class PointGrid {
     const double r2 = radius * radius;
     Eigen::Array3i lo, hi;
     if (!cell_range(p, radius, lo, hi)) return;
+    // Cells are numbered z fastest, so each (x, y) column of the range is one run of points.
     for (int x = lo.x(); x <= hi.x(); ++x)
-      for (int y = lo.y(); y <= hi.y(); ++y)
-        for (int z = lo.z(); z <= hi.z(); ++z) {
-          const int slot = find(pack(x, y, z));
-          if (slot < 0) continue;
-          for (int k = begin_[slot]; k < begin_[slot + 1]; ++k) {
-            const double d2 = (sorted_[k] - p).squaredNorm();
-            if (d2 <= r2) visit(order_[k], d2);
-          }
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        const std::size_t column = (static_cast<std::size_t>(x) * cells_[1] + y) * cells_[2];
+        const int last = begin_[column + hi.z() + 1];
+        for (int k = begin_[column + lo.z()]; k < last; ++k) {
+          const double d2 = (sorted_[k] - p).squaredNorm();
+          if (d2 <= r2) visit(order_[k], d2);
         }
+      }
   }
 
   /// Index of the point nearest to `p` (-1 for an empty grid).
@@ -47,36 +46,26 @@ class PointGrid {
   std::size_t size() const { return points_.size(); }
 
  private:
-  static std::uint64_t pack(int x, int y, int z) {
-    return (static_cast<std::uint64_t>(x) << 42) | (static_cast<std::uint64_t>(y) << 21) |
-           static_cast<std::uint64_t>(z);
-  }
-  /// The occupied cells a ball around `p` touches; false when it misses them all.
+  /// The cells a ball around `p` touches; false when it misses the grid.
   bool cell_range(const Eigen::Vector3d& p, double radius, Eigen::Array3i& lo,
                   Eigen::Array3i& hi) const {
     for (int a = 0; a < 3; ++a) {
       const double from = std::floor((p[a] - radius - origin_[a]) * inverse_cell_);
       const double to = std::floor((p[a] + radius - origin_[a]) * inverse_cell_);
-      if (to < 0 || from > extent_[a]) return false;
+      if (to < 0 || from >= cells_[a]) return false;
       lo[a] = from < 0 ? 0 : static_cast<int>(from);
-      hi[a] = to > extent_[a] ? extent_[a] : static_cast<int>(to);
+      hi[a] = to >= cells_[a] ? cells_[a] - 1 : static_cast<int>(to);
     }
     return true;
   }
-  int find(std::uint64_t key) const;  // slot of the cell, or -1
 
   double inverse_cell_ = 1.0;
   Eigen::Array3d origin_ = Eigen::Array3d::Zero();
-  Eigen::Array3i extent_ = Eigen::Array3i::Zero();  // largest occupied cell coordinate per axis
-  std::vector<Eigen::Vector3d> points_;             // as given
-  std::vector<Eigen::Vector3d> sorted_;             // grouped by cell
-  std::vector<int> order_;                          // original index of sorted_[k]
-  // Open-addressing table of the occupied cells; cell `slot` holds sorted_[begin_[slot] ..
-  // begin_[slot + 1]).
-  std::vector<std::uint64_t> table_keys_;
-  std::vector<int> table_slots_;
-  std::vector<int> begin_;
-  std::uint64_t mask_ = 0;
+  Eigen::Array3i cells_ = Eigen::Array3i::Zero();  // cells per axis
+  std::vector<Eigen::Vector3d> points_;            // as given
+  std::vector<Eigen::Vector3d> sorted_;            // grouped by cell
+  std::vector<int> order_;                         // original index of sorted_[k]
+  std::vector<int> begin_;  // cell c holds sorted_[begin_[c] .. begin_[c + 1])
 };
 
 /// Median over the points of the distance to their nearest other point (0 for fewer than two).

@@ -2,8 +2,9 @@
 // mesh (bun_zipper.ply), the same number of shingles and the same radius (rho of the defaults,
 // 25 % of the diagonal). shapeprint's time is its whole "spin images" stage (shingle extraction
 // with connectivity, smoothed normal, image, code); PCL's is compute() for keypoints at the mesh
-// vertices nearest to shapeprint's shingle centres, over all vertices with their normals, image
-// width 8. Built only when PCL is installed (scripts/install-peers.sh).
+// vertices nearest to shapeprint's shingle centres (with their area-weighted vertex normals as
+// axes), over all vertices, image width 8. Built only when PCL is installed
+// (scripts/install-peers.sh).
 //
 //   build/bench/spin_image_peer [--repeats R]     (reads $SHAPEPRINT_DATA or ../shared/data)
 #include <pcl/features/spin_image.h>
@@ -56,9 +57,15 @@ int main(int argc, char** argv) {
     normals->push_back(pcl::Normal(n.x(), n.y(), n.z()));
   }
   const PointGrid vertices(cloud.vertices, params.delta);
+  // PCL takes the normals of the keypoints (the spin axes); the support-angle test that would need
+  // the surface's normals is off.
   pcl::PointCloud<pcl::PointXYZ>::Ptr keypoints(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const SurfacePoint& s : signatures.samples)
-    keypoints->push_back((*surface)[vertices.nearest(s.position)]);
+  pcl::PointCloud<pcl::Normal>::Ptr axes(new pcl::PointCloud<pcl::Normal>);
+  for (const SurfacePoint& s : signatures.samples) {
+    const int v = vertices.nearest(s.position);
+    keypoints->push_back((*surface)[v]);
+    axes->push_back((*normals)[v]);
+  }
 
   double theirs = 1e300;
   std::size_t images = 0;
@@ -66,7 +73,7 @@ int main(int argc, char** argv) {
     pcl::SpinImageEstimation<pcl::PointXYZ, pcl::Normal, pcl::Histogram<153>> estimation(8, 0.0, 0);
     estimation.setInputCloud(keypoints);
     estimation.setSearchSurface(surface);
-    estimation.setInputNormals(normals);
+    estimation.setInputNormals(axes);
     estimation.setRadiusSearch(params.rho);
     pcl::PointCloud<pcl::Histogram<153>> out;
     const auto start = std::chrono::steady_clock::now();

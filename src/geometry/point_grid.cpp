@@ -9,11 +9,11 @@
 
 namespace shapeprint {
 
-PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell) : points_(points) {
-  if (points_.empty()) return;
-  Eigen::Array3d lo = points_[0].array(), hi = lo;
-  for (const auto& p : points_) lo = lo.min(p.array()), hi = hi.max(p.array());
-  const double budget = std::max(8.0 * points_.size(), 32768.0);
+PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell) {
+  if (points.empty()) return;
+  Eigen::Array3d lo = points[0].array(), hi = lo;
+  for (const auto& p : points) lo = lo.min(p.array()), hi = hi.max(p.array());
+  const double budget = std::max(8.0 * points.size(), 32768.0);
   const Eigen::Array3d span = hi - lo;
   cell = std::max(cell, span.maxCoeff() * 1e-9 + std::numeric_limits<double>::min());
   // Grow the cell until the box fits the budget.
@@ -22,12 +22,12 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell) : 
   origin_ = lo;
   cells_ = (span * inverse_cell_).floor().cast<int>() + 1;
 
-  const int n = static_cast<int>(points_.size());
+  const int n = static_cast<int>(points.size());
   std::vector<int> cell_of(n);
   begin_.assign(static_cast<std::size_t>(cells_.prod()) + 1, 0);
   for (int i = 0; i < n; ++i) {
     const Eigen::Array3i c =
-        ((points_[i].array() - origin_) * inverse_cell_).floor().cast<int>().min(cells_ - 1);
+        ((points[i].array() - origin_) * inverse_cell_).floor().cast<int>().min(cells_ - 1);
     cell_of[i] = (c.x() * cells_[1] + c.y()) * cells_[2] + c.z();
     ++begin_[cell_of[i] + 1];
   }
@@ -37,13 +37,13 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell) : 
   order_.resize(n);
   for (int i = 0; i < n; ++i) {
     const int k = next[cell_of[i]]++;
-    sorted_[k] = points_[i];
+    sorted_[k] = points[i];
     order_[k] = i;
   }
 }
 
 int PointGrid::nearest(const Eigen::Vector3d& p) const {
-  if (points_.empty()) return -1;
+  if (sorted_.empty()) return -1;
   // Grow the ball until it holds a point: every point within the radius has been seen, so the
   // closest of them is the nearest. The ball covers the whole grid eventually.
   for (double radius = 1.0 / inverse_cell_;; radius *= 2) {
@@ -59,7 +59,7 @@ int PointGrid::nearest(const Eigen::Vector3d& p) const {
 void PointGrid::nearest_k(const Eigen::Vector3d& p, int k,
                           std::vector<std::pair<double, int>>& out) const {
   out.clear();
-  k = std::min(k, static_cast<int>(points_.size()));
+  k = std::min(k, static_cast<int>(sorted_.size()));
   if (k <= 0) return;
   // A ball holding at least k points holds the k nearest.
   for (double radius = 1.0 / inverse_cell_; static_cast<int>(out.size()) < k; radius *= 2) {

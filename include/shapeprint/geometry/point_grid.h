@@ -13,14 +13,14 @@ namespace shapeprint {
 class PointGrid {
  public:
   PointGrid() = default;
-  /// Indexes `points` (copied) in cells of side `cell` (> 0). The cell grows where the box of
-  /// the points would need more than max(8 n, 2^15) cells, so memory stays linear.
+  /// Indexes `points` (copied, grouped by cell) in cells of side `cell` (> 0). The cell grows where
+  /// the box of the points would need more than max(8 n, 2^15) cells, so memory stays linear.
   PointGrid(const std::vector<Eigen::Vector3d>& points, double cell);
 
   /// Calls visit(index, squared distance) for every point within `radius` of `p`.
   template <class Visit>
   void visit_ball(const Eigen::Vector3d& p, double radius, Visit&& visit) const {
-    if (points_.empty()) return;
+    if (sorted_.empty()) return;
     const double r2 = radius * radius;
     Eigen::Array3i lo, hi;
     if (!cell_range(p, radius, lo, hi)) return;
@@ -43,7 +43,7 @@ class PointGrid {
   /// by index).
   void nearest_k(const Eigen::Vector3d& p, int k, std::vector<std::pair<double, int>>& out) const;
 
-  std::size_t size() const { return points_.size(); }
+  std::size_t size() const { return sorted_.size(); }
 
  private:
   /// The cells a ball around `p` touches; false when it misses the grid.
@@ -62,7 +62,6 @@ class PointGrid {
   double inverse_cell_ = 1.0;
   Eigen::Array3d origin_ = Eigen::Array3d::Zero();
   Eigen::Array3i cells_ = Eigen::Array3i::Zero();  // cells per axis
-  std::vector<Eigen::Vector3d> points_;            // as given
   std::vector<Eigen::Vector3d> sorted_;            // grouped by cell
   std::vector<int> order_;                         // original index of sorted_[k]
   std::vector<int> begin_;  // cell c holds sorted_[begin_[c] .. begin_[c + 1])

@@ -376,6 +376,7 @@ int main(int argc, char** argv) {
   app.add_option("--bits-per-bin", base.spin.bits_per_bin);
   app.add_option("--bin-step", base.spin.bin_step);
   app.add_option("--overlap-radius", overlap_radius, "fraction of the diagonal");
+  app.add_option("--seed", base.seed, "sampling and permutation seed (default 1)");
   std::vector<double> rho_fractions = {0.05, 0.1, 0.15, 0.2, 0.25};
   app.add_option("--rho-fractions", rho_fractions, "articulation: rho values (of the diagonal)");
   CLI11_PARSE(app, argc, argv);

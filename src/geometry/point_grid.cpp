@@ -56,13 +56,14 @@ int PointGrid::nearest(const Eigen::Vector3d& p) const {
   }
 }
 
-void PointGrid::nearest_k(const Eigen::Vector3d& p, int k,
-                          std::vector<std::pair<double, int>>& out) const {
+void PointGrid::nearest_k(const Eigen::Vector3d& p, int k, std::vector<std::pair<double, int>>& out,
+                          double start_radius) const {
   out.clear();
   k = std::min(k, static_cast<int>(sorted_.size()));
   if (k <= 0) return;
   // A ball holding at least k points holds the k nearest.
-  for (double radius = 1.0 / inverse_cell_; static_cast<int>(out.size()) < k; radius *= 2) {
+  for (double radius = start_radius > 0 ? start_radius : 1.0 / inverse_cell_;
+       static_cast<int>(out.size()) < k; radius *= 2) {
     out.clear();
     visit_ball(p, radius, [&](int i, double d2) { out.emplace_back(d2, i); });
   }
@@ -77,12 +78,17 @@ double median_neighbour_distance(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Array3d lo = points[0].array(), hi = lo;
   for (const auto& p : points) lo = lo.min(p.array()), hi = hi.max(p.array());
   // Cells about as wide as the spacing of a surface that fills its box's diagonal squared.
-  const PointGrid grid(points, (hi - lo).matrix().norm() / std::sqrt(static_cast<double>(n)));
+  const double cell = (hi - lo).matrix().norm() / std::sqrt(static_cast<double>(n));
+  const PointGrid grid(points, cell);
   std::vector<double> nearest(n);
   tbb::parallel_for(0, n, [&](int i) {
-    std::vector<std::pair<double, int>> two;
-    grid.nearest_k(points[i], 2, two);
-    nearest[i] = std::sqrt(two[0].second == i ? two[1].first : two[0].first);
+    // Every ball holding another point holds the nearest one.
+    double best = std::numeric_limits<double>::infinity();
+    for (double radius = cell; best == std::numeric_limits<double>::infinity(); radius *= 2)
+      grid.visit_ball(points[i], radius, [&](int j, double d2) {
+        if (j != i) best = std::min(best, d2);
+      });
+    nearest[i] = std::sqrt(best);
   });
   std::nth_element(nearest.begin(), nearest.begin() + n / 2, nearest.end());
   return nearest[n / 2];

@@ -5,6 +5,7 @@
 #include <open3d/io/PointCloudIO.h>
 #include <open3d/io/TriangleMeshIO.h>
 #include <open3d/utility/Logging.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <queue>
 #include <sstream>
 #include <tuple>
@@ -80,27 +82,37 @@ constexpr double kPropagatedMeanNormal = 0.15;
 // scans: about 0.75).
 constexpr double kSingleViewMeanNormal = 0.6;
 
+constexpr int kGraphNeighbours = 6;  // of each point, in the graph orientation walks over
+
 /// Unoriented PCA normals over each point's k nearest points (itself included), and for each
-/// point its nearest neighbours (up to 6), the graph the orientation is propagated over.
+/// point its kGraphNeighbours nearest others (-1 where there are fewer), flat.
 std::vector<Eigen::Vector3d> pca_normals(const std::vector<Eigen::Vector3d>& points, int k,
-                                         std::vector<std::vector<int>>& neighbours) {
+                                         std::vector<int>& neighbours) {
   const int n = static_cast<int>(points.size());
-  const PointGrid grid(points, 2 * median_neighbour_distance(points));
+  const double spacing = median_neighbour_distance(points);
+  const PointGrid grid(points, 2 * spacing);
+  // A disc of this radius holds about k points of a surface sampled at `spacing`.
+  const double start = spacing * std::sqrt(0.5 * k);
   std::vector<Eigen::Vector3d> normals(n);
-  neighbours.assign(n, {});
+  neighbours.assign(static_cast<std::size_t>(n) * kGraphNeighbours, -1);
+  tbb::enumerable_thread_specific<std::vector<std::pair<double, int>>> scratch;
   tbb::parallel_for(0, n, [&](int i) {
-    std::vector<std::pair<double, int>> near;
-    grid.nearest_k(points[i], k, near);
+    std::vector<std::pair<double, int>>& near = scratch.local();
+    grid.nearest_k(points[i], std::max(k, kGraphNeighbours + 1), near, start);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& [d2, j] : near) mean += points[j];
-    mean /= static_cast<double>(near.size());
+    for (int m = 0; m < std::min<int>(k, near.size()); ++m) mean += points[near[m].second];
+    mean /= std::min<int>(k, near.size());
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const auto& [d2, j] : near) scatter += (points[j] - mean) * (points[j] - mean).transpose();
+    for (int m = 0; m < std::min<int>(k, near.size()); ++m) {
+      const Eigen::Vector3d d = points[near[m].second] - mean;
+      scatter += d * d.transpose();
+    }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
     solver.computeDirect(scatter);
     normals[i] = solver.eigenvectors().col(0).normalized();
-    for (std::size_t m = 0; m < near.size() && neighbours[i].size() < 6; ++m)
-      if (near[m].second != i) neighbours[i].push_back(near[m].second);
+    int* out = &neighbours[static_cast<std::size_t>(i) * kGraphNeighbours];
+    for (std::size_t m = 0, kept = 0; m < near.size() && kept < kGraphNeighbours; ++m)
+      if (near[m].second != i) out[kept++] = near[m].second;
   });
   return normals;
 }
@@ -109,12 +121,21 @@ std::vector<Eigen::Vector3d> pca_normals(const std::vector<Eigen::Vector3d>& poi
 /// 1 - |n_i . n_j| so that the walk crosses where normals agree; each connected piece is then
 /// turned to face away from the cloud's centroid on the whole.
 void propagate_orientation(const std::vector<Eigen::Vector3d>& points,
-                           const std::vector<std::vector<int>>& neighbours,
+                           const std::vector<int>& neighbours,
                            std::vector<Eigen::Vector3d>& normals) {
   const int n = static_cast<int>(points.size());
-  std::vector<std::vector<int>> graph = neighbours;
+  // The neighbour lists made symmetric, as CSR.
+  std::vector<int> offsets(n + 1, 0);
   for (int i = 0; i < n; ++i)
-    for (int j : neighbours[i]) graph[j].push_back(i);
+    for (int m = 0; m < kGraphNeighbours; ++m)
+      if (const int j = neighbours[i * kGraphNeighbours + m]; j >= 0)
+        ++offsets[i + 1], ++offsets[j + 1];
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  std::vector<int> graph(offsets[n]), fill(offsets.begin(), offsets.end() - 1);
+  for (int i = 0; i < n; ++i)
+    for (int m = 0; m < kGraphNeighbours; ++m)
+      if (const int j = neighbours[i * kGraphNeighbours + m]; j >= 0)
+        graph[fill[i]++] = j, graph[fill[j]++] = i;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : points) centroid += p;
   centroid /= n;
@@ -133,8 +154,9 @@ void propagate_orientation(const std::vector<Eigen::Vector3d>& points,
       done[to] = 1;
       piece.push_back(to);
       if (normals[to].dot(normals[from]) < 0) normals[to] = -normals[to];
-      for (int next : graph[to])
-        if (!done[next]) heap.emplace(1.0 - std::abs(normals[to].dot(normals[next])), next, to);
+      for (int e = offsets[to]; e < offsets[to + 1]; ++e)
+        if (const int next = graph[e]; !done[next])
+          heap.emplace(1.0 - std::abs(normals[to].dot(normals[next])), next, to);
     }
     double outward = 0;
     for (int i : piece) outward += normals[i].dot(points[i] - centroid);
@@ -145,7 +167,7 @@ void propagate_orientation(const std::vector<Eigen::Vector3d>& points,
 
 void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
                           const std::optional<Eigen::Vector3d>& viewpoint, int neighbours) {
-  std::vector<std::vector<int>> graph;
+  std::vector<int> graph;
   cloud.normals_ = pca_normals(cloud.points_, neighbours, graph);
   if (viewpoint) {
     for (std::size_t i = 0; i < cloud.points_.size(); ++i)

@@ -40,8 +40,10 @@ class PointGrid {
   int nearest(const Eigen::Vector3d& p) const;
 
   /// The min(k, size()) points nearest to `p` as (squared distance, index), nearest first (ties
-  /// by index).
-  void nearest_k(const Eigen::Vector3d& p, int k, std::vector<std::pair<double, int>>& out) const;
+  /// by index). The search starts with a ball of `start_radius` (<= 0: one cell) and doubles it
+  /// until it holds k points, so a good guess saves passes.
+  void nearest_k(const Eigen::Vector3d& p, int k, std::vector<std::pair<double, int>>& out,
+                 double start_radius = 0) const;
 
   std::size_t size() const { return sorted_.size(); }
 

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/retrieval/packed_fingerprints.h"
 #include "shapeprint/util/error.h"
 #include "shapeprint/util/heatmap.h"
 #include "shared_options.h"
@@ -54,10 +55,21 @@ void run(const MatrixCommand& c) {
   const std::size_t n = fps.size();
   std::vector<std::string> names;
   for (const auto& fp : fps) names.push_back(fp[0].name);
-  std::vector<std::vector<double>> r(n, std::vector<double>(n, 1.0));
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
-      r[i][j] = r[j][i] = estimate_resemblance(fps[i], fps[j]).combined;
+  // Comparable with the first means comparable with each other; estimate_resemblance throws
+  // IncompatibleError naming the pair and the differing parameters.
+  for (std::size_t i = 1; i < n; ++i) estimate_resemblance(fps[0], fps[i]);
+  // All scales' keys side by side: matches over all of them / (scales x m) is the combined
+  // multi-scale estimate.
+  PackedFingerprints packed(n == 0 ? 0 : static_cast<int>(fps[0].size()) * fps[0][0].params.m);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::uint64_t> keys;
+    for (const Fingerprint& scale : fps[i]) {
+      const std::vector<std::uint64_t> k = min_hash_keys(scale);
+      keys.insert(keys.end(), k.begin(), k.end());
+    }
+    packed.add(static_cast<std::int64_t>(i), keys);
+  }
+  const std::vector<std::vector<double>> r = resemblance_matrix(packed);
 
   if (!c.csv.empty()) {
     std::ofstream out(c.csv);

@@ -90,9 +90,10 @@ std::vector<Match> PackedFingerprints::rerank(const std::vector<std::uint64_t>& 
 std::vector<std::vector<double>> resemblance_matrix(const PackedFingerprints& f) {
   const std::size_t n = f.size();
   std::vector<std::vector<double>> r(n, std::vector<double>(n, 1.0));
+  // Each pair once; task i writes row i right of the diagonal and column i below it.
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != i) r[i][j] = static_cast<double>(matching_keys(f.keys(i), f.keys(j), f.m())) / f.m();
+    for (std::size_t j = i + 1; j < n; ++j)
+      r[i][j] = r[j][i] = static_cast<double>(matching_keys(f.keys(i), f.keys(j), f.m())) / f.m();
   });
   return r;
 }

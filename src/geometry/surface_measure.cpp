@@ -36,35 +36,49 @@ class DisjointSets {
   std::vector<int> parent_;
 };
 
+/// One piece of what the measure is built from: where it sits, the area it carries (0 for a bare
+/// vertex), and the sums of area x quadrature position and area x unit normal over that area.
+/// Kept together, so a triangle's corner updates one cache line, not three.
+struct Element {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double weight = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_sum = Eigen::Vector3d::Zero();
+
+  void add_area(double w, const Eigen::Vector3d& at, const Eigen::Vector3d& normal) {
+    weight += w;
+    moment += w * at;
+    normal_sum += w * normal;
+  }
+  void absorb(const Element& other) {
+    weight += other.weight;
+    moment += other.moment;
+    normal_sum += other.normal_sum;
+  }
+};
+
 /// What the measure is built from: cloud points, mesh vertices (each carrying a third of the area
 /// of its small triangles) and the points of split triangles. Elements are connected by `links`
 /// (mesh edges, near cloud points) and within `groups` (the corners and points of one split
 /// triangle, all mutually connected).
 struct Elements {
-  std::vector<Eigen::Vector3d> positions;    ///< where the element sits
-  std::vector<double> weights;               ///< area it carries (0 for a bare vertex)
-  std::vector<Eigen::Vector3d> moments;      ///< sum of area x quadrature position
-  std::vector<Eigen::Vector3d> normal_sums;  ///< sum of area x unit normal
+  std::vector<Element> items;
   std::vector<std::pair<int, int>> links;
   std::vector<int> group_offsets{0};
   std::vector<int> group_members;
 
   int add(const Eigen::Vector3d& p, double w, const Eigen::Vector3d& n) {
-    positions.push_back(p);
-    weights.push_back(w);
-    moments.push_back(w * p);
-    normal_sums.push_back(w * n);
-    return static_cast<int>(positions.size()) - 1;
+    items.push_back(Element{p});
+    items.back().add_area(w, p, n);
+    return static_cast<int>(items.size()) - 1;
   }
 };
 
 Elements mesh_elements(const Surface& surface, double spacing) {
   Elements e;
   const int nv = static_cast<int>(surface.vertices.size());
-  e.positions = surface.vertices;
-  e.weights.assign(nv, 0.0);
-  e.moments.assign(nv, Eigen::Vector3d::Zero());
-  e.normal_sums.assign(nv, Eigen::Vector3d::Zero());
+  e.items.resize(nv);
+  for (int v = 0; v < nv; ++v) e.items[v].position = surface.vertices[v];
   e.links.reserve(3 * surface.triangles.size());
   for (int t = 0; t < static_cast<int>(surface.triangles.size()); ++t) {
     const Eigen::Vector3i& tri = surface.triangles[t];
@@ -83,9 +97,7 @@ Elements mesh_elements(const Surface& surface, double spacing) {
         const Eigen::Vector3d& p = surface.vertices[v];
         const Eigen::Vector3d& q = surface.vertices[tri[(k + 1) % 3]];
         const Eigen::Vector3d& r = surface.vertices[tri[(k + 2) % 3]];
-        e.weights[v] += area / 3;
-        e.moments[v] += (area / 3) * (22 * p + 7 * q + 7 * r) / 36;
-        e.normal_sums[v] += (area / 3) * normal;
+        e.items[v].add_area(area / 3, (22 * p + 7 * q + 7 * r) / 36, normal);
         e.links.emplace_back(v, tri[(k + 1) % 3]);
       }
       continue;
@@ -140,15 +152,15 @@ Elements cloud_elements(const Surface& surface, const SurfaceMeasureOptions& opt
 /// Principal axes (rows) and area centroid of the elements: the frame the cells are laid out in.
 /// Axis signs and order do not matter: cells of side s at multiples of s map onto themselves.
 Eigen::Matrix3d principal_axes(const Elements& e, Eigen::Vector3d& centroid, double& area) {
-  area = std::accumulate(e.weights.begin(), e.weights.end(), 0.0);
+  area = 0;
   centroid = Eigen::Vector3d::Zero();
-  for (const auto& m : e.moments) centroid += m;
+  for (const Element& x : e.items) area += x.weight, centroid += x.moment;
   centroid /= area;
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < e.weights.size(); ++i) {
-    if (!(e.weights[i] > 0)) continue;
-    const Eigen::Vector3d d = e.moments[i] / e.weights[i] - centroid;
-    scatter += e.weights[i] * d * d.transpose();
+  for (const Element& x : e.items) {
+    if (!(x.weight > 0)) continue;
+    const Eigen::Vector3d d = x.moment / x.weight - centroid;
+    scatter += x.weight * d * d.transpose();
   }
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().transpose();
 }
@@ -239,13 +251,13 @@ void assign_keys(SurfaceMeasure& measure) {
 /// Merges the elements into quadrature points (one per connected piece of a fine cell) and groups
 /// those into patches (connected pieces of a coarse cell), with the patch graph and balls.
 void aggregate(const Elements& e, double spacing, int cells_per_patch, SurfaceMeasure& measure) {
-  const int n = static_cast<int>(e.positions.size());
+  const int n = static_cast<int>(e.items.size());
   Eigen::Vector3d centroid;
   const Eigen::Matrix3d axes = principal_axes(e, centroid, measure.area);
   measure.centroid = centroid;
   std::vector<std::uint64_t> fine(n), coarse(n);
   tbb::parallel_for(0, n, [&](int i) {
-    const Eigen::Array3d q = (axes * (e.positions[i] - centroid)).array() / spacing;
+    const Eigen::Array3d q = (axes * (e.items[i].position - centroid)).array() / spacing;
     fine[i] = pack_cell(q);
     coarse[i] = pack_cell((q / cells_per_patch).floor());
   });
@@ -266,26 +278,20 @@ void aggregate(const Elements& e, double spacing, int cells_per_patch, SurfaceMe
   }
   // Points: the fine sets that carry area, summed.
   std::vector<int> point_of_root(n, -1);
-  std::vector<double> weight;
-  std::vector<Eigen::Vector3d> moment, normal_sum;
+  std::vector<Element> sums;
   std::vector<int> point_patch;
   for (int i = 0; i < n; ++i) {
-    if (!(e.weights[i] > 0)) continue;
+    if (!(e.items[i].weight > 0)) continue;
     const int root = fine_sets.find(i);
     if (point_of_root[root] < 0) {
-      point_of_root[root] = static_cast<int>(weight.size());
-      weight.push_back(0);
-      moment.emplace_back(Eigen::Vector3d::Zero());
-      normal_sum.emplace_back(Eigen::Vector3d::Zero());
+      point_of_root[root] = static_cast<int>(sums.size());
+      sums.emplace_back();
       point_patch.push_back(element_patch[i]);
     }
-    const int p = point_of_root[root];
-    weight[p] += e.weights[i];
-    moment[p] += e.moments[i];
-    normal_sum[p] += e.normal_sums[i];
+    sums[point_of_root[root]].absorb(e.items[i]);
   }
   // Points in patch order.
-  const int np = static_cast<int>(weight.size());
+  const int np = static_cast<int>(sums.size());
   measure.patch_points.assign(patches + 1, 0);
   for (int p : point_patch) ++measure.patch_points[p + 1];
   std::partial_sum(measure.patch_points.begin(), measure.patch_points.end(),
@@ -297,12 +303,12 @@ void aggregate(const Elements& e, double spacing, int cells_per_patch, SurfaceMe
   measure.patch.resize(np);
   for (int p = 0; p < np; ++p) {
     const int slot = next[point_patch[p]]++;
-    measure.points[slot] = moment[p] / weight[p];
-    const double length = normal_sum[p].norm();
+    measure.points[slot] = sums[p].moment / sums[p].weight;
+    const double length = sums[p].normal_sum.norm();
     // Opposite sides of a fold inside one cell cancel: such a point has no normal.
     measure.normals[slot] =
-        length > 0 ? Eigen::Vector3d(normal_sum[p] / length) : Eigen::Vector3d::Zero();
-    measure.weights[slot] = weight[p];
+        length > 0 ? Eigen::Vector3d(sums[p].normal_sum / length) : Eigen::Vector3d::Zero();
+    measure.weights[slot] = sums[p].weight;
     measure.patch[slot] = point_patch[p];
   }
 
@@ -318,7 +324,7 @@ void aggregate(const Elements& e, double spacing, int cells_per_patch, SurfaceMe
     patch_weight[measure.patch[p]] += measure.weights[p];
   }
   for (int i = 0; i < n; ++i)
-    element_mean[element_patch[i]] += e.positions[i], ++patch_elements[element_patch[i]];
+    element_mean[element_patch[i]] += e.items[i].position, ++patch_elements[element_patch[i]];
   for (int q = 0; q < patches; ++q)
     measure.patch_centres[q] = patch_weight[q] > 0
                                    ? Eigen::Vector3d(measure.patch_centres[q] / patch_weight[q])
@@ -328,7 +334,7 @@ void aggregate(const Elements& e, double spacing, int cells_per_patch, SurfaceMe
         std::max(measure.patch_radii[q], (x - measure.patch_centres[q]).norm());
   };
   for (int p = 0; p < np; ++p) widen(measure.patch[p], measure.points[p]);
-  for (int i = 0; i < n; ++i) widen(element_patch[i], e.positions[i]);
+  for (int i = 0; i < n; ++i) widen(element_patch[i], e.items[i].position);
 
   // Patch graph: patches holding two connected elements touch.
   std::vector<std::pair<int, int>> touching;

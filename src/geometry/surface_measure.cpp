@@ -220,9 +220,14 @@ void assign_keys(SurfaceMeasure& measure) {
     // order of the file: a strict comparison would pick one by rounding.
     const double margin = 1e-9 * radius;
     bool top = bulge[i] > margin;
-    measure.grid.visit_ball(positions[i], radius, [&](int j, double) {
-      if (j != i && bulge[j] > bulge[i] - margin) top = false;
-    });
+    auto beaten_within = [&](double r) {
+      measure.grid.visit_ball(positions[i], r, [&](int j, double) {
+        if (j != i && bulge[j] > bulge[i] - margin) top = false;
+      });
+    };
+    // Most points are beaten by a close neighbour: a small ball first spares them the large one.
+    beaten_within(radius / 4);
+    if (top) beaten_within(radius);
     is_anchor[i] = top;
   });
   Eigen::MatrixXd anchors(3, std::count(is_anchor.begin(), is_anchor.end(), 1));

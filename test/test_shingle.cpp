@@ -40,7 +40,7 @@ void expect_single_sheet(const Surface& s) {
   ShingleExtractor extractor(measure);
   const double rho = 0.2;  // the ball reaches 0.05 across the gap into the other sheet
   SurfacePoint centre = project_to_surface(measure, Eigen::Vector3d(0.5, 0.5, 0.0));
-  const std::vector<int>& shingle = extractor.extract(centre, rho);
+  const std::vector<int> shingle = extractor.extract(centre, rho).points(measure);
   ASSERT_FALSE(shingle.empty());
   double area = 0;
   for (int i : shingle) {
@@ -78,7 +78,7 @@ TEST(Shingle, HorseLegsAreSeparatePieces) {
     const SurfacePoint centre{measure.points[i], measure.normals[i], i};
     std::size_t ball = 0;
     measure.grid.visit_ball(centre.position, rho, [&](int, double) { ++ball; });
-    const std::vector<int>& shingle = extractor.extract(centre, rho);
+    const std::vector<int> shingle = extractor.extract(centre, rho).points(measure);
     EXPECT_LE(shingle.size(), ball);
     shingles_with_dropped_parts += shingle.size() < ball;
   }

@@ -25,10 +25,10 @@ Patch patch_at(const Surface& s, const Eigen::Vector3d& where, double rho, doubl
   SurfaceMeasure measure = build_surface_measure(s, o);
   ShingleExtractor extractor(measure);
   SurfacePoint c = project_to_surface(measure, where);
-  const std::vector<int>& shingle = extractor.extract(c, rho);
-  Eigen::Vector3d n = shingle_normal(measure, shingle, c.position, rho / 4, c.normal);
+  const Shingle& shingle = extractor.extract(c, rho);
+  Eigen::Vector3d n = shingle_normal(measure, shingle, rho / 4, c.normal);
   Patch p;
-  p.image = spin_image(measure, shingle, c.position, n, rho, options);
+  p.image = spin_image(measure, shingle, n, options);
   p.signature = quantise_spin_image(p.image, options);
   return p;
 }

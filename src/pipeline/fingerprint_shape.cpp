@@ -67,12 +67,11 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         const SurfacePoint& p = out.samples[i];
-        const std::vector<int>& shingle = extractors.local().extract(p, params.rho);
-        Eigen::Vector3d normal =
-            shingle_normal(measure, shingle, p.position, params.normal_radius, p.normal);
+        const Shingle& shingle = extractors.local().extract(p, params.rho);
+        Eigen::Vector3d normal = shingle_normal(measure, shingle, params.normal_radius, p.normal);
         if (params.flip_normals) normal = -normal;
         out.normals[i] = normal;
-        out.images[i] = spin_image(measure, shingle, p.position, normal, params.rho, params.spin);
+        out.images[i] = spin_image(measure, shingle, normal, params.spin);
         out.signatures[i] = params.signature_code == SignatureCode::SignProjections
                                 ? projections(out.images[i])
                                 : quantise_spin_image(out.images[i], params.spin);

@@ -2,10 +2,16 @@
 
 namespace shapeprint {
 
+std::vector<int> Shingle::points(const SurfaceMeasure& measure) const {
+  std::vector<int> out;
+  for_each_point(measure, rho, [&](int i) { out.push_back(i); });
+  return out;
+}
+
 ShingleExtractor::ShingleExtractor(const SurfaceMeasure& measure)
     : measure_(measure), reached_(measure.num_patches(), 0) {}
 
-const std::vector<int>& ShingleExtractor::extract(const SurfacePoint& centre, double rho) {
+const Shingle& ShingleExtractor::extract(const SurfacePoint& centre, double rho) {
   ++stamp_;
   const Eigen::Vector3d& c = centre.position;
   auto distance = [&](int patch) { return (measure_.patch_centres[patch] - c).norm(); };
@@ -22,16 +28,13 @@ const std::vector<int>& ShingleExtractor::extract(const SurfacePoint& centre, do
       }
     }
   }
-  shingle_.clear();
-  const double rho2 = rho * rho;
+  shingle_.centre = c;
+  shingle_.rho = rho;
+  shingle_.runs.clear();
   for (int patch : queue_) {
-    const int first = measure_.patch_points[patch], last = measure_.patch_points[patch + 1];
-    if (distance(patch) + measure_.patch_radii[patch] <= rho) {
-      for (int i = first; i < last; ++i) shingle_.push_back(i);
-    } else {
-      for (int i = first; i < last; ++i)
-        if ((measure_.points[i] - c).squaredNorm() <= rho2) shingle_.push_back(i);
-    }
+    const double d = distance(patch), r = measure_.patch_radii[patch];
+    shingle_.runs.push_back(
+        {measure_.patch_points[patch], measure_.patch_points[patch + 1], d - r, d + r <= rho});
   }
   return shingle_;
 }

@@ -27,20 +27,20 @@ void add_to_image(std::vector<double>& image, double a, double beta, double w,
 
 }  // namespace
 
-std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<int>& shingle,
-                               const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
-                               double rho, const SpinImageOptions& options) {
+std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
+                               const Eigen::Vector3d& normal, const SpinImageOptions& options) {
   std::vector<double> image(static_cast<std::size_t>(options.alpha_bins) * options.beta_bins, 0.0);
   double total = 0.0;
-  for (int i : shingle) {
-    const Eigen::Vector3d y = measure.points[i] - centre;
+  const double rho = shingle.rho;
+  shingle.for_each_point(measure, rho, [&](int i) {
+    const Eigen::Vector3d y = measure.points[i] - shingle.centre;
     const double r2 = y.squaredNorm();
-    if (r2 <= 0) continue;
+    if (r2 <= 0) return;
     const double along = normal.dot(y);
     const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
     add_to_image(image, alpha / rho, along / std::sqrt(r2), measure.weights[i], options);
     total += measure.weights[i];
-  }
+  });
   if (total > 0)
     for (double& v : image) v /= total;
   return image;
@@ -61,14 +61,11 @@ std::vector<std::uint8_t> quantise_spin_image(const std::vector<double>& image,
   return packed;
 }
 
-Eigen::Vector3d shingle_normal(const SurfaceMeasure& measure, const std::vector<int>& shingle,
-                               const Eigen::Vector3d& centre, double radius,
+Eigen::Vector3d shingle_normal(const SurfaceMeasure& measure, const Shingle& shingle, double radius,
                                const Eigen::Vector3d& reference) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  const double r2 = radius * radius;
-  for (int i : shingle)
-    if ((measure.points[i] - centre).squaredNorm() <= r2)
-      sum += measure.weights[i] * measure.normals[i];
+  shingle.for_each_point(measure, radius,
+                         [&](int i) { sum += measure.weights[i] * measure.normals[i]; });
   if (sum.norm() <= 1e-12 * std::max(1.0, measure.area)) return reference;
   sum.normalize();
   return sum.dot(reference) < 0 ? -sum : sum;

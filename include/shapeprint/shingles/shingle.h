@@ -1,6 +1,8 @@
 // Shingles: T_i = S ∩ B_rho(p_i), keeping only the connected piece that contains p_i.
 #pragma once
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -9,23 +11,55 @@
 
 namespace shapeprint {
 
+/// A shingle as runs of the measure's point array, one run per patch the search reached, so
+/// consumers walk contiguous memory instead of an index list.
+struct Shingle {
+  struct Run {
+    int first = 0, last = 0;  ///< points [first, last) of one patch
+    double nearest = 0;       ///< lower bound on the distance of its points from the centre
+    bool whole = false;       ///< every point of the run lies in the ball
+  };
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double rho = 0;
+  std::vector<Run> runs;
+
+  /// Calls f(i) for every point i of the shingle within min(radius, rho) of the centre, in
+  /// run order. The test is the one `points()` uses, so every consumer sees the same points.
+  template <class F>
+  void for_each_point(const SurfaceMeasure& measure, double radius, F&& f) const {
+    radius = std::min(radius, rho);
+    const double r2 = radius * radius;
+    for (const Run& run : runs) {
+      if (run.nearest > radius) continue;
+      if (run.whole && radius == rho) {
+        for (int i = run.first; i < run.last; ++i) f(i);
+      } else {
+        for (int i = run.first; i < run.last; ++i)
+          if ((measure.points[i] - centre).squaredNorm() <= r2) f(i);
+      }
+    }
+  }
+
+  /// Indices of the shingle's points, in run order.
+  std::vector<int> points(const SurfaceMeasure& measure) const;
+};
+
 /// Extracts shingles from one measure. Holds per-call scratch space, so use one per thread.
 class ShingleExtractor {
  public:
   explicit ShingleExtractor(const SurfaceMeasure& measure);
 
-  /// Indices of the quadrature points of the shingle around `centre`: the points within `rho`
-  /// of patches reachable from the patch of `centre.node` through patches that reach into the
-  /// ball. Connectivity is thus resolved at the patch size (SurfaceMeasureOptions::patch_size).
-  /// The result stays valid until the next call.
-  const std::vector<int>& extract(const SurfacePoint& centre, double rho);
+  /// The shingle around `centre`: the points within `rho` of patches reachable from the patch
+  /// of `centre.node` through patches that reach into the ball. Connectivity is thus resolved
+  /// at the patch size (SurfaceMeasureOptions::patch_size). Valid until the next call.
+  const Shingle& extract(const SurfacePoint& centre, double rho);
 
  private:
   const SurfaceMeasure& measure_;
   std::vector<std::uint32_t> reached_;  // == stamp_ when the search reached the patch
   std::uint32_t stamp_ = 0;
   std::vector<int> queue_;
-  std::vector<int> shingle_;
+  Shingle shingle_;
 };
 
 }  // namespace shapeprint

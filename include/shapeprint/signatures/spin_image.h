@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "shapeprint/geometry/surface_measure.h"
+#include "shapeprint/shingles/shingle.h"
 
 namespace shapeprint {
 
@@ -26,18 +27,17 @@ struct SpinImageOptions {
 
 /// Fraction of the shingle's area in each (alpha, beta) bin, alpha-major, with bilinear
 /// interpolation between bin centres. Sums to 1.
-std::vector<double> spin_image(const SurfaceMeasure& measure, const std::vector<int>& shingle,
-                               const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
-                               double rho, const SpinImageOptions& options);
+/// `normal` is the shingle's normal (shingle_normal), alpha runs over [0, shingle.rho].
+std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
+                               const Eigen::Vector3d& normal, const SpinImageOptions& options);
 
 /// Bits per bin, packed little-endian into bytes: the signature string that gets hashed.
 std::vector<std::uint8_t> quantise_spin_image(const std::vector<double>& image,
                                               const SpinImageOptions& options);
 
-/// Area-weighted mean normal of the shingle points within `radius` of `centre`, oriented like
+/// Area-weighted mean normal of the shingle points within `radius` of its centre, oriented like
 /// `reference`; a smoothed normal that depends on the surface, not on its triangulation.
-Eigen::Vector3d shingle_normal(const SurfaceMeasure& measure, const std::vector<int>& shingle,
-                               const Eigen::Vector3d& centre, double radius,
+Eigen::Vector3d shingle_normal(const SurfaceMeasure& measure, const Shingle& shingle, double radius,
                                const Eigen::Vector3d& reference);
 
 }  // namespace shapeprint

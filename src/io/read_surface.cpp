@@ -240,7 +240,10 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
   if (!is_mesh_format(ext)) return read_cloud(path, ext, options);
 
   open3d::geometry::TriangleMesh mesh;
-  bool read_ok = open3d::io::ReadTriangleMesh(path, mesh);
+  // Debian's Open3D sends OBJ to assimp, which took 0.09 s of a 1.4 MB file's 0.12 s (a large
+  // zero-filled buffer); its own tinyobjloader reader reads the same mesh in 0.01-0.03 s.
+  bool read_ok = ext == ".obj" ? open3d::io::ReadTriangleMeshFromOBJ(path, mesh, {})
+                               : open3d::io::ReadTriangleMesh(path, mesh);
   if (!read_ok || mesh.triangles_.empty()) {
     if (is_cloud_format(ext)) return read_cloud(path, ext, options);
     if (read_ok && mesh.vertices_.empty()) throw InputError(path, "contains no vertices");

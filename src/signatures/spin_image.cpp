@@ -9,27 +9,37 @@ namespace {
 
 // Bilinear (soft) binning, as in Johnson's spin images: a point's weight is shared between the
 // four nearest bin centres, so bin values change smoothly as the centre or the sampling moves,
-// and codes flip less. `a` is alpha / rho.
-void add_to_image(std::vector<double>& image, double a, double beta, double w,
-                  const SpinImageOptions& options) {
-  const int na = options.alpha_bins, nb = options.beta_bins;
-  const double fa = std::clamp(a * na - 0.5, 0.0, na - 1.0);
-  const double fb = std::clamp((beta + 1.0) * 0.5 * nb - 0.5, 0.0, nb - 1.0);
-  const int a0 = std::min(static_cast<int>(fa), na - 1),
-            b0 = std::min(static_cast<int>(fb), nb - 1);
-  const int a1 = std::min(a0 + 1, na - 1), b1 = std::min(b0 + 1, nb - 1);
-  const double ta = fa - a0, tb = fb - b0;
-  image[static_cast<std::size_t>(a0) * nb + b0] += w * (1 - ta) * (1 - tb);
-  image[static_cast<std::size_t>(a0) * nb + b1] += w * (1 - ta) * tb;
-  image[static_cast<std::size_t>(a1) * nb + b0] += w * ta * (1 - tb);
-  image[static_cast<std::size_t>(a1) * nb + b1] += w * ta * tb;
-}
+// and codes flip less.
+class BilinearBins {
+ public:
+  BilinearBins(double* bins, const SpinImageOptions& options)
+      : bins_(bins), na_(options.alpha_bins), nb_(options.beta_bins) {}
+
+  /// `a` is alpha / rho.
+  void add(double a, double beta, double w) const {
+    const double fa = std::clamp(a * na_ - 0.5, 0.0, na_ - 1.0);
+    const double fb = std::clamp((beta + 1.0) * 0.5 * nb_ - 0.5, 0.0, nb_ - 1.0);
+    const int a0 = std::min(static_cast<int>(fa), na_ - 1),
+              b0 = std::min(static_cast<int>(fb), nb_ - 1);
+    const int a1 = std::min(a0 + 1, na_ - 1), b1 = std::min(b0 + 1, nb_ - 1);
+    const double ta = fa - a0, tb = fb - b0;
+    bins_[a0 * nb_ + b0] += w * (1 - ta) * (1 - tb);
+    bins_[a0 * nb_ + b1] += w * (1 - ta) * tb;
+    bins_[a1 * nb_ + b0] += w * ta * (1 - tb);
+    bins_[a1 * nb_ + b1] += w * ta * tb;
+  }
+
+ private:
+  double* bins_;
+  int na_, nb_;
+};
 
 }  // namespace
 
 std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
                                const Eigen::Vector3d& normal, const SpinImageOptions& options) {
   std::vector<double> image(static_cast<std::size_t>(options.alpha_bins) * options.beta_bins, 0.0);
+  const BilinearBins bins(image.data(), options);
   double total = 0.0;
   const double rho = shingle.rho;
   shingle.for_each_point(measure, rho, [&](int i) {
@@ -38,7 +48,7 @@ std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shi
     if (r2 <= 0) return;
     const double along = normal.dot(y);
     const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
-    add_to_image(image, alpha / rho, along / std::sqrt(r2), measure.weights[i], options);
+    bins.add(alpha / rho, along / std::sqrt(r2), measure.weights[i]);
     total += measure.weights[i];
   });
   if (total > 0)

@@ -41,6 +41,7 @@ add_library(shapeprint
   src/pipeline/fingerprint_shape.cpp
   src/applications/authenticate.cpp
   src/alignment/overlap_hints.cpp
+  src/alignment/verify_overlap.cpp
   src/alignment/register_pair.cpp
   src/alignment/align_scans.cpp
   src/retrieval/lsh_bands.cpp
@@ -92,6 +93,7 @@ target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)
 # Helpers for tests and benchmarks (shared data location, shape perturbations).
 set(SHAPEPRINT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the shared real data")
 add_library(shapeprint_test_support STATIC test/support/test_support.cpp
+            test/support/virtual_scanner.cpp
             test/support/postgres_server.cpp)
 target_include_directories(shapeprint_test_support PUBLIC test/support)
 target_link_libraries(shapeprint_test_support PUBLIC shapeprint PRIVATE PostgreSQL::PostgreSQL)

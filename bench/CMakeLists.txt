@@ -28,3 +28,5 @@ if(PCL_HEADERS AND PCL_FEATURES AND PCL_COMMON AND PCL_SEARCH AND PCL_KDTREE)
   target_link_libraries(spin_image_peer PRIVATE shapeprint shapeprint_test_support CLI11::CLI11
                         ${PCL_FEATURES} ${PCL_SEARCH} ${PCL_KDTREE} ${PCL_COMMON})
 endif()
+add_executable(overlap overlap.cpp)
+target_link_libraries(overlap PRIVATE shapeprint shapeprint_test_support CLI11::CLI11)

@@ -3,21 +3,25 @@
 #include <open3d/geometry/KDTreeFlann.h>
 
 #include <algorithm>
+#include <map>
 #include <numeric>
-#include <set>
 
 namespace shapeprint {
 
 OverlapHints overlap_hints(const Fingerprint& a, const Fingerprint& b) {
   OverlapHints out;
   out.resemblance = estimate_resemblance(a, b);
-  std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> seen;  // pair -> match index
   for (std::size_t j = 0; j < a.entries.size(); ++j) {
     const MinHashEntry& x = a.entries[j];
     const MinHashEntry& y = b.entries[j];
     if (x.hash != y.hash || x.occurrence != y.occurrence) continue;
-    if (!seen.insert({x.shingle, y.shingle}).second) continue;
-    out.matches.push_back({x.shingle, y.shingle, x.centre, y.centre, x.normal, y.normal});
+    const auto [it, added] = seen.insert({{x.shingle, y.shingle}, out.matches.size()});
+    if (!added) {
+      ++out.matches[it->second].components;
+      continue;
+    }
+    out.matches.push_back({x.shingle, y.shingle, x.centre, y.centre, x.normal, y.normal, 1});
   }
   return out;
 }

@@ -15,6 +15,7 @@ struct MatchedShingle {
   std::uint32_t shingle_a = 0, shingle_b = 0;  ///< sample indices on each shape
   Eigen::Vector3f centre_a, centre_b;          ///< in each shape's own frame
   Eigen::Vector3f normal_a, normal_b;
+  std::uint32_t components = 1;  ///< agreeing min-hash components this pair won
 };
 
 struct OverlapHints {

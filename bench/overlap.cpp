@@ -1,0 +1,200 @@
+// Does a score track partial-scan overlap? Virtual range scans (test/support/virtual_scanner)
+// of shared meshes and the real bunny scans, fingerprinted at scan parameters; for every pair
+// the true overlap from the ground-truth poses, the plain resemblance and the verified overlap
+// (verify_overlap). Prints per object the ROC AUC of each score (pairs overlapping >= 0.3
+// against < 0.05), the verified motion's error on the overlapping pairs and the time per pair.
+//
+//   build/bench/overlap [--meshes FILE...] [--delta F] [--rho F] [--m M] [--tolerance F]
+#include <tbb/parallel_for.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "shapeprint/alignment/verify_overlap.h"
+#include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/util/statistics.h"
+#include "test_support.h"
+#include "virtual_scanner.h"
+
+using namespace shapeprint;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct PosedCloud {
+  std::string name;
+  Surface scan;                // as read back from a file (normals estimated by the reader)
+  Eigen::Isometry3d to_world;  // scanner frame -> object frame
+};
+
+struct Scores {
+  std::vector<double> resemblance_pos, resemblance_neg, verified_pos, verified_neg;
+  std::vector<double> rotation_errors, translation_errors;  // degrees, % of the diagonal
+  double seconds = 0;
+  std::size_t pairs = 0;
+};
+
+struct Settings {
+  double delta = 0.011, rho = 0.075, tolerance = 2.0, angle = 25, overlap_radius = 0.005;
+  int m = 1000;
+  bool print_pairs = false, subtract_chance = false;
+};
+
+double rotation_degrees(const Eigen::Matrix3d& r) {
+  return std::acos(std::clamp((r.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+}
+
+/// Scores every pair of `clouds` (of one object, diagonal `diagonal`).
+Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, const Settings& s) {
+  ParameterRequest request;
+  request.delta = s.delta * diagonal;
+  request.rho = s.rho * diagonal;
+  request.base.m = s.m;
+  const FingerprintParams params = resolve_parameters(request, diagonal);
+  std::vector<Fingerprint> fps(clouds.size());
+  std::vector<std::vector<Eigen::Vector3d>> world(clouds.size());
+  tbb::parallel_for(std::size_t{0}, clouds.size(), [&](std::size_t i) {
+    fps[i] = fingerprint_surface(clouds[i].scan, params);
+    world[i] = fixtures::transformed(clouds[i].scan, clouds[i].to_world).vertices;
+  });
+  VerifyOptions verify;
+  verify.tolerance = s.tolerance * params.delta;
+  verify.max_normal_angle_deg = s.angle;
+  verify.subtract_chance = s.subtract_chance;
+  Scores out;
+  for (std::size_t i = 0; i < clouds.size(); ++i)
+    for (std::size_t j = i + 1; j < clouds.size(); ++j) {
+      const double radius = s.overlap_radius * diagonal;
+      const double o = std::min(fixtures::overlap_fraction(world[i], world[j], radius),
+                                fixtures::overlap_fraction(world[j], world[i], radius));
+      const auto start = std::chrono::steady_clock::now();
+      const VerifiedOverlap v = verify_overlap(fps[i], fps[j], verify);
+      out.seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ++out.pairs;
+      const double r = v.resemblance.resemblance;
+      const Eigen::Matrix4d truth = (clouds[j].to_world.inverse() * clouds[i].to_world).matrix();
+      if (s.print_pairs)
+        std::printf(
+            "  %s %s overlap %.3f resemblance %.3f matches %zu inliers %zu verified %.3f "
+            "rotation error %.1f deg\n",
+            clouds[i].name.c_str(), clouds[j].name.c_str(), o, r, v.matches, v.inliers, v.verified,
+            rotation_degrees(truth.topLeftCorner<3, 3>().transpose() *
+                             v.a_to_b.topLeftCorner<3, 3>()));
+      if (o >= 0.3) {
+        out.resemblance_pos.push_back(r), out.verified_pos.push_back(v.verified);
+        if (v.inliers >= 3) {
+          const Eigen::Matrix3d d =
+              truth.topLeftCorner<3, 3>().transpose() * v.a_to_b.topLeftCorner<3, 3>();
+          out.rotation_errors.push_back(rotation_degrees(d));
+          out.translation_errors.push_back(
+              100 * (v.a_to_b.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm() /
+              diagonal);
+        }
+      }
+      if (o < 0.05) out.resemblance_neg.push_back(r), out.verified_neg.push_back(v.verified);
+    }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+/// Writes each virtual scan to a PLY file and reads it back, as a user's scans would arrive.
+std::vector<PosedCloud> scanned(const Surface& mesh, const fs::path& dir) {
+  std::vector<PosedCloud> out;
+  for (fixtures::VirtualScan& v : fixtures::virtual_scans(mesh, {})) {
+    const std::string path = (dir / (v.name + ".ply")).string();
+    write_surface(v.scan, path);
+    out.push_back({v.name, read_surface(path), v.to_world});
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("verified overlap against the true overlap of virtual and real range scans");
+  Settings s;
+  std::vector<std::string> meshes = {"retrieval/shrec07_watertight/airplane_061.off",
+                                     "retrieval/shrec07_watertight/ant_081.off",
+                                     "retrieval/shrec07_watertight/bust_301.off",
+                                     "retrieval/shrec07_watertight/cup_033.off",
+                                     "retrieval/shrec07_watertight/fish_224.off",
+                                     "retrieval/shrec07_watertight/fourleg_386.off",
+                                     "retrieval/shrec07_watertight/hand_184.off",
+                                     "retrieval/shrec07_watertight/human_001.off",
+                                     "retrieval/shrec07_watertight/octopus_121.off",
+                                     "retrieval/shrec07_watertight/teddy_162.off",
+                                     "articulated/sumner_horse/horse_ref.obj",
+                                     "articulated/tosca/cat0.off"};
+  bool bunny = true;
+  app.add_option("--meshes", meshes, "meshes, relative to the data folder");
+  app.add_option("--delta", s.delta, "sample spacing, fraction of the diagonal");
+  app.add_option("--rho", s.rho, "shingle radius, fraction of the diagonal");
+  app.add_option("--m", s.m, "fingerprint length");
+  app.add_option("--tolerance", s.tolerance, "verification tolerance, in delta");
+  app.add_option("--angle", s.angle, "verification normal tolerance, degrees");
+  app.add_option("--bunny", bunny, "also the real bunny scans");
+  app.add_flag("--pairs", s.print_pairs, "print every pair");
+  app.add_option("--subtract-chance", s.subtract_chance,
+                 "subtract the shuffled matches' consensus");
+  CLI11_PARSE(app, argc, argv);
+  const std::string data = fixtures::data_dir();
+  if (data.empty()) {
+    std::fprintf(stderr, "overlap: shared data missing (set SHAPEPRINT_DATA)\n");
+    return 1;
+  }
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint-overlap-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::printf(
+      "delta %.4g, rho %.4g (fractions of the diagonal), m %d, tolerance %.3g delta, "
+      "normals %.3g deg\n\n",
+      s.delta, s.rho, s.m, s.tolerance, s.angle);
+  std::printf(
+      "| object | scans | pairs >= 0.3 / < 0.05 | AUC resemblance | AUC verified | "
+      "median rotation error deg | median translation error %% | ms per pair |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> aucs_r, aucs_v;
+  auto report = [&](const std::string& name, std::size_t scans, const Scores& sc) {
+    const double ar = roc_auc(sc.resemblance_pos, sc.resemblance_neg);
+    const double av = roc_auc(sc.verified_pos, sc.verified_neg);
+    std::printf("| %s | %zu | %zu / %zu | %.3f | %.3f | %.2f | %.2f | %.3f |\n", name.c_str(),
+                scans, sc.resemblance_pos.size(), sc.resemblance_neg.size(), ar, av,
+                median(sc.rotation_errors), median(sc.translation_errors),
+                1e3 * sc.seconds / std::max<std::size_t>(1, sc.pairs));
+    std::fflush(stdout);
+    return std::make_pair(ar, av);
+  };
+  for (const std::string& relative : meshes) {
+    const Surface mesh = read_surface(data + "/" + relative);
+    const std::vector<PosedCloud> clouds = scanned(mesh, dir);
+    const auto [ar, av] = report(fs::path(relative).stem().string(), clouds.size(),
+                                 score_object(clouds, bounding_box_diagonal(mesh), s));
+    if (!std::isnan(ar)) aucs_r.push_back(ar), aucs_v.push_back(av);  // NaN: no negative pairs
+  }
+  double mean_r = 0, mean_v = 0;
+  for (std::size_t k = 0; k < aucs_r.size(); ++k) mean_r += aucs_r[k], mean_v += aucs_v[k];
+  if (!aucs_r.empty())
+    std::printf(
+        "| mean over the %zu virtual sets with both kinds of pairs | | | %.3f | %.3f | | | |\n",
+        aucs_r.size(), mean_r / aucs_r.size(), mean_v / aucs_v.size());
+  if (bunny) {
+    const Surface full = read_surface(data + "/bunny/reconstruction/bun_zipper.ply");
+    std::vector<PosedCloud> clouds;
+    for (auto& p : fixtures::bunny_scans(data)) clouds.push_back({p.name, p.scan, p.to_world});
+    report("bunny (real scans)", clouds.size(),
+           score_object(clouds, bounding_box_diagonal(full), s));
+  }
+  fs::remove_all(dir);
+}

@@ -1,0 +1,49 @@
+// Geometric verification of an overlap: of the min-hash components two fingerprints agree on,
+// the share whose winning shingles (centres and normals) one rigid motion carries onto each
+// other. Chance agreements scatter over both shapes; those of a true overlap move together.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/fingerprint/fingerprint.h"
+
+namespace shapeprint {
+
+struct VerifyOptions {
+  /// Largest distance between a moved centre of A and its match on B; <= 0: 2 delta (matched
+  /// shingles of two samplings of one surface sit up to about a sample spacing apart).
+  double tolerance = 0.0;
+  double max_normal_angle_deg = 25.0;  ///< largest angle between a moved normal and its match
+  int iterations = 2000;               ///< hypotheses drawn (pairs of matches)
+  std::uint64_t seed = 1;              ///< of the draws: the result repeats
+  /// Subtract what the same search finds with the correspondences shuffled (chance level).
+  bool subtract_chance = false;
+};
+
+struct VerifiedOverlap {
+  /// Agreeing components won by inlier matches, less the chance level, over m: in
+  /// [0, resemblance].
+  double verified = 0.0;
+  int inlier_components = 0;
+  int chance_components = 0;  ///< the best consensus of the shuffled matches
+  std::size_t inliers = 0;    ///< inlier matched pairs (distinct shingle pairs)
+  std::size_t matches = 0;    ///< matched pairs tried
+  /// The motion found (a least-squares fit to the inliers), moving A's frame onto B's; the
+  /// identity when fewer than 3 matches agree.
+  Eigen::Matrix4d a_to_b = Eigen::Matrix4d::Identity();
+  ResemblanceEstimate resemblance;
+};
+
+/// RANSAC over pairs of matches: two matched centres and the first one's normals fix a rigid
+/// motion; the motion with the most inlier components wins and is refitted to its inliers. A
+/// result needs 3 inlier matches, else verified = 0. Throws IncompatibleError when the
+/// fingerprints cannot be compared.
+VerifiedOverlap verify_overlap(const Fingerprint& a, const Fingerprint& b,
+                               const VerifyOptions& options = {});
+
+/// The same on matches already found (lengths absolute; `tolerance` must be set).
+VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& options);
+
+}  // namespace shapeprint

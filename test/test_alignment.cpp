@@ -203,6 +203,43 @@ TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {
   EXPECT_LE(near["region_fraction_a"].get<double>(), 1.0);
 }
 
+TEST(OverlapCli, VerifiedScoreAndTransformMatchTheGroundTruth) {
+  SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
+  const auto scans = fixtures::bunny_scans(fixtures::data_dir());
+  const std::string dir = fixtures::data_dir() + "/bunny/scans/";
+  const std::string params = " --delta 0.0017 --rho 0.0116 -q";  // 1.1 % and 7.5 % of the diagonal
+  const CliRun r = run("overlap " + dir + "bun000.ply " + dir + "bun045.ply --json" + params);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto near = nlohmann::json::parse(r.out);
+  const double verified = near["verified"];
+  EXPECT_GT(verified, 0.0);
+  EXPECT_LE(verified, near["resemblance"].get<double>());
+  Eigen::Matrix4d est;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) est(i, j) = near["transform"][i][j];
+  const auto pose = [&](const std::string& name) {
+    for (const auto& s : scans)
+      if (s.name == name) return s.to_world;
+    throw std::runtime_error("no scan " + name);
+  };
+  const Eigen::Matrix4d truth = (pose("bun045").inverse() * pose("bun000")).matrix();
+  EXPECT_LT(rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>()),
+            5.0);
+
+  // The matrix of the same score: symmetric, 1 on the diagonal, the pair's value as above, and
+  // the front/back pair (true overlap 0.001) far below it.
+  const CliRun m = run("matrix " + dir + "bun000.ply " + dir + "bun045.ply " + dir +
+                       "bun180.ply --score verified --json" + params);
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto v = nlohmann::json::parse(m.out)["verified"];
+  EXPECT_EQ(v[0][0].get<double>(), 1.0);
+  EXPECT_EQ(v[0][1].get<double>(), v[1][0].get<double>());
+  EXPECT_DOUBLE_EQ(v[0][1].get<double>(), verified);
+  EXPECT_LT(v[0][2].get<double>(), 0.5 * verified);
+  const CliRun bad = run("matrix " + dir + "bun000.ply " + dir + "bun045.ply --score nearest");
+  EXPECT_NE(bad.status, 0);
+}
+
 TEST(FragmentsCli, FitsTwoPiecesOfABrokenMeshBackTogether) {
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_172.off");
   const Surface mesh = read_surface(path);

@@ -1,9 +1,12 @@
 // shapeprint matrix FILES...: pairwise resemblance matrix (Figure 5) as a table, CSV and heat map.
+#include <tbb/parallel_for.h>
+
 #include <cstdio>
 #include <fstream>
 #include <memory>
 
 #include "commands.h"
+#include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/retrieval/packed_fingerprints.h"
@@ -16,7 +19,7 @@ namespace {
 
 struct MatrixCommand {
   std::vector<std::string> files;
-  std::string csv, png;
+  std::string csv, png, score = "resemblance";
   bool json = false;
   ShapeOptions shape;
 };
@@ -40,6 +43,18 @@ std::vector<std::vector<Fingerprint>> load_fingerprints(const MatrixCommand& c) 
     for (std::size_t k = 0; k < made.size(); ++k) out[shape_slots[k]] = std::move(made[k]);
   }
   return out;
+}
+
+/// verify_overlap of every pair (each once; 1 on the diagonal).
+std::vector<std::vector<double>> verified_matrix(const std::vector<std::vector<Fingerprint>>& fps) {
+  const std::size_t n = fps.size();
+  std::vector<std::vector<double>> v(n, std::vector<double>(n, 1.0));
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    for (std::size_t j = i + 1; j < n; ++j) v[i][j] = verify_overlap(fps[i][0], fps[j][0]).verified;
+  });
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < i; ++j) v[i][j] = v[j][i];
+  return v;
 }
 
 std::string csv_field(const std::string& s) {
@@ -69,7 +84,11 @@ void run(const MatrixCommand& c) {
     }
     packed.add(static_cast<std::int64_t>(i), keys);
   }
-  const std::vector<std::vector<double>> r = resemblance_matrix(packed);
+  const bool verified = c.score == "verified";
+  if (verified && fps.front().size() != 1)
+    throw std::invalid_argument("--score verified needs single-scale fingerprints: one --rho");
+  const std::vector<std::vector<double>> r =
+      verified ? verified_matrix(fps) : resemblance_matrix(packed);
 
   if (!c.csv.empty()) {
     std::ofstream out(c.csv);
@@ -85,12 +104,13 @@ void run(const MatrixCommand& c) {
   if (!c.png.empty())
     write_heatmap_png(
         c.png,
-        "estimated resemblance (m = " + std::to_string(fps.front()[0].params.m) +
+        std::string(verified ? "verified overlap" : "estimated resemblance") +
+            " (m = " + std::to_string(fps.front()[0].params.m) +
             (fps.front().size() > 1 ? ", mean of " + std::to_string(fps.front().size()) + " scales)"
                                     : ")"),
         names, r);
   if (c.json) {
-    print_json({{"names", names}, {"resemblance", r}});
+    print_json({{"names", names}, {c.score, r}});
     return;
   }
   std::printf("%-16s", "");
@@ -114,7 +134,13 @@ void register_matrix_command(CLI::App& app) {
       ->expected(2, -1);
   sub->add_option("--csv", c->csv, "write the matrix as CSV (header row of names)");
   sub->add_option("--png", c->png, "write a heat-map picture");
-  sub->add_flag("--json", c->json, "print {names, resemblance} as JSON");
+  sub->add_option("--score", c->score,
+                  "resemblance: the estimated resemblance; verified: the share of the m "
+                  "min-hashes whose matched shingles one rigid motion explains (tracks the "
+                  "overlap of partial scans better; single-scale only)")
+      ->check(CLI::IsMember({"resemblance", "verified"}))
+      ->capture_default_str();
+  sub->add_flag("--json", c->json, "print {names, resemblance | verified} as JSON");
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

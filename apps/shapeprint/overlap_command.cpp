@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/util/error.h"
 #include "shared_options.h"
@@ -55,6 +56,13 @@ double write_side(const std::string& dir, const std::string& name, const Surface
   return static_cast<double>(inside) / std::max<std::size_t>(1, core.size());
 }
 
+/// A 4 x 4 matrix as JSON rows.
+nlohmann::json transform_rows(const Eigen::Matrix4d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2), m(i, 3)});
+  return rows;
+}
+
 void run(const OverlapCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   // .fp files are taken as they are; shapes are fingerprinted with parameters shared by both.
@@ -79,6 +87,9 @@ void run(const OverlapCommand& c) {
       }
   }
   const OverlapHints hints = overlap_hints(fps[0], fps[1]);
+  VerifyOptions verify_options;
+  verify_options.tolerance = 2 * fps[0].params.delta;
+  const VerifiedOverlap verified = verify_matches(hints, verify_options);
   const double rho = fps[0].params.rho;
   const std::vector<MatchedShingle> consistent = consistent_matches(hints.matches, rho / 2);
   Side side_a, side_b;
@@ -112,6 +123,9 @@ void run(const OverlapCommand& c) {
                           {"m", hints.resemblance.m},
                           {"pairs", pair_list(hints.matches)},
                           {"consistent_pairs", pair_list(consistent)},
+                          {"verified", verified.verified},
+                          {"verified_pairs", verified.inliers},
+                          {"transform", transform_rows(verified.a_to_b)},
                           {"files", written}};
     if (share_a >= 0) out["region_fraction_a"] = share_a;
     if (share_b >= 0) out["region_fraction_b"] = share_b;
@@ -122,6 +136,9 @@ void run(const OverlapCommand& c) {
       "%.4f\t(%d of %d min-hashes agree; %zu matched shingle pairs, %zu of them consistent)\n",
       hints.resemblance.resemblance, hints.resemblance.matches, hints.resemblance.m,
       hints.matches.size(), consistent.size());
+  std::printf(
+      "verified %.4f\t(%d min-hashes from %zu matched pairs that one rigid motion explains)\n",
+      verified.verified, verified.inlier_components, verified.inliers);
   if (share_a >= 0)
     std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fps[0].name.c_str(),
                 100 * share_a);
@@ -145,7 +162,9 @@ void register_overlap_command(CLI::App& app) {
                   "(the consistent matched centres)");
   sub->add_flag("--json", c->json,
                 "print {resemblance, matches, m, pairs: [{a: [x,y,z], b: [x,y,z]}], "
-                "consistent_pairs (those keeping their mutual distances within rho/2), files, "
+                "consistent_pairs (those keeping their mutual distances within rho/2), verified "
+                "(share of the m min-hashes whose matched shingles one rigid motion explains), "
+                "verified_pairs, transform (4 x 4 rows, moving a onto b), files, "
                 "region_fraction_a/b (share in the consistent region)}");
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });

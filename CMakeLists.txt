@@ -10,6 +10,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Open3D REQUIRED)
 find_package(TBB REQUIRED)
+find_package(OpenMP REQUIRED)  # only to run Open3D's registration on one thread
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -63,7 +64,7 @@ add_library(shapeprint
 )
 target_include_directories(shapeprint PUBLIC include)
 target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nlohmann_json::nlohmann_json
-                      PRIVATE PkgConfig::CAIRO SQLite::SQLite3 PostgreSQL::PostgreSQL)
+                      PRIVATE PkgConfig::CAIRO SQLite::SQLite3 PostgreSQL::PostgreSQL OpenMP::OpenMP_CXX)
 target_compile_options(shapeprint PRIVATE -Wall -Wextra)
 
 add_executable(shapeprint_cli

@@ -6,11 +6,13 @@
 //
 //   build/bench/alignment [--delta D] [--rho R] [--voxel V] [--scans N] [--baseline]
 #include <tbb/parallel_for.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 
 #include "shapeprint/alignment/align_scans.h"
@@ -18,6 +20,9 @@
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "test_support.h"
+#include "virtual_scanner.h"
+
+namespace fs = std::filesystem;
 
 using namespace shapeprint;
 
@@ -66,6 +71,104 @@ void report(const char* method, const std::vector<fixtures::PosedScan>& scans,
               worst_r, worst_t, first.size(), scans.size());
 }
 
+/// Worst pose error over every component (each relative to its first scan) against `truth`.
+Errors worst_error(const ScanAlignment& a, const std::vector<Eigen::Isometry3d>& truth,
+                   double diag) {
+  Errors worst{0, 0};
+  for (const auto& c : a.components)
+    for (int i : c) {
+      const Errors e =
+          pose_error(a.to_common[i], a.to_common[c.front()], truth[i], truth[c.front()], diag);
+      worst.rotation_degrees = std::max(worst.rotation_degrees, e.rotation_degrees);
+      worst.translation_percent = std::max(worst.translation_percent, e.translation_percent);
+    }
+  return worst;
+}
+
+/// Virtual scan sets (test/support/virtual_scanner.h) of `meshes`, aligned as `shapeprint align`
+/// would, twice each to check that the result repeats. Returns the process exit status.
+int virtual_sets(const std::string& data, const std::vector<std::string>& meshes,
+                 const AlignmentOptions& base, bool verbose) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint-align-bench-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::printf("## Virtual scan sets (8 views around at 15 deg, 2 from above)\n\n");
+  std::printf(
+      "| mesh | scans | components | registrations (budget) | worst rotation deg | "
+      "worst translation %% | from verified motion | repeats | seconds |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  int whole = 0, exact = 0, repeat = 0;
+  for (const std::string& relative : meshes) {
+    const Surface mesh = read_surface(data + "/" + relative);
+    std::vector<Surface> surfaces;
+    std::vector<Eigen::Isometry3d> truth;
+    for (const auto& v : fixtures::virtual_scans(mesh, {})) {
+      const std::string path = (dir / (v.name + ".ply")).string();
+      write_surface(v.scan, path);
+      ReadOptions scanner_at_origin;  // the scan is in its scanner's frame
+      scanner_at_origin.viewpoint = Eigen::Vector3d::Zero();
+      surfaces.push_back(read_surface(path, scanner_at_origin));
+      truth.push_back(v.to_world);
+    }
+    std::vector<const Surface*> pointers;
+    for (const Surface& x : surfaces) pointers.push_back(&x);
+    const double reference = reference_diagonal(pointers);
+    ParameterRequest request;
+    request.rho_fraction = 0.07;  // as `shapeprint align`
+    const FingerprintParams params = resolve_parameters(request, reference);
+    AlignmentOptions options = base;
+    options.registration.voxel_size = 0.01 * reference;
+    const auto start = Clock::now();
+    std::vector<Fingerprint> fps(surfaces.size());
+    tbb::parallel_for(std::size_t{0}, surfaces.size(),
+                      [&](std::size_t i) { fps[i] = fingerprint_surface(surfaces[i], params); });
+    const double diag = bounding_box_diagonal(mesh);
+    const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
+      if (!verbose) return;
+      Errors e{NAN, NAN};
+      if (t.source_scan >= 0)
+        e = pose_error(t.result.source_to_target, Eigen::Matrix4d::Identity(), truth[t.source_scan],
+                       truth[t.target_scan], diag);
+      else if (t.source_scans.size() == 1 && t.target_scans.size() == 1)
+        e = pose_error(t.result.source_to_target, Eigen::Matrix4d::Identity(),
+                       truth[t.source_scans[0]], truth[t.target_scans[0]], diag);
+      std::fprintf(stderr,
+                   "  %zu onto %zu scans%s: verified %.3f r %.3f fitness %.3f rmse/voxel %.3f "
+                   "normals %.3f %s %s (error %.1f deg, %.1f %%)\n",
+                   t.source_scans.size(), t.target_scans.size(),
+                   t.source_scan >= 0 ? " (via scans)" : "", t.verified, t.resemblance,
+                   t.result.fitness, t.result.rmse / options.registration.voxel_size,
+                   t.result.normal_agreement, t.result.used_guess ? "guess" : "ransac",
+                   t.result.accepted ? "ACCEPTED" : "rejected", e.rotation_degrees,
+                   e.translation_percent);
+    });
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    const ScanAlignment b = align_scans(surfaces, fps, options);
+    bool same = a.components == b.components && a.attempts.size() == b.attempts.size();
+    for (std::size_t i = 0; same && i < a.to_common.size(); ++i)
+      same = a.to_common[i] == b.to_common[i];
+    const Errors e = worst_error(a, truth, diag);
+    const std::size_t guessed = std::count_if(a.attempts.begin(), a.attempts.end(), [](auto& t) {
+      return t.result.accepted && t.result.used_guess;
+    });
+    const int budget = static_cast<int>(std::ceil(1.5 * (surfaces.size() - 1)));
+    std::printf("| %s | %zu | %zu | %zu (%d) | %.2f | %.2f | %zu | %s | %.1f |\n",
+                fs::path(relative).stem().c_str(), surfaces.size(), a.components.size(),
+                a.attempts.size(), budget, e.rotation_degrees, e.translation_percent, guessed,
+                same ? "yes" : "no", seconds);
+    std::fflush(stdout);
+    whole += a.components.size() == 1;
+    exact += e.rotation_degrees <= 2 && e.translation_percent <= 1;
+    repeat += same;
+  }
+  std::printf(
+      "\none component: %d of %zu; every accepted pose within 2 deg and 1 %%: %d of %zu; "
+      "same result twice: %d of %zu\n",
+      whole, meshes.size(), exact, meshes.size(), repeat, meshes.size());
+  fs::remove_all(dir);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,9 +181,30 @@ int main(int argc, char** argv) {
   app.add_option("--voxel", voxel, "registration voxel (absolute); default 1 %");
   app.add_option("--scans", count, "use the first N scans of bun.conf (0 = all)");
   app.add_flag("--baseline", baseline, "also register every pair");
+  std::vector<std::string> virtual_meshes;
+  bool virtual_default = false, no_guess = false, verbose = false;
+  app.add_flag("--verbose", verbose, "virtual sets: every registration with its true error");
+  app.add_flag("--no-guess", no_guess, "register from FPFH + RANSAC only, not the verified motion");
+  app.add_option("--virtual", virtual_meshes,
+                 "align virtual scan sets of these meshes (relative to the data folder) instead");
+  app.add_flag("--virtual-default", virtual_default,
+               "align virtual scan sets of 21 shared meshes of different classes instead");
   CLI11_PARSE(app, argc, argv);
   const std::string data = fixtures::data_dir();
   if (data.empty()) return std::fprintf(stderr, "shared data missing\n"), 1;
+  if (virtual_default) {
+    const std::string shrec = "retrieval/shrec07_watertight/";
+    for (const char* name :
+         {"airplane_061", "airplane_073", "ant_081",     "ant_092",   "bust_301",
+          "bust_310",     "cup_033",      "cup_036",     "fish_224",  "fish_237",
+          "fourleg_386",  "fourleg_399",  "hand_184",    "hand_200",  "human_001",
+          "human_012",    "octopus_121",  "octopus_129", "teddy_162", "teddy_175"})
+      virtual_meshes.push_back(shrec + name + ".off");
+    virtual_meshes.push_back("articulated/tosca/cat0.off");
+  }
+  AlignmentOptions options;
+  options.start_from_verified = !no_guess;
+  if (!virtual_meshes.empty()) return virtual_sets(data, virtual_meshes, options, verbose);
   std::vector<fixtures::PosedScan> scans = fixtures::bunny_scans(data);
   if (count > 0 && count < scans.size()) scans.resize(count);
   const double diag =
@@ -97,7 +221,6 @@ int main(int argc, char** argv) {
   if (rho > 0) request.rho = rho;
   const FingerprintParams params = resolve_parameters(request, reference);
   delta = params.delta, rho = params.rho;
-  AlignmentOptions options;
   options.registration.voxel_size = voxel = voxel > 0 ? voxel : 0.01 * reference;
 
   auto start = Clock::now();
@@ -108,7 +231,9 @@ int main(int argc, char** argv) {
   const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
     std::fprintf(stderr, "tried r=%.3f hints=%zu: fitness %.3f rmse %.5f normals %.3f %s %s\n",
                  t.resemblance, t.hints, t.result.fitness, t.result.rmse, t.result.normal_agreement,
-                 t.result.used_hints ? "hinted" : "whole",
+                 t.result.used_guess   ? "from the verified motion"
+                 : t.result.used_hints ? "RANSAC on the hints"
+                                       : "RANSAC on the whole clouds",
                  t.result.accepted ? "ACCEPTED" : "rejected");
   });
   const double guided = std::chrono::duration<double>(Clock::now() - start).count();

@@ -1,7 +1,9 @@
 // Overlap hints and automatic alignment on the Stanford bunny scans, against ground truth.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +17,7 @@
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "test_support.h"
+#include "virtual_scanner.h"
 
 using namespace shapeprint;
 namespace fs = std::filesystem;
@@ -176,6 +179,61 @@ TEST(AlignCli, BadInputIsReportedAndUnjoinableScansAreTheirOwnComponents) {
   EXPECT_EQ(result["components"].size(), 2u);
   EXPECT_TRUE(result["transforms"].contains("bun000"));
   EXPECT_TRUE(result["transforms"].contains("cup_033"));
+}
+
+TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
+  // Ten virtual scans of one mesh, each read back from a file as a user's scans would be.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_162.off");
+  const Surface mesh = read_surface(path);
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint_align_virtual_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::vector<Surface> scans;
+  std::vector<Eigen::Isometry3d> truth;
+  ReadOptions scanner_at_origin;
+  scanner_at_origin.viewpoint = Eigen::Vector3d::Zero();
+  for (const auto& v : fixtures::virtual_scans(mesh, {})) {
+    const std::string file = (dir / (v.name + ".ply")).string();
+    write_surface(v.scan, file);
+    scans.push_back(read_surface(file, scanner_at_origin));
+    truth.push_back(v.to_world);
+  }
+  fs::remove_all(dir);
+  std::vector<const Surface*> pointers;
+  for (const Surface& x : scans) pointers.push_back(&x);
+  const double reference = reference_diagonal(pointers);
+  ParameterRequest request;
+  request.rho_fraction = 0.07;
+  const FingerprintParams p = resolve_parameters(request, reference);
+  std::vector<Fingerprint> fps;
+  for (const Surface& x : scans) fps.push_back(fingerprint_surface(x, p));
+  AlignmentOptions options;
+  options.registration.voxel_size = 0.01 * reference;
+  const ScanAlignment a = align_scans(scans, fps, options);
+  ASSERT_EQ(a.components.size(), 1u);
+  EXPECT_LE(a.attempts.size(), 14u);  // the default budget: ceil(1.5 (n - 1))
+  const double diagonal = bounding_box_diagonal(mesh);
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    const Eigen::Matrix4d est = a.to_common[i];
+    const Eigen::Matrix4d want = (truth[0].inverse() * truth[i]).matrix();
+    EXPECT_LT(rotation_degrees(want.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>()),
+              2.0)
+        << i;
+    EXPECT_LT((est.topRightCorner<3, 1>() - want.topRightCorner<3, 1>()).norm(), 0.01 * diagonal)
+        << i;
+  }
+  // Most registrations start from the fingerprints' verified motion, none needs all pairs.
+  EXPECT_GE(std::count_if(a.attempts.begin(), a.attempts.end(),
+                          [](const auto& t) { return t.result.used_guess; }),
+            5);
+  const ScanAlignment again = align_scans(scans, fps, options);
+  EXPECT_EQ(again.components, a.components);
+  ASSERT_EQ(again.attempts.size(), a.attempts.size());
+  for (std::size_t i = 0; i < scans.size(); ++i) EXPECT_EQ(again.to_common[i], a.to_common[i]);
+
+  // The budget is a hard limit.
+  options.max_registrations = 3;
+  EXPECT_EQ(align_scans(scans, fps, options).attempts.size(), 3u);
 }
 
 TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {

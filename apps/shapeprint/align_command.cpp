@@ -66,20 +66,27 @@ void run(const AlignCommand& c) {
   options.registration.voxel_size = c.voxel > 0 ? c.voxel : 0.01 * reference_diagonal(pointers);
   std::filesystem::create_directories(c.out);
   std::ofstream log(std::filesystem::path(c.out) / "log.tsv");
-  log << "attempt\tsource\ttarget\tresemblance\thints\tfitness\trmse\tnormal_agreement\taccepted\n";
+  log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
+         "normal_agreement\taccepted\n";
   int attempt_number = 0;
   const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
     ++attempt_number;
+    const std::string via =
+        t.source_scan < 0 ? "groups" : names[t.source_scan] + " onto " + names[t.target_scan];
+    const char* start = t.result.used_guess ? "verified motion" : "RANSAC";
     log << attempt_number << '\t' << group_text(t.source_scans, names) << '\t'
-        << group_text(t.target_scans, names) << '\t' << t.resemblance << '\t' << t.hints << '\t'
-        << t.result.fitness << '\t' << t.result.rmse << '\t' << t.result.normal_agreement << '\t'
+        << group_text(t.target_scans, names) << '\t' << via << '\t' << t.resemblance << '\t'
+        << t.verified << '\t' << t.hints << '\t' << start << '\t' << t.result.fitness << '\t'
+        << t.result.rmse << '\t' << t.result.normal_agreement << '\t'
         << (t.result.accepted ? "yes" : "no") << '\n';
     if (!c.shape.quiet)
       std::fprintf(stderr,
-                   "registration %d: %s onto %s (resemblance %.3f): fitness %.3f, rmse %.3g: %s\n",
+                   "registration %d: %s onto %s (%s; verified %.3f, resemblance %.3f): fitness "
+                   "%.3f, rmse %.3g, from the %s: %s\n",
                    attempt_number, group_text(t.source_scans, names).c_str(),
-                   group_text(t.target_scans, names).c_str(), t.resemblance, t.result.fitness,
-                   t.result.rmse, t.result.accepted ? "accepted" : "rejected");
+                   group_text(t.target_scans, names).c_str(), via.c_str(), t.verified,
+                   t.resemblance, t.result.fitness, t.result.rmse, start,
+                   t.result.accepted ? "accepted" : "rejected");
   });
 
   // One coloured cloud per component, largest first; a picture of the largest.
@@ -180,6 +187,10 @@ void register_align_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--min-resemblance", c->options.min_resemblance,
                   "pairs resembling less are never registered")
+      ->capture_default_str();
+  sub->add_option("--max-registrations", c->options.max_registrations,
+                  "registrations tried at most; 0: 1.5 (n - 1) for n scans")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });

@@ -2,11 +2,15 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 #include <map>
+#include <optional>
 #include <queue>
 #include <stdexcept>
+#include <tuple>
 
 #include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/resemblance.h"
 
 namespace shapeprint {
@@ -21,11 +25,12 @@ struct Group {
 };
 
 struct Candidate {
-  double resemblance;
-  int a, b;  // group ids, a < b
+  double verified, resemblance;
+  int a, b;                      // group ids, a < b
+  int scan_a = -1, scan_b = -1;  // a scan of each group, or -1: the whole groups
   bool operator<(const Candidate& o) const {
-    return resemblance != o.resemblance ? resemblance < o.resemblance
-                                        : std::make_pair(a, b) > std::make_pair(o.a, o.b);
+    return std::tie(verified, resemblance, o.a, o.b, o.scan_a, o.scan_b) <
+           std::tie(o.verified, o.resemblance, a, b, scan_a, scan_b);
   }
 };
 
@@ -93,40 +98,81 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
                       as_oriented_cloud(scans[i]),
                       fingerprints[i],
                       true});
+  const std::size_t n = scans.size();
+  const int budget = options.max_registrations > 0
+                         ? options.max_registrations
+                         : static_cast<int>(std::ceil(1.5 * static_cast<double>(n - 1)));
+  std::vector<Surface> scan_clouds;
+  for (const Group& g : groups) scan_clouds.push_back(g.cloud);
+
   std::priority_queue<Candidate> heap;
-  auto push = [&](int a, int b) {
-    const double r = estimate_resemblance(groups[a].fingerprint, groups[b].fingerprint).resemblance;
-    if (r >= options.min_resemblance) heap.push({r, std::min(a, b), std::max(a, b)});
+  auto push = [&](const Fingerprint& x, const Fingerprint& y, Candidate c) {
+    const VerifiedOverlap v = verify_overlap(x, y);
+    if (v.resemblance.resemblance < options.min_resemblance) return;
+    c.verified = v.verified;
+    c.resemblance = v.resemblance.resemblance;
+    heap.push(c);
+  };
+  auto push_groups = [&](int a, int b) {
+    push(groups[a].fingerprint, groups[b].fingerprint, {0, 0, std::min(a, b), std::max(a, b)});
   };
   for (std::size_t a = 0; a < groups.size(); ++a)
     for (std::size_t b = a + 1; b < groups.size(); ++b)
-      push(static_cast<int>(a), static_cast<int>(b));
+      push_groups(static_cast<int>(a), static_cast<int>(b));
 
   ScanAlignment out;
-  while (!heap.empty()) {
+  while (!heap.empty() && static_cast<int>(out.attempts.size()) < budget) {
     const Candidate c = heap.top();
     heap.pop();
     if (!groups[c.a].alive || !groups[c.b].alive) continue;  // stale: a group has merged
-    // The group with fewer points moves onto the other.
-    const bool a_is_source = groups[c.a].cloud.vertices.size() <= groups[c.b].cloud.vertices.size();
+    const bool whole = c.scan_a < 0;
+    // Whole groups: the one with fewer points moves onto the other. Single scans: a onto b.
+    const bool a_is_source =
+        !whole || groups[c.a].cloud.vertices.size() <= groups[c.b].cloud.vertices.size();
     const int source = a_is_source ? c.a : c.b, target = a_is_source ? c.b : c.a;
-    const OverlapHints hints =
-        overlap_hints(groups[source].fingerprint, groups[target].fingerprint);
+    const Surface& source_cloud = whole ? groups[source].cloud : scan_clouds[c.scan_a];
+    const Surface& target_cloud = whole ? groups[target].cloud : scan_clouds[c.scan_b];
+    const Fingerprint& source_fp = whole ? groups[source].fingerprint : fingerprints[c.scan_a];
+    const Fingerprint& target_fp = whole ? groups[target].fingerprint : fingerprints[c.scan_b];
+    const OverlapHints hints = overlap_hints(source_fp, target_fp);
+    VerifyOptions verify;
+    verify.tolerance = 2 * source_fp.params.delta;
+    const VerifiedOverlap verified = verify_matches(hints, verify);
     RegistrationAttempt attempt;
     attempt.source_scans = groups[source].scans;
     attempt.target_scans = groups[target].scans;
+    attempt.source_scan = c.scan_a;
+    attempt.target_scan = c.scan_b;
     attempt.resemblance = c.resemblance;
+    attempt.verified = verified.verified;
     attempt.hints = hints.matches.size();
+    std::optional<Eigen::Matrix4d> guess;
+    if (options.start_from_verified && verified.inliers >= 3) guess = verified.a_to_b;
     attempt.result = register_pair(
-        groups[source].cloud, groups[target].cloud,
-        points_near(groups[source].cloud.vertices, centres(hints.matches, true), hint_radius),
-        points_near(groups[target].cloud.vertices, centres(hints.matches, false), hint_radius),
-        options.registration);
+        source_cloud, target_cloud,
+        points_near(source_cloud.vertices, centres(hints.matches, true), hint_radius),
+        points_near(target_cloud.vertices, centres(hints.matches, false), hint_radius),
+        options.registration, guess);
     out.attempts.push_back(attempt);
     if (on_attempt) on_attempt(attempt);
-    if (!attempt.result.accepted) continue;
+    if (!attempt.result.accepted) {
+      // Try the groups' single scans against each other, best first.
+      if (whole && (groups[c.a].scans.size() > 1 || groups[c.b].scans.size() > 1))
+        for (int sa : groups[c.a].scans)
+          for (int sb : groups[c.b].scans)
+            push(fingerprints[sa], fingerprints[sb], {0, 0, c.a, c.b, sa, sb});
+      continue;
+    }
 
-    const Eigen::Matrix4d& s_to_t = attempt.result.source_to_target;
+    // The source group's frame onto the target group's.
+    Eigen::Matrix4d s_to_t = attempt.result.source_to_target;
+    if (!whole) {
+      auto member = [&](const Group& g, int scan) {
+        return g.to_group[std::find(g.scans.begin(), g.scans.end(), scan) - g.scans.begin()];
+      };
+      s_to_t =
+          member(groups[target], c.scan_b) * s_to_t * member(groups[source], c.scan_a).inverse();
+    }
     Group merged;
     merged.scans = groups[target].scans;
     merged.to_group = groups[target].to_group;
@@ -142,7 +188,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     groups.push_back(std::move(merged));
     const int id = static_cast<int>(groups.size()) - 1;
     for (int g = 0; g < id; ++g)
-      if (groups[g].alive) push(g, id);
+      if (groups[g].alive) push_groups(g, id);
   }
 
   out.to_common.assign(scans.size(), Eigen::Matrix4d::Identity());

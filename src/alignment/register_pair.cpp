@@ -1,5 +1,6 @@
 #include "shapeprint/alignment/register_pair.h"
 
+#include <omp.h>
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/CorrespondenceChecker.h>
@@ -56,45 +57,16 @@ std::pair<std::shared_ptr<PointCloud>, reg::Feature> select(
   return {p.cloud->SelectByIndex(indices), f};
 }
 
-}  // namespace
-
-PairRegistration register_pair(const Surface& source, const Surface& target,
-                               const std::vector<bool>& source_region,
-                               const std::vector<bool>& target_region,
-                               const RegistrationOptions& o) {
-  const Prepared s = prepare(source, source_region, o);
-  const Prepared t = prepare(target, target_region, o);
-  PairRegistration out;
-  out.used_hints = s.hinted.size() >= o.min_hint_points && t.hinted.size() >= o.min_hint_points;
-  auto all = [](const Prepared& p) {
-    std::vector<std::size_t> v(p.cloud->points_.size());
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = i;
-    return v;
-  };
-  const auto [s_cloud, s_features] = select(s, out.used_hints ? s.hinted : all(s));
-  const auto [t_cloud, t_features] = select(t, out.used_hints ? t.hinted : all(t));
-
-  const double ransac_distance = o.ransac_distance * o.voxel_size;
-  const reg::CorrespondenceCheckerBasedOnEdgeLength edges(0.9);
-  const reg::CorrespondenceCheckerBasedOnDistance distance(ransac_distance);
-  reg::RegistrationResult global;
-  {
-    // Open3D's RANSAC draws from one global generator: seed it and keep others out meanwhile,
-    // so that a registration is reproducible.
-    static std::mutex generator;
-    const std::lock_guard<std::mutex> lock(generator);
-    open3d::utility::random::Seed(o.seed);
-    global = reg::RegistrationRANSACBasedOnFeatureMatching(
-        *s_cloud, *t_cloud, s_features, t_features, true, ransac_distance,
-        reg::TransformationEstimationPointToPoint(false), 3, {edges, distance},
-        reg::RANSACConvergenceCriteria(o.ransac_iterations, o.ransac_confidence));
-  }
+/// Refines `guess` by point-to-plane ICP and applies the acceptance test.
+PairRegistration refine_and_check(const Prepared& s, const Prepared& t,
+                                  const Eigen::Matrix4d& guess, const RegistrationOptions& o) {
   const double icp_distance = o.icp_distance * o.voxel_size;
   const reg::RegistrationResult refined = reg::RegistrationICP(
-      *s.cloud, *t.cloud, icp_distance, global.transformation_,
-      reg::TransformationEstimationPointToPlane(), reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
+      *s.cloud, *t.cloud, icp_distance, guess, reg::TransformationEstimationPointToPlane(),
+      reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
   const reg::RegistrationResult check =
       reg::EvaluateRegistration(*s.cloud, *t.cloud, icp_distance, refined.transformation_);
+  PairRegistration out;
   out.source_to_target = refined.transformation_;
   out.fitness = check.fitness_;
   out.rmse = check.inlier_rmse_;
@@ -107,6 +79,62 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
                              : static_cast<double>(agreeing) / check.correspondence_set_.size();
   out.accepted = out.fitness >= o.min_fitness && out.rmse <= o.max_rmse * o.voxel_size &&
                  out.normal_agreement >= o.min_normal_agreement;
+  return out;
+}
+
+/// Open3D's parallel loops merge per-thread partial sums in timing order and its RANSAC draws
+/// from one generator shared by the threads: one thread makes a registration repeat exactly.
+class SingleThreadedOpenMP {
+ public:
+  SingleThreadedOpenMP() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SingleThreadedOpenMP() { omp_set_num_threads(previous_); }
+
+ private:
+  int previous_;
+};
+
+}  // namespace
+
+PairRegistration register_pair(const Surface& source, const Surface& target,
+                               const std::vector<bool>& source_region,
+                               const std::vector<bool>& target_region, const RegistrationOptions& o,
+                               const std::optional<Eigen::Matrix4d>& initial_guess) {
+  const SingleThreadedOpenMP one_thread;
+  const Prepared s = prepare(source, source_region, o);
+  const Prepared t = prepare(target, target_region, o);
+  if (initial_guess) {
+    PairRegistration guessed = refine_and_check(s, t, *initial_guess, o);
+    if (guessed.accepted) {
+      guessed.used_guess = true;
+      return guessed;
+    }
+  }
+  const bool used_hints =
+      s.hinted.size() >= o.min_hint_points && t.hinted.size() >= o.min_hint_points;
+  auto all = [](const Prepared& p) {
+    std::vector<std::size_t> v(p.cloud->points_.size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = i;
+    return v;
+  };
+  const auto [s_cloud, s_features] = select(s, used_hints ? s.hinted : all(s));
+  const auto [t_cloud, t_features] = select(t, used_hints ? t.hinted : all(t));
+
+  const double ransac_distance = o.ransac_distance * o.voxel_size;
+  const reg::CorrespondenceCheckerBasedOnEdgeLength edges(0.9);
+  const reg::CorrespondenceCheckerBasedOnDistance distance(ransac_distance);
+  reg::RegistrationResult global;
+  {
+    // Open3D's RANSAC draws from one global generator: seed it and keep others out meanwhile.
+    static std::mutex generator;
+    const std::lock_guard<std::mutex> lock(generator);
+    open3d::utility::random::Seed(o.seed);
+    global = reg::RegistrationRANSACBasedOnFeatureMatching(
+        *s_cloud, *t_cloud, s_features, t_features, true, ransac_distance,
+        reg::TransformationEstimationPointToPoint(false), 3, {edges, distance},
+        reg::RANSACConvergenceCriteria(o.ransac_iterations, o.ransac_confidence));
+  }
+  PairRegistration out = refine_and_check(s, t, global.transformation_, o);
+  out.used_hints = used_hints;
   return out;
 }
 

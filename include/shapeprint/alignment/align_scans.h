@@ -1,10 +1,13 @@
 // Automatic scan alignment (paper, Section 5 and Figure 7): fingerprints say which scans
 // probably overlap, so an expensive global registration is tried only where it is likely to
-// succeed. All pairs go into a max-heap keyed by resemblance; the best pair is registered
-// (register_pair, with features from its overlap hints); on success the two groups merge, the
-// merged fingerprint is the element-wise minimum of theirs (min-hash of the union, keeping each
+// succeed. All pairs go into a max-heap keyed by their verified overlap (verify_overlap; ties by
+// resemblance); the best pair is registered (register_pair, starting from the verified motion,
+// else with features from its overlap hints); on success the two groups merge, the merged
+// fingerprint is the element-wise minimum of theirs (min-hash of the union, keeping each
 // winner's multiplicity and shingle location moved into the merged frame), and only the heap
-// entries of the merged group are recomputed. It stops when the heap is empty.
+// entries of the merged group are recomputed. When two groups fail to merge, the pairs of their
+// single scans join the heap, since one well-overlapping scan pair can join what the groups'
+// union could not. It stops when the heap is empty or the registration budget is spent.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,12 +28,19 @@ struct AlignmentOptions {
   double hint_radius = 0.0;
   /// Pairs resembling less are never tried (they would rarely verify).
   double min_resemblance = 0.01;
+  /// Registrations tried at most; 0: ceil(1.5 (n - 1)) for n scans.
+  int max_registrations = 0;
+  /// Start each registration from the verified motion of the pair's matched shingles (when at
+  /// least 3 agree) before falling back to FPFH + RANSAC.
+  bool start_from_verified = true;
 };
 
 /// One global registration tried.
 struct RegistrationAttempt {
   std::vector<int> source_scans, target_scans;  ///< the two groups
-  double resemblance = 0.0;                     ///< of their (merged) fingerprints
+  int source_scan = -1, target_scan = -1;       ///< the scans registered, when not the whole groups
+  double resemblance = 0.0;                     ///< of the fingerprints compared
+  double verified = 0.0;                        ///< their verified overlap
   std::size_t hints = 0;                        ///< matched shingle pairs
   PairRegistration result;
 };

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "shapeprint/geometry/surface.h"
@@ -38,14 +39,19 @@ struct PairRegistration {
   double rmse = 0.0;              ///< of those partners, absolute length
   double normal_agreement = 0.0;  ///< share of the partners whose normals agree within 45 deg
   bool used_hints = false;
+  bool used_guess = false;  ///< accepted from the initial guess, without RANSAC
   bool accepted = false;
 };
 
 /// Registers `source` onto `target` (point clouds or meshes' vertices, with normals or not).
 /// `source_region` / `target_region` (may be empty) flag the points in the hinted overlap.
+/// With `initial_guess` (e.g. verify_overlap's motion), ICP from it is tried first and kept when
+/// it passes the acceptance test; otherwise, or without a guess, FPFH + RANSAC as above. Runs
+/// single-threaded inside Open3D, so the same input gives the same result on every run.
 PairRegistration register_pair(const Surface& source, const Surface& target,
                                const std::vector<bool>& source_region,
                                const std::vector<bool>& target_region,
-                               const RegistrationOptions& options);
+                               const RegistrationOptions& options,
+                               const std::optional<Eigen::Matrix4d>& initial_guess = {});
 
 }  // namespace shapeprint

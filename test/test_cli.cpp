@@ -1,11 +1,13 @@
 // The command-line contract: subcommands, JSON keys, CSV layout, exit codes and error lines.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "shapeprint/io/read_surface.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -128,4 +130,32 @@ TEST(Cli, SignProjectionCodesAreRecordedAndNotMixedWithQuantised) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("signature_code"), std::string::npos) << r.err;
   EXPECT_EQ(run("fingerprint " + a + " --signature md5").status == 0, false);
+}
+
+TEST(Cli, RangeScansGetTheScanPresetMeshesTheWholeShapeDefaults) {
+  SHAPEPRINT_REQUIRE_DATA(scan, "bunny/scans/bun045.ply");
+  SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper_res2.ply");
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint_preset_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  auto fingerprint = [&](const std::string& input, const std::string& flags) {
+    const CliRun r = run("fingerprint " + input + " -o " + dir.string() + flags);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const std::string fp = (dir / (fs::path(input).stem().string() + ".fp")).string();
+    const CliRun info = run("info " + fp + " --json");
+    EXPECT_EQ(info.status, 0) << info.err;
+    return std::make_pair(r.err, nlohmann::json::parse(info.out)["parameters"]);
+  };
+  const double scan_diagonal = shapeprint::bounding_box_diagonal(shapeprint::read_surface(scan));
+  const auto [scan_err, scan_params] = fingerprint(scan, "");
+  EXPECT_NE(scan_err.find("range scans"), std::string::npos) << scan_err;
+  EXPECT_NEAR(scan_params["rho"].get<double>(), 0.075 * scan_diagonal, 0.001 * scan_diagonal);
+  EXPECT_NEAR(scan_params["delta"].get<double>(), 0.011 * scan_diagonal, 0.0002 * scan_diagonal);
+  // An explicit length wins over the preset; a mesh keeps the whole-shape defaults.
+  EXPECT_EQ(fingerprint(scan, " --rho 0.05").second["rho"].get<double>(), 0.05);
+  const double mesh_diagonal = shapeprint::bounding_box_diagonal(shapeprint::read_surface(mesh));
+  const auto [mesh_err, mesh_params] = fingerprint(mesh, "");
+  EXPECT_EQ(mesh_err.find("range scans"), std::string::npos);
+  EXPECT_NEAR(mesh_params["rho"].get<double>(), 0.25 * mesh_diagonal, 0.001 * mesh_diagonal);
+  fs::remove_all(dir);
 }

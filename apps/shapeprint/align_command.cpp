@@ -163,6 +163,7 @@ void register_align_command(CLI::App& app) {
   auto c = std::make_shared<AlignCommand>();
   // Scans overlap in parts, so shingles must be small enough to lie inside the overlap.
   c->shape.request.rho_fraction = 0.07;
+  c->shape.scan_defaults_for_scans = false;  // align has its own (rho 7 %, delta 1 %)
   CLI::App* sub = app.add_subcommand(
       "align",
       "align range scans into one frame, registering only pairs that fingerprints "

@@ -85,6 +85,9 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
       ->excludes(beta)
       ->excludes(bits)
       ->excludes(step);
+  c.add_flag("--scans", o.scans,
+             "range-scan preset: default delta 1.1% and rho 7.5% of the diagonal (chosen "
+             "automatically when every input is a single-view cloud)");
   c.add_flag("--flip-normals", b.flip_normals,
              "flip normals before spin images (complement fingerprint)");
   c.add_option("--viewpoint", o.viewpoint,
@@ -99,11 +102,24 @@ ParameterRequest ShapeOptions::effective_request() const {
   r.base.sampler = sampler_from_string(sampler);
   r.base.signature_code = signature_code_from_string(signature_code);
   if (fragile) make_fragile(r);
+  if (scans) make_scan_preset(r);
   return r;
 }
 
 std::vector<FingerprintParams> ShapeOptions::resolve(const std::vector<Surface>& surfaces) const {
-  const ParameterRequest r = effective_request();
+  ParameterRequest r = effective_request();
+  const bool all_scans =
+      !surfaces.empty() &&
+      std::all_of(surfaces.begin(), surfaces.end(), [](const Surface& s) { return s.single_view; });
+  if (scan_defaults_for_scans && all_scans && !scans && !fragile && !r.delta && !r.rho &&
+      rhos.empty()) {
+    make_scan_preset(r);
+    if (!quiet)
+      std::fprintf(stderr,
+                   "the inputs are range scans: defaults delta %g %%, rho %g %% of the reference "
+                   "diagonal (the scan preset; give --delta/--rho for others)\n",
+                   100 * r.delta_fraction, 100 * r.rho_fraction);
+  }
   std::vector<const Surface*> pointers;
   for (const Surface& s : surfaces) pointers.push_back(&s);
   const double diagonal = reference_diagonal(pointers);

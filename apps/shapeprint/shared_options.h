@@ -25,6 +25,10 @@ struct ShapeOptions {
 
   std::vector<double> rhos;  // --rho: one value, or several for a multi-scale fingerprint
   bool fragile = false;      // --fragile: the authentication preset
+  bool scans = false;        // --scans: the range-scan preset
+  /// Apply the range-scan preset when every input is a single-view cloud and no length was
+  /// given; off for commands with a preset of their own (align).
+  bool scan_defaults_for_scans = true;
 
   /// The request with the sampler, signature code and --fragile preset applied (rhos not yet).
   ParameterRequest effective_request() const;

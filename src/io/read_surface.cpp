@@ -165,7 +165,8 @@ void propagate_orientation(const std::vector<Eigen::Vector3d>& points,
   }
 }
 
-void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
+/// Returns whether the cloud is a single view (a viewpoint given, or recognised as one).
+bool orient_cloud_normals(open3d::geometry::PointCloud& cloud,
                           const std::optional<Eigen::Vector3d>& viewpoint, int neighbours) {
   std::vector<int> graph;
   cloud.normals_ = pca_normals(cloud.points_, neighbours, graph);
@@ -173,7 +174,7 @@ void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
     for (std::size_t i = 0; i < cloud.points_.size(); ++i)
       if (cloud.normals_[i].dot(*viewpoint - cloud.points_[i]) < 0)
         cloud.normals_[i] = -cloud.normals_[i];
-    return;
+    return true;
   }
   propagate_orientation(cloud.points_, graph, cloud.normals_);
   // A closed surface's normals sum to about zero; a single-view range scan's do not, and every
@@ -193,9 +194,10 @@ void orient_cloud_normals(open3d::geometry::PointCloud& cloud,
   if (axis.dot(mean) < 0) axis = -axis;
   double along = 0;
   for (const auto& normal : cloud.normals_) along += std::abs(normal.dot(axis));
-  if (mean.norm() > kPropagatedMeanNormal * n && along > kSingleViewMeanNormal * n)
-    for (auto& normal : cloud.normals_)
-      if (normal.dot(axis) < 0) normal = -normal;
+  if (!(mean.norm() > kPropagatedMeanNormal * n && along > kSingleViewMeanNormal * n)) return false;
+  for (auto& normal : cloud.normals_)
+    if (normal.dot(axis) < 0) normal = -normal;
+  return true;
 }
 
 Surface read_cloud(const std::string& path, const std::string& ext, const ReadOptions& options) {
@@ -215,9 +217,10 @@ Surface read_cloud(const std::string& path, const std::string& ext, const ReadOp
   }
   std::optional<Eigen::Vector3d> viewpoint = options.viewpoint;
   if (!viewpoint && ext == ".pcd") viewpoint = pcd_viewpoint(path);
-  orient_cloud_normals(cloud, viewpoint, options.normal_neighbours);
+  const bool single_view = orient_cloud_normals(cloud, viewpoint, options.normal_neighbours);
 
   Surface surface;
+  surface.single_view = single_view;
   surface.name = path;
   surface.vertices = std::move(cloud.points_);
   surface.normals = std::move(cloud.normals_);

@@ -29,6 +29,11 @@ void make_fragile(ParameterRequest& request) {
   request.rho_fraction = 0.05;
 }
 
+void make_scan_preset(ParameterRequest& request) {
+  request.delta_fraction = 0.011;
+  request.rho_fraction = 0.075;
+}
+
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal) {
   FingerprintParams p = request.base;
   p.delta = request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));

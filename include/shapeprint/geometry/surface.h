@@ -12,6 +12,9 @@ struct Surface {
   std::vector<Eigen::Vector3d> vertices;   ///< mesh vertices or cloud points, file units
   std::vector<Eigen::Vector3i> triangles;  ///< empty for a point cloud
   std::vector<Eigen::Vector3d> normals;    ///< per-point unit normals (clouds only)
+  /// A range scan: a cloud whose normals face one scanner (a viewpoint was known, or the reader
+  /// recognised a single view). Commands then default to the scan parameters (make_scan_preset).
+  bool single_view = false;
 
   bool is_point_cloud() const { return triangles.empty(); }
 };

@@ -26,6 +26,11 @@ struct ParameterRequest {
 /// most signatures while an edit changes only the shingles that touch it.
 void make_fragile(ParameterRequest& request);
 
+/// The range-scan preset: default delta 1.1 % and rho 7.5 % of the diagonal, so that shingles fit
+/// inside partial overlaps (docs/parameters.md: at the whole-shape defaults virtual scans of one
+/// mesh resemble each other about equally whatever their overlap).
+void make_scan_preset(ParameterRequest& request);
+
 /// Resolves `request` against `reference_diagonal` (use reference_diagonal() for several shapes).
 /// Throws std::invalid_argument for non-positive lengths or rho <= delta.
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal);

@@ -41,6 +41,7 @@ add_library(shapeprint
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
   src/applications/authenticate.cpp
+  src/alignment/free_space.cpp
   src/alignment/overlap_hints.cpp
   src/alignment/verify_overlap.cpp
   src/alignment/register_pair.cpp

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "shapeprint/alignment/free_space.h"
 #include "shapeprint/io/read_surface.h"
 #include "test_support.h"
 #include "virtual_scanner.h"
@@ -61,4 +62,30 @@ TEST(VirtualScanner, RefusesACloud) {
   Surface cloud;
   cloud.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   EXPECT_THROW(fixtures::virtual_scans(cloud, {}), std::invalid_argument);
+}
+
+TEST(FreeSpace, ATruePoseLeavesTheOtherScannersFreeSpaceEmptyAWrongOneDoesNot) {
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_162.off");
+  const Surface mesh = read_surface(path);
+  const double diagonal = bounding_box_diagonal(mesh);
+  const auto scans = fixtures::virtual_scans(mesh, {});
+  const auto& a = scans[0];
+  const auto& b = scans[1];  // 45 degrees apart: they overlap
+  const ScannerView view{Eigen::Vector3d::Zero(), 0, b.scan.vertices.size()};
+  auto in_b = [&](const Eigen::Isometry3d& a_to_b) {
+    std::vector<Eigen::Vector3d> out;
+    for (const Eigen::Vector3d& p : a.scan.vertices) out.push_back(a_to_b * p);
+    return out;
+  };
+  const Eigen::Isometry3d truth = b.to_world.inverse() * a.to_world;
+  const double tolerance = 0.02 * diagonal;
+  EXPECT_LT(free_space_violation(in_b(truth), b.scan, view, tolerance), 0.02);
+  // Moved 10 % of the diagonal towards b's scanner: in front of what b saw.
+  Eigen::Isometry3d closer = truth;
+  closer.pretranslate(Eigen::Vector3d(0, 0, -0.1 * diagonal));
+  EXPECT_GT(free_space_violation(in_b(closer), b.scan, view, tolerance), 0.5);
+  // Moved as far away from it: behind what b saw, where b knows nothing.
+  Eigen::Isometry3d farther = truth;
+  farther.pretranslate(Eigen::Vector3d(0, 0, 0.1 * diagonal));
+  EXPECT_LT(free_space_violation(in_b(farther), b.scan, view, tolerance), 0.02);
 }

@@ -22,7 +22,13 @@ struct Group {
   Surface cloud;                          // every member's points in the group's frame
   Fingerprint fingerprint;                // in the group's frame
   bool alive = true;
+  std::vector<ScannerView> views;  // where the members' scanners stood, in the group's frame
 };
+
+std::vector<ScannerView> own_view(const Surface& scan) {
+  if (!scan.viewpoint) return {};
+  return {{*scan.viewpoint, 0, scan.vertices.size()}};
+}
 
 struct Candidate {
   double verified, resemblance;
@@ -97,7 +103,8 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
                       {Eigen::Matrix4d::Identity()},
                       as_oriented_cloud(scans[i]),
                       fingerprints[i],
-                      true});
+                      true,
+                      own_view(scans[i])});
   const std::size_t n = scans.size();
   const int budget = options.max_registrations > 0
                          ? options.max_registrations
@@ -152,7 +159,8 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
         source_cloud, target_cloud,
         points_near(source_cloud.vertices, centres(hints.matches, true), hint_radius),
         points_near(target_cloud.vertices, centres(hints.matches, false), hint_radius),
-        options.registration, guess);
+        options.registration, guess, whole ? groups[source].views : own_view(scans[c.scan_a]),
+        whole ? groups[target].views : own_view(scans[c.scan_b]));
     out.attempts.push_back(attempt);
     if (on_attempt) on_attempt(attempt);
     if (!attempt.result.accepted) {
@@ -181,6 +189,12 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       merged.scans.push_back(groups[source].scans[k]);
       merged.to_group.push_back(s_to_t * groups[source].to_group[k]);
     }
+    merged.views = groups[target].views;
+    const std::size_t offset = merged.cloud.vertices.size();
+    for (const ScannerView& v : groups[source].views)
+      merged.views.push_back(
+          {s_to_t.topLeftCorner<3, 3>() * v.position + s_to_t.topRightCorner<3, 1>(),
+           v.first + offset, v.last + offset});
     append(merged.cloud, moved(groups[source].cloud, s_to_t));
     merged.fingerprint =
         merge_fingerprints(groups[target].fingerprint, groups[source].fingerprint, s_to_t);

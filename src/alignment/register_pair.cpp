@@ -9,6 +9,7 @@
 #include <open3d/pipelines/registration/TransformationEstimation.h>
 #include <open3d/utility/Random.h>
 
+#include <algorithm>
 #include <mutex>
 
 namespace shapeprint {
@@ -57,8 +58,43 @@ std::pair<std::shared_ptr<PointCloud>, reg::Feature> select(
   return {p.cloud->SelectByIndex(indices), f};
 }
 
+/// Both ways, the largest share of one cloud's points (moved by `source_to_target` or its inverse)
+/// in the free space of the other's scanners.
+double worst_free_space_violation(const Prepared& s, const Prepared& t, const Surface& source,
+                                  const Surface& target,
+                                  const std::vector<ScannerView>& source_views,
+                                  const std::vector<ScannerView>& target_views,
+                                  const Eigen::Matrix4d& source_to_target, double tolerance) {
+  auto moved = [](const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix4d& m) {
+    std::vector<Eigen::Vector3d> out;
+    for (const Eigen::Vector3d& p : points)
+      out.push_back(m.topLeftCorner<3, 3>() * p + m.topRightCorner<3, 1>());
+    return out;
+  };
+  double worst = 0;
+  if (!target_views.empty()) {
+    const std::vector<Eigen::Vector3d> points = moved(s.cloud->points_, source_to_target);
+    for (const ScannerView& v : target_views)
+      worst = std::max(worst, free_space_violation(points, target, v, tolerance));
+  }
+  if (!source_views.empty()) {
+    const std::vector<Eigen::Vector3d> points = moved(t.cloud->points_, source_to_target.inverse());
+    for (const ScannerView& v : source_views)
+      worst = std::max(worst, free_space_violation(points, source, v, tolerance));
+  }
+  return worst;
+}
+
+/// The two inputs of a registration, as given.
+struct Clouds {
+  const Surface& source;
+  const Surface& target;
+  const std::vector<ScannerView>& source_views;
+  const std::vector<ScannerView>& target_views;
+};
+
 /// Refines `guess` by point-to-plane ICP and applies the acceptance test.
-PairRegistration refine_and_check(const Prepared& s, const Prepared& t,
+PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Clouds& clouds,
                                   const Eigen::Matrix4d& guess, const RegistrationOptions& o) {
   const double icp_distance = o.icp_distance * o.voxel_size;
   const reg::RegistrationResult refined = reg::RegistrationICP(
@@ -79,6 +115,12 @@ PairRegistration refine_and_check(const Prepared& s, const Prepared& t,
                              : static_cast<double>(agreeing) / check.correspondence_set_.size();
   out.accepted = out.fitness >= o.min_fitness && out.rmse <= o.max_rmse * o.voxel_size &&
                  out.normal_agreement >= o.min_normal_agreement;
+  if (out.accepted) {
+    out.free_space_violation = worst_free_space_violation(
+        s, t, clouds.source, clouds.target, clouds.source_views, clouds.target_views,
+        out.source_to_target, o.free_space_tolerance * o.voxel_size);
+    out.accepted = out.free_space_violation <= o.max_free_space_violation;
+  }
   return out;
 }
 
@@ -98,12 +140,15 @@ class SingleThreadedOpenMP {
 PairRegistration register_pair(const Surface& source, const Surface& target,
                                const std::vector<bool>& source_region,
                                const std::vector<bool>& target_region, const RegistrationOptions& o,
-                               const std::optional<Eigen::Matrix4d>& initial_guess) {
+                               const std::optional<Eigen::Matrix4d>& initial_guess,
+                               const std::vector<ScannerView>& source_views,
+                               const std::vector<ScannerView>& target_views) {
+  const Clouds clouds{source, target, source_views, target_views};
   const SingleThreadedOpenMP one_thread;
   const Prepared s = prepare(source, source_region, o);
   const Prepared t = prepare(target, target_region, o);
   if (initial_guess) {
-    PairRegistration guessed = refine_and_check(s, t, *initial_guess, o);
+    PairRegistration guessed = refine_and_check(s, t, clouds, *initial_guess, o);
     if (guessed.accepted) {
       guessed.used_guess = true;
       return guessed;
@@ -133,7 +178,7 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
         reg::TransformationEstimationPointToPoint(false), 3, {edges, distance},
         reg::RANSACConvergenceCriteria(o.ransac_iterations, o.ransac_confidence));
   }
-  PairRegistration out = refine_and_check(s, t, global.transformation_, o);
+  PairRegistration out = refine_and_check(s, t, clouds, global.transformation_, o);
   out.used_hints = used_hints;
   return out;
 }

@@ -221,6 +221,7 @@ Surface read_cloud(const std::string& path, const std::string& ext, const ReadOp
 
   Surface surface;
   surface.single_view = single_view;
+  surface.viewpoint = viewpoint;
   surface.name = path;
   surface.vertices = std::move(cloud.points_);
   surface.normals = std::move(cloud.normals_);

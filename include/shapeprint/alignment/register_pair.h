@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "shapeprint/alignment/free_space.h"
 #include "shapeprint/geometry/surface.h"
 
 namespace shapeprint {
@@ -29,15 +30,20 @@ struct RegistrationOptions {
   double max_rmse = 0.52;
   /// ... and at least this share of the inlier pairs with normals within 45 degrees.
   double min_normal_agreement = 0.8;
+  /// ... and, where the scanner positions are known, at most this share of either cloud's points
+  /// in front of a surface the other's scanners saw (free_space.h) ...
+  double max_free_space_violation = 0.1;
+  double free_space_tolerance = 2.0;  ///< ... by more than this (voxels)
   std::size_t min_hint_points = 100;  ///< fewer hinted points: take features from the whole cloud
   int seed = 1;                       ///< RANSAC's random seed (Open3D's global generator)
 };
 
 struct PairRegistration {
   Eigen::Matrix4d source_to_target = Eigen::Matrix4d::Identity();
-  double fitness = 0.0;           ///< share of the source's (downsampled) points with a partner
-  double rmse = 0.0;              ///< of those partners, absolute length
-  double normal_agreement = 0.0;  ///< share of the partners whose normals agree within 45 deg
+  double fitness = 0.0;               ///< share of the source's (downsampled) points with a partner
+  double rmse = 0.0;                  ///< of those partners, absolute length
+  double normal_agreement = 0.0;      ///< share of the partners whose normals agree within 45 deg
+  double free_space_violation = 0.0;  ///< the largest share over the scanner views (0: none known)
   bool used_hints = false;
   bool used_guess = false;  ///< accepted from the initial guess, without RANSAC
   bool accepted = false;
@@ -48,10 +54,13 @@ struct PairRegistration {
 /// With `initial_guess` (e.g. verify_overlap's motion), ICP from it is tried first and kept when
 /// it passes the acceptance test; otherwise, or without a guess, FPFH + RANSAC as above. Runs
 /// single-threaded inside Open3D, so the same input gives the same result on every run.
+/// `source_views` / `target_views` (may be empty) say where the scanners of each cloud stood.
 PairRegistration register_pair(const Surface& source, const Surface& target,
                                const std::vector<bool>& source_region,
                                const std::vector<bool>& target_region,
                                const RegistrationOptions& options,
-                               const std::optional<Eigen::Matrix4d>& initial_guess = {});
+                               const std::optional<Eigen::Matrix4d>& initial_guess = {},
+                               const std::vector<ScannerView>& source_views = {},
+                               const std::vector<ScannerView>& target_views = {});
 
 }  // namespace shapeprint

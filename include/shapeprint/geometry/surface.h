@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@ struct Surface {
   /// A range scan: a cloud whose normals face one scanner (a viewpoint was known, or the reader
   /// recognised a single view). Commands then default to the scan parameters (make_scan_preset).
   bool single_view = false;
+  /// Where the scanner stood, when known (`--viewpoint`, a PCD file's VIEWPOINT).
+  std::optional<Eigen::Vector3d> viewpoint;
 
   bool is_point_cloud() const { return triangles.empty(); }
 };

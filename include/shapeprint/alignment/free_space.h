@@ -1,0 +1,26 @@
+// The free-space test for range scans: a scanner saw empty space along each ray up to the
+// surface it hit, so a correctly placed point of another scan cannot lie in front of that
+// surface. Surfaces that fit each other in a wrong pose (a symmetric object's two sides, one
+// leg laid on another) pass every closeness test, but put points where a scanner saw nothing.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "shapeprint/geometry/surface.h"
+
+namespace shapeprint {
+
+/// The points of a cloud one scanner saw, and where it stood (in the cloud's frame).
+struct ScannerView {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::size_t first = 0, last = 0;  ///< points [first, last) of the cloud
+};
+
+/// Share of `points` (in the frame of `cloud`) that lie more than `tolerance` in front of the
+/// surface `view` saw along the same ray, among those whose ray the view covered (a seen point
+/// within 1.5 of the view's median angular spacing). 0 when fewer than 50 points are covered.
+double free_space_violation(const std::vector<Eigen::Vector3d>& points, const Surface& cloud,
+                            const ScannerView& view, double tolerance);
+
+}  // namespace shapeprint

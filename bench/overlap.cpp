@@ -18,6 +18,8 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/util/palette.h"
+#include "shapeprint/util/point_render.h"
 #include "shapeprint/util/statistics.h"
 #include "test_support.h"
 #include "virtual_scanner.h"
@@ -120,6 +122,76 @@ std::vector<PosedCloud> scanned(const Surface& mesh, const fs::path& dir) {
   return out;
 }
 
+Eigen::Vector3d colour(int category) {
+  const auto c = categorical_colour(category);
+  return {c[0], c[1], c[2]};
+}
+
+/// Pictures for docs/accuracy.md: one virtual scan set in its true poses, coloured by view; and
+/// two overlapping bunny scans in their true poses with their matched shingle centres drawn as
+/// small balls, red where one rigid motion explains them (verified), orange elsewhere.
+void write_pictures(const std::string& dir, const std::vector<PosedCloud>& virtual_set,
+                    const std::vector<PosedCloud>& bunny, double bunny_diagonal,
+                    const Settings& s) {
+  std::vector<Eigen::Vector3d> points, colours;
+  std::vector<std::pair<std::string, Eigen::Vector3d>> legend;
+  for (std::size_t i = 0; i < virtual_set.size(); ++i) {
+    for (const Eigen::Vector3d& p : virtual_set[i].scan.vertices)
+      points.push_back(virtual_set[i].to_world * p), colours.push_back(colour(int(i)));
+    legend.push_back({virtual_set[i].name, colour(int(i))});
+  }
+  write_point_render_png(dir + "/virtual_scans.png", "virtual scans in their true poses", points,
+                         colours, legend);
+
+  const PosedCloud *a = nullptr, *b = nullptr;
+  for (const PosedCloud& c : bunny) {
+    if (c.name == "bun000") a = &c;
+    if (c.name == "bun045") b = &c;
+  }
+  if (!a || !b) return;
+  ParameterRequest request;
+  request.delta = s.delta * bunny_diagonal;
+  request.rho = s.rho * bunny_diagonal;
+  request.base.m = s.m;
+  const FingerprintParams params = resolve_parameters(request, bunny_diagonal);
+  const Fingerprint fa = fingerprint_surface(a->scan, params),
+                    fb = fingerprint_surface(b->scan, params);
+  const OverlapHints hints = overlap_hints(fa, fb);
+  VerifyOptions verify;
+  verify.tolerance = s.tolerance * params.delta;
+  const VerifiedOverlap v = verify_matches(hints, verify);
+  std::vector<bool> inlier(hints.matches.size(), false);
+  for (std::size_t k : v.inlier_matches) inlier[k] = true;
+  points.clear(), colours.clear();
+  const Eigen::Vector3d grey(0.72, 0.72, 0.72), blue(0.55, 0.7, 0.9), red(0.85, 0.1, 0.1),
+      orange(0.98, 0.7, 0.3);
+  for (const Eigen::Vector3d& p : a->scan.vertices)
+    points.push_back(a->to_world * p), colours.push_back(grey);
+  for (const Eigen::Vector3d& p : b->scan.vertices)
+    points.push_back(b->to_world * p), colours.push_back(blue);
+  // Each centre as a small ball of points, so it shows among the scans' 80,000.
+  const double r = 0.4 * params.delta;
+  for (std::size_t k = 0; k < hints.matches.size(); ++k) {
+    const MatchedShingle& m = hints.matches[k];
+    for (const Eigen::Vector3d& c : {Eigen::Vector3d(a->to_world * m.centre_a.cast<double>()),
+                                     Eigen::Vector3d(b->to_world * m.centre_b.cast<double>())})
+      for (int x = -3; x <= 3; ++x)
+        for (int y = -3; y <= 3; ++y)
+          for (int z = -3; z <= 3; ++z) {
+            const Eigen::Vector3d d(x, y, z);
+            if (d.norm() > 3) continue;
+            points.push_back(c + r / 3 * d);
+            colours.push_back(inlier[k] ? red : orange);
+          }
+  }
+  write_point_render_png(
+      dir + "/bunny_verified_matches.png",
+      "bun000 (grey) and bun045 (blue) in their true poses: matched shingle centres", points,
+      colours,
+      {{"verified (" + std::to_string(v.inliers) + " pairs)", red},
+       {"other matches (" + std::to_string(hints.matches.size() - v.inliers) + ")", orange}});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,6 +218,9 @@ int main(int argc, char** argv) {
   app.add_option("--angle", s.angle, "verification normal tolerance, degrees");
   app.add_option("--bunny", bunny, "also the real bunny scans");
   app.add_flag("--pairs", s.print_pairs, "print every pair");
+  std::string png_dir;
+  app.add_option("--png-dir", png_dir,
+                 "write virtual_scans.png and bunny_verified_matches.png here");
   app.add_option("--subtract-chance", s.subtract_chance,
                  "subtract the shuffled matches' consensus");
   CLI11_PARSE(app, argc, argv);
@@ -176,9 +251,11 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     return std::make_pair(ar, av);
   };
+  std::vector<PosedCloud> first_set;
   for (const std::string& relative : meshes) {
     const Surface mesh = read_surface(data + "/" + relative);
     const std::vector<PosedCloud> clouds = scanned(mesh, dir);
+    if (first_set.empty()) first_set = clouds;
     const auto [ar, av] = report(fs::path(relative).stem().string(), clouds.size(),
                                  score_object(clouds, bounding_box_diagonal(mesh), s));
     if (!std::isnan(ar)) aucs_r.push_back(ar), aucs_v.push_back(av);  // NaN: no negative pairs
@@ -195,6 +272,8 @@ int main(int argc, char** argv) {
     for (auto& p : fixtures::bunny_scans(data)) clouds.push_back({p.name, p.scan, p.to_world});
     report("bunny (real scans)", clouds.size(),
            score_object(clouds, bounding_box_diagonal(full), s));
+    if (!png_dir.empty())
+      write_pictures(png_dir, first_set, clouds, bounding_box_diagonal(full), s);
   }
   fs::remove_all(dir);
 }

@@ -125,6 +125,7 @@ VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& o
   }
   out.a_to_b = best_motion;
   out.inliers = best.inliers.size();
+  out.inlier_matches = best.inliers;
   out.inlier_components = best.components;
   out.chance_components = chance;
   out.verified = hints.resemblance.m > 0 ? std::max(0, best.components - chance) /

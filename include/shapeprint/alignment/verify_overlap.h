@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/fingerprint/fingerprint.h"
@@ -29,6 +30,7 @@ struct VerifiedOverlap {
   int inlier_components = 0;
   int chance_components = 0;  ///< the best consensus of the shuffled matches
   std::size_t inliers = 0;    ///< inlier matched pairs (distinct shingle pairs)
+  std::vector<std::size_t> inlier_matches;  ///< their indices into the matches (overlap_hints)
   std::size_t matches = 0;    ///< matched pairs tried
   /// The motion found (a least-squares fit to the inliers), moving A's frame onto B's; the
   /// identity when fewer than 3 matches agree.

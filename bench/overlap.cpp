@@ -18,6 +18,7 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/signatures/signature_code.h"
 #include "shapeprint/util/palette.h"
 #include "shapeprint/util/point_render.h"
 #include "shapeprint/util/statistics.h"
@@ -46,6 +47,8 @@ struct Settings {
   double delta = 0.011, rho = 0.075, tolerance = 2.0, angle = 25, overlap_radius = 0.005;
   int m = 1000;
   bool print_pairs = false, subtract_chance = false;
+  std::string signature = "quantised";
+  int projection_bits = 12;
 };
 
 double rotation_degrees(const Eigen::Matrix3d& r) {
@@ -58,6 +61,8 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
   request.delta = s.delta * diagonal;
   request.rho = s.rho * diagonal;
   request.base.m = s.m;
+  request.base.signature_code = signature_code_from_string(s.signature);
+  request.base.projection_bits = s.projection_bits;
   const FingerprintParams params = resolve_parameters(request, diagonal);
   std::vector<Fingerprint> fps(clouds.size());
   std::vector<std::vector<Eigen::Vector3d>> world(clouds.size());
@@ -218,6 +223,8 @@ int main(int argc, char** argv) {
   app.add_option("--angle", s.angle, "verification normal tolerance, degrees");
   app.add_option("--bunny", bunny, "also the real bunny scans");
   app.add_flag("--pairs", s.print_pairs, "print every pair");
+  app.add_option("--signature", s.signature, "quantised or sign-projections");
+  app.add_option("--projection-bits", s.projection_bits, "bits of a sign-projections signature");
   std::string png_dir;
   app.add_option("--png-dir", png_dir,
                  "write virtual_scans.png and bunny_verified_matches.png here");

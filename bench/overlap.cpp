@@ -19,6 +19,7 @@
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "shapeprint/signatures/signature_code.h"
+#include "shapeprint/signatures/spin_image.h"
 #include "shapeprint/util/palette.h"
 #include "shapeprint/util/point_render.h"
 #include "shapeprint/util/statistics.h"
@@ -47,7 +48,7 @@ struct Settings {
   double delta = 0.011, rho = 0.075, tolerance = 2.0, angle = 25, overlap_radius = 0.005;
   int m = 1000;
   bool print_pairs = false, subtract_chance = false;
-  std::string signature = "quantised";
+  std::string signature = "quantised", beta = "angle";
   int projection_bits = 12;
 };
 
@@ -63,6 +64,7 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
   request.base.m = s.m;
   request.base.signature_code = signature_code_from_string(s.signature);
   request.base.projection_bits = s.projection_bits;
+  request.base.spin.beta = spin_beta_from_string(s.beta);
   const FingerprintParams params = resolve_parameters(request, diagonal);
   std::vector<Fingerprint> fps(clouds.size());
   std::vector<std::vector<Eigen::Vector3d>> world(clouds.size());
@@ -225,6 +227,7 @@ int main(int argc, char** argv) {
   app.add_flag("--pairs", s.print_pairs, "print every pair");
   app.add_option("--signature", s.signature, "quantised or sign-projections");
   app.add_option("--projection-bits", s.projection_bits, "bits of a sign-projections signature");
+  app.add_option("--spin-beta", s.beta, "angle (the paper's) or height (Johnson's)");
   std::string png_dir;
   app.add_option("--png-dir", png_dir,
                  "write virtual_scans.png and bunny_verified_matches.png here");

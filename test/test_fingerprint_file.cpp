@@ -81,13 +81,13 @@ TEST(FingerprintFile, RoundTripKeepsEverything) {
   }
   EXPECT_DOUBLE_EQ(estimate_resemblance(back, fp).resemblance, 1.0);
   EXPECT_EQ(back.params.algorithm, kAlgorithmVersion);
-  // Header: magic, version 3, little-endian.
+  // Header: magic, version 4, little-endian.
   std::string bytes = read_bytes(p);
   EXPECT_EQ(bytes.substr(0, 7), "SHPPRNT");
-  EXPECT_EQ(bytes[8], 3);
+  EXPECT_EQ(bytes[8], 4);
   EXPECT_EQ(bytes[9], 0);
   // magic, version, scale count, name; per scale header, summary, count, entries; checksum.
-  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 88 + 24 + 4 + 64u * 44 + 8);
+  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 89 + 24 + 4 + 64u * 44 + 8);
 }
 
 TEST(FingerprintFile, SignatureCodeRoundTripsAndMustAgree) {
@@ -152,20 +152,47 @@ TEST(FingerprintFile, OtherVersionIsRefused) {
   expect_read_error(p, "version 1");
 }
 
-TEST(FingerprintFile, VersionTwoFileIsReadAsTheOldAlgorithmAndRefusesNewFingerprints) {
-  // A version 2 file is the version 3 layout without the algorithm field after m.
-  const Fingerprint fp = sample_fingerprint(32, 1);
+namespace {
+
+/// `fp` written in an older format: the version 4 layout without the `bytes` after m that the
+/// older version lacks (version 3: the beta code; version 2: the algorithm too), re-checksummed.
+std::filesystem::path older_file(const Fingerprint& fp, int version, std::size_t bytes_missing) {
   std::string bytes = encode_fingerprint({fp});
   const std::size_t algorithm_at = 8 + 4 + 4 + 4 + fp.name.size() + 84;
-  bytes.erase(algorithm_at, 4);
-  bytes[8] = 2;
+  bytes.erase(algorithm_at + (version == 3 ? 4 : 0), bytes_missing);
+  bytes[8] = static_cast<char>(version);
   bytes.resize(bytes.size() - 8);
   std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64, docs/file-format.md
   for (char c : bytes) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ULL;
   for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>(h >> (8 * i) & 0xff));
-  auto p = scratch("version2.fp");
+  auto p = scratch("version" + std::to_string(version) + ".fp");
   write_bytes(p, bytes);
-  const Fingerprint old = read_fingerprint(p.string());
+  return p;
+}
+
+}  // namespace
+
+TEST(FingerprintFile, VersionThreeFileHasAngleSpinImagesAndTheHeightVariantIsRefused) {
+  const Fingerprint fp = sample_fingerprint(32, 1);
+  const Fingerprint old = read_fingerprint(older_file(fp, 3, 1).string());
+  EXPECT_EQ(old.params.spin.beta, SpinBeta::Angle);
+  EXPECT_DOUBLE_EQ(estimate_resemblance(old, fp).resemblance, 1.0);
+  Fingerprint height = fp;
+  height.params.spin.beta = SpinBeta::Height;
+  auto p = scratch("height.fp");
+  write_fingerprint(height, p.string());
+  EXPECT_EQ(read_fingerprint(p.string()).params.spin.beta, SpinBeta::Height);
+  try {
+    estimate_resemblance(old, height);
+    FAIL() << "compared angle and height spin images";
+  } catch (const IncompatibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("spin_beta"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FingerprintFile, VersionTwoFileIsReadAsTheOldAlgorithmAndRefusesNewFingerprints) {
+  const Fingerprint fp = sample_fingerprint(32, 1);
+  const Fingerprint old = read_fingerprint(older_file(fp, 2, 5).string());
   EXPECT_EQ(old.params.algorithm, 1u);
   EXPECT_EQ(old.entries.size(), fp.entries.size());
   try {
@@ -196,7 +223,8 @@ TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
 
 TEST(FingerprintFile, JsonHasHeaderAndEntries) {
   auto j = to_json(sample_fingerprint(16, 1), true);
-  EXPECT_EQ(j["format_version"], 3);
+  EXPECT_EQ(j["format_version"], 4);
+  EXPECT_EQ(j["parameters"]["spin_image"]["beta"], "angle");
   EXPECT_EQ(j["parameters"]["algorithm"], kAlgorithmVersion);
   EXPECT_EQ(j["parameters"]["m"], 16);
   EXPECT_EQ(j["entries"].size(), 16u);

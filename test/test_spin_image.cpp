@@ -71,6 +71,33 @@ TEST(SpinImage, FlatDiscPutsAllMassAtBetaZeroGrowingWithAlpha) {
   EXPECT_NEAR(mean_bin, 2.0 / 3.0, 0.03);
 }
 
+TEST(SpinImage, HeightBetaIsTheSignedHeightOverRho) {
+  // On a unit sphere seen from its north pole, a point at chord distance |y| lies |y|^2 / 2 below
+  // the tangent plane: the angle beta is -|y| / 2, the height beta -|y|^2 / (2 rho); their
+  // area-weighted means over the cap differ by rho / 12.
+  const auto sphere = open3d::geometry::TriangleMesh::CreateSphere(1.0, 120);
+  Surface s;
+  s.vertices = sphere->vertices_;
+  s.triangles = sphere->triangles_;
+  SpinImageOptions angle;
+  angle.alpha_bins = 1;
+  angle.beta_bins = 8;  // bins a quarter wide: [-1, -0.75), ..., [0.75, 1]
+  SpinImageOptions height = angle;
+  height.beta = SpinBeta::Height;
+  const double rho = 0.8;
+  const Patch a = patch_at(s, Eigen::Vector3d(0, 0, 1), rho, 0.01, angle);
+  const Patch h = patch_at(s, Eigen::Vector3d(0, 0, 1), rho, 0.01, height);
+  // Mean beta, from the bilinear bins: bin b's centre is -1 + (b + 0.5) / 4.
+  auto mean_beta = [](const std::vector<double>& image) {
+    double m = 0;
+    for (int b = 0; b < 8; ++b) m += image[b] * (-1 + (b + 0.5) / 4);
+    return m;
+  };
+  // Area-weighted over the cap of chord radius rho: E[|y|] = 2 rho / 3, E[|y|^2] = rho^2 / 2.
+  EXPECT_NEAR(mean_beta(a.image), -rho / 3, 0.03);
+  EXPECT_NEAR(mean_beta(h.image), -rho / 4, 0.03);
+}
+
 TEST(SpinImage, InvariantUnderRigidMotionAndReordering) {
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
   Surface bunny = read_surface(path);

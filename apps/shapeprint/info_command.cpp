@@ -27,7 +27,8 @@ void print_scale(const Fingerprint& fp) {
               p.repulsion_iterations);
   std::printf("quadrature      spacing %.6g, normal radius %.6g\n", p.quadrature_spacing,
               p.normal_radius);
-  std::printf("spin image      %d x %d bins, %s, %s\n", p.spin.alpha_bins, p.spin.beta_bins,
+  std::printf("spin image      %d x %d bins (beta: %s), %s, %s\n", p.spin.alpha_bins,
+              p.spin.beta_bins, to_string(p.spin.beta).c_str(),
               p.signature_code == SignatureCode::SignProjections
                   ? (std::to_string(p.projection_bits) + " sign-projection bits").c_str()
                   : (std::to_string(p.spin.bits_per_bin) + " bits per bin, step " +

@@ -64,6 +64,10 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
       c.add_option("--bits-per-bin", b.spin.bits_per_bin, "quantised bits per spin-image bin")
           ->capture_default_str()
           ->check(CLI::Range(1, 16));
+  c.add_option("--spin-beta", o.spin_beta,
+               "spin-image beta: angle (the paper's <n, y/|y|>) or height (Johnson's <n, y>/rho)")
+      ->check(CLI::IsMember({"angle", "height"}))
+      ->capture_default_str();
   CLI::Option* step =
       c.add_option("--bin-step", b.spin.bin_step, "quantisation step in units of the mean bin mass")
           ->capture_default_str()
@@ -101,6 +105,7 @@ ParameterRequest ShapeOptions::effective_request() const {
   ParameterRequest r = request;
   r.base.sampler = sampler_from_string(sampler);
   r.base.signature_code = signature_code_from_string(signature_code);
+  r.base.spin.beta = spin_beta_from_string(spin_beta);
   if (fragile) make_fragile(r);
   if (scans) make_scan_preset(r);
   return r;

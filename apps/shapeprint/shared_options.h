@@ -19,6 +19,7 @@ struct ShapeOptions {
   ParameterRequest request;
   std::string sampler = "repulsion";
   std::string signature_code = to_string(FingerprintParams{}.signature_code);
+  std::string spin_beta = to_string(SpinBeta::Angle);
   std::vector<double> viewpoint;  // empty or x y z
   int jobs = 0;                   // 0 = all cores
   bool quiet = false;

@@ -96,9 +96,11 @@ void write_params(ByteWriter& w, const FingerprintParams& p) {
   w.u64(p.rabin_polynomial);
   w.u32(static_cast<std::uint32_t>(p.m));
   w.u32(p.algorithm);
+  w.u8(static_cast<std::uint8_t>(p.spin.beta));
 }
 
-/// Version 2 files predate the algorithm field: their signatures came from algorithm 1.
+/// Version 2 files predate the algorithm field: their signatures came from algorithm 1. Versions
+/// 2 and 3 predate the beta field: their spin images used the angle.
 FingerprintParams read_params(ByteReader& r, std::uint32_t format_version,
                               const std::string& path) {
   FingerprintParams p;
@@ -125,6 +127,9 @@ FingerprintParams read_params(ByteReader& r, std::uint32_t format_version,
   p.rabin_polynomial = r.u64();
   p.m = static_cast<int>(r.u32());
   p.algorithm = format_version >= 3 ? r.u32() : 1;
+  const std::uint8_t beta = format_version >= 4 ? r.u8() : 0;
+  if (beta > 1) throw InputError(path, "unknown spin-image beta code " + std::to_string(beta));
+  p.spin.beta = static_cast<SpinBeta>(beta);
   if (!(p.delta > 0) || !(p.rho > 0) || p.m <= 0 || p.m > 1'000'000 || p.rabin_bits < 8 ||
       p.rabin_bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
       p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16 || p.projection_bits > 64 ||
@@ -303,6 +308,7 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
   check("beta_bins", a.spin.beta_bins, b.spin.beta_bins);
   check("bits_per_bin", a.spin.bits_per_bin, b.spin.bits_per_bin);
   check("bin_step", a.spin.bin_step, b.spin.bin_step);
+  check("spin_beta", to_string(a.spin.beta), to_string(b.spin.beta));
   check("signature_code", to_string(a.signature_code), to_string(b.signature_code));
   if (a.signature_code == SignatureCode::SignProjections)
     check("projection_bits", a.projection_bits, b.projection_bits);
@@ -336,7 +342,8 @@ nlohmann::json to_json(const FingerprintParams& p) {
            {{"alpha_bins", p.spin.alpha_bins},
             {"beta_bins", p.spin.beta_bins},
             {"bits_per_bin", p.spin.bits_per_bin},
-            {"bin_step", p.spin.bin_step}}},
+            {"bin_step", p.spin.bin_step},
+            {"beta", to_string(p.spin.beta)}}},
           {"signature_code", to_string(p.signature_code)},
           {"projection_bits", p.projection_bits},
           {"flip_normals", p.flip_normals},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace shapeprint {
 
@@ -36,6 +37,14 @@ class BilinearBins {
 
 }  // namespace
 
+std::string to_string(SpinBeta beta) { return beta == SpinBeta::Angle ? "angle" : "height"; }
+
+SpinBeta spin_beta_from_string(const std::string& name) {
+  if (name == "angle") return SpinBeta::Angle;
+  if (name == "height") return SpinBeta::Height;
+  throw std::invalid_argument("unknown spin-image beta '" + name + "' (angle or height)");
+}
+
 std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
                                const Eigen::Vector3d& normal, const SpinImageOptions& options) {
   std::vector<double> image(static_cast<std::size_t>(options.alpha_bins) * options.beta_bins, 0.0);
@@ -48,7 +57,8 @@ std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shi
     if (r2 <= 0) return;
     const double along = normal.dot(y);
     const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
-    bins.add(alpha / rho, along / std::sqrt(r2), measure.weights[i]);
+    const double beta = options.beta == SpinBeta::Angle ? along / std::sqrt(r2) : along / rho;
+    bins.add(alpha / rho, beta, measure.weights[i]);
     total += measure.weights[i];
   });
   if (total > 0)

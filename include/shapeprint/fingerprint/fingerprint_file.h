@@ -9,7 +9,7 @@
 namespace shapeprint {
 
 /// Version 3 added the algorithm field; version 2 files are still read (as algorithm 1).
-constexpr std::uint32_t kFingerprintFormatVersion = 3;
+constexpr std::uint32_t kFingerprintFormatVersion = 4;
 constexpr std::uint32_t kOldestReadableFormatVersion = 2;
 
 /// Writes a multi-scale fingerprint: one fingerprint per shingle radius (paper, Section 5.1), all

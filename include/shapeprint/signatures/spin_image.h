@@ -5,12 +5,22 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "shapeprint/geometry/surface_measure.h"
 #include "shapeprint/shingles/shingle.h"
 
 namespace shapeprint {
+
+/// What a spin image's second coordinate measures.
+enum class SpinBeta : std::uint8_t {
+  Angle = 0,   ///< the paper's beta = <n, y / |y|>, in [-1, 1]
+  Height = 1,  ///< Johnson's signed height beta = <n, y> / rho, in [-1, 1]
+};
+std::string to_string(SpinBeta beta);
+/// Throws std::invalid_argument for a name other than "angle" or "height".
+SpinBeta spin_beta_from_string(const std::string& name);
 
 struct SpinImageOptions {
   // Defaults chosen by bench/signature_defaults (docs/parameters.md): alpha bins must stay wider
@@ -21,6 +31,7 @@ struct SpinImageOptions {
   /// Quantisation step, in units of the mean bin mass 1/(alpha_bins * beta_bins): a bin holding
   /// fraction v of the shingle's area gets level min(2^bits - 1, floor(v * bins / bin_step)).
   double bin_step = 1.0;
+  SpinBeta beta = SpinBeta::Angle;  ///< measured on scans in docs/accuracy.md (section 5)
 
   bool operator==(const SpinImageOptions&) const = default;
 };

@@ -127,8 +127,10 @@ TEST(DbCli, TwoProcessesAddingAtOnceBothSucceed) {
   for (const std::string& db : locations) {
     ASSERT_EQ(run("db init '" + db + "' --normalize diagonal --m 200 -q").status, 0) << db;
     const std::string cli = SHAPEPRINT_CLI;
-    const std::string both = "(" + cli + " db add '" + db + "' " + a + " -q -j 1 & " + cli +
-                             " db add '" + db + "' " + b + " -q -j 1 & wait %1 && wait %2)";
+    // Waits on the saved pids: `wait %2` fails in a non-interactive shell once job 2 has ended.
+    const std::string both = "(" + cli + " db add '" + db + "' " + a + " -q -j 1 & p1=\\$!; " +
+                             cli + " db add '" + db + "' " + b +
+                             " -q -j 1 & p2=\\$!; wait \\$p1 && wait \\$p2)";
     EXPECT_EQ(std::system(("bash -c \"" + both + "\"").c_str()), 0) << db;
     CliRun list = run("db list '" + db + "' --json");
     ASSERT_EQ(list.status, 0) << list.err;

@@ -19,6 +19,8 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/util/palette.h"
+#include "shapeprint/util/point_render.h"
 #include "test_support.h"
 #include "virtual_scanner.h"
 
@@ -88,7 +90,7 @@ Errors worst_error(const ScanAlignment& a, const std::vector<Eigen::Isometry3d>&
 /// Virtual scan sets (test/support/virtual_scanner.h) of `meshes`, aligned as `shapeprint align`
 /// would, twice each to check that the result repeats. Returns the process exit status.
 int virtual_sets(const std::string& data, const std::vector<std::string>& meshes,
-                 const AlignmentOptions& base, bool verbose) {
+                 const AlignmentOptions& base, bool verbose, const std::string& png_dir) {
   const fs::path dir =
       fs::temp_directory_path() / ("shapeprint-align-bench-" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -157,6 +159,28 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
                 a.attempts.size(), budget, e.rotation_degrees, e.translation_percent, guessed,
                 same ? "yes" : "no", seconds);
     std::fflush(stdout);
+    if (!png_dir.empty()) {
+      // The largest component as aligned (in its first scan's frame), coloured by scan.
+      const auto& largest =
+          *std::max_element(a.components.begin(), a.components.end(),
+                            [](const auto& x, const auto& y) { return x.size() < y.size(); });
+      std::vector<Eigen::Vector3d> points, colours;
+      std::vector<std::pair<std::string, Eigen::Vector3d>> legend;
+      for (int i : largest) {
+        const auto c = categorical_colour(i);
+        const Eigen::Vector3d colour(c[0], c[1], c[2]);
+        const Eigen::Matrix4d& m = a.to_common[i];
+        for (const Eigen::Vector3d& p : surfaces[i].vertices)
+          points.push_back(m.topLeftCorner<3, 3>() * p + m.topRightCorner<3, 1>()),
+              colours.push_back(colour);
+        legend.push_back({"view " + std::to_string(i), colour});
+      }
+      const std::string stem = fs::path(relative).stem().string();
+      char title[160];
+      std::snprintf(title, sizeof title, "%s: %zu virtual scans as aligned (worst error %.1f deg)",
+                    stem.c_str(), largest.size(), e.rotation_degrees);
+      write_point_render_png(png_dir + "/" + stem + "_aligned.png", title, points, colours, legend);
+    }
     whole += a.components.size() == 1;
     exact += e.rotation_degrees <= 2 && e.translation_percent <= 1;
     repeat += same;
@@ -184,6 +208,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> virtual_meshes;
   bool virtual_default = false, no_guess = false, verbose = false;
   app.add_flag("--verbose", verbose, "virtual sets: every registration with its true error");
+  std::string png_dir;
+  app.add_option("--png-dir", png_dir, "virtual sets: write MESH_aligned.png (largest component)");
   app.add_flag("--no-guess", no_guess, "register from FPFH + RANSAC only, not the verified motion");
   app.add_option("--virtual", virtual_meshes,
                  "align virtual scan sets of these meshes (relative to the data folder) instead");
@@ -204,7 +230,7 @@ int main(int argc, char** argv) {
   }
   AlignmentOptions options;
   options.start_from_verified = !no_guess;
-  if (!virtual_meshes.empty()) return virtual_sets(data, virtual_meshes, options, verbose);
+  if (!virtual_meshes.empty()) return virtual_sets(data, virtual_meshes, options, verbose, png_dir);
   std::vector<fixtures::PosedScan> scans = fixtures::bunny_scans(data);
   if (count > 0 && count < scans.size()) scans.resize(count);
   const double diag =

@@ -116,7 +116,7 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
     for (const Surface& x : surfaces) pointers.push_back(&x);
     const double reference = reference_diagonal(pointers);
     ParameterRequest request;
-    request.rho_fraction = 0.07;  // as `shapeprint align`
+    make_alignment_preset(request);
     const FingerprintParams params = resolve_parameters(request, reference);
     AlignmentOptions options = base;
     options.registration.voxel_size = 0.01 * reference;
@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
   for (const Surface& s : surfaces) pointers.push_back(&s);
   const double reference = reference_diagonal(pointers);
   ParameterRequest request;
-  request.rho_fraction = 0.07;  // as `shapeprint align`
+  make_alignment_preset(request);
   if (delta > 0) request.delta = delta;
   if (rho > 0) request.rho = rho;
   const FingerprintParams params = resolve_parameters(request, reference);

@@ -52,9 +52,7 @@ struct Settings {
   int projection_bits = 12;
 };
 
-double rotation_degrees(const Eigen::Matrix3d& r) {
-  return std::acos(std::clamp((r.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
-}
+using fixtures::rotation_degrees;
 
 /// Scores every pair of `clouds` (of one object, diagonal `diagonal`).
 Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, const Settings& s) {

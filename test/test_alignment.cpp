@@ -40,9 +40,7 @@ fixtures::PosedScan scan(const std::string& conf, const std::string& name) {
   throw std::runtime_error("no scan " + name);
 }
 
-double rotation_degrees(const Eigen::Matrix3d& r) {
-  return std::acos(std::clamp((r.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
-}
+using fixtures::rotation_degrees;
 
 using fixtures::CliRun;
 CliRun run(const std::string& args) { return fixtures::run_cli(SHAPEPRINT_CLI, args); }
@@ -203,7 +201,7 @@ TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
   for (const Surface& x : scans) pointers.push_back(&x);
   const double reference = reference_diagonal(pointers);
   ParameterRequest request;
-  request.rho_fraction = 0.07;
+  make_alignment_preset(request);
   const FingerprintParams p = resolve_parameters(request, reference);
   std::vector<Fingerprint> fps;
   for (const Surface& x : scans) fps.push_back(fingerprint_surface(x, p));

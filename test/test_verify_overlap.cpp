@@ -13,9 +13,8 @@ using namespace shapeprint;
 namespace {
 
 double rotation_error_deg(const Eigen::Matrix4d& estimate, const Eigen::Matrix4d& truth) {
-  const Eigen::Matrix3d d =
-      truth.topLeftCorner<3, 3>().transpose() * estimate.topLeftCorner<3, 3>();
-  return std::acos(std::clamp((d.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+  return fixtures::rotation_degrees(truth.topLeftCorner<3, 3>().transpose() *
+                                    estimate.topLeftCorner<3, 3>());
 }
 
 FingerprintParams scan_params(double diagonal) {

@@ -162,7 +162,7 @@ void run(const AlignCommand& c) {
 void register_align_command(CLI::App& app) {
   auto c = std::make_shared<AlignCommand>();
   // Scans overlap in parts, so shingles must be small enough to lie inside the overlap.
-  c->shape.request.rho_fraction = 0.07;
+  make_alignment_preset(c->shape.request);
   c->shape.scan_defaults_for_scans = false;  // align has its own (rho 7 %, delta 1 %)
   CLI::App* sub = app.add_subcommand(
       "align",

@@ -109,8 +109,6 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
   const int budget = options.max_registrations > 0
                          ? options.max_registrations
                          : static_cast<int>(std::ceil(1.5 * static_cast<double>(n - 1)));
-  std::vector<Surface> scan_clouds;
-  for (const Group& g : groups) scan_clouds.push_back(g.cloud);
 
   std::priority_queue<Candidate> heap;
   auto push = [&](const Fingerprint& x, const Fingerprint& y, Candidate c) {
@@ -133,12 +131,13 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     heap.pop();
     if (!groups[c.a].alive || !groups[c.b].alive) continue;  // stale: a group has merged
     const bool whole = c.scan_a < 0;
-    // Whole groups: the one with fewer points moves onto the other. Single scans: a onto b.
+    // Whole groups: the one with fewer points moves onto the other. Single scans: a onto b; the
+    // first n groups keep each scan's own cloud after merging.
     const bool a_is_source =
         !whole || groups[c.a].cloud.vertices.size() <= groups[c.b].cloud.vertices.size();
     const int source = a_is_source ? c.a : c.b, target = a_is_source ? c.b : c.a;
-    const Surface& source_cloud = whole ? groups[source].cloud : scan_clouds[c.scan_a];
-    const Surface& target_cloud = whole ? groups[target].cloud : scan_clouds[c.scan_b];
+    const Surface& source_cloud = whole ? groups[source].cloud : groups[c.scan_a].cloud;
+    const Surface& target_cloud = whole ? groups[target].cloud : groups[c.scan_b].cloud;
     const Fingerprint& source_fp = whole ? groups[source].fingerprint : fingerprints[c.scan_a];
     const Fingerprint& target_fp = whole ? groups[target].fingerprint : fingerprints[c.scan_b];
     const OverlapHints hints = overlap_hints(source_fp, target_fp);

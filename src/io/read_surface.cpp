@@ -244,8 +244,8 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
   if (!is_mesh_format(ext)) return read_cloud(path, ext, options);
 
   open3d::geometry::TriangleMesh mesh;
-  // Debian's Open3D sends OBJ to assimp, which took 0.09 s of a 1.4 MB file's 0.12 s (a large
-  // zero-filled buffer); its own tinyobjloader reader reads the same mesh in 0.01-0.03 s.
+  // Debian's Open3D sends OBJ to assimp, several times slower than its own reader
+  // (docs/performance.md).
   bool read_ok = ext == ".obj" ? open3d::io::ReadTriangleMeshFromOBJ(path, mesh, {})
                                : open3d::io::ReadTriangleMesh(path, mesh);
   if (!read_ok || mesh.triangles_.empty()) {

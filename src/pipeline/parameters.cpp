@@ -34,6 +34,8 @@ void make_scan_preset(ParameterRequest& request) {
   request.rho_fraction = 0.075;
 }
 
+void make_alignment_preset(ParameterRequest& request) { request.rho_fraction = 0.07; }
+
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal) {
   FingerprintParams p = request.base;
   p.delta = request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));

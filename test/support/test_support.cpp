@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -177,6 +178,10 @@ Surface displaced_region(const Surface& mesh, int centre, double area_fraction, 
     if (moved) (*moved)[v] = true;
   }
   return out;
+}
+
+double rotation_degrees(const Eigen::Matrix3d& r) {
+  return std::acos(std::clamp((r.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
 }
 
 double overlap_fraction(const std::vector<Eigen::Vector3d>& a,

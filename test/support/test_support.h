@@ -44,6 +44,9 @@ Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vecto
 Surface displaced_region(const Surface& mesh, int centre, double area_fraction, double amplitude,
                          std::vector<bool>* moved = nullptr);
 
+/// Angle of the rotation `r`, in degrees: the error of an estimated rotation when r = truth^T est.
+double rotation_degrees(const Eigen::Matrix3d& r);
+
 /// Fraction of the points `a` that have a point of `b` within `radius` (both in one frame).
 double overlap_fraction(const std::vector<Eigen::Vector3d>& a,
                         const std::vector<Eigen::Vector3d>& b, double radius);

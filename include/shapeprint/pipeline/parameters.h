@@ -31,6 +31,10 @@ void make_fragile(ParameterRequest& request);
 /// mesh resemble each other about equally whatever their overlap).
 void make_scan_preset(ParameterRequest& request);
 
+/// The preset of `align`: rho 7 % of the largest scan's diagonal (delta stays 1 %), measured on
+/// the bunny scans (docs/alignment.md).
+void make_alignment_preset(ParameterRequest& request);
+
 /// Resolves `request` against `reference_diagonal` (use reference_diagonal() for several shapes).
 /// Throws std::invalid_argument for non-positive lengths or rho <= delta.
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal);

@@ -18,17 +18,22 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(SQLite3 REQUIRED)
 find_package(PostgreSQL REQUIRED)
 
+# The layers, in data-flow order (docs/architecture.md). The core links only geometry and
+# threading libraries; the store (SQLite, libpq) and the plots (Cairo) are separate targets.
 add_library(shapeprint
   src/util/error.cpp
   src/util/progress.cpp
   src/util/invariant_random.cpp
+  src/util/statistics.cpp
   src/io/read_surface.cpp
+  src/io/write_surface.cpp
   src/io/read_scan_poses.cpp
   src/io/read_labels.cpp
   src/geometry/surface.cpp
   src/geometry/point_grid.cpp
   src/geometry/surface_measure.cpp
-  src/geometry/closest_point.cpp
+  src/geometry/project_to_surface.cpp
+  src/geometry/normalize.cpp
   src/sampling/sample_surface.cpp
   src/shingles/shingle.cpp
   src/signatures/spin_image.cpp
@@ -37,6 +42,7 @@ add_library(shapeprint
   src/hashing/rabin_hash.cpp
   src/fingerprint/minhash.cpp
   src/fingerprint/resemblance.cpp
+  src/fingerprint/fingerprint.cpp
   src/fingerprint/fingerprint_file.cpp
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
@@ -48,25 +54,36 @@ add_library(shapeprint
   src/alignment/align_scans.cpp
   src/retrieval/lsh_bands.cpp
   src/retrieval/packed_fingerprints.cpp
+  src/retrieval/lsh_index.cpp
   src/retrieval/classical_mds.cpp
   src/retrieval/retrieval_scores.cpp
+)
+target_include_directories(shapeprint PUBLIC include)
+target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nlohmann_json::nlohmann_json
+                      PRIVATE OpenMP::OpenMP_CXX)
+
+add_library(shapeprint_store
   src/store/fingerprint_store.cpp
   src/store/store_rows.cpp
   src/store/sqlite_store.cpp
   src/store/postgres_store.cpp
   src/store/query_store.cpp
-  src/util/heatmap.cpp
-  src/util/line_plot.cpp
-  src/util/palette.cpp
-  src/util/png_canvas.cpp
-  src/util/scatter_plot.cpp
-  src/util/point_render.cpp
-  src/util/statistics.cpp
 )
-target_include_directories(shapeprint PUBLIC include)
-target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nlohmann_json::nlohmann_json
-                      PRIVATE PkgConfig::CAIRO SQLite::SQLite3 PostgreSQL::PostgreSQL OpenMP::OpenMP_CXX)
-target_compile_options(shapeprint PRIVATE -Wall -Wextra)
+target_link_libraries(shapeprint_store PUBLIC shapeprint PRIVATE SQLite::SQLite3 PostgreSQL::PostgreSQL)
+
+add_library(shapeprint_plot
+  src/plot/heatmap.cpp
+  src/plot/line_plot.cpp
+  src/plot/palette.cpp
+  src/plot/png_canvas.cpp
+  src/plot/scatter_plot.cpp
+  src/plot/point_render.cpp
+)
+target_link_libraries(shapeprint_plot PUBLIC shapeprint PRIVATE PkgConfig::CAIRO)
+
+foreach(target shapeprint shapeprint_store shapeprint_plot)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+endforeach()
 
 add_executable(shapeprint_cli
   apps/shapeprint/main.cpp
@@ -90,7 +107,7 @@ add_executable(shapeprint_cli
   apps/shapeprint/fragments_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
-target_link_libraries(shapeprint_cli PRIVATE shapeprint CLI11::CLI11)
+target_link_libraries(shapeprint_cli PRIVATE shapeprint shapeprint_store shapeprint_plot CLI11::CLI11)
 
 # Helpers for tests and benchmarks (shared data location, shape perturbations).
 set(SHAPEPRINT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the shared real data")

@@ -21,8 +21,8 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
-#include "shapeprint/util/heatmap.h"
-#include "shapeprint/util/line_plot.h"
+#include "shapeprint/plot/heatmap.h"
+#include "shapeprint/plot/line_plot.h"
 #include "shapeprint/util/statistics.h"
 #include "test_support.h"
 

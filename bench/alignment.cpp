@@ -17,10 +17,11 @@
 
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
-#include "shapeprint/util/palette.h"
-#include "shapeprint/util/point_render.h"
+#include "shapeprint/plot/palette.h"
+#include "shapeprint/plot/point_render.h"
 #include "test_support.h"
 #include "virtual_scanner.h"
 

@@ -25,6 +25,7 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/retrieval/lsh_index.h"
 #include "shapeprint/store/fingerprint_store.h"
 #include "shapeprint/store/query_store.h"
 #include "test_support.h"

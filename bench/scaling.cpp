@@ -16,7 +16,7 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
-#include "shapeprint/util/line_plot.h"
+#include "shapeprint/plot/line_plot.h"
 #include "test_support.h"
 
 using namespace shapeprint;

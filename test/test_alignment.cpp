@@ -14,6 +14,7 @@
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/io/read_scan_poses.h"
 #include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "test_support.h"

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "shapeprint/util/error.h"
-#include "shapeprint/util/line_plot.h"
+#include "shapeprint/plot/line_plot.h"
 
 using namespace shapeprint;
 

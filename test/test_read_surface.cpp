@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
 #include "shapeprint/util/error.h"
 #include "test_support.h"
 

@@ -7,6 +7,7 @@
 
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "test_support.h"

@@ -6,6 +6,7 @@
 
 #include "shapeprint/retrieval/classical_mds.h"
 #include "shapeprint/retrieval/lsh_bands.h"
+#include "shapeprint/retrieval/lsh_index.h"
 #include "shapeprint/retrieval/packed_fingerprints.h"
 #include "shapeprint/retrieval/retrieval_scores.h"
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "shapeprint/geometry/project_to_surface.h"
 #include "shapeprint/geometry/surface_measure.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/shingles/shingle.h"

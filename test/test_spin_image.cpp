@@ -3,6 +3,7 @@
 
 #include <numeric>
 
+#include "shapeprint/geometry/project_to_surface.h"
 #include "shapeprint/geometry/surface_measure.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/shingles/shingle.h"

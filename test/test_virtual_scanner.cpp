@@ -5,6 +5,7 @@
 
 #include "shapeprint/alignment/free_space.h"
 #include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
 #include "test_support.h"
 #include "virtual_scanner.h"
 

@@ -9,10 +9,11 @@
 
 #include "commands.h"
 #include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/util/error.h"
-#include "shapeprint/util/palette.h"
-#include "shapeprint/util/point_render.h"
+#include "shapeprint/plot/palette.h"
+#include "shapeprint/plot/point_render.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {

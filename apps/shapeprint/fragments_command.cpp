@@ -9,8 +9,9 @@
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
-#include "shapeprint/util/point_render.h"
+#include "shapeprint/plot/point_render.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {

@@ -11,7 +11,7 @@
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/retrieval/packed_fingerprints.h"
 #include "shapeprint/util/error.h"
-#include "shapeprint/util/heatmap.h"
+#include "shapeprint/plot/heatmap.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {

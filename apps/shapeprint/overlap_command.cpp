@@ -8,6 +8,7 @@
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/io/write_surface.h"
 #include "shapeprint/util/error.h"
 #include "shared_options.h"
 

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "shapeprint/applications/authenticate.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/io/write_surface.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {

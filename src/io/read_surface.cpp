@@ -4,7 +4,6 @@
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/io/PointCloudIO.h>
 #include <open3d/io/TriangleMeshIO.h>
-#include <open3d/utility/Logging.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
@@ -18,6 +17,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "open3d_quiet.h"
 #include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/util/error.h"
 
@@ -39,14 +39,6 @@ bool is_mesh_format(const std::string& ext) {
 
 bool is_cloud_format(const std::string& ext) {
   return ext == ".ply" || ext == ".pcd" || ext == ".xyz" || ext == ".xyzn" || ext == ".pts";
-}
-
-void quiet_open3d() {
-  static bool once = [] {
-    open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
-    return true;
-  }();
-  (void)once;
 }
 
 void check_finite(const std::string& path, const std::vector<Eigen::Vector3d>& points) {
@@ -275,27 +267,6 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
     throw InputError(path, "mesh is degenerate (zero surface area)");
   }
   return surface;
-}
-
-void write_surface(const Surface& surface, const std::string& path,
-                   const std::vector<Eigen::Vector3d>& vertex_colours) {
-  quiet_open3d();
-  bool ok;
-  if (surface.is_point_cloud()) {
-    open3d::geometry::PointCloud cloud;
-    cloud.points_ = surface.vertices;
-    cloud.normals_ = surface.normals;
-    cloud.colors_ = vertex_colours;
-    ok = open3d::io::WritePointCloud(path, cloud);
-  } else {
-    open3d::geometry::TriangleMesh mesh;
-    mesh.vertices_ = surface.vertices;
-    mesh.triangles_ = surface.triangles;
-    mesh.vertex_colors_ = vertex_colours;
-    mesh.ComputeTriangleNormals();  // STL stores them
-    ok = open3d::io::WriteTriangleMesh(path, mesh);
-  }
-  if (!ok) throw InputError(path, "cannot write the file");
 }
 
 }  // namespace shapeprint

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "shapeprint/geometry/point_grid.h"
+#include "shapeprint/geometry/project_to_surface.h"
 #include "shapeprint/util/invariant_random.h"
 
 namespace shapeprint {

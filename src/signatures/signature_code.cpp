@@ -33,12 +33,12 @@ SignProjections::SignProjections(int dimension, int bits, std::uint64_t seed)
     }
 }
 
-std::vector<std::uint8_t> SignProjections::operator()(const std::vector<double>& image) const {
+Signature SignProjections::operator()(const std::vector<double>& image) const {
   const Eigen::Map<const Eigen::VectorXd> v(image.data(), static_cast<Eigen::Index>(image.size()));
   // Centring removes the constant part every image shares (each sums to 1), which would otherwise
   // dominate the angle between images.
   const Eigen::VectorXd projections = directions_ * (v.array() - v.mean()).matrix();
-  std::vector<std::uint8_t> packed((projections.size() + 7) / 8, 0);
+  Signature packed((projections.size() + 7) / 8, 0);
   for (Eigen::Index j = 0; j < projections.size(); ++j)
     if (projections[j] > 0) packed[j / 8] |= static_cast<std::uint8_t>(1u << (j % 8));
   return packed;

@@ -66,12 +66,11 @@ std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shi
   return image;
 }
 
-std::vector<std::uint8_t> quantise_spin_image(const std::vector<double>& image,
-                                              const SpinImageOptions& options) {
+Signature quantise_spin_image(const std::vector<double>& image, const SpinImageOptions& options) {
   const int bits = options.bits_per_bin;
   const int max_level = (1 << bits) - 1;
   const double scale = static_cast<double>(image.size()) / options.bin_step;
-  std::vector<std::uint8_t> packed((image.size() * bits + 7) / 8, 0);
+  Signature packed((image.size() * bits + 7) / 8, 0);
   std::size_t bit = 0;
   for (double v : image) {
     int level = std::min(max_level, static_cast<int>(v * scale));

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "shapeprint/geometry/closest_point.h"
+#include "shapeprint/geometry/surface_point.h"
 
 namespace shapeprint {
 

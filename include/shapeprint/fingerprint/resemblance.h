@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "shapeprint/fingerprint/fingerprint.h"
+#include "shapeprint/signatures/signature.h"
 
 namespace shapeprint {
 
@@ -34,9 +35,6 @@ struct MultiScaleEstimate {
 /// IncompatibleError).
 MultiScaleEstimate estimate_resemblance(const std::vector<Fingerprint>& a,
                                         const std::vector<Fingerprint>& b);
-
-/// A signature: the code string of a spin image (quantised bins or sign projections).
-using Signature = std::vector<std::uint8_t>;
 
 /// Exact multiset resemblance sum_s min(m1, m2) / sum_s max(m1, m2); 0 when both are empty.
 double exact_resemblance(const std::vector<Signature>& a, const std::vector<Signature>& b);

@@ -23,9 +23,4 @@ struct ReadOptions {
 /// Degenerate (zero-area) triangles and unreferenced vertices are dropped.
 Surface read_surface(const std::string& path, const ReadOptions& options = {});
 
-/// Writes a mesh or cloud in any format Open3D writes (chosen by extension), with per-vertex RGB
-/// colours in [0, 1] when `vertex_colours` is not empty (PLY keeps them). Throws InputError.
-void write_surface(const Surface& surface, const std::string& path,
-                   const std::vector<Eigen::Vector3d>& vertex_colours = {});
-
 }  // namespace shapeprint

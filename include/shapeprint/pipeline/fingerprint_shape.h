@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "shapeprint/fingerprint/fingerprint.h"
-#include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/geometry/surface.h"
+#include "shapeprint/geometry/surface_point.h"
+#include "shapeprint/signatures/signature.h"
 
 namespace shapeprint {
 

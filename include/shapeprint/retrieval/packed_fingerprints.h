@@ -1,14 +1,13 @@
 // The query side of a fingerprint collection: each fingerprint reduced to its m min-hash keys
 // (the winning hash tagged with its occurrence, see occurrence_key), stored row by row so that an
-// exhaustive query is one tight pass over memory, and an in-memory LSH banding index over them.
-// Both answer with the resemblance estimate of estimate_resemblance(): matching keys / m.
+// exhaustive query is one tight pass over memory. Queries answer with the resemblance estimate of
+// estimate_resemblance(): matching keys / m. (The banding index over them: lsh_index.h.)
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "shapeprint/fingerprint/fingerprint.h"
-#include "shapeprint/retrieval/lsh_bands.h"
 
 namespace shapeprint {
 
@@ -56,21 +55,5 @@ class PackedFingerprints {
 
 /// Estimated resemblance of every pair of rows (all cores): n x n, ones on the diagonal.
 std::vector<std::vector<double>> resemblance_matrix(const PackedFingerprints& fingerprints);
-
-/// An in-memory banding index over all rows of a PackedFingerprints, built at once: per band, the
-/// rows' bucket keys sorted (12 bytes per row and band), so a query is b binary searches.
-class LshIndex {
- public:
-  LshIndex(const PackedFingerprints& fingerprints, const LshBands& bands);
-
-  /// Rows sharing at least one band bucket with `keys`, each once, ascending.
-  std::vector<std::size_t> candidates(const std::vector<std::uint64_t>& keys) const;
-  const LshBands& bands() const { return bands_; }
-
- private:
-  LshBands bands_;
-  std::vector<std::vector<std::uint64_t>> buckets_;  // per band, sorted
-  std::vector<std::vector<std::uint32_t>> rows_;     // per band, the row of each bucket entry
-};
 
 }  // namespace shapeprint

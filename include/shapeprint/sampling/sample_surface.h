@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "shapeprint/geometry/closest_point.h"
 #include "shapeprint/geometry/surface.h"
 #include "shapeprint/geometry/surface_measure.h"
+#include "shapeprint/geometry/surface_point.h"
 
 namespace shapeprint {
 

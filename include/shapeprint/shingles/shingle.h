@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "shapeprint/geometry/closest_point.h"
 #include "shapeprint/geometry/surface_measure.h"
+#include "shapeprint/geometry/surface_point.h"
 
 namespace shapeprint {
 

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "shapeprint/signatures/signature.h"
+
 namespace shapeprint {
 
 enum class SignatureCode : std::uint8_t { Quantised = 0, SignProjections = 1 };
@@ -27,7 +29,7 @@ class SignProjections {
   /// `dimension` bins per image, `bits` in [1, 64] projections drawn from `seed`.
   SignProjections(int dimension, int bits, std::uint64_t seed);
 
-  std::vector<std::uint8_t> operator()(const std::vector<double>& image) const;
+  Signature operator()(const std::vector<double>& image) const;
 
  private:
   Eigen::MatrixXd directions_;  // bits x dimension

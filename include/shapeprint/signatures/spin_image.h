@@ -10,6 +10,7 @@
 
 #include "shapeprint/geometry/surface_measure.h"
 #include "shapeprint/shingles/shingle.h"
+#include "shapeprint/signatures/signature.h"
 
 namespace shapeprint {
 
@@ -43,8 +44,7 @@ std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shi
                                const Eigen::Vector3d& normal, const SpinImageOptions& options);
 
 /// Bits per bin, packed little-endian into bytes: the signature string that gets hashed.
-std::vector<std::uint8_t> quantise_spin_image(const std::vector<double>& image,
-                                              const SpinImageOptions& options);
+Signature quantise_spin_image(const std::vector<double>& image, const SpinImageOptions& options);
 
 /// Area-weighted mean normal of the shingle points within `radius` of its centre, oriented like
 /// `reference`; a smoothed normal that depends on the surface, not on its triangulation.

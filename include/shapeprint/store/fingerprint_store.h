@@ -10,25 +10,13 @@
 #include <vector>
 
 #include "shapeprint/fingerprint/fingerprint.h"
-#include "shapeprint/geometry/surface.h"
+#include "shapeprint/geometry/normalize.h"
 #include "shapeprint/retrieval/lsh_bands.h"
 #include "shapeprint/retrieval/packed_fingerprints.h"
 
 namespace shapeprint {
 
 constexpr int kStoreSchemaVersion = 1;
-
-/// How shapes are scaled before fingerprinting. None keeps absolute lengths (partial matching
-/// of scans of one object, the paper's setting); the others make models in arbitrary units
-/// comparable: the shape scaled to a unit principal-axes bounding-box diagonal, or to unit area.
-enum class Normalization : std::uint8_t { None = 0, Diagonal = 1, Area = 2 };
-std::string to_string(Normalization n);
-/// "none", "diagonal" or "area"; throws std::invalid_argument otherwise.
-Normalization normalization_from_string(const std::string& name);
-
-/// The surface scaled as `mode` asks (a copy; None returns it unchanged). Throws InputError for a
-/// shape of zero size, and for Area on a point cloud (a cloud has no triangle area).
-Surface normalized(const Surface& surface, Normalization mode);
 
 /// What is fixed at creation.
 struct StoreHeader {

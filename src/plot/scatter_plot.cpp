@@ -1,4 +1,4 @@
-#include "shapeprint/util/scatter_plot.h"
+#include "shapeprint/plot/scatter_plot.h"
 
 #include <cairo.h>
 
@@ -7,7 +7,7 @@
 #include <map>
 
 #include "png_canvas.h"
-#include "shapeprint/util/palette.h"
+#include "shapeprint/plot/palette.h"
 
 namespace shapeprint {
 

@@ -4,15 +4,9 @@
 #include <Eigen/Core>
 
 #include "shapeprint/geometry/surface_measure.h"
+#include "shapeprint/geometry/surface_point.h"
 
 namespace shapeprint {
-
-/// A point on the surface with its unit normal and the quadrature point nearest to it.
-struct SurfacePoint {
-  Eigen::Vector3d position;
-  Eigen::Vector3d normal;
-  int node = -1;  ///< index into SurfaceMeasure::points
-};
 
 /// Moving-least-squares style projection of `p`: onto the plane through the kernel-weighted
 /// area centroid of the quadrature points within the measure's smoothing radius, with their

@@ -1,4 +1,4 @@
-#include "shapeprint/util/palette.h"
+#include "shapeprint/plot/palette.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "shapeprint/util/heatmap.h"
+#include "shapeprint/plot/heatmap.h"
 
 #include <cairo.h>
 

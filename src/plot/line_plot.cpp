@@ -1,4 +1,4 @@
-#include "shapeprint/util/line_plot.h"
+#include "shapeprint/plot/line_plot.h"
 
 #include <cairo.h>
 
@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "png_canvas.h"
-#include "shapeprint/util/palette.h"
+#include "shapeprint/plot/palette.h"
 
 namespace shapeprint {
 

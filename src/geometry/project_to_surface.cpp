@@ -1,4 +1,4 @@
-#include "shapeprint/geometry/closest_point.h"
+#include "shapeprint/geometry/project_to_surface.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "shapeprint/util/point_render.h"
+#include "shapeprint/plot/point_render.h"
 
 #include <algorithm>
 #include <numeric>

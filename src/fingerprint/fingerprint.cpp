@@ -1,0 +1,76 @@
+#include "shapeprint/fingerprint/fingerprint.h"
+
+#include <sstream>
+
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+
+std::vector<std::string> parameter_differences(const FingerprintParams& a,
+                                               const FingerprintParams& b) {
+  std::vector<std::string> out;
+  auto check = [&](const char* name, auto x, auto y) {
+    if (x != y) {
+      std::ostringstream s;
+      s.precision(17);
+      s << name << " " << x << " vs " << y;
+      out.push_back(s.str());
+    }
+  };
+  check("seed", a.seed, b.seed);
+  check("delta", a.delta, b.delta);
+  check("rho", a.rho, b.rho);
+  check("sampler", to_string(a.sampler), to_string(b.sampler));
+  check("repulsion_iterations", a.repulsion_iterations, b.repulsion_iterations);
+  check("quadrature_spacing", a.quadrature_spacing, b.quadrature_spacing);
+  check("normal_radius", a.normal_radius, b.normal_radius);
+  check("alpha_bins", a.spin.alpha_bins, b.spin.alpha_bins);
+  check("beta_bins", a.spin.beta_bins, b.spin.beta_bins);
+  check("bits_per_bin", a.spin.bits_per_bin, b.spin.bits_per_bin);
+  check("bin_step", a.spin.bin_step, b.spin.bin_step);
+  check("spin_beta", to_string(a.spin.beta), to_string(b.spin.beta));
+  check("signature_code", to_string(a.signature_code), to_string(b.signature_code));
+  if (a.signature_code == SignatureCode::SignProjections)
+    check("projection_bits", a.projection_bits, b.projection_bits);
+  // flip_normals is recorded but not compared: a complement fingerprint against an ordinary one
+  // is how complementary fragments are found (paper, Section 5).
+  check("rabin_bits", a.rabin_bits, b.rabin_bits);
+  check("rabin_polynomial", a.rabin_polynomial, b.rabin_polynomial);
+  check("m", a.m, b.m);
+  check("algorithm", a.algorithm, b.algorithm);
+  return out;
+}
+
+void require_comparable(const Fingerprint& a, const Fingerprint& b) {
+  const auto diff = parameter_differences(a.params, b.params);
+  if (diff.empty() && a.entries.size() == b.entries.size()) return;
+  std::string message =
+      "fingerprints '" + a.name + "' and '" + b.name + "' were made with different parameters:";
+  for (const auto& d : diff) message += " " + d + ";";
+  throw IncompatibleError(message);
+}
+
+nlohmann::json to_json(const FingerprintParams& p) {
+  return {{"seed", p.seed},
+          {"delta", p.delta},
+          {"rho", p.rho},
+          {"sampler", to_string(p.sampler)},
+          {"repulsion_iterations", p.repulsion_iterations},
+          {"quadrature_spacing", p.quadrature_spacing},
+          {"normal_radius", p.normal_radius},
+          {"spin_image",
+           {{"alpha_bins", p.spin.alpha_bins},
+            {"beta_bins", p.spin.beta_bins},
+            {"bits_per_bin", p.spin.bits_per_bin},
+            {"bin_step", p.spin.bin_step},
+            {"beta", to_string(p.spin.beta)}}},
+          {"signature_code", to_string(p.signature_code)},
+          {"projection_bits", p.projection_bits},
+          {"flip_normals", p.flip_normals},
+          {"rabin_bits", p.rabin_bits},
+          {"rabin_polynomial", p.rabin_polynomial},
+          {"m", p.m},
+          {"algorithm", p.algorithm}};
+}
+
+}  // namespace shapeprint

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "shapeprint/util/error.h"
 #include "shapeprint/plot/line_plot.h"
+#include "shapeprint/util/error.h"
 
 using namespace shapeprint;
 

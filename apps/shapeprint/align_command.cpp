@@ -11,9 +11,9 @@
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
-#include "shapeprint/util/error.h"
 #include "shapeprint/plot/palette.h"
 #include "shapeprint/plot/point_render.h"
+#include "shapeprint/util/error.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {

@@ -7,9 +7,9 @@
 
 #include "commands.h"
 #include "db_shared.h"
+#include "shapeprint/plot/scatter_plot.h"
 #include "shapeprint/retrieval/classical_mds.h"
 #include "shapeprint/util/error.h"
-#include "shapeprint/plot/scatter_plot.h"
 
 namespace shapeprint::cli {
 namespace {

@@ -9,9 +9,9 @@
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/plot/heatmap.h"
 #include "shapeprint/retrieval/packed_fingerprints.h"
 #include "shapeprint/util/error.h"
-#include "shapeprint/plot/heatmap.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {

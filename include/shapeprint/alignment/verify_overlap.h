@@ -28,10 +28,10 @@ struct VerifiedOverlap {
   /// [0, resemblance].
   double verified = 0.0;
   int inlier_components = 0;
-  int chance_components = 0;  ///< the best consensus of the shuffled matches
-  std::size_t inliers = 0;    ///< inlier matched pairs (distinct shingle pairs)
+  int chance_components = 0;                ///< the best consensus of the shuffled matches
+  std::size_t inliers = 0;                  ///< inlier matched pairs (distinct shingle pairs)
   std::vector<std::size_t> inlier_matches;  ///< their indices into the matches (overlap_hints)
-  std::size_t matches = 0;    ///< matched pairs tried
+  std::size_t matches = 0;                  ///< matched pairs tried
   /// The motion found (a least-squares fit to the inliers), moving A's frame onto B's; the
   /// identity when fewer than 3 matches agree.
   Eigen::Matrix4d a_to_b = Eigen::Matrix4d::Identity();

@@ -97,7 +97,7 @@ void scans_experiment(const std::string& data, const FingerprintParams& p, const
   const std::vector<Eigen::Vector3d> mesh_normals = as_oriented_cloud(full).normals;
   std::string orientation;
   for (auto& s : fixtures::bunny_scans(data)) {
-    const Surface posed = fixtures::transformed(s.scan, s.to_world);
+    const Surface posed = transformed(s.scan, s.to_world.matrix());
     orientation += format(" %.2f", fixtures::normal_agreement(posed, full.vertices, mesh_normals));
     names.push_back(s.name);
     world.push_back(posed.vertices);
@@ -326,7 +326,7 @@ void robustness_experiment(const std::string& data, const FingerprintParams& bas
     return e;
   };
   row("rigid motion + reordering",
-      fixtures::shuffled(fixtures::transformed(mesh, fixtures::random_rigid_motion(3, 0.3)), 4));
+      fixtures::shuffled(transformed(mesh, fixtures::random_rigid_motion(3, 0.3).matrix()), 4));
   std::map<double, double> noise;
   for (double level : {0.001, 0.005, 0.01})
     noise[level] = row(format("Gaussian noise %.1f %% of the diagonal", 100 * level),

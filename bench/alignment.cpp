@@ -113,9 +113,7 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
       surfaces.push_back(read_surface(path, scanner_at_origin));
       truth.push_back(v.to_world);
     }
-    std::vector<const Surface*> pointers;
-    for (const Surface& x : surfaces) pointers.push_back(&x);
-    const double reference = reference_diagonal(pointers);
+    const double reference = reference_diagonal(surfaces);
     ParameterRequest request;
     make_alignment_preset(request);
     const FingerprintParams params = resolve_parameters(request, reference);
@@ -170,10 +168,8 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
       for (int i : largest) {
         const auto c = categorical_colour(i);
         const Eigen::Vector3d colour(c[0], c[1], c[2]);
-        const Eigen::Matrix4d& m = a.to_common[i];
-        for (const Eigen::Vector3d& p : surfaces[i].vertices)
-          points.push_back(m.topLeftCorner<3, 3>() * p + m.topRightCorner<3, 1>()),
-              colours.push_back(colour);
+        for (const Eigen::Vector3d& p : transformed(surfaces[i].vertices, a.to_common[i]))
+          points.push_back(p), colours.push_back(colour);
         legend.push_back({"view " + std::to_string(i), colour});
       }
       const std::string stem = fs::path(relative).stem().string();
@@ -238,10 +234,8 @@ int main(int argc, char** argv) {
       bounding_box_diagonal(read_surface(data + "/bunny/reconstruction/bun_zipper.ply"));
 
   std::vector<Surface> surfaces;
-  std::vector<const Surface*> pointers;
   for (const auto& s : scans) surfaces.push_back(s.scan);
-  for (const Surface& s : surfaces) pointers.push_back(&s);
-  const double reference = reference_diagonal(pointers);
+  const double reference = reference_diagonal(surfaces);
   ParameterRequest request;
   make_alignment_preset(request);
   if (delta > 0) request.delta = delta;

@@ -69,7 +69,7 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
   std::vector<std::vector<Eigen::Vector3d>> world(clouds.size());
   tbb::parallel_for(std::size_t{0}, clouds.size(), [&](std::size_t i) {
     fps[i] = fingerprint_surface(clouds[i].scan, params);
-    world[i] = fixtures::transformed(clouds[i].scan, clouds[i].to_world).vertices;
+    world[i] = transformed(clouds[i].scan, clouds[i].to_world.matrix()).vertices;
   });
   VerifyOptions verify;
   verify.tolerance = s.tolerance * params.delta;

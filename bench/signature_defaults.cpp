@@ -28,7 +28,7 @@ int main() {
   const Surface mesh = read_surface(dir + "/bunny/reconstruction/bun_zipper.ply");
   const double diagonal = bounding_box_diagonal(mesh);
   const Surface moved =
-      fixtures::shuffled(fixtures::transformed(mesh, fixtures::random_rigid_motion(7, 0.5)), 11);
+      fixtures::shuffled(transformed(mesh, fixtures::random_rigid_motion(7, 0.5).matrix()), 11);
   const Surface half = fixtures::decimated(mesh, 0.5);
   std::vector<Surface> others;
   std::vector<std::string> other_names;

@@ -198,9 +198,7 @@ TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
     truth.push_back(v.to_world);
   }
   fs::remove_all(dir);
-  std::vector<const Surface*> pointers;
-  for (const Surface& x : scans) pointers.push_back(&x);
-  const double reference = reference_diagonal(pointers);
+  const double reference = reference_diagonal(scans);
   ParameterRequest request;
   make_alignment_preset(request);
   const FingerprintParams p = resolve_parameters(request, reference);
@@ -310,8 +308,8 @@ TEST(FragmentsCli, FitsTwoPiecesOfABrokenMeshBackTogether) {
       fs::temp_directory_path() / ("shapeprint_fragments_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string a = (dir / "piece_a.ply").string(), b = (dir / "piece_b.ply").string();
-  write_surface(fixtures::transformed(pieces.a, move_a), a);
-  write_surface(fixtures::transformed(pieces.b, move_b), b);
+  write_surface(transformed(pieces.a, move_a.matrix()), a);
+  write_surface(transformed(pieces.b, move_b.matrix()), b);
 
   const CliRun r = run("fragments " + a + " " + b + " --json -q -o " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err << r.out;

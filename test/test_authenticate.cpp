@@ -25,7 +25,7 @@ TEST(Authenticate, RigidMotionAndReorderingKeepFragileResemblance) {
   const Surface mesh = read_surface(path);
   const Fingerprint original = fingerprint_surface(mesh, fragile_for(mesh));
   const Surface copy =
-      fixtures::shuffled(fixtures::transformed(mesh, fixtures::random_rigid_motion(21, 0.4)), 22);
+      fixtures::shuffled(transformed(mesh, fixtures::random_rigid_motion(21, 0.4).matrix()), 22);
   const Authentication a = authenticate(original, copy);
   RecordProperty("resemblance", std::to_string(a.resemblance.resemblance));
   EXPECT_GE(a.resemblance.resemblance, 0.95);

@@ -21,7 +21,7 @@ TEST(ReadScanPoses, BunnyScansLandOnTheReconstruction) {
   // With the pose, bun045 lies on the mesh: most points within 1 mm; without it, few do.
   const Surface mesh = read_surface(mesh_path);
   const Surface scan = read_surface(std::filesystem::path(conf).parent_path() / "bun045.ply");
-  const Surface posed = fixtures::transformed(scan, poses[1].to_world);
+  const Surface posed = transformed(scan, poses[1].to_world.matrix());
   EXPECT_GT(fixtures::overlap_fraction(posed.vertices, mesh.vertices, 0.001), 0.9);
   EXPECT_LT(fixtures::overlap_fraction(scan.vertices, mesh.vertices, 0.001), 0.5);
 }

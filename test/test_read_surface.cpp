@@ -189,7 +189,7 @@ TEST(ReadSurface, EveryBunnyScanGetsNormalsFacingLikeTheMesh) {
   const Surface mesh = read_surface(mesh_path);
   const std::vector<Eigen::Vector3d> normals = as_oriented_cloud(mesh).normals;
   for (const auto& s : fixtures::bunny_scans(fixtures::data_dir())) {
-    const Surface posed = fixtures::transformed(s.scan, s.to_world);
+    const Surface posed = transformed(s.scan, s.to_world.matrix());
     EXPECT_GT(fixtures::normal_agreement(posed, mesh.vertices, normals), 0.98) << s.name;
   }
 }

@@ -44,7 +44,7 @@ TEST(ResemblanceReal, RigidMotionAndReorderingKeepResemblance) {
   Surface bunny = read_surface(path);
   const std::string copy = (std::filesystem::temp_directory_path() / "bunny_moved.ply").string();
   write_surface(
-      fixtures::shuffled(fixtures::transformed(bunny, fixtures::random_rigid_motion(99, 1.0)), 100),
+      fixtures::shuffled(transformed(bunny, fixtures::random_rigid_motion(99, 1.0).matrix()), 100),
       copy);
   Surface moved = read_surface(copy);
   ASSERT_EQ(moved.triangles.size(), bunny.triangles.size());
@@ -63,7 +63,7 @@ TEST(ResemblanceReal, CopyResavedWithSevenDigitsKeepsResemblance) {
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
   Surface bunny = read_surface(path);
   Surface moved =
-      fixtures::shuffled(fixtures::transformed(bunny, fixtures::random_rigid_motion(5, 1.0)), 6);
+      fixtures::shuffled(transformed(bunny, fixtures::random_rigid_motion(5, 1.0).matrix()), 6);
   const std::string copy = (std::filesystem::temp_directory_path() / "bunny_7digits.off").string();
   {
     std::FILE* f = std::fopen(copy.c_str(), "w");

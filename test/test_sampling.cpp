@@ -96,7 +96,7 @@ TEST_F(Bunny, SamplesAreDeterministicAndIndependentOfOrderAndPose) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].position, again[i].position);
 
   const Eigen::Isometry3d motion = fixtures::random_rigid_motion(3, 1.0);
-  Surface moved = fixtures::shuffled(fixtures::transformed(mesh, motion), 4);
+  Surface moved = fixtures::shuffled(transformed(mesh, motion.matrix()), 4);
   SurfaceMeasureOptions mo;
   mo.spacing = delta / 4;
   SurfaceMeasure moved_measure = build_surface_measure(moved, mo);

@@ -104,7 +104,7 @@ TEST(SpinImage, InvariantUnderRigidMotionAndReordering) {
   Surface bunny = read_surface(path);
   const double diag = bounding_box_diagonal(bunny);
   const Eigen::Isometry3d motion = fixtures::random_rigid_motion(21, 2.0);
-  Surface moved = fixtures::shuffled(fixtures::transformed(bunny, motion), 22);
+  Surface moved = fixtures::shuffled(transformed(bunny, motion.matrix()), 22);
   SpinImageOptions o;
   for (const Eigen::Vector3d& where : {bunny.vertices[100], bunny.vertices[20000]}) {
     Patch a = patch_at(bunny, where, 0.06 * diag, 0.002 * diag, o);

@@ -33,7 +33,7 @@ TEST(VerifyOverlap, RecoversTheMotionOfAMovedScan) {
   const FingerprintParams p = scan_params(diagonal);
   const Eigen::Isometry3d motion = fixtures::random_rigid_motion(7, diagonal);
   const Fingerprint a = fingerprint_surface(scan, p);
-  const Fingerprint b = fingerprint_surface(fixtures::transformed(scan, motion), p);
+  const Fingerprint b = fingerprint_surface(transformed(scan, motion.matrix()), p);
   const VerifiedOverlap v = verify_overlap(a, b);
   // Nearly every agreeing component is won by the same shingle moved.
   EXPECT_GT(v.resemblance.resemblance, 0.5);

@@ -23,7 +23,7 @@ TEST(VirtualScanner, ScansLieOnTheMeshInTheirPosesAndTogetherCoverIt) {
     ASSERT_GT(s.scan.vertices.size(), 2000u) << s.name;
     EXPECT_TRUE(s.scan.triangles.empty());
     for (const Eigen::Vector3d& p : s.scan.vertices) EXPECT_GT(p.z(), 0) << "behind the scanner";
-    const Surface world = fixtures::transformed(s.scan, s.to_world);
+    const Surface world = transformed(s.scan, s.to_world.matrix());
     // Every scanned point is on the surface (up to noise and the dense sample's spacing) ...
     EXPECT_GT(fixtures::overlap_fraction(world.vertices, mesh.vertices, 0.02 * diagonal), 0.99)
         << s.name;

@@ -62,9 +62,7 @@ void run(const AlignCommand& c) {
   for (const auto& m : made) fps.push_back(m[0]);
 
   AlignmentOptions options = c.options;
-  std::vector<const Surface*> pointers;
-  for (const Surface& s : surfaces) pointers.push_back(&s);
-  options.registration.voxel_size = c.voxel > 0 ? c.voxel : 0.01 * reference_diagonal(pointers);
+  options.registration.voxel_size = c.voxel > 0 ? c.voxel : 0.01 * reference_diagonal(surfaces);
   std::filesystem::create_directories(c.out);
   std::ofstream log(std::filesystem::path(c.out) / "log.tsv");
   log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
@@ -104,14 +102,11 @@ void run(const AlignCommand& c) {
       const auto rgb = categorical_colour(i);
       const Eigen::Vector3d colour(rgb[0], rgb[1], rgb[2]);
       legend.push_back({names[i], colour});
-      const Eigen::Matrix3d r = a.to_common[i].topLeftCorner<3, 3>();
-      const Eigen::Vector3d t = a.to_common[i].topRightCorner<3, 1>();
-      for (std::size_t v = 0; v < surfaces[i].vertices.size(); ++v) {
-        merged.vertices.push_back(r * surfaces[i].vertices[v] + t);
-        if (surfaces[i].normals.size() == surfaces[i].vertices.size())
-          merged.normals.push_back(r * surfaces[i].normals[v]);
-        colours.push_back(colour);
-      }
+      const Surface moved = transformed(surfaces[i], a.to_common[i]);
+      merged.vertices.insert(merged.vertices.end(), moved.vertices.begin(), moved.vertices.end());
+      if (moved.normals.size() == moved.vertices.size())
+        merged.normals.insert(merged.normals.end(), moved.normals.begin(), moved.normals.end());
+      colours.insert(colours.end(), moved.vertices.size(), colour);
     }
     if (merged.normals.size() != merged.vertices.size()) merged.normals.clear();
     const std::string ply =

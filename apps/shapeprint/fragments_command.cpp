@@ -50,8 +50,7 @@ void run(const FragmentsCommand& c) {
   Surface points_b = as_oriented_cloud(surfaces[1]);
   for (Eigen::Vector3d& n : points_b.normals) n = -n;
   RegistrationOptions options = c.registration;
-  std::vector<const Surface*> pointers = {&surfaces[0], &surfaces[1]};
-  options.voxel_size = c.voxel > 0 ? c.voxel : 0.01 * reference_diagonal(pointers);
+  options.voxel_size = c.voxel > 0 ? c.voxel : 0.01 * reference_diagonal(surfaces);
   const PairRegistration r =
       register_pair(points_b, points_a, points_near(points_b.vertices, centres_b, rho),
                     points_near(points_a.vertices, centres_a, rho), options);
@@ -62,12 +61,10 @@ void run(const FragmentsCommand& c) {
     // Both fragments in A's frame, A blue and B orange.
     Surface merged;
     std::vector<Eigen::Vector3d> colours;
-    const Eigen::Matrix3d rot = r.source_to_target.topLeftCorner<3, 3>();
-    const Eigen::Vector3d shift = r.source_to_target.topRightCorner<3, 1>();
-    for (const Eigen::Vector3d& v : points_a.vertices)
-      merged.vertices.push_back(v), colours.emplace_back(0.12, 0.47, 0.71);
-    for (const Eigen::Vector3d& v : points_b.vertices)
-      merged.vertices.push_back(rot * v + shift), colours.emplace_back(1.0, 0.5, 0.05);
+    merged.vertices = points_a.vertices;
+    colours.assign(points_a.vertices.size(), Eigen::Vector3d(0.12, 0.47, 0.71));
+    for (const Eigen::Vector3d& v : transformed(points_b.vertices, r.source_to_target))
+      merged.vertices.push_back(v), colours.emplace_back(1.0, 0.5, 0.05);
     const std::string path = (std::filesystem::path(c.out) / "fitted.ply").string();
     write_surface(merged, path, colours);
     files.push_back(path);

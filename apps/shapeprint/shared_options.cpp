@@ -125,9 +125,7 @@ std::vector<FingerprintParams> ShapeOptions::resolve(const std::vector<Surface>&
                    "diagonal (the scan preset; give --delta/--rho for others)\n",
                    100 * r.delta_fraction, 100 * r.rho_fraction);
   }
-  std::vector<const Surface*> pointers;
-  for (const Surface& s : surfaces) pointers.push_back(&s);
-  const double diagonal = reference_diagonal(pointers);
+  const double diagonal = reference_diagonal(surfaces);
   std::vector<FingerprintParams> scales = resolve_scales(r, rhos, diagonal);
   double smallest = diagonal;
   for (const Surface& s : surfaces) smallest = std::min(smallest, bounding_box_diagonal(s));

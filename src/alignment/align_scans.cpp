@@ -40,16 +40,6 @@ struct Candidate {
   }
 };
 
-Surface moved(const Surface& s, const Eigen::Matrix4d& m) {
-  Surface out;
-  out.name = s.name;
-  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
-  const Eigen::Vector3d t = m.topRightCorner<3, 1>();
-  for (const Eigen::Vector3d& v : s.vertices) out.vertices.push_back(r * v + t);
-  for (const Eigen::Vector3d& n : s.normals) out.normals.push_back(r * n);
-  return out;
-}
-
 void append(Surface& into, const Surface& part) {
   into.vertices.insert(into.vertices.end(), part.vertices.begin(), part.vertices.end());
   into.normals.insert(into.normals.end(), part.normals.begin(), part.normals.end());
@@ -194,7 +184,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       merged.views.push_back(
           {s_to_t.topLeftCorner<3, 3>() * v.position + s_to_t.topRightCorner<3, 1>(),
            v.first + offset, v.last + offset});
-    append(merged.cloud, moved(groups[source].cloud, s_to_t));
+    append(merged.cloud, transformed(groups[source].cloud, s_to_t));
     merged.fingerprint =
         merge_fingerprints(groups[target].fingerprint, groups[source].fingerprint, s_to_t);
     groups[source].alive = groups[target].alive = false;

@@ -65,20 +65,15 @@ double worst_free_space_violation(const Prepared& s, const Prepared& t, const Su
                                   const std::vector<ScannerView>& source_views,
                                   const std::vector<ScannerView>& target_views,
                                   const Eigen::Matrix4d& source_to_target, double tolerance) {
-  auto moved = [](const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix4d& m) {
-    std::vector<Eigen::Vector3d> out;
-    for (const Eigen::Vector3d& p : points)
-      out.push_back(m.topLeftCorner<3, 3>() * p + m.topRightCorner<3, 1>());
-    return out;
-  };
   double worst = 0;
   if (!target_views.empty()) {
-    const std::vector<Eigen::Vector3d> points = moved(s.cloud->points_, source_to_target);
+    const std::vector<Eigen::Vector3d> points = transformed(s.cloud->points_, source_to_target);
     for (const ScannerView& v : target_views)
       worst = std::max(worst, free_space_violation(points, target, v, tolerance));
   }
   if (!source_views.empty()) {
-    const std::vector<Eigen::Vector3d> points = moved(t.cloud->points_, source_to_target.inverse());
+    const std::vector<Eigen::Vector3d> points =
+        transformed(t.cloud->points_, source_to_target.inverse());
     for (const ScannerView& v : source_views)
       worst = std::max(worst, free_space_violation(points, source, v, tolerance));
   }

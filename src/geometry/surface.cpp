@@ -37,4 +37,23 @@ Surface as_oriented_cloud(const Surface& surface) {
   return cloud;
 }
 
+std::vector<Eigen::Vector3d> transformed(std::span<const Eigen::Vector3d> points,
+                                         const Eigen::Matrix4d& motion) {
+  const Eigen::Matrix3d r = motion.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = motion.topRightCorner<3, 1>();
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) out.push_back(r * p + t);
+  return out;
+}
+
+Surface transformed(const Surface& surface, const Eigen::Matrix4d& motion) {
+  Surface out = surface;
+  out.vertices = transformed(surface.vertices, motion);
+  const Eigen::Matrix3d r = motion.topLeftCorner<3, 3>();
+  for (Eigen::Vector3d& n : out.normals) n = r * n;
+  if (surface.viewpoint) out.viewpoint = r * *surface.viewpoint + motion.topRightCorner<3, 1>();
+  return out;
+}
+
 }  // namespace shapeprint

@@ -69,9 +69,15 @@ std::vector<FingerprintParams> resolve_scales(const ParameterRequest& request,
   return scales;
 }
 
-double reference_diagonal(const std::vector<const Surface*>& surfaces) {
+double reference_diagonal(std::span<const Surface* const> surfaces) {
   double diagonal = 0.0;
   for (const Surface* s : surfaces) diagonal = std::max(diagonal, bounding_box_diagonal(*s));
+  return diagonal;
+}
+
+double reference_diagonal(std::span<const Surface> surfaces) {
+  double diagonal = 0.0;
+  for (const Surface& s : surfaces) diagonal = std::max(diagonal, bounding_box_diagonal(s));
   return diagonal;
 }
 

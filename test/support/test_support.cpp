@@ -60,13 +60,6 @@ Eigen::Isometry3d random_rigid_motion(std::uint64_t seed, double translation) {
   return motion;
 }
 
-Surface transformed(const Surface& surface, const Eigen::Isometry3d& motion) {
-  Surface out = surface;
-  for (auto& v : out.vertices) v = motion * v;
-  for (auto& n : out.normals) n = motion.linear() * n;
-  return out;
-}
-
 Surface shuffled(const Surface& surface, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const std::size_t nv = surface.vertices.size();

@@ -23,7 +23,6 @@ bool running_in_ci();
 Eigen::Isometry3d random_rigid_motion(std::uint64_t seed, double translation);
 
 /// The surface moved by `motion` (normals rotated).
-Surface transformed(const Surface& surface, const Eigen::Isometry3d& motion);
 
 /// The same surface with vertices and faces randomly permuted and each face's corners rotated.
 Surface shuffled(const Surface& surface, std::uint64_t seed);

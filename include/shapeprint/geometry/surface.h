@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,14 @@ double bounding_box_diagonal(const Surface& surface);
 
 /// Total triangle area (meshes only; clouds get theirs from SurfaceMeasure).
 double mesh_area(const Surface& surface);
+
+/// The points moved by the rigid motion `motion` (4 x 4, homogeneous): R p + t.
+std::vector<Eigen::Vector3d> transformed(std::span<const Eigen::Vector3d> points,
+                                         const Eigen::Matrix4d& motion);
+
+/// A copy of the surface moved by the rigid motion `motion`: vertices and viewpoint by R p + t,
+/// normals by R; triangles and flags unchanged.
+Surface transformed(const Surface& surface, const Eigen::Matrix4d& motion);
 
 /// The surface as points with outward unit normals: a cloud as it is; a mesh's vertices with
 /// area-weighted normals of their triangles (oriented by the file's winding).

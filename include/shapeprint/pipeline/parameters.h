@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "shapeprint/fingerprint/fingerprint.h"
@@ -47,6 +48,7 @@ std::vector<FingerprintParams> resolve_scales(const ParameterRequest& request,
 
 /// The diagonal relative defaults refer to: the largest bounding-box diagonal among `surfaces`, so
 /// partial scans of one object share the scale of its most complete view.
-double reference_diagonal(const std::vector<const Surface*>& surfaces);
+double reference_diagonal(std::span<const Surface> surfaces);
+double reference_diagonal(std::span<const Surface* const> surfaces);
 
 }  // namespace shapeprint

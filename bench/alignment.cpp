@@ -118,7 +118,7 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
     make_alignment_preset(request);
     const FingerprintParams params = resolve_parameters(request, reference);
     AlignmentOptions options = base;
-    options.registration.voxel_size = 0.01 * reference;
+    options.registration.voxel_size = default_voxel_size(surfaces);
     const auto start = Clock::now();
     std::vector<Fingerprint> fps(surfaces.size());
     tbb::parallel_for(std::size_t{0}, surfaces.size(),
@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
   if (rho > 0) request.rho = rho;
   const FingerprintParams params = resolve_parameters(request, reference);
   delta = params.delta, rho = params.rho;
-  options.registration.voxel_size = voxel = voxel > 0 ? voxel : 0.01 * reference;
+  options.registration.voxel_size = voxel = voxel > 0 ? voxel : default_voxel_size(surfaces);
 
   auto start = Clock::now();
   std::vector<Fingerprint> fps(scans.size());

@@ -62,7 +62,7 @@ void run(const AlignCommand& c) {
   for (const auto& m : made) fps.push_back(m[0]);
 
   AlignmentOptions options = c.options;
-  options.registration.voxel_size = c.voxel > 0 ? c.voxel : 0.01 * reference_diagonal(surfaces);
+  options.registration.voxel_size = c.voxel > 0 ? c.voxel : default_voxel_size(surfaces);
   std::filesystem::create_directories(c.out);
   std::ofstream log(std::filesystem::path(c.out) / "log.tsv");
   log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"

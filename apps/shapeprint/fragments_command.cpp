@@ -50,7 +50,7 @@ void run(const FragmentsCommand& c) {
   Surface points_b = as_oriented_cloud(surfaces[1]);
   for (Eigen::Vector3d& n : points_b.normals) n = -n;
   RegistrationOptions options = c.registration;
-  options.voxel_size = c.voxel > 0 ? c.voxel : 0.01 * reference_diagonal(surfaces);
+  options.voxel_size = c.voxel > 0 ? c.voxel : default_voxel_size(surfaces);
   const PairRegistration r =
       register_pair(points_b, points_a, points_near(points_b.vertices, centres_b, rho),
                     points_near(points_a.vertices, centres_a, rho), options);
@@ -108,8 +108,7 @@ void run(const FragmentsCommand& c) {
 
 void register_fragments_command(CLI::App& app) {
   auto c = std::make_shared<FragmentsCommand>();
-  // A fracture face is a fraction of a fragment: shingles must be small enough to lie on it.
-  c->shape.request.rho_fraction = 0.1;
+  make_fragments_preset(c->shape.request);
   // Only the fracture faces meet, so less of the smaller fragment finds a partner.
   c->registration.min_fitness = 0.1;
   CLI::App* sub = app.add_subcommand(

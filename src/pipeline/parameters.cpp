@@ -36,6 +36,12 @@ void make_scan_preset(ParameterRequest& request) {
 
 void make_alignment_preset(ParameterRequest& request) { request.rho_fraction = 0.07; }
 
+void make_fragments_preset(ParameterRequest& request) { request.rho_fraction = 0.1; }
+
+double default_voxel_size(std::span<const Surface> surfaces) {
+  return 0.01 * reference_diagonal(surfaces);
+}
+
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal) {
   FingerprintParams p = request.base;
   p.delta = request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));

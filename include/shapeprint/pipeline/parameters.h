@@ -36,6 +36,13 @@ void make_scan_preset(ParameterRequest& request);
 /// the bunny scans (docs/alignment.md).
 void make_alignment_preset(ParameterRequest& request);
 
+/// The preset of `fragments`: rho 10 % of the diagonal, so that shingles are small enough to lie
+/// on a fracture face, which is a fraction of a fragment.
+void make_fragments_preset(ParameterRequest& request);
+
+/// The registration voxel `align` and `fragments` default to: 1 % of reference_diagonal().
+double default_voxel_size(std::span<const Surface> surfaces);
+
 /// Resolves `request` against `reference_diagonal` (use reference_diagonal() for several shapes).
 /// Throws std::invalid_argument for non-positive lengths or rho <= delta.
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal);

@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "scratch.h"
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/io/read_scan_poses.h"
@@ -114,7 +115,7 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
   auto name = [](const ScanPose& s) { return fs::path(s.file).stem().string(); };
   std::string files;
   for (const auto& s : all) files += " " + (fs::path(conf).parent_path() / s.file).string();
-  const fs::path out = fs::temp_directory_path() / ("shapeprint_align_" + std::to_string(getpid()));
+  const fs::path out = fixtures::scratch_dir() / "aligned";
   const CliRun r = run("align" + files + " -o " + out.string() + " --json -q");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto result = nlohmann::json::parse(r.out);
@@ -154,8 +155,7 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
 TEST(AlignCli, BadInputIsReportedAndUnjoinableScansAreTheirOwnComponents) {
   SHAPEPRINT_REQUIRE_DATA(a, "bunny/scans/bun000.ply");
   SHAPEPRINT_REQUIRE_DATA(cup, "retrieval/shrec07_watertight/cup_033.off");
-  const fs::path dir =
-      fs::temp_directory_path() / ("shapeprint_align_bad_" + std::to_string(getpid()));
+  const fs::path dir = fixtures::scratch_dir();
   fs::create_directories(dir);
   CliRun one = run("align " + a + " -o " + dir.string());
   EXPECT_NE(one.status, 0);
@@ -184,8 +184,7 @@ TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
   // Ten virtual scans of one mesh, each read back from a file as a user's scans would be.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_162.off");
   const Surface mesh = read_surface(path);
-  const fs::path dir =
-      fs::temp_directory_path() / ("shapeprint_align_virtual_" + std::to_string(getpid()));
+  const fs::path dir = fixtures::scratch_dir();
   fs::create_directories(dir);
   std::vector<Surface> scans;
   std::vector<Eigen::Isometry3d> truth;
@@ -237,8 +236,7 @@ TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {
   SHAPEPRINT_REQUIRE_DATA(a, "bunny/scans/bun000.ply");
   SHAPEPRINT_REQUIRE_DATA(b, "bunny/scans/bun180.ply");
   SHAPEPRINT_REQUIRE_DATA(c, "bunny/scans/bun045.ply");
-  const fs::path dir =
-      fs::temp_directory_path() / ("shapeprint_overlap_" + std::to_string(getpid()));
+  const fs::path dir = fixtures::scratch_dir();
   auto overlap = [&](const std::string& x, const std::string& y) {
     const CliRun r = run("overlap " + x + " " + y + " --delta 0.003 --rho 0.02 -o " + dir.string() +
                          " --json -q");
@@ -304,8 +302,7 @@ TEST(FragmentsCli, FitsTwoPiecesOfABrokenMeshBackTogether) {
   const double diagonal = bounding_box_diagonal(mesh);
   const Eigen::Isometry3d move_a = fixtures::random_rigid_motion(21, diagonal);
   const Eigen::Isometry3d move_b = fixtures::random_rigid_motion(22, diagonal);
-  const fs::path dir =
-      fs::temp_directory_path() / ("shapeprint_fragments_" + std::to_string(getpid()));
+  const fs::path dir = fixtures::scratch_dir();
   fs::create_directories(dir);
   const std::string a = (dir / "piece_a.ply").string(), b = (dir / "piece_b.ply").string();
   write_surface(transformed(pieces.a, move_a.matrix()), a);

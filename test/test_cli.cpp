@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "scratch.h"
 #include "shapeprint/io/read_surface.h"
 #include "test_support.h"
 
@@ -18,11 +19,7 @@ using shapeprint::fixtures::CliRun;
 
 CliRun run(const std::string& args) { return shapeprint::fixtures::run_cli(SHAPEPRINT_CLI, args); }
 
-fs::path scratch() {
-  fs::path dir = fs::temp_directory_path() / "shapeprint_cli_test";
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch() { return shapeprint::fixtures::scratch_dir(); }
 
 }  // namespace
 
@@ -135,8 +132,7 @@ TEST(Cli, SignProjectionCodesAreRecordedAndNotMixedWithQuantised) {
 TEST(Cli, RangeScansGetTheScanPresetMeshesTheWholeShapeDefaults) {
   SHAPEPRINT_REQUIRE_DATA(scan, "bunny/scans/bun045.ply");
   SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper_res2.ply");
-  const fs::path dir =
-      fs::temp_directory_path() / ("shapeprint_preset_" + std::to_string(getpid()));
+  const fs::path dir = shapeprint::fixtures::scratch_dir();
   fs::create_directories(dir);
   auto fingerprint = [&](const std::string& input, const std::string& flags) {
     const CliRun r = run("fingerprint " + input + " -o " + dir.string() + flags);

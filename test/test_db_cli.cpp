@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "postgres_server.h"
+#include "scratch.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -19,12 +20,7 @@ using shapeprint::fixtures::CliRun;
 
 CliRun run(const std::string& args) { return shapeprint::fixtures::run_cli(SHAPEPRINT_CLI, args); }
 
-fs::path scratch() {
-  fs::path dir = fs::temp_directory_path() / ("shapeprint_db_cli_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch() { return shapeprint::fixtures::scratch_dir(); }
 
 std::size_t count_lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
 

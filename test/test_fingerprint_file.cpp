@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "scratch.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/pipeline/parameters.h"
@@ -34,11 +35,7 @@ Fingerprint sample_fingerprint(int m, std::uint64_t seed) {
   return fp;
 }
 
-fs::path scratch(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / "shapeprint_test_fp";
-  fs::create_directories(dir);
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return fixtures::scratch_dir() / name; }
 
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -4,14 +4,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include "scratch.h"
 #include "shapeprint/plot/line_plot.h"
 #include "shapeprint/util/error.h"
 
 using namespace shapeprint;
 
 TEST(LinePlot, WritesAPngAndRejectsAnUnwritablePath) {
-  const auto path = std::filesystem::temp_directory_path() / "shapeprint_plot_test.png";
-  std::filesystem::remove(path);
+  const auto path = fixtures::scratch_dir() / "plot.png";
   const std::vector<PlotSeries> series = {{"a", {0.05, 0.1, 0.2}, {0.3, 0.2, 0.1}, false, 0},
                                           {"b", {0.05, 0.1, 0.2}, {0.2, 0.25, 0.05}, true, 0}};
   write_line_plot_png(path.string(), "title", "x", "y", series);

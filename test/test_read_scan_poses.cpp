@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "scratch.h"
 #include "shapeprint/io/read_scan_poses.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/util/error.h"
@@ -27,8 +28,7 @@ TEST(ReadScanPoses, BunnyScansLandOnTheReconstruction) {
 }
 
 TEST(ReadScanPoses, MalformedAndEmptyFilesAreErrors) {
-  const auto dir = std::filesystem::temp_directory_path() / "shapeprint_conf_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = fixtures::scratch_dir();
   const auto bad = (dir / "bad.conf").string(), empty = (dir / "empty.conf").string();
   std::ofstream(bad) << "camera 0 0 0 0 0 0 1\nbmesh a.ply 0 0 zero 0 0 0 1\n";
   std::ofstream(empty) << "camera 0 0 0 0 0 0 1\n";

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "scratch.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/util/error.h"
@@ -14,11 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / "shapeprint_test_read";
-  fs::create_directories(dir);
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return fixtures::scratch_dir() / name; }
 
 void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 

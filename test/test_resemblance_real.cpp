@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "scratch.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
@@ -42,7 +43,7 @@ TEST(ResemblanceReal, RigidMotionAndReorderingKeepResemblance) {
   // re-saved by another program would.
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
   Surface bunny = read_surface(path);
-  const std::string copy = (std::filesystem::temp_directory_path() / "bunny_moved.ply").string();
+  const std::string copy = (fixtures::scratch_dir() / "bunny_moved.ply").string();
   write_surface(
       fixtures::shuffled(transformed(bunny, fixtures::random_rigid_motion(99, 1.0).matrix()), 100),
       copy);
@@ -64,7 +65,7 @@ TEST(ResemblanceReal, CopyResavedWithSevenDigitsKeepsResemblance) {
   Surface bunny = read_surface(path);
   Surface moved =
       fixtures::shuffled(transformed(bunny, fixtures::random_rigid_motion(5, 1.0).matrix()), 6);
-  const std::string copy = (std::filesystem::temp_directory_path() / "bunny_7digits.off").string();
+  const std::string copy = (fixtures::scratch_dir() / "bunny_7digits.off").string();
   {
     std::FILE* f = std::fopen(copy.c_str(), "w");
     std::fprintf(f, "OFF\n%zu %zu 0\n", moved.vertices.size(), moved.triangles.size());

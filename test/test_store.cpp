@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "postgres_server.h"
+#include "scratch.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/store/fingerprint_store.h"
 #include "shapeprint/util/error.h"
@@ -83,12 +84,7 @@ std::vector<std::string> names(FingerprintStore& store) {
 }
 
 std::string scratch_file(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("shapeprint_store_test_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
-  return p.string();
+  return (fixtures::scratch_dir() / name).string();
 }
 
 /// Holds the write lock of a store the way another client's open write transaction does.

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "scratch.h"
 #include "shapeprint/alignment/free_space.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
@@ -43,9 +44,7 @@ TEST(VirtualScanner, ScansLieOnTheMeshInTheirPosesAndTogetherCoverIt) {
 TEST(VirtualScanner, ReadBackScansGetNormalsFacingTheScanner) {
   SHAPEPRINT_REQUIRE_DATA(path, "articulated/sumner_horse/horse_ref.obj");
   const Surface mesh = read_surface(path);
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("shapeprint-vscan-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = fixtures::scratch_dir();
   for (const auto& s : fixtures::virtual_scans(mesh, {})) {
     const std::string file = (dir / (s.name + ".ply")).string();
     write_surface(s.scan, file);

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 
 #include "shapeprint/io/read_scan_poses.h"
 #include "shapeprint/io/read_surface.h"
@@ -224,6 +225,21 @@ std::vector<PosedScan> bunny_scans(const std::string& data_dir) {
     scans.push_back(std::move(s));
   }
   return scans;
+}
+
+ScratchDir::ScratchDir(const std::string& prefix) {
+  std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+  if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a folder " + pattern);
+  path_ = pattern;
+}
+
+ScratchDir::ScratchDir(ScratchDir&& other) noexcept : path_(std::move(other.path_)) {
+  other.path_.clear();
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ignored;
+  if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
 }
 
 CliRun run_cli(const std::string& executable, const std::string& args) {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -21,8 +22,6 @@ bool running_in_ci();
 
 /// A random rotation (uniform quaternion) and a translation of up to `translation` in each axis.
 Eigen::Isometry3d random_rigid_motion(std::uint64_t seed, double translation);
-
-/// The surface moved by `motion` (normals rotated).
 
 /// The same surface with vertices and faces randomly permuted and each face's corners rotated.
 Surface shuffled(const Surface& surface, std::uint64_t seed);
@@ -63,6 +62,24 @@ struct Fracture {
   Surface a, b;
 };
 Fracture fractured(const Surface& closed_mesh, double roughness);
+
+/// A fresh, empty folder under the system's temporary directory, unique to this object even when
+/// several test runs share the machine (mkdtemp), removed with its contents on destruction.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& prefix = "shapeprint");
+  ~ScratchDir();
+  ScratchDir(ScratchDir&& other) noexcept;
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  ScratchDir& operator=(ScratchDir&&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 /// What a command printed and how it exited.
 struct CliRun {

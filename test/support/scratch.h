@@ -1,0 +1,29 @@
+// A scratch folder per test (GoogleTest only; benchmarks use ScratchDir directly).
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "test_support.h"
+
+namespace shapeprint::fixtures {
+
+/// The running test's own fresh folder: made on the first call within a test and returned again
+/// on later calls in it; every one is removed when the test program exits.
+inline std::filesystem::path scratch_dir() {
+  static std::map<std::string, ScratchDir> folders;
+  const testing::TestInfo* test = testing::UnitTest::GetInstance()->current_test_info();
+  const std::string name =
+      test ? std::string(test->test_suite_name()) + "-" + test->name() : std::string("setup");
+  std::string folder = "shapeprint-" + name;
+  std::replace(folder.begin(), folder.end(), '/', '_');  // parameterised tests: Suite/Test/0
+  auto it = folders.find(name);
+  if (it == folders.end()) it = folders.emplace(name, ScratchDir(folder)).first;
+  return it->second.path();
+}
+
+}  // namespace shapeprint::fixtures

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "postgres_server.h"
 #include "scratch.h"
@@ -114,22 +115,34 @@ TEST(DbCli, FailuresAreOneLineErrorsAndLoseNothing) {
   EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 3u);
 }
 
-TEST(DbCli, TwoProcessesAddingAtOnceBothSucceed) {
-  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/teddy_172.off");
-  SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/cup_034.off");
+TEST(DbCli, ConcurrentWritersAllSucceed) {
+  // Three processes add three shapes each at once: their transactions overlap for the whole
+  // run, so each store's locking (SQLite's busy wait, PostgreSQL's row locks) is exercised.
+  const std::vector<std::vector<std::string>> batches = {
+      {"teddy_172", "cup_034", "ant_081"},
+      {"fish_224", "hand_184", "bust_301"},
+      {"octopus_121", "airplane_061", "fourleg_386"}};
+  SHAPEPRINT_REQUIRE_DATA(folder, "retrieval/shrec07_watertight");
   std::vector<std::string> locations = {
       (scratch() / "shared.db").string(),
       shapeprint::fixtures::PostgresServer::instance().create_database()};
   for (const std::string& db : locations) {
     ASSERT_EQ(run("db init '" + db + "' --normalize diagonal --m 200 -q").status, 0) << db;
-    const std::string cli = SHAPEPRINT_CLI;
     // Waits on the saved pids: `wait %2` fails in a non-interactive shell once job 2 has ended.
-    const std::string both = "(" + cli + " db add '" + db + "' " + a + " -q -j 1 & p1=\\$!; " +
-                             cli + " db add '" + db + "' " + b +
-                             " -q -j 1 & p2=\\$!; wait \\$p1 && wait \\$p2)";
-    EXPECT_EQ(std::system(("bash -c \"" + both + "\"").c_str()), 0) << db;
+    std::string script, waits;
+    for (std::size_t w = 0; w < batches.size(); ++w) {
+      script += std::string(SHAPEPRINT_CLI) + " db add '" + db + "'";
+      for (const std::string& name : batches[w]) script += " " + folder + "/" + name + ".off";
+      script += " -q -j 1 & p" + std::to_string(w) + "=\\$!; ";
+      waits += (w ? " && wait \\$p" : "wait \\$p") + std::to_string(w);
+    }
+    EXPECT_EQ(std::system(("bash -c \"" + script + waits + "\"").c_str()), 0) << db;
     CliRun list = run("db list '" + db + "' --json");
     ASSERT_EQ(list.status, 0) << list.err;
-    EXPECT_EQ(nlohmann::json::parse(list.out).size(), 2u) << db;
+    std::set<std::string> stored;
+    for (const auto& row : nlohmann::json::parse(list.out)) stored.insert(row["name"]);
+    for (const auto& batch : batches)
+      for (const std::string& name : batch) EXPECT_EQ(stored.count(name), 1u) << db << " " << name;
+    EXPECT_EQ(stored.size(), 9u) << db;
   }
 }

@@ -64,7 +64,8 @@ TEST(Authenticate, LocalEditIsLocalised) {
                  std::to_string(static_cast<double>(moved_flagged) / moved_count));
   RecordProperty("untouched_vertices_unchanged",
                  std::to_string(static_cast<double>(kept_unchanged) / kept_count));
-  EXPECT_GT(static_cast<double>(moved_flagged) / moved_count, 0.5);
-  EXPECT_GT(static_cast<double>(kept_unchanged) / kept_count, 0.5);
+  // Measured 0.69 and 0.97; a detector that flags everything (or nothing) fails one of them.
+  EXPECT_GT(static_cast<double>(moved_flagged) / moved_count, 0.65);
+  EXPECT_GT(static_cast<double>(kept_unchanged) / kept_count, 0.9);
   EXPECT_LT(a.resemblance.resemblance, 0.95);
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -56,11 +57,16 @@ TEST(MinHash, EntryIsTheMinimumRankAndCarriesMultiplicity) {
   MinHashFamily family(50, 1);
   for (int j = 0; j < 50; ++j) {
     const MinHashEntry& e = fp.entries[j];
+    std::uint64_t lowest = std::numeric_limits<std::uint64_t>::max();
+    std::size_t winner = 0;
     for (std::size_t i = 0; i < hashes.size(); ++i) {
       int occurrence = 0;
       for (std::size_t k = 0; k <= i; ++k) occurrence += hashes[k] == hashes[i];
-      EXPECT_LE(e.rank, family.rank(j, occurrence_key(hashes[i], occurrence)));
+      const std::uint64_t rank = family.rank(j, occurrence_key(hashes[i], occurrence));
+      if (rank < lowest) lowest = rank, winner = i;
     }
+    EXPECT_EQ(e.rank, lowest) << "permutation " << j;
+    EXPECT_EQ(e.shingle, winner) << "permutation " << j;
     EXPECT_EQ(e.multiplicity, e.hash == 20 ? 3u : 1u);
     EXPECT_EQ(hashes[e.shingle], e.hash);
   }
@@ -82,7 +88,9 @@ TEST(MinHash, EstimateWithinChernoffBoundOfExactMultisetResemblance) {
   std::mt19937_64 rng(17);
   const int m = 1000;
   const double eta = 1e-3;
-  for (int trial = 0; trial < 10; ++trial) {
+  double squared_error = 0, variance = 0;
+  const int trials = 20;
+  for (int trial = 0; trial < trials; ++trial) {
     // Multisets with heavy repeats: shared and private parts, multiplicities 1..20.
     std::vector<std::uint64_t> a, b;
     for (int i = 0; i < 300; ++i) {
@@ -98,7 +106,13 @@ TEST(MinHash, EstimateWithinChernoffBoundOfExactMultisetResemblance) {
     const double est =
         estimate_resemblance(fingerprint_of(a, m, trial), fingerprint_of(b, m, trial)).resemblance;
     EXPECT_NEAR(est, exact, chernoff_half_width(exact, m, eta)) << "trial " << trial;
+    EXPECT_NEAR(est, exact, 0.05) << "trial " << trial;  // the accuracy docs/accuracy.md promises
+    squared_error += (est - exact) * (est - exact);
+    variance += exact * (1 - exact) / m;
   }
+  // matches / m is binomial: its mean squared error over the trials is r(1 - r)/m on average. A
+  // biased or correlated estimator exceeds that (the bound is the chi-square 0.999 quantile).
+  EXPECT_LT(squared_error, 2.25 * variance);
 }
 
 TEST(MinHash, ExactResemblanceCountsMultiplicities) {

@@ -55,7 +55,7 @@ TEST(ResemblanceReal, RigidMotionAndReorderingKeepResemblance) {
       estimate_resemblance(fingerprint_surface(bunny, p), fingerprint_surface(moved, p))
           .resemblance;
   RecordProperty("resemblance", std::to_string(r));
-  EXPECT_GE(r, 0.9);
+  EXPECT_GE(r, 0.99);  // 1.000 measured; docs/accuracy.md promises >= 0.99
 }
 
 TEST(ResemblanceReal, CopyResavedWithSevenDigitsKeepsResemblance) {
@@ -78,7 +78,7 @@ TEST(ResemblanceReal, CopyResavedWithSevenDigitsKeepsResemblance) {
                                         fingerprint_surface(read_surface(copy), p))
                        .resemblance;
   RecordProperty("resemblance", std::to_string(r));
-  EXPECT_GE(r, 0.9);
+  EXPECT_GE(r, 0.95);  // 0.991 measured
 }
 
 TEST(ResemblanceReal, RemeshedCopyBeatsDifferentObjects) {
@@ -99,6 +99,7 @@ TEST(ResemblanceReal, RemeshedCopyBeatsDifferentObjects) {
   RecordProperty("bunny_vs_teddy", std::to_string(r_teddy));
   RecordProperty("bunny_vs_cup", std::to_string(r_cup));
   EXPECT_GT(r_half, 2.0 * std::max(r_teddy, r_cup));
+  EXPECT_GT(r_half, 0.3);  // 0.408 measured; the sampling error at m = 1000 is about 0.016
   EXPECT_LE(r_teddy, 0.05);
   EXPECT_LE(r_cup, 0.05);
 }
@@ -128,6 +129,7 @@ TEST(ResemblanceReal, EstimateAgreesWithExactWithinChernoffBound) {
     RecordProperty(shape_name(first) + "_vs_" + shape_name(second),
                    std::to_string(est) + " (exact " + std::to_string(exact) + ")");
     EXPECT_NEAR(est, exact, chernoff_allowance(exact, p.m, eta)) << first << " vs " << second;
+    EXPECT_NEAR(est, exact, 0.05) << first << " vs " << second;  // docs/accuracy.md's promise
   }
 }
 

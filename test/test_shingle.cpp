@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+
 #include "shapeprint/geometry/project_to_surface.h"
 #include "shapeprint/geometry/surface_measure.h"
 #include "shapeprint/io/read_surface.h"
@@ -75,13 +78,28 @@ TEST(Shingle, HorseLegsAreSeparatePieces) {
   ShingleExtractor extractor(measure);
   const double rho = 0.08 * bounding_box_diagonal(horse);
   std::size_t shingles_with_dropped_parts = 0;
+  double nearest_dropped = std::numeric_limits<double>::infinity();
   for (int i = 0; i < measure.num_points(); i += 97) {
     const SurfacePoint centre{measure.points[i], measure.normals[i], i};
     std::size_t ball = 0;
     measure.grid.visit_ball(centre.position, rho, [&](int, double) { ++ball; });
     const std::vector<int> shingle = extractor.extract(centre, rho).points(measure);
     EXPECT_LE(shingle.size(), ball);
+    EXPECT_NE(std::find(shingle.begin(), shingle.end(), i), shingle.end()) << "centre " << i;
+    // What is dropped is another piece, not a thinning of this one: no dropped point of the ball
+    // lies next to a kept one.
+    std::vector<bool> kept(measure.num_points(), false);
+    for (int k : shingle) kept[k] = true;
+    double closest = std::numeric_limits<double>::infinity();
+    measure.grid.visit_ball(centre.position, rho, [&](int d, double) {
+      if (kept[d]) return;
+      for (int k : shingle)
+        closest = std::min(closest, (measure.points[d] - measure.points[k]).norm());
+    });
+    nearest_dropped = std::min(nearest_dropped, closest);
     shingles_with_dropped_parts += shingle.size() < ball;
   }
+  RecordProperty("nearest_dropped_in_spacings", std::to_string(nearest_dropped / o.spacing));
+  EXPECT_GT(nearest_dropped, 2 * o.spacing);   // 10.4 spacings measured
   EXPECT_GT(shingles_with_dropped_parts, 0u);  // legs, ears: some balls hold several pieces
 }

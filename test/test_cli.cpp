@@ -8,7 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "scratch.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/pipeline/parameters.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -69,6 +73,53 @@ TEST(Cli, FingerprintCompareInfoMatrixOnRealMeshes) {
   std::getline(in, row);
   EXPECT_EQ(row.rfind("fourleg_398,1,", 0), 0u) << row;
   EXPECT_GT(fs::file_size(png), 1000u);
+}
+
+TEST(Cli, CompareMatrixAndExactAgreeWithTheLibraryOnTwoShapes) {
+  using namespace shapeprint;
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/fourleg_398.off");
+  SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/teddy_162.off");
+  const fs::path dir = scratch();
+  ASSERT_EQ(run("fingerprint " + a + " " + b + " -o " + dir.string() + " -q").status, 0);
+  const std::string fa = (dir / "fourleg_398.fp").string(), fb = (dir / "teddy_162.fp").string();
+  const Fingerprint from_a = read_fingerprint(fa), from_b = read_fingerprint(fb);
+
+  // The files hold what the library computes from the same surfaces and the shared parameters,
+  // which are the library's defaults for the pair.
+  const Surface sa = read_surface(a), sb = read_surface(b);
+  const std::vector<Surface> both = {sa, sb};
+  EXPECT_EQ(from_a.params, resolve_parameters(ParameterRequest{}, reference_diagonal(both)));
+  const Fingerprint direct = fingerprint_surface(sa, from_a.params);
+  ASSERT_EQ(direct.entries.size(), from_a.entries.size());
+  for (std::size_t j = 0; j < direct.entries.size(); ++j)
+    EXPECT_EQ(direct.entries[j].hash, from_a.entries[j].hash) << "component " << j;
+
+  const ResemblanceEstimate expected = estimate_resemblance(from_a, from_b);
+  ASSERT_GT(expected.matches, 0);  // two different shapes that share a few signatures
+  ASSERT_LT(expected.matches, expected.m);
+  CliRun cmp = run("compare " + fa + " " + fb + " --json");
+  ASSERT_EQ(cmp.status, 0) << cmp.err;
+  const auto j = nlohmann::json::parse(cmp.out);
+  EXPECT_EQ(j["matches"], expected.matches);
+  EXPECT_DOUBLE_EQ(j["resemblance"].get<double>(), expected.resemblance);
+
+  const fs::path csv = dir / "matrix.csv";
+  ASSERT_EQ(run("matrix " + fa + " " + fb + " --csv " + csv.string()).status, 0);
+  std::ifstream in(csv);
+  std::string header, first, second;
+  std::getline(in, header), std::getline(in, first), std::getline(in, second);
+  EXPECT_EQ(header, ",fourleg_398,teddy_162");
+  const double off_diagonal = std::stod(first.substr(first.rfind(',') + 1));
+  EXPECT_NEAR(off_diagonal, expected.resemblance, 1e-6) << first;
+  EXPECT_EQ(second.rfind("teddy_162," + first.substr(first.rfind(',') + 1) + ",1", 0), 0u)
+      << second;
+
+  CliRun exact = run("exact " + a + " " + b + " --json");
+  ASSERT_EQ(exact.status, 0) << exact.err;
+  const double truth = exact_resemblance(compute_signatures(sa, from_a.params).signatures,
+                                         compute_signatures(sb, from_a.params).signatures);
+  EXPECT_GT(truth, 0.0);
+  EXPECT_NEAR(nlohmann::json::parse(exact.out)["resemblance"].get<double>(), truth, 1e-12);
 }
 
 TEST(Cli, ExactGivesResemblanceJson) {

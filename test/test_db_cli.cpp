@@ -3,14 +3,19 @@
 // two processes adding at once both succeed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "postgres_server.h"
 #include "scratch.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -78,10 +83,55 @@ TEST(DbCli, StoresQueriesAndEvaluatesRealMeshes) {
   EXPECT_EQ(scores["per_class"]["fourleg"]["nn"], 1.0);  // the cup is alone: not a query
   EXPECT_EQ(scores["queries"], 2);
 
+  // A changed copy (half the triangles) is not its original: the index must find it at a
+  // resemblance below 1, and exactly as the exhaustive pass ranks it.
+  const fs::path half = scratch() / "fourleg_half.ply";
+  shapeprint::write_surface(shapeprint::fixtures::decimated(shapeprint::read_surface(query), 0.5),
+                            half.string());
+  CliRun near_index =
+      run("db query " + db + " " + half.string() + " --json --method index --min 0.2");
+  CliRun near_all =
+      run("db query " + db + " " + half.string() + " --json --method exhaustive --min 0.2");
+  ASSERT_EQ(near_index.status, 0) << near_index.err;
+  EXPECT_EQ(near_index.out, near_all.out);
+  const auto near = nlohmann::json::parse(near_index.out);
+  ASSERT_GE(near.size(), 1u);
+  EXPECT_EQ(near[0]["name"], "fourleg_398");
+  EXPECT_GT(near[0]["resemblance"].get<double>(), 0.2);
+  EXPECT_LT(near[0]["resemblance"].get<double>(), 1.0);
+
+  // The map's distances are 1 - r: three shapes embed in the plane exactly.
+  std::map<std::pair<std::string, std::string>, double> distance;
+  for (const std::string name : {"fourleg_398", "fourleg_386", "cup_033"}) {
+    CliRun q = run("db query " + db + " " + data + "/retrieval/shrec07_watertight/" + name +
+                   ".off --json --method exhaustive");
+    ASSERT_EQ(q.status, 0) << q.err;
+    for (const auto& hit : nlohmann::json::parse(q.out))
+      distance[{name, hit["name"]}] = 1 - hit["resemblance"].get<double>();
+  }
   const std::string png = (fs::path(db).parent_path() / "embed.png").string();
-  CliRun embed = run("embed " + db + " --png " + png);
+  const std::string csv = (fs::path(db).parent_path() / "embed.csv").string();
+  CliRun embed = run("embed " + db + " --png " + png + " --csv " + csv);
   ASSERT_EQ(embed.status, 0) << embed.err;
   EXPECT_GT(fs::file_size(png), 1000u);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "name,label,x,y");
+  std::map<std::string, std::pair<double, double>> xy;
+  while (std::getline(in, line)) {
+    std::stringstream fields(line);
+    std::string name, label, x, y;
+    std::getline(fields, name, ','), std::getline(fields, label, ',');
+    std::getline(fields, x, ','), std::getline(fields, y, ',');
+    xy[name] = {std::stod(x), std::stod(y)};
+  }
+  ASSERT_EQ(xy.size(), 3u);
+  for (const auto& [pair, d] : distance) {
+    const auto& [p, q] = pair;
+    EXPECT_NEAR(std::hypot(xy[p].first - xy[q].first, xy[p].second - xy[q].second), d, 1e-3)
+        << p << " - " << q;
+  }
 
   ASSERT_EQ(run("db remove " + db + " cup_033").status, 0);
   EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 2u);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -85,6 +87,77 @@ TEST(FingerprintFile, RoundTripKeepsEverything) {
   EXPECT_EQ(bytes[9], 0);
   // magic, version, scale count, name; per scale header, summary, count, entries; checksum.
   EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 89 + 24 + 4 + 64u * 44 + 8);
+}
+
+/// The little-endian value of type T at `offset` of `bytes`.
+template <typename T>
+T field_at(const std::string& bytes, std::size_t offset) {
+  static_assert(std::endian::native == std::endian::little, "the test reads little-endian");
+  T value;
+  std::memcpy(&value, bytes.data() + offset, sizeof(T));
+  return value;
+}
+
+TEST(FingerprintFile, FieldsLieAtTheDocumentedOffsets) {
+  // Every header field set to a value of its own, so a swapped or shifted field shows
+  // (docs/file-format.md: file header, then per scale offsets 0-117, then 44-byte entries).
+  Fingerprint fp = sample_fingerprint(3, 77);
+  FingerprintParams& p = fp.params;
+  p.delta = 0.125, p.rho = 2.5;
+  p.sampler = Sampler::PoissonDisk;
+  p.flip_normals = true;
+  p.signature_code = SignatureCode::SignProjections, p.projection_bits = 21;
+  p.repulsion_iterations = 13;
+  p.quadrature_spacing = 0.0625, p.normal_radius = 0.375;
+  p.spin.alpha_bins = 5, p.spin.beta_bins = 7, p.spin.bits_per_bin = 3, p.spin.bin_step = 0.75;
+  p.spin.beta = SpinBeta::Height;
+  p.rabin_bits = 61, p.rabin_polynomial = 0x1234567;
+  fp.name = "layout";
+  const fs::path path = scratch("layout.fp");
+  write_fingerprint(fp, path.string());
+  const std::string b = read_bytes(path);
+  ASSERT_EQ(b.size(), 20 + 6 + 117 + 44 * 3 + 8u);
+  EXPECT_EQ(b.substr(0, 8), std::string("SHPPRNT\0", 8));
+  EXPECT_EQ(field_at<std::uint32_t>(b, 8), 4u);
+  EXPECT_EQ(field_at<std::uint32_t>(b, 12), 1u);
+  EXPECT_EQ(field_at<std::uint32_t>(b, 16), 6u);
+  EXPECT_EQ(b.substr(20, 6), "layout");
+  const std::size_t s = 26;
+  EXPECT_EQ(field_at<std::uint64_t>(b, s + 0), 77u);
+  EXPECT_EQ(field_at<double>(b, s + 8), 0.125);
+  EXPECT_EQ(field_at<double>(b, s + 16), 2.5);
+  EXPECT_EQ(field_at<std::uint8_t>(b, s + 24), 1);
+  EXPECT_EQ(field_at<std::uint8_t>(b, s + 25), 1);
+  EXPECT_EQ(field_at<std::uint8_t>(b, s + 26), 1);
+  EXPECT_EQ(field_at<std::uint8_t>(b, s + 27), 21);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 28), 13u);
+  EXPECT_EQ(field_at<double>(b, s + 32), 0.0625);
+  EXPECT_EQ(field_at<double>(b, s + 40), 0.375);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 48), 5u);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 52), 7u);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 56), 3u);
+  EXPECT_EQ(field_at<double>(b, s + 60), 0.75);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 68), 61u);
+  EXPECT_EQ(field_at<std::uint64_t>(b, s + 72), 0x1234567u);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 80), 3u);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 84), kAlgorithmVersion);
+  EXPECT_EQ(field_at<std::uint8_t>(b, s + 88), 1);
+  EXPECT_EQ(field_at<std::uint64_t>(b, s + 89), 123u);
+  EXPECT_EQ(field_at<std::uint64_t>(b, s + 97), 99u);
+  EXPECT_EQ(field_at<double>(b, s + 105), 2.5);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 113), 3u);
+  for (int j = 0; j < 3; ++j) {
+    const MinHashEntry& e = fp.entries[j];
+    const std::size_t at = s + 117 + 44 * j;
+    EXPECT_EQ(field_at<std::uint64_t>(b, at), e.hash);
+    EXPECT_EQ(field_at<std::uint32_t>(b, at + 8), e.occurrence);
+    EXPECT_EQ(field_at<std::uint32_t>(b, at + 12), e.multiplicity);
+    EXPECT_EQ(field_at<std::uint32_t>(b, at + 16), e.shingle);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(field_at<float>(b, at + 20 + 4 * k), e.centre[k]);
+      EXPECT_EQ(field_at<float>(b, at + 32 + 4 * k), e.normal[k]);
+    }
+  }
 }
 
 TEST(FingerprintFile, SignatureCodeRoundTripsAndMustAgree) {

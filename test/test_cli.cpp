@@ -5,12 +5,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "scratch.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "test_support.h"
@@ -120,6 +123,89 @@ TEST(Cli, CompareMatrixAndExactAgreeWithTheLibraryOnTwoShapes) {
                                          compute_signatures(sb, from_a.params).signatures);
   EXPECT_GT(truth, 0.0);
   EXPECT_NEAR(nlohmann::json::parse(exact.out)["resemblance"].get<double>(), truth, 1e-12);
+}
+
+TEST(Cli, SameParametersInAnyPoseFromAnyCommandAndAnyJobCount) {
+  using namespace shapeprint;
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/teddy_162.off");
+  const fs::path dir = scratch();
+  const std::string moved = (dir / "teddy_moved.ply").string();
+  write_surface(
+      fixtures::shuffled(
+          transformed(read_surface(a), fixtures::random_rigid_motion(3, 50.0).matrix()), 4),
+      moved);
+  auto header = [&](const std::string& mesh, const std::string& flags) {
+    const fs::path out = dir / ("out" + std::to_string(std::hash<std::string>()(mesh + flags)));
+    const CliRun r = run("fingerprint " + mesh + " -q --m 100 -o " + out.string() + flags);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const std::string fp = (out / (fs::path(mesh).stem().string() + ".fp")).string();
+    return std::make_pair(nlohmann::json::parse(run("info " + fp + " --json").out)["parameters"],
+                          fp);
+  };
+  const auto [original, original_fp] = header(a, " -j 1");
+  const auto [posed, posed_fp] = header(moved, " -j 1");
+  EXPECT_EQ(original, posed);  // delta and rho from the rotation-invariant diagonal
+  // Threads change the order work is done in, never the result.
+  const auto [threaded, threaded_fp] = header(a, " -j 2");
+  EXPECT_EQ(original, threaded);
+  std::ifstream one(original_fp, std::ios::binary), two(threaded_fp, std::ios::binary);
+  EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(one), std::istreambuf_iterator<char>(),
+                         std::istreambuf_iterator<char>(two), std::istreambuf_iterator<char>()));
+  // exact resolves the same parameters for the same shape (m aside, which it does not use).
+  CliRun exact = run("exact " + a + " " + moved + " --json -q");
+  ASSERT_EQ(exact.status, 0) << exact.err;
+  nlohmann::json from_exact = nlohmann::json::parse(exact.out)["parameters"];
+  from_exact["m"] = 100;
+  EXPECT_EQ(from_exact, original);
+}
+
+TEST(Cli, VerifyTellsTheOriginalFromAnEditedCopy) {
+  using namespace shapeprint;
+  SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper_res2.ply");
+  const fs::path dir = scratch();
+  ASSERT_EQ(run("fingerprint " + mesh + " --fragile -q -o " + dir.string()).status, 0);
+  const std::string fp = (dir / "bun_zipper_res2.fp").string();
+  const Surface original = read_surface(mesh);
+  const std::string edited = (dir / "edited.ply").string();
+  write_surface(
+      fixtures::displaced_region(original, 1000, 0.10, 0.02 * bounding_box_diagonal(original)),
+      edited);
+  CliRun same = run("verify " + fp + " " + mesh + " --json");
+  ASSERT_EQ(same.status, 0) << same.err;
+  const auto s = nlohmann::json::parse(same.out);
+  EXPECT_DOUBLE_EQ(s["resemblance"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(s["changed_vertices"].get<double>(), 0.0);
+  CliRun changed = run("verify " + fp + " " + edited + " --json");
+  ASSERT_EQ(changed.status, 0) << changed.err;
+  const auto e = nlohmann::json::parse(changed.out);
+  EXPECT_LT(e["resemblance"].get<double>(), 0.95);
+  EXPECT_GT(e["changed_vertices"].get<double>(), 0.02);
+  EXPECT_GT(e["unchanged_vertices"].get<double>(), 0.5);
+}
+
+TEST(Cli, MultiScaleCompareIsTheMeanOfItsScales) {
+  using namespace shapeprint;
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/fourleg_398.off");
+  SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/fourleg_386.off");
+  const fs::path dir = scratch();
+  ASSERT_EQ(
+      run("fingerprint " + a + " " + b + " --rho 0.15 --rho 0.3 --m 200 -q -o " + dir.string())
+          .status,
+      0);
+  const std::string fa = (dir / "fourleg_398.fp").string(), fb = (dir / "fourleg_386.fp").string();
+  const std::vector<Fingerprint> sa = read_fingerprint_scales(fa), sb = read_fingerprint_scales(fb);
+  ASSERT_EQ(sa.size(), 2u);
+  EXPECT_EQ(sa[0].params.rho, 0.15);
+  EXPECT_EQ(sa[1].params.rho, 0.3);
+  EXPECT_NE(sa[0].entries[0].hash, sa[1].entries[0].hash);  // two scales, not one copied
+  const MultiScaleEstimate expected = estimate_resemblance(sa, sb);
+  EXPECT_DOUBLE_EQ(expected.combined,
+                   (expected.scales[0].resemblance + expected.scales[1].resemblance) / 2);
+  CliRun cmp = run("compare " + fa + " " + fb + " --json");
+  ASSERT_EQ(cmp.status, 0) << cmp.err;
+  const auto j = nlohmann::json::parse(cmp.out);
+  EXPECT_DOUBLE_EQ(j["resemblance"].get<double>(), expected.combined) << j.dump();
+  EXPECT_EQ(j["matches"], expected.matches) << j.dump();
 }
 
 TEST(Cli, ExactGivesResemblanceJson) {

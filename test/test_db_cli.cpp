@@ -71,6 +71,12 @@ TEST(DbCli, StoresQueriesAndEvaluatesRealMeshes) {
   CliRun scanned = run("db query " + db + " " + query + " --json --method exhaustive --min 0.3");
   ASSERT_EQ(indexed.status, 0) << indexed.err;
   EXPECT_EQ(indexed.out, scanned.out);
+  // auto uses the index only when --min is at least the index's threshold (0.3 here).
+  CliRun auto_high = run("db query " + db + " " + query + " --method auto --min 0.3");
+  CliRun auto_low = run("db query " + db + " " + query + " --method auto --min 0.1");
+  EXPECT_NE(auto_high.err.find("LSH candidates compared"), std::string::npos) << auto_high.err;
+  EXPECT_NE(auto_low.err.find("3 stored fingerprints compared"), std::string::npos) << auto_low.err;
+  EXPECT_EQ(auto_high.out, run("db query " + db + " " + query + " --method index --min 0.3").out);
 
   CliRun eval = run("evaluate " + db + " --json");
   ASSERT_EQ(eval.status, 0) << eval.err;

@@ -141,6 +141,18 @@ TEST(Sampling, RangeScanSamplesLieOnTheCloud) {
   EXPECT_GT(s.min_nn, 0.9 * delta);
   EXPECT_GT(s.median_nn, 1.5 * delta);
   EXPECT_LT(s.coverage_99, 1.7 * delta);
+  // On the cloud: most samples within a fifth of delta of a scanned point (the scan's points are
+  // about 0.7 mm apart), none far. Measured: 82.6 % within 0.2 delta, 97.0 % within delta, all
+  // within 4 delta (docs/accuracy.md, "Samples on a range scan").
+  std::vector<Eigen::Vector3d> positions, normals;
+  for (const SurfacePoint& p : samples)
+    positions.push_back(p.position), normals.push_back(p.normal);
+  EXPECT_GT(fixtures::overlap_fraction(positions, scan.vertices, 0.2 * delta), 0.8);
+  EXPECT_GT(fixtures::overlap_fraction(positions, scan.vertices, delta), 0.95);
+  EXPECT_EQ(fixtures::overlap_fraction(positions, scan.vertices, 4 * delta), 1.0);
+  Surface as_cloud;
+  as_cloud.vertices = positions, as_cloud.normals = normals;
+  EXPECT_GT(fixtures::normal_agreement(as_cloud, scan.vertices, scan.normals), 0.99);
   EXPECT_THROW(
       {
         o.method = Sampler::PoissonDisk;

@@ -100,7 +100,9 @@ TEST(MergeFingerprints, IsTheElementwiseMinimumWithLocationsMoved) {
     const MinHashEntry& x = a.entries[j];
     const MinHashEntry& y = b.entries[j];
     EXPECT_EQ(m.entries[j].rank, std::min(x.rank, y.rank));
-    if (y.rank < x.rank) EXPECT_FLOAT_EQ(m.entries[j].centre.x(), y.centre.x() + 1.0f);
+    if (y.rank < x.rank) {
+      EXPECT_FLOAT_EQ(m.entries[j].centre.x(), y.centre.x() + 1.0f);
+    }
   }
   // The union resembles each part at least as much as the parts resemble each other.
   const double ab = estimate_resemblance(a, b).resemblance;

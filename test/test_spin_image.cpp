@@ -16,14 +16,18 @@ namespace {
 
 struct Patch {
   std::vector<double> image;
-  std::vector<std::uint8_t> signature;
+  Signature signature;
 };
 
-Patch patch_at(const Surface& s, const Eigen::Vector3d& where, double rho, double spacing,
-               const SpinImageOptions& options) {
+SurfaceMeasure measure_of(const Surface& s, double spacing) {
   SurfaceMeasureOptions o;
   o.spacing = spacing;
-  SurfaceMeasure measure = build_surface_measure(s, o);
+  return build_surface_measure(s, o);
+}
+
+/// The spin image of the shingle of radius rho centred at `where` projected onto the surface.
+Patch patch_at(const SurfaceMeasure& measure, const Eigen::Vector3d& where, double rho,
+               const SpinImageOptions& options) {
   ShingleExtractor extractor(measure);
   SurfacePoint c = project_to_surface(measure, where);
   const Shingle& shingle = extractor.extract(c, rho);
@@ -56,7 +60,7 @@ TEST(SpinImage, FlatDiscPutsAllMassAtBetaZeroGrowingWithAlpha) {
   SpinImageOptions o;
   o.alpha_bins = 4;
   o.beta_bins = 4;  // beta = 0 lies between the centres of bins 1 and 2
-  Patch p = patch_at(plane, Eigen::Vector3d(0.5, 0.5, 0), 0.3, 0.005, o);
+  Patch p = patch_at(measure_of(plane, 0.005), Eigen::Vector3d(0.5, 0.5, 0), 0.3, o);
   EXPECT_NEAR(std::accumulate(p.image.begin(), p.image.end(), 0.0), 1.0, 1e-9);
   double previous = 0;
   for (int a = 0; a < 4; ++a) {
@@ -86,8 +90,9 @@ TEST(SpinImage, HeightBetaIsTheSignedHeightOverRho) {
   SpinImageOptions height = angle;
   height.beta = SpinBeta::Height;
   const double rho = 0.8;
-  const Patch a = patch_at(s, Eigen::Vector3d(0, 0, 1), rho, 0.01, angle);
-  const Patch h = patch_at(s, Eigen::Vector3d(0, 0, 1), rho, 0.01, height);
+  const SurfaceMeasure measure = measure_of(s, 0.01);
+  const Patch a = patch_at(measure, Eigen::Vector3d(0, 0, 1), rho, angle);
+  const Patch h = patch_at(measure, Eigen::Vector3d(0, 0, 1), rho, height);
   // Mean beta, from the bilinear bins: bin b's centre is -1 + (b + 0.5) / 4.
   auto mean_beta = [](const std::vector<double>& image) {
     double m = 0;
@@ -106,9 +111,11 @@ TEST(SpinImage, InvariantUnderRigidMotionAndReordering) {
   const Eigen::Isometry3d motion = fixtures::random_rigid_motion(21, 2.0);
   Surface moved = fixtures::shuffled(transformed(bunny, motion.matrix()), 22);
   SpinImageOptions o;
+  const SurfaceMeasure original = measure_of(bunny, 0.002 * diag);
+  const SurfaceMeasure posed = measure_of(moved, 0.002 * diag);
   for (const Eigen::Vector3d& where : {bunny.vertices[100], bunny.vertices[20000]}) {
-    Patch a = patch_at(bunny, where, 0.06 * diag, 0.002 * diag, o);
-    Patch b = patch_at(moved, motion * where, 0.06 * diag, 0.002 * diag, o);
+    Patch a = patch_at(original, where, 0.06 * diag, o);
+    Patch b = patch_at(posed, motion * where, 0.06 * diag, o);
     EXPECT_LT(l1(a.image, b.image), 1e-6);
     EXPECT_EQ(a.signature, b.signature);
   }
@@ -124,12 +131,14 @@ TEST(SpinImage, IndependentOfTriangulation) {
   SpinImageOptions o;
   double same = 0, different = 0;
   const int trials = 12;
+  const SurfaceMeasure fine_measure = measure_of(fine, 0.002 * diag);
+  const SurfaceMeasure coarse_measure = measure_of(coarse, 0.002 * diag);
   for (int k = 0; k < trials; ++k) {
     const Eigen::Vector3d p = fine.vertices[(k * 2903) % fine.vertices.size()];
     const Eigen::Vector3d q = fine.vertices[(k * 2903 + 15000) % fine.vertices.size()];
-    Patch a = patch_at(fine, p, 0.06 * diag, 0.002 * diag, o);
-    Patch b = patch_at(coarse, p, 0.06 * diag, 0.002 * diag, o);
-    Patch c = patch_at(fine, q, 0.06 * diag, 0.002 * diag, o);
+    Patch a = patch_at(fine_measure, p, 0.06 * diag, o);
+    Patch b = patch_at(coarse_measure, p, 0.06 * diag, o);
+    Patch c = patch_at(fine_measure, q, 0.06 * diag, o);
     same += l1(a.image, b.image) / trials;
     different += l1(a.image, c.image) / trials;
   }
@@ -163,9 +172,7 @@ TEST(SurfaceMeasure, FinerTessellationOfTheSameSurfaceGivesTheSameQuadrature) {
   const int trials = 4;
   for (int k = 0; k < trials; ++k) {
     const Eigen::Vector3d p = bunny.vertices[(k * 2903) % bunny.vertices.size()];
-    difference += l1(patch_at(bunny, p, rho, o.spacing, spin).image,
-                     patch_at(fine, p, rho, o.spacing, spin).image) /
-                  trials;
+    difference += l1(patch_at(a, p, rho, spin).image, patch_at(b, p, rho, spin).image) / trials;
   }
   EXPECT_LT(difference, 0.05);
 }

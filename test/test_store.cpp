@@ -188,7 +188,7 @@ TEST_P(Store, IndexFindsEveryShapeTheExhaustivePassFindsAboveTheThreshold) {
   const Fingerprint query = synthetic("query", 99);
   std::vector<StoredShape> batch;
   for (int i = 0; i < 300; ++i)
-    batch.push_back(stored(synthetic("s" + std::to_string(i), 1000 + i, &query, i / 300.0)));
+    batch.push_back(stored(synthetic("shape_" + std::to_string(i), 1000 + i, &query, i / 300.0)));
   store->add(batch);
 
   const std::vector<std::uint64_t> keys = min_hash_keys(query);

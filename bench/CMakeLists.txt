@@ -1,7 +1,7 @@
 add_executable(signature_defaults signature_defaults.cpp)
 target_link_libraries(signature_defaults PRIVATE shapeprint shapeprint_test_support)
 add_executable(table1 table1.cpp)
-target_link_libraries(table1 PRIVATE shapeprint shapeprint_test_support)
+target_link_libraries(table1 PRIVATE shapeprint shapeprint_test_support CLI11::CLI11)
 add_executable(accuracy accuracy.cpp)
 target_link_libraries(accuracy PRIVATE shapeprint shapeprint_plot shapeprint_test_support CLI11::CLI11)
 add_executable(signature_study signature_study.cpp)
@@ -30,3 +30,8 @@ if(PCL_HEADERS AND PCL_FEATURES AND PCL_COMMON AND PCL_SEARCH AND PCL_KDTREE)
 endif()
 add_executable(overlap overlap.cpp)
 target_link_libraries(overlap PRIVATE shapeprint shapeprint_plot shapeprint_test_support CLI11::CLI11)
+
+# Micro-benchmarks of what a query repeats (Google Benchmark, Debian libbenchmark-dev).
+find_package(benchmark REQUIRED)
+add_executable(micro micro.cpp)
+target_link_libraries(micro PRIVATE shapeprint benchmark::benchmark)

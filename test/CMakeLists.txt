@@ -49,3 +49,8 @@ add_dependencies(test_db_cli shapeprint_cli)
 shapeprint_test(test_alignment cli)
 target_compile_definitions(test_alignment PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")
 add_dependencies(test_alignment shapeprint_cli)
+
+# The layering of docs/architecture.md: no layer includes a later one.
+add_test(NAME Layers.EachIncludesOnlyLowerLayers
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh)
+set_tests_properties(Layers.EachIncludesOnlyLowerLayers PROPERTIES LABELS unit)

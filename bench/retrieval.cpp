@@ -52,20 +52,12 @@ struct Latency {
   }
 };
 
-/// Keys of a fingerprint: each component common (probability 0.17), copied from `base`
-/// (probability `shared`), or random.
+/// Keys of a fingerprint: each component copied from `base` (probability `shared`), common to
+/// all (probability 0.17: background resemblance ~0.03, like unrelated real shapes), or random.
 std::vector<std::uint64_t> synthetic_keys(std::mt19937_64& rng, int m,
                                           const std::vector<std::uint64_t>& common,
                                           const std::vector<std::uint64_t>* base, double shared) {
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<std::uint64_t> keys(m);
-  for (int j = 0; j < m; ++j) {
-    if (base && u(rng) < shared)
-      keys[j] = (*base)[j];
-    else
-      keys[j] = u(rng) < 0.17 ? common[j] : rng();
-  }
-  return keys;
+  return fixtures::synthetic_keys(rng, m, base, shared, &common, 0.17);
 }
 
 struct Comparison {
@@ -135,25 +127,6 @@ void synthetic_in_memory(std::size_t n, int queries, int exhaustive_queries) {
               exhaustive_queries, queries);
 }
 
-Fingerprint as_fingerprint(const FingerprintParams& p, const std::string& name,
-                           const std::vector<std::uint64_t>& keys) {
-  Fingerprint fp;
-  fp.params = p;
-  fp.name = name;
-  fp.num_shingles = 1000;
-  fp.num_distinct = 900;
-  fp.area = 1;
-  fp.entries.resize(keys.size());
-  for (std::size_t j = 0; j < keys.size(); ++j) {
-    fp.entries[j].hash = keys[j];
-    fp.entries[j].multiplicity = 1;
-    fp.entries[j].shingle = static_cast<std::uint32_t>(j);
-    fp.entries[j].centre = Eigen::Vector3f(0.1f * j, 0.2f, 0.3f);
-    fp.entries[j].normal = Eigen::Vector3f(0, 0, 1);
-  }
-  return fp;
-}
-
 std::uintmax_t store_bytes(const std::string& path) {
   std::uintmax_t total = 0;
   std::error_code ec;
@@ -209,8 +182,8 @@ void synthetic_store(std::size_t n) {
   for (auto& c : common) c = rng();
   std::vector<Fingerprint> queries;
   for (int q = 0; q < 20; ++q)
-    queries.push_back(as_fingerprint(h.params, "q" + std::to_string(q),
-                                     synthetic_keys(rng, m, common, nullptr, 0)));
+    queries.push_back(fixtures::synthetic_fingerprint(h.params, "q" + std::to_string(q),
+                                                      synthetic_keys(rng, m, common, nullptr, 0)));
   const std::size_t batch = 500;
   double add_seconds = 0;
   for (std::size_t start = 0; start < n; start += batch) {
@@ -221,7 +194,7 @@ void synthetic_store(std::size_t n) {
       StoredShape s;
       s.record.name = "s" + std::to_string(i);
       s.record.source = "/synthetic/" + s.record.name;
-      s.fingerprint = as_fingerprint(
+      s.fingerprint = fixtures::synthetic_fingerprint(
           h.params, s.record.name,
           synthetic_keys(rng, m, common, relative ? &base : nullptr, 0.1 * (i % 10 + 1)));
       shapes.push_back(std::move(s));

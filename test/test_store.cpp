@@ -44,28 +44,10 @@ Fingerprint synthetic(const std::string& name, std::uint64_t seed,
                       const Fingerprint* base = nullptr, double shared = 0.0,
                       const FingerprintParams& p = small_params()) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  Fingerprint fp;
-  fp.params = p;
-  fp.name = name;
-  fp.num_shingles = 500;
-  fp.num_distinct = 400;
-  fp.area = 1.0;
-  fp.entries.resize(p.m);
-  for (int j = 0; j < p.m; ++j) {
-    MinHashEntry& e = fp.entries[j];
-    if (base && u(rng) < shared) {
-      e = base->entries[j];
-      continue;
-    }
-    e.hash = rng();
-    e.occurrence = 1;
-    e.multiplicity = 1 + rng() % 3;
-    e.shingle = static_cast<std::uint32_t>(rng() % 500);
-    e.centre = Eigen::Vector3f(u(rng), u(rng), u(rng));
-    e.normal = Eigen::Vector3f(0, 0, 1);
-  }
-  return fp;
+  const std::vector<std::uint64_t> base_keys =
+      base ? min_hash_keys(*base) : std::vector<std::uint64_t>();
+  return fixtures::synthetic_fingerprint(
+      p, name, fixtures::synthetic_keys(rng, p.m, base ? &base_keys : nullptr, shared));
 }
 
 StoredShape stored(Fingerprint fp, const std::string& label = "") {

@@ -227,6 +227,42 @@ std::vector<PosedScan> bunny_scans(const std::string& data_dir) {
   return scans;
 }
 
+std::vector<std::uint64_t> synthetic_keys(std::mt19937_64& rng, int m,
+                                          const std::vector<std::uint64_t>* base, double shared,
+                                          const std::vector<std::uint64_t>* common,
+                                          double background) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::uint64_t> keys(m);
+  for (int j = 0; j < m; ++j) {
+    if (base && u(rng) < shared)
+      keys[j] = (*base)[j];
+    else if (common && u(rng) < background)
+      keys[j] = (*common)[j];
+    else
+      keys[j] = rng();
+  }
+  return keys;
+}
+
+Fingerprint synthetic_fingerprint(const FingerprintParams& params, const std::string& name,
+                                  const std::vector<std::uint64_t>& keys) {
+  Fingerprint fp;
+  fp.params = params;
+  fp.name = name;
+  fp.num_shingles = 1000;
+  fp.num_distinct = 900;
+  fp.area = 1;
+  fp.entries.resize(keys.size());
+  for (std::size_t j = 0; j < keys.size(); ++j) {
+    fp.entries[j].hash = keys[j];
+    fp.entries[j].multiplicity = 1;
+    fp.entries[j].shingle = static_cast<std::uint32_t>(j);
+    fp.entries[j].centre = Eigen::Vector3f(0.1f * j, 0.2f, 0.3f);
+    fp.entries[j].normal = Eigen::Vector3f(0, 0, 1);
+  }
+  return fp;
+}
+
 ScratchDir::ScratchDir(const std::string& prefix) {
   std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
   if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a folder " + pattern);

@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <random>
 #include <string>
 
+#include "shapeprint/fingerprint/fingerprint.h"
 #include "shapeprint/geometry/surface.h"
 
 namespace shapeprint::fixtures {
@@ -62,6 +64,20 @@ struct Fracture {
   Surface a, b;
 };
 Fracture fractured(const Surface& closed_mesh, double roughness);
+
+/// Min-hash keys of a made-up fingerprint of length m: component j is (*base)[j] with
+/// probability `shared` when `base` is given, else (*common)[j] with probability `background`
+/// when `common` is given, else a random key. (The draws per component are in that order, so a
+/// caller's stream of collections repeats.)
+std::vector<std::uint64_t> synthetic_keys(std::mt19937_64& rng, int m,
+                                          const std::vector<std::uint64_t>* base, double shared,
+                                          const std::vector<std::uint64_t>* common = nullptr,
+                                          double background = 0);
+
+/// A fingerprint under `params` whose min-hash keys are `keys` (first occurrences), with made-up
+/// but distinct shingle locations: what the stores and indexes see of a real one.
+Fingerprint synthetic_fingerprint(const FingerprintParams& params, const std::string& name,
+                                  const std::vector<std::uint64_t>& keys);
 
 /// A fresh, empty folder under the system's temporary directory, unique to this object even when
 /// several test runs share the machine (mkdtemp), removed with its contents on destruction.

@@ -13,6 +13,8 @@
 #include "scratch.h"
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/alignment/register_pair.h"
+#include "shapeprint/geometry/normalize.h"
 #include "shapeprint/io/read_scan_poses.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
@@ -108,6 +110,43 @@ TEST(MergeFingerprints, IsTheElementwiseMinimumWithLocationsMoved) {
   const double ab = estimate_resemblance(a, b).resemblance;
   EXPECT_GE(estimate_resemblance(m, a).resemblance, ab);
   EXPECT_GE(estimate_resemblance(m, b).resemblance, ab);
+}
+
+TEST(RegisterPair, FindsTheTrueMotionOfOverlappingScansAndRefusesUnrelatedOnes) {
+  SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
+  SHAPEPRINT_REQUIRE_DATA(cup_path, "retrieval/shrec07_watertight/cup_033.off");
+  const fixtures::PosedScan a = scan(conf, "bun000"), b = scan(conf, "bun045");
+  const std::vector<Surface> pair = {b.scan, a.scan};
+  RegistrationOptions options;
+  options.voxel_size = default_voxel_size(pair);
+  const double diagonal = reference_diagonal(pair);
+  const Eigen::Matrix4d truth = (a.to_world.inverse() * b.to_world).matrix();  // b into a's frame
+  auto error = [&](const Eigen::Matrix4d& m) {
+    return std::make_pair(
+        rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * m.topLeftCorner<3, 3>()),
+        (truth.topRightCorner<3, 1>() - m.topRightCorner<3, 1>()).norm() / diagonal);
+  };
+
+  const PairRegistration found = register_pair(b.scan, a.scan, {}, {}, options);
+  ASSERT_TRUE(found.accepted) << "fitness " << found.fitness << ", rmse " << found.rmse;
+  EXPECT_FALSE(found.used_guess);
+  const auto [rotation, translation] = error(found.source_to_target);
+  EXPECT_LT(rotation, 2.0);
+  EXPECT_LT(translation, 0.01);
+
+  // From a guess near the truth, ICP alone is accepted and lands on the same motion.
+  Eigen::Matrix4d guess = truth;
+  guess.topRightCorner<3, 1>() += Eigen::Vector3d(0.002, -0.001, 0.001);
+  const PairRegistration refined = register_pair(b.scan, a.scan, {}, {}, options, guess);
+  ASSERT_TRUE(refined.accepted);
+  EXPECT_TRUE(refined.used_guess);
+  EXPECT_LT(error(refined.source_to_target).first, 2.0);
+  EXPECT_LT(error(refined.source_to_target).second, 0.01);
+
+  // A cup at the bunny's size shares no surface with the scan: no registration passes.
+  Surface cup = normalized(read_surface(cup_path), Normalization::Diagonal);
+  for (Eigen::Vector3d& v : cup.vertices) v *= diagonal;
+  EXPECT_FALSE(register_pair(as_oriented_cloud(cup), a.scan, {}, {}, options).accepted);
 }
 
 TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {

@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <vector>
 
 #include "scratch.h"
 #include "shapeprint/io/read_surface.h"
@@ -34,50 +36,40 @@ void expect_input_error(const fs::path& path, const std::string& what) {
 
 }  // namespace
 
-TEST(ReadSurface, MissingFile) {
-  expect_input_error(scratch("does_not_exist.ply"), "no such file");
-}
-
-TEST(ReadSurface, EmptyFile) {
-  auto p = scratch("empty.off");
-  write_text(p, "");
-  expect_input_error(p, "empty");
-}
-
-TEST(ReadSurface, UnsupportedExtension) {
-  auto p = scratch("mesh.abc");
-  write_text(p, "hello");
-  expect_input_error(p, "unsupported format");
-}
-
-TEST(ReadSurface, GarbageOff) {
-  auto p = scratch("garbage.off");
-  write_text(p, "this is not a mesh\n");
-  expect_input_error(p, "cannot parse");
-}
-
-TEST(ReadSurface, NanCoordinates) {
-  auto p = scratch("nan.ply");
-  write_text(p,
-             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-             "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
-             "end_header\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
-  expect_input_error(p, "vertex 1 has a NaN");
-  auto off = scratch("nan.off");  // Open3D's OFF reader refuses the token itself
-  write_text(off, "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
-  EXPECT_THROW(read_surface(off.string()), InputError);
-}
-
-TEST(ReadSurface, FaceIndexOutOfRange) {
-  auto p = scratch("range.off");
-  write_text(p, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-  expect_input_error(p, "out of range");
-}
-
-TEST(ReadSurface, DegenerateMesh) {
-  auto p = scratch("flat.off");
-  write_text(p, "OFF\n3 1 0\n0 0 0\n1 1 1\n2 2 2\n3 0 1 2\n");
-  expect_input_error(p, "degenerate");
+TEST(ReadSurface, BadFilesGetOneLineErrorsNamingFileAndProblem) {
+  struct Case {
+    const char* file;
+    std::optional<std::string> content;  // nullopt: the file does not exist
+    const char* problem;
+  };
+  const std::string ply_header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\n";
+  const std::vector<Case> cases = {
+      {"does_not_exist.ply", std::nullopt, "no such file"},
+      {"empty.off", "", "empty"},
+      {"mesh.abc", "hello", "unsupported format"},
+      {"garbage.off", "this is not a mesh\n", "cannot parse"},
+      {"nan.ply",
+       ply_header + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+           "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n",
+       "vertex 1 has a NaN"},
+      {"nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "cannot parse"},
+      {"inf.off", "OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", "cannot parse"},
+      {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "out of range"},
+      {"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n", "out of range"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "out of range"},
+      {"flat.off", "OFF\n3 1 0\n0 0 0\n1 1 1\n2 2 2\n3 0 1 2\n", "degenerate"},
+      {"empty.stl", "solid x\nendsolid x\n", "no vertices"},
+      {"header_only.ply", ply_header + "end_header\n", "cannot parse"},
+      {"three.xyz", "0 0 0\n1 0 0\n0 1 0\n", "at least 10"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const fs::path path = scratch(c.file);
+    if (c.content) write_text(path, *c.content);
+    expect_input_error(path, c.problem);
+  }
 }
 
 TEST(ReadSurface, TruncatedRealMesh) {

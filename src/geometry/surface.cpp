@@ -7,8 +7,18 @@
 namespace shapeprint {
 
 double bounding_box_diagonal(const Surface& surface) {
+  using open3d::geometry::AxisAlignedBoundingBox, open3d::geometry::OrientedBoundingBox;
   if (surface.vertices.size() < 4) return 0.0;
-  return open3d::geometry::OrientedBoundingBox::CreateFromPoints(surface.vertices).extent_.norm();
+  if (!(AxisAlignedBoundingBox::CreateFromPoints(surface.vertices).GetExtent().norm() > 0))
+    return 0.0;  // one point, repeated
+  try {
+    return OrientedBoundingBox::CreateFromPoints(surface.vertices).extent_.norm();
+  } catch (const std::exception&) {
+    // Qhull refuses points that span fewer than three dimensions (a flat sheet, a line); its
+    // joggled mode accepts them (the joggle is far below the box's size, and seeded).
+    return OrientedBoundingBox::CreateFromPoints(surface.vertices, /*robust=*/true)
+        .extent_.norm();
+  }
 }
 
 double mesh_area(const Surface& surface) {

@@ -102,6 +102,8 @@ TEST(ReadSurface, ReadsEveryMeshFormat) {
     write_surface(s, p.string());
     Surface back = read_surface(p.string());
     EXPECT_EQ(back.triangles.size(), s.triangles.size()) << ext;
+    // STL stores three corners per triangle: the reader merges them back into shared vertices.
+    EXPECT_EQ(back.vertices.size(), s.vertices.size()) << ext;
     EXPECT_NEAR(mesh_area(back), mesh_area(s), 1e-4 * mesh_area(s)) << ext;
   }
 }

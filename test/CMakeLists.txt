@@ -1,10 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# shapeprint_test(NAME [LABEL]): one GoogleTest binary, each test its own ctest entry.
+# shapeprint_test(NAME [LABEL [postgres]]): one GoogleTest binary, each test its own ctest entry.
 # Labels: unit (default), data (reads the shared data), store (starts PostgreSQL), cli (runs the
 # command line, which uses both cores: such tests reserve two processors so that `ctest -j2`
-# does not oversubscribe). `ctest -L unit` runs the quick ones.
+# does not oversubscribe). `ctest -L unit` runs the quick ones. `postgres`: the tests use the one
+# server the postgres fixture below starts for the whole run.
+set(SHAPEPRINT_TEST_POSTGRES_DIR ${CMAKE_BINARY_DIR}/test-postgres)
 function(shapeprint_test name)
   set(label unit)
   if(ARGC GREATER 1)
@@ -14,12 +16,25 @@ function(shapeprint_test name)
   if(label STREQUAL "cli")
     set(processors 2)
   endif()
+  set(extra)
+  if(ARGC GREATER 2 AND ARGV2 STREQUAL "postgres")
+    set(extra FIXTURES_REQUIRED postgres
+              ENVIRONMENT SHAPEPRINT_TEST_POSTGRES_DIR=${SHAPEPRINT_TEST_POSTGRES_DIR})
+  endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE shapeprint shapeprint_test_support GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300 LABELS ${label} PROCESSORS ${processors})
+                       PROPERTIES TIMEOUT 300 LABELS ${label} PROCESSORS ${processors} ${extra})
 endfunction()
+
+add_executable(postgres_fixture support/postgres_fixture.cpp)
+target_link_libraries(postgres_fixture PRIVATE shapeprint_test_support)
+add_test(NAME PostgresServer.Start
+         COMMAND postgres_fixture start ${SHAPEPRINT_TEST_POSTGRES_DIR})
+add_test(NAME PostgresServer.Stop COMMAND postgres_fixture stop ${SHAPEPRINT_TEST_POSTGRES_DIR})
+set_tests_properties(PostgresServer.Start PROPERTIES FIXTURES_SETUP postgres LABELS store)
+set_tests_properties(PostgresServer.Stop PROPERTIES FIXTURES_CLEANUP postgres LABELS store)
 
 shapeprint_test(test_rabin_hash)
 shapeprint_test(test_minhash)
@@ -41,10 +56,10 @@ shapeprint_test(test_resemblance_real data)
 shapeprint_test(test_cli cli)
 target_compile_definitions(test_cli PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")
 add_dependencies(test_cli shapeprint_cli)
-shapeprint_test(test_store store)
+shapeprint_test(test_store store postgres)
 shapeprint_test(test_retrieval)
 target_link_libraries(test_store PRIVATE shapeprint_store SQLite::SQLite3 PostgreSQL::PostgreSQL)
-shapeprint_test(test_db_cli cli)
+shapeprint_test(test_db_cli cli postgres)
 target_compile_definitions(test_db_cli PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")
 add_dependencies(test_db_cli shapeprint_cli)
 shapeprint_test(test_alignment cli)

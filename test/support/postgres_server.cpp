@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace shapeprint::fixtures {
@@ -27,48 +28,80 @@ std::string server_bindir() {
   return out;
 }
 
+std::string uri_of(int port) {
+  return "postgresql://postgres@127.0.0.1:" + std::to_string(port) + "/";
+}
+
 }  // namespace
+
+std::string start_server_in_new_folder(std::string& run_as, int& port) {
+  char pattern[] = "/tmp/shapeprint_pg_XXXXXX";
+  if (!mkdtemp(pattern)) throw std::runtime_error("cannot make a folder for the test server");
+  const std::string dir = pattern;
+  start_server(dir, run_as, port);
+  return dir;
+}
+
+void start_server(const std::string& dir, std::string& run_as, int& port) {
+  const std::string bin = server_bindir();
+  run_as.clear();
+  if (geteuid() == 0) {
+    // PostgreSQL refuses to run as root.
+    const passwd* pw = getpwnam("postgres");
+    if (!pw) throw std::runtime_error("running as root but there is no 'postgres' user");
+    if (chown(dir.c_str(), pw->pw_uid, pw->pw_gid) != 0)
+      throw std::runtime_error("cannot hand " + dir + " to the postgres user");
+    run_as = "runuser -u postgres -- ";
+  }
+  if (shell(run_as + bin + "/initdb -D " + dir + "/data -A trust -U postgres --no-sync > " + dir +
+            "/initdb.log 2>&1") != 0)
+    throw std::runtime_error("initdb failed (see " + dir + "/initdb.log)");
+  port = 0;
+  for (int attempt = 0; attempt < 8 && port == 0; ++attempt) {
+    const int candidate = 20000 + (getpid() * 7 + attempt * 131) % 30000;
+    if (shell(run_as + bin + "/pg_ctl -D " + dir + "/data -l " + dir + "/server.log -w -o \"-p " +
+              std::to_string(candidate) + " -k " + dir +
+              " -c listen_addresses=127.0.0.1 -c fsync=off\" start > /dev/null 2>&1") == 0)
+      port = candidate;
+  }
+  if (port == 0) throw std::runtime_error("cannot start PostgreSQL (see " + dir + "/server.log)");
+}
+
+void stop_server(const std::string& dir, const std::string& run_as) {
+  shell(run_as + server_bindir() + "/pg_ctl -D " + dir +
+        "/data -m immediate stop > /dev/null 2>&1");
+  std::error_code ignored;
+  std::filesystem::remove_all(dir, ignored);
+}
+
+std::string server_uri(int port) { return uri_of(port); }
 
 PostgresServer& PostgresServer::instance() {
   static PostgresServer server;
   return server;
 }
 
-PostgresServer::PostgresServer() : bin_(server_bindir()) {
-  char pattern[] = "/tmp/shapeprint_pg_XXXXXX";
-  if (!mkdtemp(pattern)) throw std::runtime_error("cannot make a folder for the test server");
-  dir_ = pattern;
-  if (geteuid() == 0) {
-    // PostgreSQL refuses to run as root.
-    const passwd* pw = getpwnam("postgres");
-    if (!pw) throw std::runtime_error("running as root but there is no 'postgres' user");
-    if (chown(dir_.c_str(), pw->pw_uid, pw->pw_gid) != 0)
-      throw std::runtime_error("cannot hand " + dir_ + " to the postgres user");
-    run_as_ = "runuser -u postgres -- ";
+PostgresServer::PostgresServer() {
+  if (const char* shared = std::getenv("SHAPEPRINT_TEST_POSTGRES_DIR")) {
+    // A server started once for the whole ctest run (the postgres fixture of test/CMakeLists).
+    std::ifstream in(std::string(shared) + "/uri");
+    if (!(in >> base_uri_))
+      throw std::runtime_error(std::string("no shared test server in ") + shared);
+    return;
   }
-  if (shell(run_as_ + bin_ + "/initdb -D " + dir_ + "/data -A trust -U postgres --no-sync > " +
-            dir_ + "/initdb.log 2>&1") != 0)
-    throw std::runtime_error("initdb failed (see " + dir_ + "/initdb.log)");
-  for (int attempt = 0; attempt < 8 && port_ == 0; ++attempt) {
-    const int port = 20000 + (getpid() * 7 + attempt * 131) % 30000;
-    if (shell(run_as_ + bin_ + "/pg_ctl -D " + dir_ + "/data -l " + dir_ +
-              "/server.log -w -o \"-p " + std::to_string(port) + " -k " + dir_ +
-              " -c listen_addresses=127.0.0.1 -c fsync=off\" start > /dev/null 2>&1") == 0)
-      port_ = port;
-  }
-  if (port_ == 0) throw std::runtime_error("cannot start PostgreSQL (see " + dir_ + "/server.log)");
+  dir_ = start_server_in_new_folder(run_as_, port_);
+  base_uri_ = uri_of(port_);
 }
 
 PostgresServer::~PostgresServer() {
-  if (port_ != 0)
-    shell(run_as_ + bin_ + "/pg_ctl -D " + dir_ + "/data -m immediate stop > /dev/null 2>&1");
-  std::error_code ec;
-  std::filesystem::remove_all(dir_, ec);
+  if (!dir_.empty()) stop_server(dir_, run_as_);
 }
 
 std::string PostgresServer::create_database() {
-  const std::string base = "postgresql://postgres@127.0.0.1:" + std::to_string(port_) + "/";
-  const std::string name = "store_test_" + std::to_string(++databases_);
+  const std::string& base = base_uri_;
+  // Named by process too: test processes share one server under ctest.
+  const std::string name =
+      "store_test_" + std::to_string(getpid()) + "_" + std::to_string(++databases_);
   PGconn* c = PQconnectdb((base + "postgres").c_str());
   if (PQstatus(c) != CONNECTION_OK) {
     const std::string what = PQerrorMessage(c);

@@ -25,6 +25,7 @@ add_library(shapeprint
   src/util/progress.cpp
   src/util/invariant_random.cpp
   src/util/statistics.cpp
+  src/util/format.cpp
   src/io/read_surface.cpp
   src/io/write_surface.cpp
   src/io/read_scan_poses.cpp

@@ -223,6 +223,12 @@ TEST(Cli, ErrorsAreOneLineAndNonZero) {
       << missing.err;
   EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
 
+  // Lengths in messages keep their significant digits, however small.
+  SHAPEPRINT_REQUIRE_DATA(mesh, "retrieval/shrec07_watertight/cup_033.off");
+  CliRun tiny = run("fingerprint " + mesh + " -q --delta 0.5 --rho 2e-7 -o " + dir.string());
+  EXPECT_NE(tiny.status, 0);
+  EXPECT_NE(tiny.err.find("rho (2e-07) must exceed delta (0.5)"), std::string::npos) << tiny.err;
+
   std::ofstream(dir / "junk.fp") << "junk";
   CliRun junk = run("info " + (dir / "junk.fp").string());
   EXPECT_NE(junk.status, 0);

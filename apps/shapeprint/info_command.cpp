@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/util/format.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {
@@ -32,7 +33,7 @@ void print_scale(const Fingerprint& fp) {
               p.signature_code == SignatureCode::SignProjections
                   ? (std::to_string(p.projection_bits) + " sign-projection bits").c_str()
                   : (std::to_string(p.spin.bits_per_bin) + " bits per bin, step " +
-                     std::to_string(p.spin.bin_step))
+                     significant(p.spin.bin_step))
                         .c_str(),
               p.flip_normals ? "normals flipped (complement)" : "normals as read");
   std::printf("rabin           k = %d, polynomial x^%d + 0x%llx\n", p.rabin_bits, p.rabin_bits,

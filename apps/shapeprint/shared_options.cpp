@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/util/format.h"
 #include "shapeprint/util/progress.h"
 
 namespace shapeprint::cli {
@@ -136,7 +137,7 @@ std::vector<FingerprintParams> ShapeOptions::resolve(const std::vector<Surface>&
                  diagonal / smallest);
   if (!quiet) {
     std::string rho_list;
-    for (const auto& p : scales) rho_list += (rho_list.empty() ? "" : ", ") + std::to_string(p.rho);
+    for (const auto& p : scales) rho_list += (rho_list.empty() ? "" : ", ") + significant(p.rho);
     std::fprintf(stderr, "parameters: delta %.6g, rho %s (reference diagonal %.6g), m %d\n",
                  scales[0].delta, rho_list.c_str(), diagonal, scales[0].m);
   }

@@ -16,8 +16,7 @@ double bounding_box_diagonal(const Surface& surface) {
   } catch (const std::exception&) {
     // Qhull refuses points that span fewer than three dimensions (a flat sheet, a line); its
     // joggled mode accepts them (the joggle is far below the box's size, and seeded).
-    return OrientedBoundingBox::CreateFromPoints(surface.vertices, /*robust=*/true)
-        .extent_.norm();
+    return OrientedBoundingBox::CreateFromPoints(surface.vertices, /*robust=*/true).extent_.norm();
   }
 }
 

@@ -14,6 +14,7 @@
 #include "shapeprint/shingles/shingle.h"
 #include "shapeprint/signatures/spin_image.h"
 #include "shapeprint/util/error.h"
+#include "shapeprint/util/format.h"
 
 namespace shapeprint {
 namespace {
@@ -51,9 +52,9 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
     out.samples = sample_surface(surface, measure, sampling);
     out.area = measure.area;
     if (out.samples.empty())
-      throw InputError(surface.name, "surface of area " + std::to_string(measure.area) +
+      throw InputError(surface.name, "surface of area " + significant(measure.area) +
                                          " gets no samples at delta = " +
-                                         std::to_string(params.delta) + "; choose a smaller delta");
+                                         significant(params.delta) + "; choose a smaller delta");
   }
   {
     StageTimer timer(times ? &times->spin_images : nullptr);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "shapeprint/hashing/rabin_hash.h"
+#include "shapeprint/util/format.h"
 
 namespace shapeprint {
 
@@ -50,8 +51,8 @@ FingerprintParams resolve_parameters(const ParameterRequest& request, double ref
   p.normal_radius = request.normal_radius.value_or(0.25 * p.rho);
   if (!(p.delta > 0)) throw std::invalid_argument("delta must be a positive length");
   if (!(p.rho > p.delta))
-    throw std::invalid_argument("rho (" + std::to_string(p.rho) + ") must exceed delta (" +
-                                std::to_string(p.delta) + ")");
+    throw std::invalid_argument("rho (" + significant(p.rho) + ") must exceed delta (" +
+                                significant(p.delta) + ")");
   if (!(p.quadrature_spacing > 0) || !(p.normal_radius > 0))
     throw std::invalid_argument("quadrature spacing and normal radius must be positive");
   if (p.m <= 0) throw std::invalid_argument("m must be positive");

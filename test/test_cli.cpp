@@ -235,6 +235,42 @@ TEST(Cli, ErrorsAreOneLineAndNonZero) {
   EXPECT_NE(junk.err.find("bad magic"), std::string::npos) << junk.err;
 }
 
+TEST(Cli, KeepGoingFingerprintsEveryReadableInputAndNamesTheOthers) {
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/cup_033.off");
+  SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/cup_034.off");
+  const fs::path dir = scratch();
+  const std::string bad = (dir / "bad.off").string(), missing = (dir / "missing.ply").string();
+  std::ofstream(bad) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+  const std::string inputs = a + " " + bad + " " + b + " " + missing;
+
+  // By default the first bad input stops the batch and nothing is written.
+  const fs::path strict = dir / "strict";
+  CliRun stop = run("fingerprint " + inputs + " -q --m 50 -o " + strict.string());
+  EXPECT_NE(stop.status, 0);
+  EXPECT_FALSE(fs::exists(strict / "cup_033.fp"));
+
+  const fs::path out = dir / "kept";
+  CliRun r = run("fingerprint " + inputs + " -q --m 50 --json --keep-going -o " + out.string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(fs::exists(out / "cup_033.fp"));
+  EXPECT_TRUE(fs::exists(out / "cup_034.fp"));
+  EXPECT_EQ(nlohmann::json::parse(r.out).size(), 2u);
+  EXPECT_NE(r.err.find("skipped " + bad + ": face 0 refers to a vertex out of range"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("skipped " + missing + ": no such file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 of 4 inputs were skipped"), std::string::npos) << r.err;
+  // The good ones are what they would be alone with the same parameters.
+  const fs::path alone = dir / "alone";
+  const auto header = nlohmann::json::parse(
+      run("info " + (out / "cup_033.fp").string() + " --json").out)["parameters"];
+  ASSERT_EQ(run("fingerprint " + a + " " + b + " -q --m 50 -o " + alone.string()).status, 0);
+  std::ifstream x(out / "cup_033.fp", std::ios::binary), y(alone / "cup_033.fp", std::ios::binary);
+  EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(x), std::istreambuf_iterator<char>(),
+                         std::istreambuf_iterator<char>(y), std::istreambuf_iterator<char>()));
+  EXPECT_EQ(header["m"], 50);
+}
+
 TEST(Cli, IncompatibleFingerprintsAreAnErrorNotANumber) {
   SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/fourleg_398.off");
   const fs::path d1 = scratch() / "m100", d2 = scratch() / "m200";

@@ -14,21 +14,34 @@ struct FingerprintCommand {
   std::vector<std::string> inputs;
   std::string output_dir;
   bool json = false;
+  bool keep_going = false;
   ShapeOptions shape;
 };
 
 void run(const FingerprintCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   if (!c.output_dir.empty()) std::filesystem::create_directories(c.output_dir);
-  std::vector<Surface> surfaces = read_surfaces(c.inputs, c.shape);
+  SkippedInputs skipped;
+  std::vector<std::size_t> kept;
+  std::vector<Surface> surfaces;
+  if (c.keep_going) {
+    surfaces = read_surfaces(c.inputs, c.shape, skipped, kept);
+  } else {
+    surfaces = read_surfaces(c.inputs, c.shape);
+    for (std::size_t i = 0; i < surfaces.size(); ++i) kept.push_back(i);
+  }
   const std::vector<std::vector<Fingerprint>> fingerprints =
-      fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet);
+      surfaces.empty() ? std::vector<std::vector<Fingerprint>>()
+                       : fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet,
+                                              c.keep_going ? &skipped : nullptr);
   nlohmann::json written = nlohmann::json::array();
-  for (std::size_t i = 0; i < fingerprints.size(); ++i) {
+  for (std::size_t k = 0; k < fingerprints.size(); ++k) {
+    if (fingerprints[k].empty()) continue;  // skipped
+    const std::size_t i = kept[k];
     std::filesystem::path dir = c.output_dir.empty()
                                     ? std::filesystem::path(c.inputs[i]).parent_path()
                                     : std::filesystem::path(c.output_dir);
-    const std::vector<Fingerprint>& scales = fingerprints[i];
+    const std::vector<Fingerprint>& scales = fingerprints[k];
     const std::string path = (dir / (scales[0].name + ".fp")).string();
     write_fingerprint(scales, path);
     nlohmann::json summary = to_json(scales, false);
@@ -43,6 +56,7 @@ void run(const FingerprintCommand& c) {
           scales.size() > 1 ? (", " + std::to_string(scales.size()) + " scales").c_str() : "");
   }
   if (c.json) print_json(written);
+  skipped.throw_if_any(c.inputs.size());
 }
 
 }  // namespace
@@ -55,6 +69,10 @@ void register_fingerprint_command(CLI::App& app) {
       ->required();
   sub->add_option("-o,--output", c->output_dir, "output directory (default: next to each input)");
   sub->add_flag("--json", c->json, "print a JSON summary of the written fingerprints");
+  sub->add_flag("--keep-going", c->keep_going,
+                "fingerprint every input that can be: name each one that cannot, with its reason, "
+                "on stderr, and exit with status 1 at the end (default: the first bad input "
+                "stops the batch before anything is written)");
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/util/error.h"
 #include "shapeprint/util/format.h"
 #include "shapeprint/util/progress.h"
 
@@ -170,9 +171,49 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
   return surfaces;
 }
 
+void SkippedInputs::add(const std::string& path, const std::string& reason) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  paths_.push_back(path);
+  std::fprintf(stderr, "skipped %s\n", reason.c_str());
+}
+
+std::size_t SkippedInputs::size() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return paths_.size();
+}
+
+void SkippedInputs::throw_if_any(std::size_t total) const {
+  const std::size_t n = size();
+  if (n > 0)
+    throw std::runtime_error(std::to_string(n) + " of " + std::to_string(total) +
+                             " inputs were skipped (named above)");
+}
+
+std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
+                                   const ShapeOptions& options, SkippedInputs& skipped,
+                                   std::vector<std::size_t>& kept) {
+  std::vector<std::optional<Surface>> read(paths.size());
+  ProgressBar progress("reading", paths.size(), !options.quiet && paths.size() > 1);
+  const ReadOptions read_options = options.read_options();
+  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t i) {
+    try {
+      read[i] = read_surface(paths[i], read_options);
+    } catch (const InputError& e) {
+      skipped.add(paths[i], e.what());
+    }
+    progress.advance();
+  });
+  progress.finish();
+  std::vector<Surface> surfaces;
+  kept.clear();
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    if (read[i]) surfaces.push_back(std::move(*read[i])), kept.push_back(i);
+  return surfaces;
+}
+
 std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
     const std::vector<Surface>& surfaces, const std::vector<FingerprintParams>& scales,
-    bool show_progress) {
+    bool show_progress, SkippedInputs* skipped) {
   std::vector<std::vector<Fingerprint>> out(surfaces.size(),
                                             std::vector<Fingerprint>(scales.size()));
   if (surfaces.size() == 1) {
@@ -188,8 +229,14 @@ std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
   }
   ProgressBar progress("fingerprinting", surfaces.size(), show_progress);
   tbb::parallel_for(std::size_t{0}, surfaces.size(), [&](std::size_t i) {
-    for (std::size_t s = 0; s < scales.size(); ++s)
-      out[i][s] = fingerprint_surface(surfaces[i], scales[s]);
+    try {
+      for (std::size_t s = 0; s < scales.size(); ++s)
+        out[i][s] = fingerprint_surface(surfaces[i], scales[s]);
+    } catch (const InputError& e) {
+      if (!skipped) throw;
+      skipped->add(surfaces[i].name, e.what());
+      out[i].clear();
+    }
     progress.advance();
   });
   progress.finish();

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,11 +49,32 @@ std::shared_ptr<void> limit_threads(int jobs);
 std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
                                    const ShapeOptions& options);
 
+/// Inputs a batch command left out with --keep-going: each named with its reason on stderr as
+/// it is found, and the command exits non-zero at the end (throw_if_any).
+class SkippedInputs {
+ public:
+  void add(const std::string& path, const std::string& reason);
+  std::size_t size() const;
+  /// Throws a one-line error "N of TOTAL inputs were skipped (named above)" if there were any.
+  void throw_if_any(std::size_t total) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::string> paths_;
+};
+
+/// Like read_surfaces, but an unreadable file goes into `skipped` instead of stopping the batch.
+/// Returns the surfaces read, and in `kept` the index in `paths` of each.
+std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
+                                   const ShapeOptions& options, SkippedInputs& skipped,
+                                   std::vector<std::size_t>& kept);
+
 /// Fingerprints `surfaces` in parallel at every scale of `scales`, with a progress bar: one
-/// vector of scales per surface.
+/// vector of scales per surface. With `skipped`, a surface that cannot be fingerprinted (named
+/// by `paths`) is recorded there and gets an empty vector instead of stopping the batch.
 std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
     const std::vector<Surface>& surfaces, const std::vector<FingerprintParams>& scales,
-    bool show_progress);
+    bool show_progress, SkippedInputs* skipped = nullptr);
 
 bool is_fingerprint_file(const std::string& path);
 

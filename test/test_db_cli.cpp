@@ -171,6 +171,30 @@ TEST(DbCli, FailuresAreOneLineErrorsAndLoseNothing) {
   EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 3u);
 }
 
+TEST(DbCli, KeepGoingStoresTheGoodFilesAndNamesTheBadOnes) {
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/cup_033.off");
+  SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/cup_034.off");
+  const fs::path dir = scratch();
+  const std::string db = (dir / "shapes.db").string(), bad = (dir / "bad.off").string();
+  std::ofstream(bad) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+  ASSERT_EQ(run("db init " + db + " --normalize diagonal --m 100 -q").status, 0);
+  // All or nothing by default ...
+  CliRun strict = run("db add " + db + " " + a + " " + bad + " -q");
+  EXPECT_NE(strict.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 0u);
+  // ... the good ones with --keep-going, the bad one named.
+  CliRun kept = run("db add " + db + " " + a + " " + bad + " " + b + " -q --keep-going");
+  EXPECT_EQ(kept.status, 1);
+  EXPECT_NE(kept.err.find("skipped " + bad + ": face 0 refers to a vertex out of range"),
+            std::string::npos)
+      << kept.err;
+  EXPECT_NE(kept.err.find("1 of 3 inputs were skipped"), std::string::npos) << kept.err;
+  const auto list = nlohmann::json::parse(run("db list " + db + " --json").out);
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0]["name"], "cup_033");
+  EXPECT_EQ(list[1]["name"], "cup_034");
+}
+
 TEST(DbCli, ConcurrentWritersAllSucceed) {
   // Three processes add three shapes each at once: their transactions overlap for the whole
   // run, so each store's locking (SQLite's busy wait, PostgreSQL's row locks) is exercised.

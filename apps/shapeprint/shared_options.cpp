@@ -174,7 +174,10 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
 void SkippedInputs::add(const std::string& path, const std::string& reason) {
   const std::lock_guard<std::mutex> lock(mutex_);
   paths_.push_back(path);
-  std::fprintf(stderr, "skipped %s\n", reason.c_str());
+  // An InputError's message starts with its file already.
+  const bool named = reason.rfind(path + ":", 0) == 0;
+  std::fprintf(stderr, "skipped %s%s%s\n", named ? "" : path.c_str(), named ? "" : ": ",
+               reason.c_str());
 }
 
 std::size_t SkippedInputs::size() const {

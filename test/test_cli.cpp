@@ -269,6 +269,13 @@ TEST(Cli, KeepGoingFingerprintsEveryReadableInputAndNamesTheOthers) {
   EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(x), std::istreambuf_iterator<char>(),
                          std::istreambuf_iterator<char>(y), std::istreambuf_iterator<char>()));
   EXPECT_EQ(header["m"], 50);
+
+  // matrix compares the readable ones.
+  CliRun matrix = run("matrix " + inputs + " -q --m 50 --json --keep-going");
+  EXPECT_EQ(matrix.status, 1) << matrix.err;
+  const auto names = nlohmann::json::parse(matrix.out)["names"];
+  EXPECT_EQ(names, nlohmann::json::parse(R"(["cup_033", "cup_034"])"));
+  EXPECT_NE(matrix.err.find("2 of 4 inputs were skipped"), std::string::npos) << matrix.err;
 }
 
 TEST(Cli, IncompatibleFingerprintsAreAnErrorNotANumber) {

@@ -21,27 +21,46 @@ struct MatrixCommand {
   std::vector<std::string> files;
   std::string csv, png, score = "resemblance";
   bool json = false;
+  bool keep_going = false;
   ShapeOptions shape;
 };
 
 /// Reads .fp files as they are; fingerprints every other file with parameters shared by all.
-std::vector<std::vector<Fingerprint>> load_fingerprints(const MatrixCommand& c) {
+/// With --keep-going, what cannot be read goes into `skipped` and is left out.
+std::vector<std::vector<Fingerprint>> load_fingerprints(const MatrixCommand& c,
+                                                        SkippedInputs& skipped) {
   std::vector<std::vector<Fingerprint>> out(c.files.size());
   std::vector<std::string> shape_paths;
   std::vector<std::size_t> shape_slots;
   for (std::size_t i = 0; i < c.files.size(); ++i) {
     if (is_fingerprint_file(c.files[i])) {
-      out[i] = read_fingerprint_scales(c.files[i]);
+      try {
+        out[i] = read_fingerprint_scales(c.files[i]);
+      } catch (const InputError& e) {
+        if (!c.keep_going) throw;
+        skipped.add(c.files[i], e.what());
+      }
     } else {
       shape_paths.push_back(c.files[i]);
       shape_slots.push_back(i);
     }
   }
   if (!shape_paths.empty()) {
-    std::vector<Surface> surfaces = read_surfaces(shape_paths, c.shape);
-    auto made = fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet);
-    for (std::size_t k = 0; k < made.size(); ++k) out[shape_slots[k]] = std::move(made[k]);
+    std::vector<std::size_t> kept;
+    std::vector<Surface> surfaces;
+    if (c.keep_going) {
+      surfaces = read_surfaces(shape_paths, c.shape, skipped, kept);
+    } else {
+      surfaces = read_surfaces(shape_paths, c.shape);
+      for (std::size_t k = 0; k < surfaces.size(); ++k) kept.push_back(k);
+    }
+    if (!surfaces.empty()) {
+      auto made = fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet,
+                                       c.keep_going ? &skipped : nullptr);
+      for (std::size_t k = 0; k < made.size(); ++k) out[shape_slots[kept[k]]] = std::move(made[k]);
+    }
   }
+  std::erase_if(out, [](const std::vector<Fingerprint>& scales) { return scales.empty(); });
   return out;
 }
 
@@ -66,7 +85,9 @@ std::string csv_field(const std::string& s) {
 
 void run(const MatrixCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
-  const std::vector<std::vector<Fingerprint>> fps = load_fingerprints(c);
+  SkippedInputs skipped;
+  const std::vector<std::vector<Fingerprint>> fps = load_fingerprints(c, skipped);
+  if (fps.empty()) throw std::runtime_error("no input could be read");
   const std::size_t n = fps.size();
   std::vector<std::string> names;
   for (const auto& fp : fps) names.push_back(fp[0].name);
@@ -111,16 +132,17 @@ void run(const MatrixCommand& c) {
         names, r);
   if (c.json) {
     print_json({{"names", names}, {c.score, r}});
-    return;
-  }
-  std::printf("%-16s", "");
-  for (const auto& name : names) std::printf(" %8.8s", name.c_str());
-  std::printf("\n");
-  for (std::size_t i = 0; i < n; ++i) {
-    std::printf("%-16.16s", names[i].c_str());
-    for (std::size_t j = 0; j < n; ++j) std::printf(" %8.3f", r[i][j]);
+  } else {
+    std::printf("%-16s", "");
+    for (const auto& name : names) std::printf(" %8.8s", name.c_str());
     std::printf("\n");
+    for (std::size_t i = 0; i < n; ++i) {
+      std::printf("%-16.16s", names[i].c_str());
+      for (std::size_t j = 0; j < n; ++j) std::printf(" %8.3f", r[i][j]);
+      std::printf("\n");
+    }
   }
+  skipped.throw_if_any(c.files.size());
 }
 
 }  // namespace
@@ -141,6 +163,9 @@ void register_matrix_command(CLI::App& app) {
       ->check(CLI::IsMember({"resemblance", "verified"}))
       ->capture_default_str();
   sub->add_flag("--json", c->json, "print {names, resemblance | verified} as JSON");
+  sub->add_flag("--keep-going", c->keep_going,
+                "leave out each input that cannot be read or fingerprinted (named on stderr), "
+                "compare the rest, and exit with status 1 at the end");
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

@@ -26,6 +26,7 @@ add_library(shapeprint
   src/util/invariant_random.cpp
   src/util/statistics.cpp
   src/util/format.cpp
+  src/util/atomic_file.cpp
   src/io/read_surface.cpp
   src/io/write_surface.cpp
   src/io/read_scan_poses.cpp

@@ -9,6 +9,7 @@
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 
 using namespace shapeprint;
@@ -299,4 +300,37 @@ TEST(FingerprintFile, JsonHasHeaderAndEntries) {
   EXPECT_EQ(j["parameters"]["m"], 16);
   EXPECT_EQ(j["entries"].size(), 16u);
   EXPECT_TRUE(j["entries"][0].contains("centre"));
+}
+
+TEST(AtomicFile, AFailedWriteKeepsThePreviousFileAndLeavesNothingBehind) {
+  const fs::path folder = fixtures::scratch_dir() / "atomic";
+  fs::create_directories(folder);
+  const std::string path = (folder / "shape.fp").string();
+  const Fingerprint fp = sample_fingerprint(20, 3);
+  write_fingerprint(fp, path);
+  const std::string before = read_bytes(path);
+  // A writer that dies half-way (an exception here; a kill behaves the same for the final name).
+  EXPECT_THROW(write_atomically(path,
+                                [](const std::string& temporary) {
+                                  std::ofstream(temporary) << "half a fingerprint";
+                                  throw std::runtime_error("interrupted");
+                                }),
+               std::runtime_error);
+  EXPECT_EQ(read_bytes(path), before);
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) files += entry.is_regular_file();
+  EXPECT_EQ(files, 1u);  // no temporary left
+  // A writer that finishes replaces the file; the temporary keeps the extension.
+  write_atomically(path, [&](const std::string& temporary) {
+    EXPECT_EQ(fs::path(temporary).extension(), ".fp");
+    EXPECT_EQ(fs::path(temporary).parent_path(), folder);
+    std::ofstream(temporary) << "new";
+  });
+  EXPECT_EQ(read_bytes(path), "new");
+  EXPECT_THROW(write_atomically((folder / "no" / "such" / "dir.csv").string(),
+                                [](const std::string& temporary) {
+                                  std::ofstream out(temporary);
+                                  if (!out) throw InputError(temporary, "cannot write");
+                                }),
+               InputError);
 }

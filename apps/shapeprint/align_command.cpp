@@ -13,6 +13,7 @@
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/plot/palette.h"
 #include "shapeprint/plot/point_render.h"
+#include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 #include "shared_options.h"
 
@@ -140,7 +141,12 @@ void run(const AlignCommand& c) {
       {"voxel", options.registration.voxel_size},
       {"parameters", to_json(scales[0])},
       {"files", files}};
-  std::ofstream(std::filesystem::path(c.out) / "alignment.json") << result.dump(2) << "\n";
+  const std::string json_path = (std::filesystem::path(c.out) / "alignment.json").string();
+  write_atomically(json_path, [&](const std::string& temporary) {
+    std::ofstream out(temporary);
+    out << result.dump(2) << "\n";
+    if (!out) throw InputError(json_path, "cannot write the file");
+  });
   if (c.json) {
     print_json(result);
     return;

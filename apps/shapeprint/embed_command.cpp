@@ -9,6 +9,7 @@
 #include "db_shared.h"
 #include "shapeprint/plot/scatter_plot.h"
 #include "shapeprint/retrieval/classical_mds.h"
+#include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 
 namespace shapeprint::cli {
@@ -51,12 +52,14 @@ void run(const EmbedCommand& c) {
                            points);
   }
   if (!c.csv.empty()) {
-    std::ofstream out(c.csv);
-    out << "name,label,x,y\n";
-    for (Eigen::Index i = 0; i < n; ++i)
-      out << col.shapes[i].name << "," << col.shapes[i].label << "," << xy(i, 0) << "," << xy(i, 1)
-          << "\n";
-    if (!out) throw InputError(c.csv, "cannot write the CSV file");
+    write_atomically(c.csv, [&](const std::string& temporary) {
+      std::ofstream out(temporary);
+      out << "name,label,x,y\n";
+      for (Eigen::Index i = 0; i < n; ++i)
+        out << col.shapes[i].name << "," << col.shapes[i].label << "," << xy(i, 0) << ","
+            << xy(i, 1) << "\n";
+      if (!out) throw InputError(c.csv, "cannot write the CSV file");
+    });
   }
   if (c.png.empty() && c.csv.empty())
     for (Eigen::Index i = 0; i < n; ++i)

@@ -11,6 +11,7 @@
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/plot/heatmap.h"
 #include "shapeprint/retrieval/packed_fingerprints.h"
+#include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 #include "shared_options.h"
 
@@ -112,15 +113,17 @@ void run(const MatrixCommand& c) {
       verified ? verified_matrix(fps) : resemblance_matrix(packed);
 
   if (!c.csv.empty()) {
-    std::ofstream out(c.csv);
-    for (const auto& name : names) out << "," << csv_field(name);
-    out << "\n";
-    for (std::size_t i = 0; i < n; ++i) {
-      out << csv_field(names[i]);
-      for (std::size_t j = 0; j < n; ++j) out << "," << r[i][j];
+    write_atomically(c.csv, [&](const std::string& temporary) {
+      std::ofstream out(temporary);
+      for (const auto& name : names) out << "," << csv_field(name);
       out << "\n";
-    }
-    if (!out) throw InputError(c.csv, "cannot write the CSV file");
+      for (std::size_t i = 0; i < n; ++i) {
+        out << csv_field(names[i]);
+        for (std::size_t j = 0; j < n; ++j) out << "," << r[i][j];
+        out << "\n";
+      }
+      if (!out) throw InputError(c.csv, "cannot write the CSV file");
+    });
   }
   if (!c.png.empty())
     write_heatmap_png(

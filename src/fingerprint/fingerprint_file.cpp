@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 
 namespace shapeprint {
@@ -207,15 +208,11 @@ std::string encode_fingerprint(const std::vector<Fingerprint>& scales) {
 
 void write_fingerprint(const std::vector<Fingerprint>& scales, const std::string& path) {
   const std::string bytes = encode_fingerprint(scales);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  write_atomically(path, [&](const std::string& temporary) {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (!out) throw InputError(path, "cannot write the fingerprint file");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path, "cannot write the fingerprint file: " + ec.message());
+  });
 }
 
 void write_fingerprint(const Fingerprint& fp, const std::string& path) {

@@ -1,5 +1,6 @@
 #include "png_canvas.h"
 
+#include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 
 namespace shapeprint {
@@ -25,9 +26,12 @@ void PngCanvas::text(double x, double y, const std::string& s, double size) {
 }
 
 void PngCanvas::save(const std::string& path) {
-  const cairo_status_t status = cairo_surface_write_to_png(surface_, path.c_str());
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw InputError(path, std::string("cannot write the PNG: ") + cairo_status_to_string(status));
+  write_atomically(path, [&](const std::string& temporary) {
+    const cairo_status_t status = cairo_surface_write_to_png(surface_, temporary.c_str());
+    if (status != CAIRO_STATUS_SUCCESS)
+      throw InputError(path,
+                       std::string("cannot write the PNG: ") + cairo_status_to_string(status));
+  });
 }
 
 }  // namespace shapeprint

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -283,12 +284,17 @@ TEST(FingerprintFile, NotAFingerprint) {
 
 TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
   Fingerprint a = sample_fingerprint(32, 1), b = sample_fingerprint(32, 1);
-  b.params.rho *= 2;
+  a.params.delta = 0.0227;
+  b.params.rho = 2 * a.params.rho;
+  b.params.delta = std::nextafter(0.0227, 1.0);  // differs in the last bit only
   try {
     estimate_resemblance(a, b);
     FAIL() << "compared fingerprints with different rho";
   } catch (const IncompatibleError& e) {
-    EXPECT_NE(std::string(e.what()).find("rho"), std::string::npos) << e.what();
+    const std::string message = e.what();
+    // Each value in its shortest exact form: plain when it is plain, all digits when it must.
+    EXPECT_NE(message.find("rho 0.25 vs 0.5"), std::string::npos) << message;
+    EXPECT_NE(message.find("delta 0.0227 vs 0.022700000000000005"), std::string::npos) << message;
   }
 }
 

@@ -1,8 +1,10 @@
 #include "shapeprint/fingerprint/fingerprint.h"
 
 #include <sstream>
+#include <type_traits>
 
 #include "shapeprint/util/error.h"
+#include "shapeprint/util/format.h"
 
 namespace shapeprint {
 
@@ -10,12 +12,13 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
                                                const FingerprintParams& b) {
   std::vector<std::string> out;
   auto check = [&](const char* name, auto x, auto y) {
-    if (x != y) {
-      std::ostringstream s;
-      s.precision(17);
+    if (x == y) return;
+    std::ostringstream s;
+    if constexpr (std::is_floating_point_v<decltype(x)>)
+      s << name << " " << shortest(x) << " vs " << shortest(y);
+    else
       s << name << " " << x << " vs " << y;
-      out.push_back(s.str());
-    }
+    out.push_back(s.str());
   };
   check("seed", a.seed, b.seed);
   check("delta", a.delta, b.delta);

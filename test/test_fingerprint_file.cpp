@@ -61,6 +61,18 @@ void expect_read_error(const fs::path& p, const std::string& what) {
   }
 }
 
+/// Expects comparing `a` with `b` to throw IncompatibleError naming every one of `differences`.
+void expect_incompatible(const Fingerprint& a, const Fingerprint& b,
+                         std::initializer_list<const char*> differences) {
+  try {
+    estimate_resemblance(a, b);
+    FAIL() << "compared fingerprints that differ in " << *differences.begin();
+  } catch (const IncompatibleError& e) {
+    for (const char* d : differences)
+      EXPECT_NE(std::string(e.what()).find(d), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 
 TEST(FingerprintFile, RoundTripKeepsEverything) {
@@ -171,12 +183,7 @@ TEST(FingerprintFile, SignatureCodeRoundTripsAndMustAgree) {
   const Fingerprint back = read_fingerprint(p.string());
   EXPECT_EQ(back.params.signature_code, SignatureCode::SignProjections);
   EXPECT_EQ(back.params.projection_bits, 20);
-  try {
-    estimate_resemblance(back, sample_fingerprint(32, 1));
-    FAIL() << "compared a sign-projections fingerprint with a quantised one";
-  } catch (const IncompatibleError& e) {
-    EXPECT_NE(std::string(e.what()).find("signature_code"), std::string::npos) << e.what();
-  }
+  expect_incompatible(back, sample_fingerprint(32, 1), {"signature_code"});
 }
 
 TEST(FingerprintFile, MultiScaleFilesKeepEveryScaleAndCompareScaleByScale) {
@@ -254,12 +261,7 @@ TEST(FingerprintFile, VersionThreeFileHasAngleSpinImagesAndTheHeightVariantIsRef
   auto p = scratch("height.fp");
   write_fingerprint(height, p.string());
   EXPECT_EQ(read_fingerprint(p.string()).params.spin.beta, SpinBeta::Height);
-  try {
-    estimate_resemblance(old, height);
-    FAIL() << "compared angle and height spin images";
-  } catch (const IncompatibleError& e) {
-    EXPECT_NE(std::string(e.what()).find("spin_beta"), std::string::npos) << e.what();
-  }
+  expect_incompatible(old, height, {"spin_beta"});
 }
 
 TEST(FingerprintFile, VersionTwoFileIsReadAsTheOldAlgorithmAndRefusesNewFingerprints) {
@@ -267,12 +269,7 @@ TEST(FingerprintFile, VersionTwoFileIsReadAsTheOldAlgorithmAndRefusesNewFingerpr
   const Fingerprint old = read_fingerprint(older_file(fp, 2, 5).string());
   EXPECT_EQ(old.params.algorithm, 1u);
   EXPECT_EQ(old.entries.size(), fp.entries.size());
-  try {
-    estimate_resemblance(old, fp);
-    FAIL() << "compared fingerprints of different algorithm versions";
-  } catch (const IncompatibleError& e) {
-    EXPECT_NE(std::string(e.what()).find("algorithm 1 vs 2"), std::string::npos) << e.what();
-  }
+  expect_incompatible(old, fp, {"algorithm 1 vs 2"});
 }
 
 TEST(FingerprintFile, NotAFingerprint) {
@@ -287,15 +284,8 @@ TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
   a.params.delta = 0.0227;
   b.params.rho = 2 * a.params.rho;
   b.params.delta = std::nextafter(0.0227, 1.0);  // differs in the last bit only
-  try {
-    estimate_resemblance(a, b);
-    FAIL() << "compared fingerprints with different rho";
-  } catch (const IncompatibleError& e) {
-    const std::string message = e.what();
-    // Each value in its shortest exact form: plain when it is plain, all digits when it must.
-    EXPECT_NE(message.find("rho 0.25 vs 0.5"), std::string::npos) << message;
-    EXPECT_NE(message.find("delta 0.0227 vs 0.022700000000000005"), std::string::npos) << message;
-  }
+  // Each value in its shortest exact form: plain when it is plain, all digits when it must.
+  expect_incompatible(a, b, {"rho 0.25 vs 0.5", "delta 0.0227 vs 0.022700000000000005"});
 }
 
 TEST(FingerprintFile, JsonHasHeaderAndEntries) {

@@ -23,13 +23,8 @@ void run(const FingerprintCommand& c) {
   if (!c.output_dir.empty()) std::filesystem::create_directories(c.output_dir);
   SkippedInputs skipped;
   std::vector<std::size_t> kept;
-  std::vector<Surface> surfaces;
-  if (c.keep_going) {
-    surfaces = read_surfaces(c.inputs, c.shape, skipped, kept);
-  } else {
-    surfaces = read_surfaces(c.inputs, c.shape);
-    for (std::size_t i = 0; i < surfaces.size(); ++i) kept.push_back(i);
-  }
+  const std::vector<Surface> surfaces =
+      read_surfaces(c.inputs, c.shape, c.keep_going ? &skipped : nullptr, kept);
   const std::vector<std::vector<Fingerprint>> fingerprints =
       surfaces.empty() ? std::vector<std::vector<Fingerprint>>()
                        : fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet,

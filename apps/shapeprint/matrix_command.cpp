@@ -48,13 +48,8 @@ std::vector<std::vector<Fingerprint>> load_fingerprints(const MatrixCommand& c,
   }
   if (!shape_paths.empty()) {
     std::vector<std::size_t> kept;
-    std::vector<Surface> surfaces;
-    if (c.keep_going) {
-      surfaces = read_surfaces(shape_paths, c.shape, skipped, kept);
-    } else {
-      surfaces = read_surfaces(shape_paths, c.shape);
-      for (std::size_t k = 0; k < surfaces.size(); ++k) kept.push_back(k);
-    }
+    const std::vector<Surface> surfaces =
+        read_surfaces(shape_paths, c.shape, c.keep_going ? &skipped : nullptr, kept);
     if (!surfaces.empty()) {
       auto made = fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet,
                                        c.keep_going ? &skipped : nullptr);

@@ -160,20 +160,13 @@ std::shared_ptr<void> limit_threads(int jobs) {
 
 std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
                                    const ShapeOptions& options) {
-  std::vector<Surface> surfaces(paths.size());
-  ProgressBar progress("reading", paths.size(), !options.quiet && paths.size() > 1);
-  const ReadOptions read = options.read_options();
-  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t i) {
-    surfaces[i] = read_surface(paths[i], read);
-    progress.advance();
-  });
-  progress.finish();
-  return surfaces;
+  std::vector<std::size_t> kept;
+  return read_surfaces(paths, options, nullptr, kept);
 }
 
 void SkippedInputs::add(const std::string& path, const std::string& reason) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  paths_.push_back(path);
+  ++count_;
   // An InputError's message starts with its file already.
   const bool named = reason.rfind(path + ":", 0) == 0;
   std::fprintf(stderr, "skipped %s%s%s\n", named ? "" : path.c_str(), named ? "" : ": ",
@@ -182,7 +175,7 @@ void SkippedInputs::add(const std::string& path, const std::string& reason) {
 
 std::size_t SkippedInputs::size() const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return paths_.size();
+  return count_;
 }
 
 void SkippedInputs::throw_if_any(std::size_t total) const {
@@ -193,7 +186,7 @@ void SkippedInputs::throw_if_any(std::size_t total) const {
 }
 
 std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
-                                   const ShapeOptions& options, SkippedInputs& skipped,
+                                   const ShapeOptions& options, SkippedInputs* skipped,
                                    std::vector<std::size_t>& kept) {
   std::vector<std::optional<Surface>> read(paths.size());
   ProgressBar progress("reading", paths.size(), !options.quiet && paths.size() > 1);
@@ -202,7 +195,8 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
     try {
       read[i] = read_surface(paths[i], read_options);
     } catch (const InputError& e) {
-      skipped.add(paths[i], e.what());
+      if (!skipped) throw;
+      skipped->add(paths[i], e.what());
     }
     progress.advance();
   });

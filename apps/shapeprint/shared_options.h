@@ -59,14 +59,14 @@ class SkippedInputs {
   void throw_if_any(std::size_t total) const;
 
  private:
-  mutable std::mutex mutex_;
-  std::vector<std::string> paths_;
+  mutable std::mutex mutex_;  // one message at a time from the worker threads
+  std::size_t count_ = 0;
 };
 
-/// Like read_surfaces, but an unreadable file goes into `skipped` instead of stopping the batch.
-/// Returns the surfaces read, and in `kept` the index in `paths` of each.
+/// Like read_surfaces, but with `skipped` an unreadable file goes there instead of stopping the
+/// batch. Returns the surfaces read, and in `kept` the index in `paths` of each.
 std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
-                                   const ShapeOptions& options, SkippedInputs& skipped,
+                                   const ShapeOptions& options, SkippedInputs* skipped,
                                    std::vector<std::size_t>& kept);
 
 /// Fingerprints `surfaces` in parallel at every scale of `scales`, with a progress bar: one

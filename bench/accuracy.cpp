@@ -147,7 +147,7 @@ void scans_experiment(const std::string& data, const FingerprintParams& p, const
   std::printf(
       "\n## Partial scans (Figure 5)\n\n%zu shapes (the 10 scans and the full mesh), "
       "delta %.4g, rho %.4g, m %d; overlap radius %.4g (%.2f %% of the diagonal %.4g)\n",
-      n, p.delta, p.rho, p.m, radius, 100 * overlap_radius_fraction, diagonal);
+      n, p.sampling.delta, p.shingles.rho, p.m, radius, 100 * overlap_radius_fraction, diagonal);
   std::printf(
       "\nFraction of each scan's normals within 90 degrees of the mesh's (orientation "
       "check):%s\n",
@@ -225,7 +225,7 @@ void articulation_experiment(const std::string& data, const FingerprintParams& b
       "object scaled to a unit bounding-box diagonal; delta %.3g; rho as a fraction of "
       "the diagonal. 'same' = the smallest resemblance between two poses of the object, "
       "'other' = the largest between one of its poses and any other object's pose.\n\n",
-      objects.size(), base.delta);
+      objects.size(), base.sampling.delta);
   std::printf(
       "| rho | object | same (estimate) | same (exact) | other (estimate) | same / other |\n"
       "|---|---|---|---|---|---|\n");
@@ -272,7 +272,7 @@ void articulation_experiment(const std::string& data, const FingerprintParams& b
   for (double fraction : rho_fractions) {
     ParameterRequest r;
     r.base = base;
-    r.delta = base.delta;
+    r.delta = base.sampling.delta;
     r.rho = fraction;
     const FingerprintParams p = resolve_parameters(r, 1.0);
     std::vector<Measured> m;
@@ -316,7 +316,7 @@ void robustness_experiment(const std::string& data, const FingerprintParams& bas
       "\n## Robustness\n\n`bun_zipper.ply` against modified copies; default delta "
       "%.4g and rho %.4g (1 %% and 25 %% of the diagonal %.4g); m %d.\n\n"
       "| condition | estimate | exact |\n|---|---|---|\n",
-      p.delta, p.rho, diagonal, p.m);
+      p.sampling.delta, p.shingles.rho, diagonal, p.m);
   auto row = [&](const std::string& name, const Surface& s) {
     const Measured m = measure(name, s, p);
     const double e = estimate_resemblance(original.fingerprint, m.fingerprint).resemblance;
@@ -363,14 +363,14 @@ int main(int argc, char** argv) {
   std::string out, experiments = "scans,articulation,robustness";
   double delta = 0.003, rho = 0.02, normal_radius = 0, overlap_radius = 0.005;
   FingerprintParams base;
-  std::string code = to_string(base.signature_code);
+  std::string code = to_string(base.signature.code);
   app.add_option("--out", out, "folder for the pictures (none when empty)");
   app.add_option("--experiments", experiments, "comma-separated: scans, articulation, robustness");
   app.add_option("--delta", delta, "scan experiment: delta (metres)");
   app.add_option("--rho", rho, "scan experiment: rho (metres)");
   app.add_option("--normal-radius", normal_radius, "0 = the default");
   app.add_option("--signature", code);
-  app.add_option("--projection-bits", base.projection_bits);
+  app.add_option("--projection-bits", base.signature.projection_bits);
   app.add_option("--alpha-bins", base.spin.alpha_bins);
   app.add_option("--beta-bins", base.spin.beta_bins);
   app.add_option("--bits-per-bin", base.spin.bits_per_bin);
@@ -380,7 +380,7 @@ int main(int argc, char** argv) {
   std::vector<double> rho_fractions = {0.05, 0.1, 0.15, 0.2, 0.25};
   app.add_option("--rho-fractions", rho_fractions, "articulation: rho values (of the diagonal)");
   CLI11_PARSE(app, argc, argv);
-  base.signature_code = signature_code_from_string(code);
+  base.signature.code = signature_code_from_string(code);
 
   const std::string data = fixtures::data_dir();
   if (data.empty()) {
@@ -397,7 +397,7 @@ int main(int argc, char** argv) {
     scans_experiment(data, resolve_parameters(r, 1.0), out, overlap_radius);
   }
   FingerprintParams relative = base;
-  relative.delta = 0.01;  // of the unit diagonal
+  relative.sampling.delta = 0.01;  // of the unit diagonal
   if (experiments.find("articulation") != std::string::npos)
     articulation_experiment(data, relative, rho_fractions, out);
   if (experiments.find("robustness") != std::string::npos) robustness_experiment(data, base);

@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
   if (delta > 0) request.delta = delta;
   if (rho > 0) request.rho = rho;
   const FingerprintParams params = resolve_parameters(request, reference);
-  delta = params.delta, rho = params.rho;
+  delta = params.sampling.delta, rho = params.shingles.rho;
   options.registration.voxel_size = voxel = voxel > 0 ? voxel : default_voxel_size(surfaces);
 
   auto start = Clock::now();

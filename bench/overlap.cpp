@@ -61,8 +61,8 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
   request.delta = s.delta * diagonal;
   request.rho = s.rho * diagonal;
   request.base.m = s.m;
-  request.base.signature_code = signature_code_from_string(s.signature);
-  request.base.projection_bits = s.projection_bits;
+  request.base.signature.code = signature_code_from_string(s.signature);
+  request.base.signature.projection_bits = s.projection_bits;
   request.base.spin.beta = spin_beta_from_string(s.beta);
   const FingerprintParams params = resolve_parameters(request, diagonal);
   std::vector<Fingerprint> fps(clouds.size());
@@ -72,7 +72,7 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
     world[i] = transformed(clouds[i].scan, clouds[i].to_world.matrix()).vertices;
   });
   VerifyOptions verify;
-  verify.tolerance = s.tolerance * params.delta;
+  verify.tolerance = s.tolerance * params.sampling.delta;
   verify.max_normal_angle_deg = s.angle;
   verify.subtract_chance = s.subtract_chance;
   Scores out;
@@ -164,7 +164,7 @@ void write_pictures(const std::string& dir, const std::vector<PosedCloud>& virtu
                     fb = fingerprint_surface(b->scan, params);
   const OverlapHints hints = overlap_hints(fa, fb);
   VerifyOptions verify;
-  verify.tolerance = s.tolerance * params.delta;
+  verify.tolerance = s.tolerance * params.sampling.delta;
   const VerifiedOverlap v = verify_matches(hints, verify);
   std::vector<bool> inlier(hints.matches.size(), false);
   for (std::size_t k : v.inlier_matches) inlier[k] = true;
@@ -176,7 +176,7 @@ void write_pictures(const std::string& dir, const std::vector<PosedCloud>& virtu
   for (const Eigen::Vector3d& p : b->scan.vertices)
     points.push_back(b->to_world * p), colours.push_back(blue);
   // Each centre as a small ball of points, so it shows among the scans' 80,000.
-  const double r = 0.4 * params.delta;
+  const double r = 0.4 * params.sampling.delta;
   for (std::size_t k = 0; k < hints.matches.size(); ++k) {
     const MatchedShingle& m = hints.matches[k];
     for (const Eigen::Vector3d& c : {Eigen::Vector3d(a->to_world * m.centre_a.cast<double>()),

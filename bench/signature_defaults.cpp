@@ -80,7 +80,8 @@ int main() {
         std::count_if(r_others.begin(), r_others.end(), [](double r) { return r > 0.05; });
     std::sort(r_others.begin(), r_others.end());
     std::printf("%-6.4f %-5.2f %-6d %-4d %-5.2f %-5.2f | %-6.3f %-6.3f | %-8.3f %-8.3f %-6zu %s\n",
-                s.delta, s.rho, s.alpha_bins, s.bits, s.step, p.normal_radius / p.rho,
+                s.delta, s.rho, s.alpha_bins, s.bits, s.step,
+                p.shingles.normal_radius / p.shingles.rho,
                 estimate_resemblance(f, fingerprint_surface(moved, p)).resemblance,
                 estimate_resemblance(f, fingerprint_surface(half, p)).resemblance,
                 r_others[r_others.size() / 2], r_others.back(), above, worst.c_str());

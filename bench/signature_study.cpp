@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     r.rho = rho;
     r.base.spin.alpha_bins = b;
     r.base.spin.beta_bins = b;
-    r.base.signature_code = SignatureCode::SignProjections;
+    r.base.signature.code = SignatureCode::SignProjections;
     const FingerprintParams p = resolve_parameters(r, 1.0);
     std::vector<std::pair<const std::vector<double>*, const std::vector<double>*>> corr, rand;
     std::map<std::string, ShapeSignatures> sig;

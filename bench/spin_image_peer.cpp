@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     surface->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
     normals->push_back(pcl::Normal(n.x(), n.y(), n.z()));
   }
-  const PointGrid vertices(cloud.vertices, params.delta);
+  const PointGrid vertices(cloud.vertices, params.sampling.delta);
   // PCL takes the normals of the keypoints (the spin axes); the support-angle test that would need
   // the surface's normals is off.
   pcl::PointCloud<pcl::PointXYZ>::Ptr keypoints(new pcl::PointCloud<pcl::PointXYZ>);
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     estimation.setInputCloud(keypoints);
     estimation.setSearchSurface(surface);
     estimation.setInputNormals(axes);
-    estimation.setRadiusSearch(params.rho);
+    estimation.setRadiusSearch(params.shingles.rho);
     pcl::PointCloud<pcl::Histogram<153>> out;
     const auto start = std::chrono::steady_clock::now();
     estimation.compute(out);
@@ -88,5 +88,5 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|\n");
   std::printf("| %s | %zu | %zu (PCL: %zu) | %.4g | %.3f | %.3f | %.1f |\n",
               shape_name(file).c_str(), mesh.vertices.size(), signatures.samples.size(), images,
-              params.rho, ours, theirs, theirs / ours);
+              params.shingles.rho, ours, theirs, theirs / ours);
 }

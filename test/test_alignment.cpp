@@ -66,7 +66,7 @@ TEST(OverlapHints, MatchedShinglesOfOverlappingScansCorrespondFarAboveChance) {
     for (std::size_t i = 0; i < n; ++i)
       close += (a.to_world * hints.matches[i].centre_a.cast<double>() -
                 b.to_world * hints.matches[(i + shift) % n].centre_b.cast<double>())
-                   .norm() < p.rho;
+                   .norm() < p.shingles.rho;
     return static_cast<double>(close) / n;
   };
   const double matched = share_close(0);
@@ -77,12 +77,12 @@ TEST(OverlapHints, MatchedShinglesOfOverlappingScansCorrespondFarAboveChance) {
   EXPECT_GT(matched, 3 * chance) << "matched " << matched << ", chance " << chance;
 
   // The geometrically consistent ones are nearly all true correspondences.
-  const std::vector<MatchedShingle> kept = consistent_matches(hints.matches, p.rho / 2);
+  const std::vector<MatchedShingle> kept = consistent_matches(hints.matches, p.shingles.rho / 2);
   std::size_t kept_close = 0;
   for (const MatchedShingle& m : kept)
     kept_close +=
         (a.to_world * m.centre_a.cast<double>() - b.to_world * m.centre_b.cast<double>()).norm() <
-        p.rho;
+        p.shingles.rho;
   RecordProperty("consistent", std::to_string(kept.size()));
   RecordProperty("consistent_within_rho", std::to_string(double(kept_close) / kept.size()));
   EXPECT_GE(kept.size(), 10u);

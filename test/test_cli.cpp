@@ -195,8 +195,8 @@ TEST(Cli, MultiScaleCompareIsTheMeanOfItsScales) {
   const std::string fa = (dir / "fourleg_398.fp").string(), fb = (dir / "fourleg_386.fp").string();
   const std::vector<Fingerprint> sa = read_fingerprint_scales(fa), sb = read_fingerprint_scales(fb);
   ASSERT_EQ(sa.size(), 2u);
-  EXPECT_EQ(sa[0].params.rho, 0.15);
-  EXPECT_EQ(sa[1].params.rho, 0.3);
+  EXPECT_EQ(sa[0].params.shingles.rho, 0.15);
+  EXPECT_EQ(sa[1].params.shingles.rho, 0.3);
   EXPECT_NE(sa[0].entries[0].hash, sa[1].entries[0].hash);  // two scales, not one copied
   const MultiScaleEstimate expected = estimate_resemblance(sa, sb);
   EXPECT_DOUBLE_EQ(expected.combined,

@@ -94,13 +94,13 @@ TEST(FingerprintFile, RoundTripKeepsEverything) {
   }
   EXPECT_DOUBLE_EQ(estimate_resemblance(back, fp).resemblance, 1.0);
   EXPECT_EQ(back.params.algorithm, kAlgorithmVersion);
-  // Header: magic, version 4, little-endian.
+  // Header: magic, version 5, little-endian.
   std::string bytes = read_bytes(p);
   EXPECT_EQ(bytes.substr(0, 7), "SHPPRNT");
-  EXPECT_EQ(bytes[8], 4);
+  EXPECT_EQ(bytes[8], 5);
   EXPECT_EQ(bytes[9], 0);
   // magic, version, scale count, name; per scale header, summary, count, entries; checksum.
-  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 89 + 24 + 4 + 64u * 44 + 8);
+  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 105 + 24 + 4 + 64u * 44 + 8);
 }
 
 /// The little-endian value of type T at `offset` of `bytes`.
@@ -114,25 +114,26 @@ T field_at(const std::string& bytes, std::size_t offset) {
 
 TEST(FingerprintFile, FieldsLieAtTheDocumentedOffsets) {
   // Every header field set to a value of its own, so a swapped or shifted field shows
-  // (docs/file-format.md: file header, then per scale offsets 0-117, then 44-byte entries).
+  // (docs/file-format.md: file header, then per scale offsets 0-133, then 44-byte entries).
   Fingerprint fp = sample_fingerprint(3, 77);
   FingerprintParams& p = fp.params;
-  p.delta = 0.125, p.rho = 2.5;
-  p.sampler = Sampler::PoissonDisk;
-  p.flip_normals = true;
-  p.signature_code = SignatureCode::SignProjections, p.projection_bits = 21;
-  p.repulsion_iterations = 13;
-  p.quadrature_spacing = 0.0625, p.normal_radius = 0.375;
+  p.sampling.delta = 0.125, p.shingles.rho = 2.5;
+  p.sampling.method = Sampler::PoissonDisk;
+  p.shingles.flip_normals = true;
+  p.signature.code = SignatureCode::SignProjections, p.signature.projection_bits = 21;
+  p.sampling.repulsion_iterations = 13;
+  p.measure.spacing = 0.0625, p.shingles.normal_radius = 0.375;
+  p.measure.patch_size = 0.3125, p.measure.cloud_link_factor = 2.25;
   p.spin.alpha_bins = 5, p.spin.beta_bins = 7, p.spin.bits_per_bin = 3, p.spin.bin_step = 0.75;
   p.spin.beta = SpinBeta::Height;
-  p.rabin_bits = 61, p.rabin_polynomial = 0x1234567;
+  p.rabin.bits = 61, p.rabin.polynomial = 0x1234567;
   fp.name = "layout";
   const fs::path path = scratch("layout.fp");
   write_fingerprint(fp, path.string());
   const std::string b = read_bytes(path);
-  ASSERT_EQ(b.size(), 20 + 6 + 117 + 44 * 3 + 8u);
+  ASSERT_EQ(b.size(), 20 + 6 + 133 + 44 * 3 + 8u);
   EXPECT_EQ(b.substr(0, 8), std::string("SHPPRNT\0", 8));
-  EXPECT_EQ(field_at<std::uint32_t>(b, 8), 4u);
+  EXPECT_EQ(field_at<std::uint32_t>(b, 8), 5u);
   EXPECT_EQ(field_at<std::uint32_t>(b, 12), 1u);
   EXPECT_EQ(field_at<std::uint32_t>(b, 16), 6u);
   EXPECT_EQ(b.substr(20, 6), "layout");
@@ -156,13 +157,15 @@ TEST(FingerprintFile, FieldsLieAtTheDocumentedOffsets) {
   EXPECT_EQ(field_at<std::uint32_t>(b, s + 80), 3u);
   EXPECT_EQ(field_at<std::uint32_t>(b, s + 84), kAlgorithmVersion);
   EXPECT_EQ(field_at<std::uint8_t>(b, s + 88), 1);
-  EXPECT_EQ(field_at<std::uint64_t>(b, s + 89), 123u);
-  EXPECT_EQ(field_at<std::uint64_t>(b, s + 97), 99u);
-  EXPECT_EQ(field_at<double>(b, s + 105), 2.5);
-  EXPECT_EQ(field_at<std::uint32_t>(b, s + 113), 3u);
+  EXPECT_EQ(field_at<double>(b, s + 89), 0.3125);
+  EXPECT_EQ(field_at<double>(b, s + 97), 2.25);
+  EXPECT_EQ(field_at<std::uint64_t>(b, s + 105), 123u);
+  EXPECT_EQ(field_at<std::uint64_t>(b, s + 113), 99u);
+  EXPECT_EQ(field_at<double>(b, s + 121), 2.5);
+  EXPECT_EQ(field_at<std::uint32_t>(b, s + 129), 3u);
   for (int j = 0; j < 3; ++j) {
     const MinHashEntry& e = fp.entries[j];
-    const std::size_t at = s + 117 + 44 * j;
+    const std::size_t at = s + 133 + 44 * j;
     EXPECT_EQ(field_at<std::uint64_t>(b, at), e.hash);
     EXPECT_EQ(field_at<std::uint32_t>(b, at + 8), e.occurrence);
     EXPECT_EQ(field_at<std::uint32_t>(b, at + 12), e.multiplicity);
@@ -177,23 +180,23 @@ TEST(FingerprintFile, FieldsLieAtTheDocumentedOffsets) {
 TEST(FingerprintFile, SignatureCodeRoundTripsAndMustAgree) {
   auto p = scratch("lsh.fp");
   Fingerprint fp = sample_fingerprint(32, 1);
-  fp.params.signature_code = SignatureCode::SignProjections;
-  fp.params.projection_bits = 20;
+  fp.params.signature.code = SignatureCode::SignProjections;
+  fp.params.signature.projection_bits = 20;
   write_fingerprint(fp, p.string());
   const Fingerprint back = read_fingerprint(p.string());
-  EXPECT_EQ(back.params.signature_code, SignatureCode::SignProjections);
-  EXPECT_EQ(back.params.projection_bits, 20);
+  EXPECT_EQ(back.params.signature.code, SignatureCode::SignProjections);
+  EXPECT_EQ(back.params.signature.projection_bits, 20);
   expect_incompatible(back, sample_fingerprint(32, 1), {"signature_code"});
 }
 
 TEST(FingerprintFile, MultiScaleFilesKeepEveryScaleAndCompareScaleByScale) {
   auto p = scratch("multi.fp");
   std::vector<Fingerprint> scales = {sample_fingerprint(32, 1), sample_fingerprint(32, 2)};
-  scales[1].params.rho *= 2;
+  scales[1].params.shingles.rho *= 2;
   write_fingerprint(scales, p.string());
   const auto back = read_fingerprint_scales(p.string());
   ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back[1].params.rho, scales[1].params.rho);
+  EXPECT_EQ(back[1].params.shingles.rho, scales[1].params.shingles.rho);
   EXPECT_EQ(back[1].entries[5].hash, scales[1].entries[5].hash);
   const MultiScaleEstimate self = estimate_resemblance(back, scales);
   EXPECT_DOUBLE_EQ(self.combined, 1.0);
@@ -233,12 +236,14 @@ TEST(FingerprintFile, OtherVersionIsRefused) {
 
 namespace {
 
-/// `fp` written in an older format: the version 4 layout without the `bytes` after m that the
-/// older version lacks (version 3: the beta code; version 2: the algorithm too), re-checksummed.
-std::filesystem::path older_file(const Fingerprint& fp, int version, std::size_t bytes_missing) {
+/// `fp` written in an older format, re-checksummed: the version 5 layout without the fields after
+/// m that the older version lacks (4: the patch fields; 3: the beta code too; 2: the algorithm
+/// too).
+std::filesystem::path older_file(const Fingerprint& fp, int version) {
   std::string bytes = encode_fingerprint({fp});
   const std::size_t algorithm_at = 8 + 4 + 4 + 4 + fp.name.size() + 84;
-  bytes.erase(algorithm_at + (version == 3 ? 4 : 0), bytes_missing);
+  const std::size_t kept = version == 4 ? 5 : version == 3 ? 4 : 0;  // bytes kept after m
+  bytes.erase(algorithm_at + kept, 21 - kept);
   bytes[8] = static_cast<char>(version);
   bytes.resize(bytes.size() - 8);
   std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64, docs/file-format.md
@@ -251,9 +256,23 @@ std::filesystem::path older_file(const Fingerprint& fp, int version, std::size_t
 
 }  // namespace
 
+TEST(FingerprintFile, VersionFourFileHasQuarterRhoPatchesAndOtherPatchesAreRefused) {
+  const Fingerprint fp = sample_fingerprint(32, 1);
+  const Fingerprint old = read_fingerprint(older_file(fp, 4).string());
+  EXPECT_EQ(old.params.measure.patch_size, 0.25 * old.params.shingles.rho);
+  EXPECT_EQ(old.params.measure.cloud_link_factor, 3.0);
+  EXPECT_DOUBLE_EQ(estimate_resemblance(old, fp).resemblance, 1.0);
+  Fingerprint finer = fp;
+  finer.params.measure.patch_size /= 2;
+  expect_incompatible(old, finer, {"patch_size"});
+  Fingerprint linked = fp;
+  linked.params.measure.cloud_link_factor = 2;
+  expect_incompatible(old, linked, {"cloud_link_factor 3 vs 2"});
+}
+
 TEST(FingerprintFile, VersionThreeFileHasAngleSpinImagesAndTheHeightVariantIsRefused) {
   const Fingerprint fp = sample_fingerprint(32, 1);
-  const Fingerprint old = read_fingerprint(older_file(fp, 3, 1).string());
+  const Fingerprint old = read_fingerprint(older_file(fp, 3).string());
   EXPECT_EQ(old.params.spin.beta, SpinBeta::Angle);
   EXPECT_DOUBLE_EQ(estimate_resemblance(old, fp).resemblance, 1.0);
   Fingerprint height = fp;
@@ -266,7 +285,7 @@ TEST(FingerprintFile, VersionThreeFileHasAngleSpinImagesAndTheHeightVariantIsRef
 
 TEST(FingerprintFile, VersionTwoFileIsReadAsTheOldAlgorithmAndRefusesNewFingerprints) {
   const Fingerprint fp = sample_fingerprint(32, 1);
-  const Fingerprint old = read_fingerprint(older_file(fp, 2, 5).string());
+  const Fingerprint old = read_fingerprint(older_file(fp, 2).string());
   EXPECT_EQ(old.params.algorithm, 1u);
   EXPECT_EQ(old.entries.size(), fp.entries.size());
   expect_incompatible(old, fp, {"algorithm 1 vs 2"});
@@ -281,16 +300,17 @@ TEST(FingerprintFile, NotAFingerprint) {
 
 TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
   Fingerprint a = sample_fingerprint(32, 1), b = sample_fingerprint(32, 1);
-  a.params.delta = 0.0227;
-  b.params.rho = 2 * a.params.rho;
-  b.params.delta = std::nextafter(0.0227, 1.0);  // differs in the last bit only
+  a.params.sampling.delta = 0.0227;
+  b.params.shingles.rho = 2 * a.params.shingles.rho;
+  b.params.sampling.delta = std::nextafter(0.0227, 1.0);  // differs in the last bit only
   // Each value in its shortest exact form: plain when it is plain, all digits when it must.
   expect_incompatible(a, b, {"rho 0.25 vs 0.5", "delta 0.0227 vs 0.022700000000000005"});
 }
 
 TEST(FingerprintFile, JsonHasHeaderAndEntries) {
   auto j = to_json(sample_fingerprint(16, 1), true);
-  EXPECT_EQ(j["format_version"], 4);
+  EXPECT_EQ(j["format_version"], 5);
+  EXPECT_EQ(j["parameters"]["patch_size"], 0.25 * j["parameters"]["rho"].get<double>());
   EXPECT_EQ(j["parameters"]["spin_image"]["beta"], "angle");
   EXPECT_EQ(j["parameters"]["algorithm"], kAlgorithmVersion);
   EXPECT_EQ(j["parameters"]["m"], 16);

@@ -145,7 +145,7 @@ TEST(ResemblanceReal, ComplementFingerprintMatchesTheOtherSideOfASurface) {
   const Fingerprint original = fingerprint_surface(bunny, p);
   const double plain = estimate_resemblance(original, fingerprint_surface(mating, p)).resemblance;
   FingerprintParams flipped = p;
-  flipped.flip_normals = true;
+  flipped.shingles.flip_normals = true;
   const Fingerprint complement = fingerprint_surface(mating, flipped);
   const double matched = estimate_resemblance(original, complement).resemblance;
   RecordProperty("mating_plain", std::to_string(plain));

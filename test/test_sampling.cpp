@@ -108,8 +108,7 @@ TEST_F(Bunny, SamplesAreDeterministicAndIndependentOfOrderAndPose) {
     same += (motion * a[i].position - b[i].position).norm() < 1e-3 * delta;
   EXPECT_GT(static_cast<double>(same) / a.size(), 0.99);
 
-  o.seed = 2;
-  auto other_seed = sample_surface(mesh, measure, o);
+  auto other_seed = sample_surface(mesh, measure, o, 2);
   EXPECT_NE(other_seed.front().position, a.front().position);
 }
 

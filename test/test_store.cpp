@@ -23,10 +23,11 @@ namespace {
 
 FingerprintParams small_params() {
   FingerprintParams p;
-  p.delta = 0.01;
-  p.rho = 0.25;
-  p.quadrature_spacing = 0.01;
-  p.normal_radius = 0.0625;
+  p.sampling.delta = 0.01;
+  p.shingles.rho = 0.25;
+  p.measure.spacing = 0.01;
+  p.measure.patch_size = 0.0625;
+  p.shingles.normal_radius = 0.0625;
   p.m = 200;
   return p;
 }
@@ -135,7 +136,7 @@ TEST_P(Store, KeepsWhatIsAddedAndRemovesByName) {
 TEST_P(Store, RefusesFingerprintsWithOtherParameters) {
   auto store = create_store(fresh_location(), small_header());
   FingerprintParams other = small_params();
-  other.rho = 0.2;
+  other.shingles.rho = 0.2;
   try {
     store->add({stored(synthetic("a", 1)), stored(synthetic("x", 2, nullptr, 0, other))});
     FAIL() << "accepted a fingerprint with another rho";

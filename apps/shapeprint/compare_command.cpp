@@ -25,7 +25,7 @@ void run(const CompareCommand& c) {
     if (a.size() > 1) {
       nlohmann::json scales = nlohmann::json::array();
       for (std::size_t s = 0; s < a.size(); ++s)
-        scales.push_back({{"rho", a[s].params.rho},
+        scales.push_back({{"rho", a[s].params.shingles.rho},
                           {"resemblance", r.scales[s].resemblance},
                           {"matches", r.scales[s].matches},
                           {"m", r.scales[s].m}});
@@ -37,8 +37,8 @@ void run(const CompareCommand& c) {
   std::printf("%.4f\t(%d of %d min-hashes agree)\n", r.combined, r.matches, r.m);
   if (a.size() > 1)
     for (std::size_t s = 0; s < a.size(); ++s)
-      std::printf("  rho %-10.6g %.4f\t(%d of %d)\n", a[s].params.rho, r.scales[s].resemblance,
-                  r.scales[s].matches, r.scales[s].m);
+      std::printf("  rho %-10.6g %.4f\t(%d of %d)\n", a[s].params.shingles.rho,
+                  r.scales[s].resemblance, r.scales[s].matches, r.scales[s].m);
 }
 
 }  // namespace

@@ -44,8 +44,9 @@ void run(const InitCommand& c) {
     std::fprintf(stderr,
                  "created %s: delta %.6g, rho %.6g, m %d, normalisation %s, LSH %d bands x %d rows "
                  "(threshold %.2f)\n",
-                 store->location().c_str(), h.params.delta, h.params.rho, h.params.m,
-                 to_string(h.normalization).c_str(), h.lsh.bands, h.lsh.rows, h.lsh_threshold);
+                 store->location().c_str(), h.params.sampling.delta, h.params.shingles.rho,
+                 h.params.m, to_string(h.normalization).c_str(), h.lsh.bands, h.lsh.rows,
+                 h.lsh_threshold);
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ void info(const ManageCommand& c) {
               h.schema_version);
   std::printf("shapes          %zu\n", count);
   std::printf("normalisation   %s\n", to_string(h.normalization).c_str());
-  std::printf("delta, rho      %.6g, %.6g\n", h.params.delta, h.params.rho);
+  std::printf("delta, rho      %.6g, %.6g\n", h.params.sampling.delta, h.params.shingles.rho);
   std::printf("m               %d\n", h.params.m);
   std::printf("LSH index       %d bands x %d rows, tuned for resemblance %.2f\n", h.lsh.bands,
               h.lsh.rows, h.lsh_threshold);

@@ -30,7 +30,7 @@ void run(const ExactCommand& c) {
     const double r = exact_resemblance(sa.signatures, sb.signatures);
     sum += r;
     shingles_a = sa.signatures.size(), shingles_b = sb.signatures.size();
-    per_scale.push_back({{"rho", params.rho}, {"resemblance", r}});
+    per_scale.push_back({{"rho", params.shingles.rho}, {"resemblance", r}});
   }
   const double r = sum / static_cast<double>(scales.size());
   if (c.json) {

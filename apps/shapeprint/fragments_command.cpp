@@ -31,14 +31,14 @@ void run(const FragmentsCommand& c) {
   std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
   if (scales.size() != 1) throw std::invalid_argument("fragments uses one scale: give one --rho");
   FingerprintParams complement = scales[0];
-  complement.flip_normals = true;
+  complement.shingles.flip_normals = true;
   const Fingerprint fa = fingerprint_surface(surfaces[0], scales[0]);
   const Fingerprint fb = fingerprint_surface(surfaces[1], complement);
   const OverlapHints hints = overlap_hints(fa, fb);
   // For comparison: B's ordinary fingerprint, whose fracture face faces the other way.
   const double plain =
       estimate_resemblance(fa, fingerprint_surface(surfaces[1], scales[0])).resemblance;
-  const double rho = scales[0].rho;
+  const double rho = scales[0].shingles.rho;
   const std::vector<MatchedShingle> consistent = consistent_matches(hints.matches, rho / 2);
   std::vector<Eigen::Vector3d> centres_a, centres_b;
   for (const MatchedShingle& m : consistent)

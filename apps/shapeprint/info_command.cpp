@@ -18,26 +18,27 @@ struct InfoCommand {
 
 void print_scale(const Fingerprint& fp) {
   const FingerprintParams& p = fp.params;
-  std::printf("-- scale rho = %.6g\n", p.rho);
+  std::printf("-- scale rho = %.6g\n", p.shingles.rho);
   std::printf("area            %.6g\n", fp.area);
   std::printf("shingles        %llu (%llu distinct signatures)\n",
               static_cast<unsigned long long>(fp.num_shingles),
               static_cast<unsigned long long>(fp.num_distinct));
-  std::printf("delta, rho      %.6g, %.6g\n", p.delta, p.rho);
-  std::printf("sampler         %s (%d repulsion steps)\n", to_string(p.sampler).c_str(),
-              p.repulsion_iterations);
-  std::printf("quadrature      spacing %.6g, normal radius %.6g\n", p.quadrature_spacing,
-              p.normal_radius);
+  std::printf("delta, rho      %.6g, %.6g\n", p.sampling.delta, p.shingles.rho);
+  std::printf("sampler         %s (%d repulsion steps)\n", to_string(p.sampling.method).c_str(),
+              p.sampling.repulsion_iterations);
+  std::printf("measure         spacing %.6g, patches %.6g, cloud links x%.6g\n", p.measure.spacing,
+              p.measure.patch_size, p.measure.cloud_link_factor);
+  std::printf("shingle normal  radius %.6g\n", p.shingles.normal_radius);
   std::printf("spin image      %d x %d bins (beta: %s), %s, %s\n", p.spin.alpha_bins,
               p.spin.beta_bins, to_string(p.spin.beta).c_str(),
-              p.signature_code == SignatureCode::SignProjections
-                  ? (std::to_string(p.projection_bits) + " sign-projection bits").c_str()
+              p.signature.code == SignatureCode::SignProjections
+                  ? (std::to_string(p.signature.projection_bits) + " sign-projection bits").c_str()
                   : (std::to_string(p.spin.bits_per_bin) + " bits per bin, step " +
                      significant(p.spin.bin_step))
                         .c_str(),
-              p.flip_normals ? "normals flipped (complement)" : "normals as read");
-  std::printf("rabin           k = %d, polynomial x^%d + 0x%llx\n", p.rabin_bits, p.rabin_bits,
-              static_cast<unsigned long long>(p.rabin_polynomial));
+              p.shingles.flip_normals ? "normals flipped (complement)" : "normals as read");
+  std::printf("rabin           k = %d, polynomial x^%d + 0x%llx\n", p.rabin.bits, p.rabin.bits,
+              static_cast<unsigned long long>(p.rabin.polynomial));
   std::printf("min-hash        m = %d, seed %llu\n", p.m, static_cast<unsigned long long>(p.seed));
 }
 

@@ -89,9 +89,9 @@ void run(const OverlapCommand& c) {
   }
   const OverlapHints hints = overlap_hints(fps[0], fps[1]);
   VerifyOptions verify_options;
-  verify_options.tolerance = 2 * fps[0].params.delta;
+  verify_options.tolerance = 2 * fps[0].params.sampling.delta;
   const VerifiedOverlap verified = verify_matches(hints, verify_options);
-  const double rho = fps[0].params.rho;
+  const double rho = fps[0].params.shingles.rho;
   const std::vector<MatchedShingle> consistent = consistent_matches(hints.matches, rho / 2);
   Side side_a, side_b;
   auto pair_list = [](const std::vector<MatchedShingle>& matches) {

@@ -47,7 +47,8 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
                "repulsion (Turk 1992) or poisson-disk (Open3D, meshes only)")
       ->capture_default_str()
       ->check(CLI::IsMember({"repulsion", "poisson-disk"}));
-  c.add_option("--repulsion-iterations", b.repulsion_iterations, "particle repulsion steps")
+  c.add_option("--repulsion-iterations", b.sampling.repulsion_iterations,
+               "particle repulsion steps")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   c.add_option("--quadrature-spacing", o.request.quadrature_spacing,
@@ -78,10 +79,11 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
                "signature code: quantised (bins quantised, exact) or sign-projections (LSH)")
       ->capture_default_str()
       ->check(CLI::IsMember({"quantised", "sign-projections"}));
-  c.add_option("--projection-bits", b.projection_bits, "bits per sign-projections signature")
+  c.add_option("--projection-bits", b.signature.projection_bits,
+               "bits per sign-projections signature")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  c.add_option("--rabin-bits", b.rabin_bits, "k, bits of each Rabin hash")
+  c.add_option("--rabin-bits", b.rabin.bits, "k, bits of each Rabin hash")
       ->capture_default_str()
       ->check(CLI::Range(8, 64));
   c.add_flag("--fragile", o.fragile,
@@ -94,7 +96,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_flag("--scans", o.scans,
              "range-scan preset: default delta 1.1% and rho 7.5% of the diagonal (chosen "
              "automatically when every input is a single-view cloud)");
-  c.add_flag("--flip-normals", b.flip_normals,
+  c.add_flag("--flip-normals", b.shingles.flip_normals,
              "flip normals before spin images (complement fingerprint)");
   c.add_option("--viewpoint", o.viewpoint,
                "scanner position x y z: point-cloud normals are oriented towards it")
@@ -105,8 +107,8 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
 
 ParameterRequest ShapeOptions::effective_request() const {
   ParameterRequest r = request;
-  r.base.sampler = sampler_from_string(sampler);
-  r.base.signature_code = signature_code_from_string(signature_code);
+  r.base.sampling.method = sampler_from_string(sampler);
+  r.base.signature.code = signature_code_from_string(signature_code);
   r.base.spin.beta = spin_beta_from_string(spin_beta);
   if (fragile) make_fragile(r);
   if (scans) make_scan_preset(r);
@@ -138,9 +140,10 @@ std::vector<FingerprintParams> ShapeOptions::resolve(const std::vector<Surface>&
                  diagonal / smallest);
   if (!quiet) {
     std::string rho_list;
-    for (const auto& p : scales) rho_list += (rho_list.empty() ? "" : ", ") + significant(p.rho);
+    for (const auto& p : scales)
+      rho_list += (rho_list.empty() ? "" : ", ") + significant(p.shingles.rho);
     std::fprintf(stderr, "parameters: delta %.6g, rho %s (reference diagonal %.6g), m %d\n",
-                 scales[0].delta, rho_list.c_str(), diagonal, scales[0].m);
+                 scales[0].sampling.delta, rho_list.c_str(), diagonal, scales[0].m);
   }
   return scales;
 }
@@ -215,8 +218,8 @@ std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
                                             std::vector<Fingerprint>(scales.size()));
   if (surfaces.size() == 1) {
     // One shape: progress over its shingles, shown only when there are many of them.
-    const std::size_t per_scale =
-        sample_count(surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), scales[0].delta);
+    const std::size_t per_scale = sample_count(
+        surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), scales[0].sampling.delta);
     const std::size_t expected = per_scale * scales.size();
     ProgressBar bar("shingles", expected, show_progress && expected > kLongShapeShingles);
     for (std::size_t s = 0; s < scales.size(); ++s)

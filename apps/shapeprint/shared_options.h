@@ -19,7 +19,7 @@ namespace shapeprint::cli {
 struct ShapeOptions {
   ParameterRequest request;
   std::string sampler = "repulsion";
-  std::string signature_code = to_string(FingerprintParams{}.signature_code);
+  std::string signature_code = to_string(FingerprintParams{}.signature.code);
   std::string spin_beta = to_string(SpinBeta::Angle);
   std::vector<double> viewpoint;  // empty or x y z
   int jobs = 0;                   // 0 = all cores

@@ -84,7 +84,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
   if (fingerprints.size() != scans.size())
     throw std::invalid_argument("one fingerprint per scan is needed");
   const double hint_radius =
-      options.hint_radius > 0 ? options.hint_radius : fingerprints[0].params.rho;
+      options.hint_radius > 0 ? options.hint_radius : fingerprints[0].params.shingles.rho;
 
   std::vector<Group> groups;
   for (std::size_t i = 0; i < scans.size(); ++i)
@@ -132,7 +132,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     const Fingerprint& target_fp = whole ? groups[target].fingerprint : fingerprints[c.scan_b];
     const OverlapHints hints = overlap_hints(source_fp, target_fp);
     VerifyOptions verify;
-    verify.tolerance = 2 * source_fp.params.delta;
+    verify.tolerance = 2 * source_fp.params.sampling.delta;
     const VerifiedOverlap verified = verify_matches(hints, verify);
     RegistrationAttempt attempt;
     attempt.source_scans = groups[source].scans;

@@ -137,7 +137,7 @@ VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& o
 VerifiedOverlap verify_overlap(const Fingerprint& a, const Fingerprint& b,
                                const VerifyOptions& options) {
   VerifyOptions o = options;
-  if (!(o.tolerance > 0)) o.tolerance = 2 * a.params.delta;
+  if (!(o.tolerance > 0)) o.tolerance = 2 * a.params.sampling.delta;
   return verify_matches(overlap_hints(a, b), o);
 }
 

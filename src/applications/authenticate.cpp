@@ -24,8 +24,8 @@ Authentication authenticate(const Fingerprint& original, const Surface& suspect)
     for (std::size_t j = 0; j < original.entries.size(); ++j) {
       const MinHashEntry &a = original.entries[j], &b = out.suspect.entries[j];
       if ((a.hash == b.hash && a.occurrence == b.occurrence) != agreeing) continue;
-      tree.SearchRadius(Eigen::Vector3d(b.centre.cast<double>()), original.params.rho, index,
-                        distance2);
+      tree.SearchRadius(Eigen::Vector3d(b.centre.cast<double>()), original.params.shingles.rho,
+                        index, distance2);
       for (int v : index) {
         RegionStatus& status = out.vertex_status[v];
         if (agreeing)

@@ -21,24 +21,26 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
     out.push_back(s.str());
   };
   check("seed", a.seed, b.seed);
-  check("delta", a.delta, b.delta);
-  check("rho", a.rho, b.rho);
-  check("sampler", to_string(a.sampler), to_string(b.sampler));
-  check("repulsion_iterations", a.repulsion_iterations, b.repulsion_iterations);
-  check("quadrature_spacing", a.quadrature_spacing, b.quadrature_spacing);
-  check("normal_radius", a.normal_radius, b.normal_radius);
+  check("delta", a.sampling.delta, b.sampling.delta);
+  check("rho", a.shingles.rho, b.shingles.rho);
+  check("sampler", to_string(a.sampling.method), to_string(b.sampling.method));
+  check("repulsion_iterations", a.sampling.repulsion_iterations, b.sampling.repulsion_iterations);
+  check("quadrature_spacing", a.measure.spacing, b.measure.spacing);
+  check("patch_size", a.measure.patch_size, b.measure.patch_size);
+  check("cloud_link_factor", a.measure.cloud_link_factor, b.measure.cloud_link_factor);
+  check("normal_radius", a.shingles.normal_radius, b.shingles.normal_radius);
   check("alpha_bins", a.spin.alpha_bins, b.spin.alpha_bins);
   check("beta_bins", a.spin.beta_bins, b.spin.beta_bins);
   check("bits_per_bin", a.spin.bits_per_bin, b.spin.bits_per_bin);
   check("bin_step", a.spin.bin_step, b.spin.bin_step);
   check("spin_beta", to_string(a.spin.beta), to_string(b.spin.beta));
-  check("signature_code", to_string(a.signature_code), to_string(b.signature_code));
-  if (a.signature_code == SignatureCode::SignProjections)
-    check("projection_bits", a.projection_bits, b.projection_bits);
+  check("signature_code", to_string(a.signature.code), to_string(b.signature.code));
+  if (a.signature.code == SignatureCode::SignProjections)
+    check("projection_bits", a.signature.projection_bits, b.signature.projection_bits);
   // flip_normals is recorded but not compared: a complement fingerprint against an ordinary one
   // is how complementary fragments are found (paper, Section 5).
-  check("rabin_bits", a.rabin_bits, b.rabin_bits);
-  check("rabin_polynomial", a.rabin_polynomial, b.rabin_polynomial);
+  check("rabin_bits", a.rabin.bits, b.rabin.bits);
+  check("rabin_polynomial", a.rabin.polynomial, b.rabin.polynomial);
   check("m", a.m, b.m);
   check("algorithm", a.algorithm, b.algorithm);
   return out;
@@ -55,23 +57,25 @@ void require_comparable(const Fingerprint& a, const Fingerprint& b) {
 
 nlohmann::json to_json(const FingerprintParams& p) {
   return {{"seed", p.seed},
-          {"delta", p.delta},
-          {"rho", p.rho},
-          {"sampler", to_string(p.sampler)},
-          {"repulsion_iterations", p.repulsion_iterations},
-          {"quadrature_spacing", p.quadrature_spacing},
-          {"normal_radius", p.normal_radius},
+          {"delta", p.sampling.delta},
+          {"rho", p.shingles.rho},
+          {"sampler", to_string(p.sampling.method)},
+          {"repulsion_iterations", p.sampling.repulsion_iterations},
+          {"quadrature_spacing", p.measure.spacing},
+          {"patch_size", p.measure.patch_size},
+          {"cloud_link_factor", p.measure.cloud_link_factor},
+          {"normal_radius", p.shingles.normal_radius},
           {"spin_image",
            {{"alpha_bins", p.spin.alpha_bins},
             {"beta_bins", p.spin.beta_bins},
             {"bits_per_bin", p.spin.bits_per_bin},
             {"bin_step", p.spin.bin_step},
             {"beta", to_string(p.spin.beta)}}},
-          {"signature_code", to_string(p.signature_code)},
-          {"projection_bits", p.projection_bits},
-          {"flip_normals", p.flip_normals},
-          {"rabin_bits", p.rabin_bits},
-          {"rabin_polynomial", p.rabin_polynomial},
+          {"signature_code", to_string(p.signature.code)},
+          {"projection_bits", p.signature.projection_bits},
+          {"flip_normals", p.shingles.flip_normals},
+          {"rabin_bits", p.rabin.bits},
+          {"rabin_polynomial", p.rabin.polynomial},
           {"m", p.m},
           {"algorithm", p.algorithm}};
 }

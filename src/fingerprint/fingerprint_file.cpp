@@ -79,61 +79,69 @@ class ByteReader {
 
 void write_params(ByteWriter& w, const FingerprintParams& p) {
   w.u64(p.seed);
-  w.f64(p.delta);
-  w.f64(p.rho);
-  w.u8(static_cast<std::uint8_t>(p.sampler));
-  w.u8(p.flip_normals ? 1 : 0);
-  w.u8(static_cast<std::uint8_t>(p.signature_code));
-  w.u8(static_cast<std::uint8_t>(p.projection_bits));
-  w.u32(static_cast<std::uint32_t>(p.repulsion_iterations));
-  w.f64(p.quadrature_spacing);
-  w.f64(p.normal_radius);
+  w.f64(p.sampling.delta);
+  w.f64(p.shingles.rho);
+  w.u8(static_cast<std::uint8_t>(p.sampling.method));
+  w.u8(p.shingles.flip_normals ? 1 : 0);
+  w.u8(static_cast<std::uint8_t>(p.signature.code));
+  w.u8(static_cast<std::uint8_t>(p.signature.projection_bits));
+  w.u32(static_cast<std::uint32_t>(p.sampling.repulsion_iterations));
+  w.f64(p.measure.spacing);
+  w.f64(p.shingles.normal_radius);
   w.u32(static_cast<std::uint32_t>(p.spin.alpha_bins));
   w.u32(static_cast<std::uint32_t>(p.spin.beta_bins));
   w.u32(static_cast<std::uint32_t>(p.spin.bits_per_bin));
   w.f64(p.spin.bin_step);
-  w.u32(static_cast<std::uint32_t>(p.rabin_bits));
-  w.u64(p.rabin_polynomial);
+  w.u32(static_cast<std::uint32_t>(p.rabin.bits));
+  w.u64(p.rabin.polynomial);
   w.u32(static_cast<std::uint32_t>(p.m));
   w.u32(p.algorithm);
   w.u8(static_cast<std::uint8_t>(p.spin.beta));
+  w.f64(p.measure.patch_size);
+  w.f64(p.measure.cloud_link_factor);
 }
 
 /// Version 2 files predate the algorithm field: their signatures came from algorithm 1. Versions
-/// 2 and 3 predate the beta field: their spin images used the angle.
+/// 2 and 3 predate the beta field: their spin images used the angle. Versions 2 to 4 predate the
+/// patch fields: their patches were rho / 4 and clouds linked at the default factor.
 FingerprintParams read_params(ByteReader& r, std::uint32_t format_version,
                               const std::string& path) {
   FingerprintParams p;
   p.seed = r.u64();
-  p.delta = r.f64();
-  p.rho = r.f64();
+  p.sampling.delta = r.f64();
+  p.shingles.rho = r.f64();
   std::uint8_t sampler = r.u8();
   std::uint8_t flip = r.u8();
   std::uint8_t kind = r.u8();
-  p.projection_bits = r.u8();
+  p.signature.projection_bits = r.u8();
   if (sampler > 1) throw InputError(path, "unknown sampler code " + std::to_string(sampler));
   if (kind > 1) throw InputError(path, "unknown signature code " + std::to_string(kind));
-  p.signature_code = static_cast<SignatureCode>(kind);
-  p.sampler = static_cast<Sampler>(sampler);
-  p.flip_normals = flip != 0;
-  p.repulsion_iterations = static_cast<int>(r.u32());
-  p.quadrature_spacing = r.f64();
-  p.normal_radius = r.f64();
+  p.signature.code = static_cast<SignatureCode>(kind);
+  p.sampling.method = static_cast<Sampler>(sampler);
+  p.shingles.flip_normals = flip != 0;
+  p.sampling.repulsion_iterations = static_cast<int>(r.u32());
+  p.measure.spacing = r.f64();
+  p.shingles.normal_radius = r.f64();
   p.spin.alpha_bins = static_cast<int>(r.u32());
   p.spin.beta_bins = static_cast<int>(r.u32());
   p.spin.bits_per_bin = static_cast<int>(r.u32());
   p.spin.bin_step = r.f64();
-  p.rabin_bits = static_cast<int>(r.u32());
-  p.rabin_polynomial = r.u64();
+  p.rabin.bits = static_cast<int>(r.u32());
+  p.rabin.polynomial = r.u64();
   p.m = static_cast<int>(r.u32());
   p.algorithm = format_version >= 3 ? r.u32() : 1;
   const std::uint8_t beta = format_version >= 4 ? r.u8() : 0;
   if (beta > 1) throw InputError(path, "unknown spin-image beta code " + std::to_string(beta));
   p.spin.beta = static_cast<SpinBeta>(beta);
-  if (!(p.delta > 0) || !(p.rho > 0) || p.m <= 0 || p.m > 1'000'000 || p.rabin_bits < 8 ||
-      p.rabin_bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
-      p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16 || p.projection_bits > 64 ||
-      (p.signature_code == SignatureCode::SignProjections && p.projection_bits < 1) ||
+  p.measure.patch_size = format_version >= 5 ? r.f64() : 0.25 * p.shingles.rho;
+  p.measure.cloud_link_factor =
+      format_version >= 5 ? r.f64() : SurfaceMeasureOptions{}.cloud_link_factor;
+  if (!(p.sampling.delta > 0) || !(p.shingles.rho > 0) || !(p.shingles.normal_radius > 0) ||
+      !(p.measure.spacing > 0) || !(p.measure.patch_size > 0) ||
+      !(p.measure.cloud_link_factor > 0) || p.m <= 0 || p.m > 1'000'000 || p.rabin.bits < 8 ||
+      p.rabin.bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
+      p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16 || p.signature.projection_bits > 64 ||
+      (p.signature.code == SignatureCode::SignProjections && p.signature.projection_bits < 1) ||
       p.algorithm < 1 || p.algorithm > kAlgorithmVersion)
     throw InputError(path, "fingerprint header holds invalid parameters");
   return p;

@@ -40,21 +40,14 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
   SurfaceMeasure measure;
   {
     StageTimer timer(times ? &times->sampling : nullptr);
-    SurfaceMeasureOptions measure_options;
-    measure_options.spacing = params.quadrature_spacing;
-    measure_options.patch_size = params.rho / 4;
-    measure = build_surface_measure(surface, measure_options);
-    SamplingOptions sampling;
-    sampling.delta = params.delta;
-    sampling.method = params.sampler;
-    sampling.repulsion_iterations = params.repulsion_iterations;
-    sampling.seed = params.seed;
-    out.samples = sample_surface(surface, measure, sampling);
+    measure = build_surface_measure(surface, params.measure);
+    out.samples = sample_surface(surface, measure, params.sampling, params.seed);
     out.area = measure.area;
     if (out.samples.empty())
-      throw InputError(surface.name, "surface of area " + significant(measure.area) +
-                                         " gets no samples at delta = " +
-                                         significant(params.delta) + "; choose a smaller delta");
+      throw InputError(surface.name,
+                       "surface of area " + significant(measure.area) +
+                           " gets no samples at delta = " + significant(params.sampling.delta) +
+                           "; choose a smaller delta");
   }
   {
     StageTimer timer(times ? &times->spin_images : nullptr);
@@ -64,16 +57,17 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
     out.signatures.resize(n);
     tbb::enumerable_thread_specific<ShingleExtractor> extractors(std::cref(measure));
     const SignProjections projections(params.spin.alpha_bins * params.spin.beta_bins,
-                                      params.projection_bits, params.seed);
+                                      params.signature.projection_bits, params.seed);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         const SurfacePoint& p = out.samples[i];
-        const Shingle& shingle = extractors.local().extract(p, params.rho);
-        Eigen::Vector3d normal = shingle_normal(measure, shingle, params.normal_radius, p.normal);
-        if (params.flip_normals) normal = -normal;
+        const Shingle& shingle = extractors.local().extract(p, params.shingles.rho);
+        Eigen::Vector3d normal =
+            shingle_normal(measure, shingle, params.shingles.normal_radius, p.normal);
+        if (params.shingles.flip_normals) normal = -normal;
         out.normals[i] = normal;
         out.images[i] = spin_image(measure, shingle, normal, params.spin);
-        out.signatures[i] = params.signature_code == SignatureCode::SignProjections
+        out.signatures[i] = params.signature.code == SignatureCode::SignProjections
                                 ? projections(out.images[i])
                                 : quantise_spin_image(out.images[i], params.spin);
       }
@@ -82,7 +76,7 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
   }
   {
     StageTimer timer(times ? &times->rabin : nullptr);
-    const RabinHash rabin(params.rabin_bits, params.rabin_polynomial);
+    const RabinHash rabin(params.rabin.bits, params.rabin.polynomial);
     out.hashes.resize(out.signatures.size());
     tbb::parallel_for(std::size_t{0}, out.signatures.size(),
                       [&](std::size_t i) { out.hashes[i] = rabin(out.signatures[i]); });

@@ -45,21 +45,25 @@ double default_voxel_size(std::span<const Surface> surfaces) {
 
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal) {
   FingerprintParams p = request.base;
-  p.delta = request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));
-  p.rho = request.rho.value_or(round_significant(request.rho_fraction * reference_diagonal));
-  p.quadrature_spacing = request.quadrature_spacing.value_or(p.rho / 25.0);
-  p.normal_radius = request.normal_radius.value_or(0.25 * p.rho);
-  if (!(p.delta > 0)) throw std::invalid_argument("delta must be a positive length");
-  if (!(p.rho > p.delta))
-    throw std::invalid_argument("rho (" + significant(p.rho) + ") must exceed delta (" +
-                                significant(p.delta) + ")");
-  if (!(p.quadrature_spacing > 0) || !(p.normal_radius > 0))
+  p.sampling.delta =
+      request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));
+  p.shingles.rho =
+      request.rho.value_or(round_significant(request.rho_fraction * reference_diagonal));
+  p.measure.spacing = request.quadrature_spacing.value_or(p.shingles.rho / 25.0);
+  p.shingles.normal_radius = request.normal_radius.value_or(0.25 * p.shingles.rho);
+  // Patches of a quarter of rho: shingles resolve connectivity at that size (shingle.h).
+  p.measure.patch_size = 0.25 * p.shingles.rho;
+  if (!(p.sampling.delta > 0)) throw std::invalid_argument("delta must be a positive length");
+  if (!(p.shingles.rho > p.sampling.delta))
+    throw std::invalid_argument("rho (" + significant(p.shingles.rho) + ") must exceed delta (" +
+                                significant(p.sampling.delta) + ")");
+  if (!(p.measure.spacing > 0) || !(p.shingles.normal_radius > 0))
     throw std::invalid_argument("quadrature spacing and normal radius must be positive");
   if (p.m <= 0) throw std::invalid_argument("m must be positive");
   if (p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 || p.spin.bits_per_bin <= 0 ||
       p.spin.bits_per_bin > 16 || !(p.spin.bin_step > 0))
     throw std::invalid_argument("spin-image bins, bits per bin (1..16) and step must be positive");
-  p.rabin_polynomial = RabinHash(p.rabin_bits, p.rabin_polynomial).polynomial();
+  p.rabin.polynomial = RabinHash(p.rabin.bits, p.rabin.polynomial).polynomial();
   return p;
 }
 

@@ -37,12 +37,12 @@ Eigen::Vector3d tangent_direction(const SurfaceMeasure& measure, int i) {
 }
 
 std::vector<SurfacePoint> random_placement(const SurfaceMeasure& measure,
-                                           const SamplingOptions& options) {
+                                           const SamplingOptions& options, std::uint64_t seed) {
   const double expected = static_cast<double>(sample_count(measure.area, options.delta));
   const int points = measure.num_points();
   std::vector<std::vector<SurfacePoint>> per_point(points);
   tbb::parallel_for(0, points, [&](int i) {
-    ElementRng rng = element_rng(options.seed, measure.keys[i], kPlacementPurpose);
+    ElementRng rng = element_rng(seed, measure.keys[i], kPlacementPurpose);
     // Stochastic rounding of the expected count; the phase shifts the uniform draw so points
     // that share a key (and so a generator) still round differently. It is not stretched: every
     // point has a rounding threshold, so a shift of the draws by e makes about e of all points
@@ -104,7 +104,7 @@ void repulse(const SurfaceMeasure& measure, double delta, std::vector<SurfacePoi
 }
 
 std::vector<SurfacePoint> poisson_disk(const Surface& surface, const SurfaceMeasure& measure,
-                                       const SamplingOptions& options) {
+                                       const SamplingOptions& options, std::uint64_t seed) {
   if (surface.is_point_cloud()) {
     throw std::invalid_argument(surface.name +
                                 ": the poisson-disk sampler needs a triangle mesh; use repulsion");
@@ -112,7 +112,7 @@ std::vector<SurfacePoint> poisson_disk(const Surface& surface, const SurfaceMeas
   open3d::geometry::TriangleMesh mesh;
   mesh.vertices_ = surface.vertices;
   mesh.triangles_ = surface.triangles;
-  open3d::utility::random::Seed(static_cast<int>(options.seed & 0x7fffffff));
+  open3d::utility::random::Seed(static_cast<int>(seed & 0x7fffffff));
   auto cloud = mesh.SamplePointsPoissonDisk(sample_count(measure.area, options.delta), 5.0);
   std::vector<SurfacePoint> samples(cloud->points_.size());
   tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) {
@@ -138,10 +138,10 @@ std::size_t sample_count(double area, double delta) {
 }
 
 std::vector<SurfacePoint> sample_surface(const Surface& surface, const SurfaceMeasure& measure,
-                                         const SamplingOptions& options) {
+                                         const SamplingOptions& options, std::uint64_t seed) {
   if (!(options.delta > 0)) throw std::invalid_argument("sample spacing delta must be positive");
-  if (options.method == Sampler::PoissonDisk) return poisson_disk(surface, measure, options);
-  std::vector<SurfacePoint> samples = random_placement(measure, options);
+  if (options.method == Sampler::PoissonDisk) return poisson_disk(surface, measure, options, seed);
+  std::vector<SurfacePoint> samples = random_placement(measure, options, seed);
   for (int it = 0; it < options.repulsion_iterations; ++it)
     repulse(measure, options.delta, samples);
   return samples;

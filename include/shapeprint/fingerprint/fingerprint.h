@@ -9,7 +9,10 @@
 #include <vector>
 
 #include "shapeprint/fingerprint/minhash.h"
+#include "shapeprint/geometry/surface_measure.h"
+#include "shapeprint/hashing/rabin_hash.h"
 #include "shapeprint/sampling/sample_surface.h"
+#include "shapeprint/shingles/shingle.h"
 #include "shapeprint/signatures/signature_code.h"
 #include "shapeprint/signatures/spin_image.h"
 
@@ -21,25 +24,20 @@ namespace shapeprint {
 /// per cell (independent of tessellation), patch-graph shingles, projection onto the measure.
 constexpr std::uint32_t kAlgorithmVersion = 2;
 
-/// Every parameter of the pipeline, with lengths absolute (file units). Fill `delta` and `rho`
-/// (or use resolve_parameters()) before computing.
+/// Every parameter of the pipeline, with lengths absolute (file units): one options struct per
+/// stage in the order of the data flow, plus what spans stages (the seed, which sampling, sign
+/// projections and permutations all draw from; m; the algorithm version). Fill the lengths with
+/// resolve_parameters() before computing.
 struct FingerprintParams {
-  std::uint64_t seed = 1;  ///< seeds sampling, quadrature and the permutations
-  double delta = 0.0;      ///< sample spacing
-  double rho = 0.0;        ///< shingle radius (rho >> delta)
-  Sampler sampler = Sampler::Repulsion;
-  int repulsion_iterations = 20;
-  double quadrature_spacing = 0.0;  ///< spacing of the points spin images integrate over
-  double normal_radius = 0.0;       ///< radius of the smoothed normal at each sample
-  SpinImageOptions spin;
-  SignatureCode signature_code = SignatureCode::Quantised;  ///< how a spin image becomes bits
-  int projection_bits = 12;   ///< bits per signature for SignatureCode::SignProjections
-  bool flip_normals = false;  ///< complement fingerprint: normals flipped before spin images
-  int rabin_bits = 64;        ///< k
-  std::uint64_t rabin_polynomial = 0;  ///< x^k + this; 0 = the first irreducible of degree k
-  int m = 1000;                        ///< fingerprint length (number of permutations)
+  std::uint64_t seed = 1;
+  SamplingOptions sampling;        ///< samples: spacing delta and method
+  SurfaceMeasureOptions measure;   ///< quadrature points and patches spin images integrate over
+  ShingleOptions shingles;         ///< radius rho and the normal of each shingle
+  SpinImageOptions spin;           ///< spin-image bins and quantisation
+  SignatureCodeOptions signature;  ///< how a spin image becomes bits
+  RabinOptions rabin;              ///< how the bits become a hash
+  int m = 1000;                    ///< fingerprint length (number of permutations)
   std::uint32_t algorithm = kAlgorithmVersion;  ///< pipeline version that made the signatures
-
   bool operator==(const FingerprintParams&) const = default;
 };
 

@@ -24,6 +24,7 @@ struct SurfaceMeasureOptions {
   double patch_size = 0.0;
   /// Clouds: two points are linked when closer than this times the median neighbour distance.
   double cloud_link_factor = 3.0;
+  bool operator==(const SurfaceMeasureOptions&) const = default;
 };
 
 struct SurfaceMeasure {

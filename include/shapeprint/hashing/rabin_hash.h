@@ -8,6 +8,13 @@
 
 namespace shapeprint {
 
+/// Rabin's scheme: k-bit hashes modulo x^k + polynomial.
+struct RabinOptions {
+  int bits = 64;                 ///< k, in [8, 64]
+  std::uint64_t polynomial = 0;  ///< coefficients below x^k; 0 = the first irreducible of degree k
+  bool operator==(const RabinOptions&) const = default;
+};
+
 class RabinHash {
  public:
   /// Uses the irreducible polynomial x^k + low; `low == 0` picks gf2_first_irreducible(k).

@@ -23,7 +23,7 @@ struct SamplingOptions {
   double delta = 0.0;  ///< sample spacing (absolute length, > 0)
   Sampler method = Sampler::Repulsion;
   int repulsion_iterations = 20;  ///< relaxation steps; 0 keeps the random placement
-  std::uint64_t seed = 1;
+  bool operator==(const SamplingOptions&) const = default;
 };
 
 /// Expected sample count ceil(area / (pi delta^2)).
@@ -32,8 +32,8 @@ std::size_t sample_count(double area, double delta);
 /// Samples the surface. Repulsion is deterministic for a seed and independent of vertex/face order
 /// and of rigid motion: every triangle (cloud point) draws its samples from a generator keyed by
 /// its own shape, and the samples are ordered by those keys. The count equals sample_count() in
-/// expectation (each element rounds its expected share stochastically).
+/// expectation (each element rounds its expected share stochastically). `seed` keys every draw.
 std::vector<SurfacePoint> sample_surface(const Surface& surface, const SurfaceMeasure& measure,
-                                         const SamplingOptions& options);
+                                         const SamplingOptions& options, std::uint64_t seed = 1);
 
 }  // namespace shapeprint

@@ -11,6 +11,14 @@
 
 namespace shapeprint {
 
+/// What a shingle is around each sample.
+struct ShingleOptions {
+  double rho = 0.0;            ///< shingle radius (absolute length, rho >> delta)
+  double normal_radius = 0.0;  ///< radius of the smoothed normal its spin image is taken about
+  bool flip_normals = false;   ///< complement fingerprint: normals flipped before spin images
+  bool operator==(const ShingleOptions&) const = default;
+};
+
 /// A shingle as runs of the measure's point array, one run per patch the search reached, so
 /// consumers walk contiguous memory instead of an index list.
 struct Shingle {

@@ -23,6 +23,12 @@ std::string to_string(SignatureCode code);
 /// "quantised" or "sign-projections"; throws std::invalid_argument otherwise.
 SignatureCode signature_code_from_string(const std::string& name);
 
+struct SignatureCodeOptions {
+  SignatureCode code = SignatureCode::Quantised;
+  int projection_bits = 12;  ///< bits per signature for SignatureCode::SignProjections
+  bool operator==(const SignatureCodeOptions&) const = default;
+};
+
 /// The b sign-random-projection bits of a spin image, packed little-endian into bytes.
 class SignProjections {
  public:

@@ -48,6 +48,7 @@ add_library(shapeprint
   src/fingerprint/fingerprint_file.cpp
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
+  src/pipeline/resource_limits.cpp
   src/applications/authenticate.cpp
   src/alignment/free_space.cpp
   src/alignment/overlap_hints.cpp

@@ -58,6 +58,7 @@ target_compile_definitions(test_cli PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapep
 add_dependencies(test_cli shapeprint_cli)
 shapeprint_test(test_store store postgres)
 shapeprint_test(test_retrieval)
+shapeprint_test(test_resource_limits data)
 target_link_libraries(test_store PRIVATE shapeprint_store SQLite::SQLite3 PostgreSQL::PostgreSQL)
 shapeprint_test(test_db_cli cli postgres)
 target_compile_definitions(test_db_cli PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")

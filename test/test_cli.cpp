@@ -235,6 +235,43 @@ TEST(Cli, ErrorsAreOneLineAndNonZero) {
   EXPECT_NE(junk.err.find("bad magic"), std::string::npos) << junk.err;
 }
 
+TEST(Cli, AbsurdRequestsAreRefusedAtOnceNamingTheParameterToChange) {
+  SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper.ply");
+  const fs::path dir = scratch();
+  const std::string out = " -o " + dir.string();
+  // 1.8e12 shingles: refused before any progress is drawn or memory taken, one line.
+  CliRun fine = run("fingerprint " + mesh + " --delta 1e-7" + out);
+  EXPECT_EQ(fine.status, 1);
+  EXPECT_NE(fine.err.find(mesh + ": needs about 1.8"), std::string::npos) << fine.err;
+  EXPECT_NE(fine.err.find("shingles (limit 1e+07) at delta = 1e-07; choose a larger --delta"),
+            std::string::npos)
+      << fine.err;
+  EXPECT_EQ(fine.err.find("shingles ["), std::string::npos) << fine.err;         // no progress bar
+  EXPECT_EQ(std::count(fine.err.begin(), fine.err.end(), '\n'), 2) << fine.err;  // + parameters
+  // A tiny rho asks for 3.6e11 quadrature points.
+  CliRun narrow = run("fingerprint " + mesh + " -q --rho 1e-5 --delta 1e-6" + out);
+  EXPECT_EQ(narrow.status, 1);
+  EXPECT_NE(narrow.err.find("quadrature points (limit 2e+08) at spacing 4e-07; choose a larger "
+                            "--rho or --quadrature-spacing"),
+            std::string::npos)
+      << narrow.err;
+  // m beyond what a .fp file holds is a parameter error, not std::bad_alloc.
+  CliRun huge = run("fingerprint " + mesh + " -q --m 100000000" + out);
+  EXPECT_EQ(huge.status, 1);
+  EXPECT_NE(huge.err.find("m (100000000) must lie in 1..1000000"), std::string::npos) << huge.err;
+  // In a batch with --keep-going an oversized shape is skipped like an unreadable one: at
+  // delta 1e-5 the bunny needs 1.8e8 shingles, a millimetre tetrahedron 5000.
+  const std::string small = (dir / "small.off").string();
+  std::ofstream(small) << "OFF\n4 4 0\n0 0 0\n0.001 0 0\n0 0.001 0\n0 0 0.001\n"
+                          "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  CliRun batch = run("fingerprint " + mesh + " " + small + " -q --delta 1e-5 --keep-going" + out);
+  EXPECT_EQ(batch.status, 1);
+  EXPECT_NE(batch.err.find("skipped " + mesh + ": needs about 1.8"), std::string::npos)
+      << batch.err;
+  EXPECT_TRUE(fs::exists(dir / "small.fp"));
+  EXPECT_FALSE(fs::exists(dir / "bun_zipper.fp"));
+}
+
 TEST(Cli, KeepGoingFingerprintsEveryReadableInputAndNamesTheOthers) {
   SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/cup_033.off");
   SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/cup_034.off");

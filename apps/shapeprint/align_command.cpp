@@ -58,7 +58,7 @@ void run(const AlignCommand& c) {
                                        std::to_string(kMinPoints));
   const std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
   if (scales.size() != 1) throw std::invalid_argument("align uses one scale: give one --rho");
-  const auto made = fingerprint_surfaces(surfaces, scales, !c.shape.quiet);
+  const auto made = fingerprint_surfaces(surfaces, scales, c.shape.limits(), !c.shape.quiet);
   std::vector<Fingerprint> fps;
   for (const auto& m : made) fps.push_back(m[0]);
 

@@ -25,8 +25,10 @@ void run(const ExactCommand& c) {
   double sum = 0;
   std::size_t shingles_a = 0, shingles_b = 0;
   for (const FingerprintParams& params : scales) {
-    const ShapeSignatures sa = compute_signatures(surfaces[0], params);
-    const ShapeSignatures sb = compute_signatures(surfaces[1], params);
+    const ShapeSignatures sa =
+        compute_signatures(surfaces[0], params, nullptr, {}, c.shape.limits());
+    const ShapeSignatures sb =
+        compute_signatures(surfaces[1], params, nullptr, {}, c.shape.limits());
     const double r = exact_resemblance(sa.signatures, sb.signatures);
     sum += r;
     shingles_a = sa.signatures.size(), shingles_b = sb.signatures.size();

@@ -27,8 +27,8 @@ void run(const FingerprintCommand& c) {
       read_surfaces(c.inputs, c.shape, c.keep_going ? &skipped : nullptr, kept);
   const std::vector<std::vector<Fingerprint>> fingerprints =
       surfaces.empty() ? std::vector<std::vector<Fingerprint>>()
-                       : fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet,
-                                              c.keep_going ? &skipped : nullptr);
+                       : fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), c.shape.limits(),
+                                              !c.shape.quiet, c.keep_going ? &skipped : nullptr);
   nlohmann::json written = nlohmann::json::array();
   for (std::size_t k = 0; k < fingerprints.size(); ++k) {
     if (fingerprints[k].empty()) continue;  // skipped

@@ -32,12 +32,14 @@ void run(const FragmentsCommand& c) {
   if (scales.size() != 1) throw std::invalid_argument("fragments uses one scale: give one --rho");
   FingerprintParams complement = scales[0];
   complement.shingles.flip_normals = true;
-  const Fingerprint fa = fingerprint_surface(surfaces[0], scales[0]);
-  const Fingerprint fb = fingerprint_surface(surfaces[1], complement);
+  const ResourceLimits limits = c.shape.limits();
+  const Fingerprint fa = fingerprint_surface(surfaces[0], scales[0], nullptr, {}, limits);
+  const Fingerprint fb = fingerprint_surface(surfaces[1], complement, nullptr, {}, limits);
   const OverlapHints hints = overlap_hints(fa, fb);
   // For comparison: B's ordinary fingerprint, whose fracture face faces the other way.
   const double plain =
-      estimate_resemblance(fa, fingerprint_surface(surfaces[1], scales[0])).resemblance;
+      estimate_resemblance(fa, fingerprint_surface(surfaces[1], scales[0], nullptr, {}, limits))
+          .resemblance;
   const double rho = scales[0].shingles.rho;
   const std::vector<MatchedShingle> consistent = consistent_matches(hints.matches, rho / 2);
   std::vector<Eigen::Vector3d> centres_a, centres_b;

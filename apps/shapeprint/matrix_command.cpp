@@ -51,8 +51,8 @@ std::vector<std::vector<Fingerprint>> load_fingerprints(const MatrixCommand& c,
     const std::vector<Surface> surfaces =
         read_surfaces(shape_paths, c.shape, c.keep_going ? &skipped : nullptr, kept);
     if (!surfaces.empty()) {
-      auto made = fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), !c.shape.quiet,
-                                       c.keep_going ? &skipped : nullptr);
+      auto made = fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), c.shape.limits(),
+                                       !c.shape.quiet, c.keep_going ? &skipped : nullptr);
       for (std::size_t k = 0; k < made.size(); ++k) out[shape_slots[kept[k]]] = std::move(made[k]);
     }
   }

@@ -77,7 +77,7 @@ void run(const OverlapCommand& c) {
       shape_paths.push_back(paths[i]);
   if (!shape_paths.empty()) {
     std::vector<Surface> read = read_surfaces(shape_paths, c.shape);
-    const auto made = fingerprint_surfaces(read, c.shape.resolve(read), false);
+    const auto made = fingerprint_surfaces(read, c.shape.resolve(read), c.shape.limits(), false);
     for (int i = 0, k = 0; i < 2; ++i)
       if (!is_fingerprint_file(paths[i])) {
         if (made[k].size() != 1)

@@ -103,6 +103,13 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
       ->expected(3);
   c.add_option("-j,--jobs", o.jobs, "worker threads (0 = all cores)")->capture_default_str();
   c.add_flag("-q,--quiet", o.quiet, "no progress or parameter report on stderr");
+  c.add_flag("--allow-large", o.allow_large,
+             "fingerprint even when the estimated shingles, quadrature points, min-hash work or "
+             "memory exceed the limits (1e7 shingles, 2e8 points, 1e11 steps, half the memory)");
+}
+
+ResourceLimits ShapeOptions::limits() const {
+  return allow_large ? ResourceLimits::unlimited() : ResourceLimits{};
 }
 
 ParameterRequest ShapeOptions::effective_request() const {
@@ -213,25 +220,27 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
 
 std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
     const std::vector<Surface>& surfaces, const std::vector<FingerprintParams>& scales,
-    bool show_progress, SkippedInputs* skipped) {
+    const ResourceLimits& limits, bool show_progress, SkippedInputs* skipped) {
   std::vector<std::vector<Fingerprint>> out(surfaces.size(),
                                             std::vector<Fingerprint>(scales.size()));
   if (surfaces.size() == 1) {
     // One shape: progress over its shingles, shown only when there are many of them.
-    const std::size_t per_scale = sample_count(
-        surfaces[0].is_point_cloud() ? 0.0 : mesh_area(surfaces[0]), scales[0].sampling.delta);
-    const std::size_t expected = per_scale * scales.size();
+    // Checked before the bar is drawn, so that an absurd request does not show its count first.
+    const ResourceEstimate estimate = estimate_resources(surfaces[0], scales[0]);
+    require_within_limits(surfaces[0].name, estimate, scales[0], limits);
+    const auto expected = static_cast<std::size_t>(estimate.samples) * scales.size();
     ProgressBar bar("shingles", expected, show_progress && expected > kLongShapeShingles);
     for (std::size_t s = 0; s < scales.size(); ++s)
-      out[0][s] = fingerprint_surface(surfaces[0], scales[s], nullptr,
-                                      [&](std::size_t done, std::size_t) { bar.advance(done); });
+      out[0][s] = fingerprint_surface(
+          surfaces[0], scales[s], nullptr,
+          [&](std::size_t done, std::size_t) { bar.advance(done); }, limits);
     return out;
   }
   ProgressBar progress("fingerprinting", surfaces.size(), show_progress);
   tbb::parallel_for(std::size_t{0}, surfaces.size(), [&](std::size_t i) {
     try {
       for (std::size_t s = 0; s < scales.size(); ++s)
-        out[i][s] = fingerprint_surface(surfaces[i], scales[s]);
+        out[i][s] = fingerprint_surface(surfaces[i], scales[s], nullptr, {}, limits);
     } catch (const InputError& e) {
       if (!skipped) throw;
       skipped->add(surfaces[i].name, e.what());

@@ -12,6 +12,7 @@
 #include "shapeprint/geometry/surface.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/pipeline/resource_limits.h"
 
 namespace shapeprint::cli {
 
@@ -24,6 +25,7 @@ struct ShapeOptions {
   std::vector<double> viewpoint;  // empty or x y z
   int jobs = 0;                   // 0 = all cores
   bool quiet = false;
+  bool allow_large = false;  // --allow-large: no resource limits
 
   std::vector<double> rhos;  // --rho: one value, or several for a multi-scale fingerprint
   bool fragile = false;      // --fragile: the authentication preset
@@ -37,6 +39,8 @@ struct ShapeOptions {
   /// The absolute parameters for `surfaces`, one set per scale (printed on stderr unless quiet).
   std::vector<FingerprintParams> resolve(const std::vector<Surface>& surfaces) const;
   ReadOptions read_options() const;
+  /// The default limits, or none with --allow-large.
+  ResourceLimits limits() const;
 };
 
 /// Adds --delta, --rho, --m, --seed, --sampler, spin-image, Rabin, --viewpoint, --jobs, --quiet.
@@ -69,12 +73,13 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths,
                                    const ShapeOptions& options, SkippedInputs* skipped,
                                    std::vector<std::size_t>& kept);
 
-/// Fingerprints `surfaces` in parallel at every scale of `scales`, with a progress bar: one
-/// vector of scales per surface. With `skipped`, a surface that cannot be fingerprinted (named
-/// by `paths`) is recorded there and gets an empty vector instead of stopping the batch.
+/// Fingerprints `surfaces` in parallel at every scale of `scales` within `limits`, with a
+/// progress bar: one vector of scales per surface. With `skipped`, a surface that cannot be
+/// fingerprinted (named by `paths`) is recorded there and gets an empty vector instead of stopping
+/// the batch.
 std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
     const std::vector<Surface>& surfaces, const std::vector<FingerprintParams>& scales,
-    bool show_progress, SkippedInputs* skipped = nullptr);
+    const ResourceLimits& limits, bool show_progress, SkippedInputs* skipped = nullptr);
 
 bool is_fingerprint_file(const std::string& path);
 

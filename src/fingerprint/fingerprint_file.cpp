@@ -138,8 +138,8 @@ FingerprintParams read_params(ByteReader& r, std::uint32_t format_version,
       format_version >= 5 ? r.f64() : SurfaceMeasureOptions{}.cloud_link_factor;
   if (!(p.sampling.delta > 0) || !(p.shingles.rho > 0) || !(p.shingles.normal_radius > 0) ||
       !(p.measure.spacing > 0) || !(p.measure.patch_size > 0) ||
-      !(p.measure.cloud_link_factor > 0) || p.m <= 0 || p.m > 1'000'000 || p.rabin.bits < 8 ||
-      p.rabin.bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
+      !(p.measure.cloud_link_factor > 0) || p.m <= 0 || p.m > kMaxFingerprintLength ||
+      p.rabin.bits < 8 || p.rabin.bits > 64 || p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 ||
       p.spin.bits_per_bin <= 0 || p.spin.bits_per_bin > 16 || p.signature.projection_bits > 64 ||
       (p.signature.code == SignatureCode::SignProjections && p.signature.projection_bits < 1) ||
       p.algorithm < 1 || p.algorithm > kAlgorithmVersion)

@@ -35,12 +35,15 @@ class StageTimer {
 }  // namespace
 
 ShapeSignatures compute_signatures(const Surface& surface, const FingerprintParams& params,
-                                   StageTimes* times, const ShingleProgress& progress) {
+                                   StageTimes* times, const ShingleProgress& progress,
+                                   const ResourceLimits& limits) {
   ShapeSignatures out;
   SurfaceMeasure measure;
   {
     StageTimer timer(times ? &times->sampling : nullptr);
+    require_within_limits(surface.name, estimate_resources(surface, params), params, limits);
     measure = build_surface_measure(surface, params.measure);
+    require_within_limits(surface.name, estimate_resources(measure, params), params, limits);
     out.samples = sample_surface(surface, measure, params.sampling, params.seed);
     out.area = measure.area;
     if (out.samples.empty())
@@ -100,8 +103,9 @@ Fingerprint make_fingerprint(const ShapeSignatures& signatures, const Fingerprin
 }
 
 Fingerprint fingerprint_surface(const Surface& surface, const FingerprintParams& params,
-                                StageTimes* times, const ShingleProgress& progress) {
-  return make_fingerprint(compute_signatures(surface, params, times, progress), params,
+                                StageTimes* times, const ShingleProgress& progress,
+                                const ResourceLimits& limits) {
+  return make_fingerprint(compute_signatures(surface, params, times, progress, limits), params,
                           shape_name(surface.name), times);
 }
 

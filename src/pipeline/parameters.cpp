@@ -59,7 +59,10 @@ FingerprintParams resolve_parameters(const ParameterRequest& request, double ref
                                 significant(p.sampling.delta) + ")");
   if (!(p.measure.spacing > 0) || !(p.shingles.normal_radius > 0))
     throw std::invalid_argument("quadrature spacing and normal radius must be positive");
-  if (p.m <= 0) throw std::invalid_argument("m must be positive");
+  if (p.m <= 0 || p.m > kMaxFingerprintLength)
+    throw std::invalid_argument("m (" + std::to_string(p.m) + ") must lie in 1.." +
+                                std::to_string(kMaxFingerprintLength) +
+                                " (the .fp format's limit); choose a smaller m");
   if (p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 || p.spin.bits_per_bin <= 0 ||
       p.spin.bits_per_bin > 16 || !(p.spin.bin_step > 0))
     throw std::invalid_argument("spin-image bins, bits per bin (1..16) and step must be positive");

@@ -24,6 +24,9 @@ namespace shapeprint {
 /// per cell (independent of tessellation), patch-graph shingles, projection onto the measure.
 constexpr std::uint32_t kAlgorithmVersion = 2;
 
+/// The largest fingerprint length m a .fp file holds.
+constexpr int kMaxFingerprintLength = 1'000'000;
+
 /// Every parameter of the pipeline, with lengths absolute (file units): one options struct per
 /// stage in the order of the data flow, plus what spans stages (the seed, which sampling, sign
 /// projections and permutations all draw from; m; the algorithm version). Fill the lengths with

@@ -10,6 +10,7 @@
 #include "shapeprint/fingerprint/fingerprint.h"
 #include "shapeprint/geometry/surface.h"
 #include "shapeprint/geometry/surface_point.h"
+#include "shapeprint/pipeline/resource_limits.h"
 #include "shapeprint/signatures/signature.h"
 
 namespace shapeprint {
@@ -34,10 +35,12 @@ struct ShapeSignatures {
 /// Called from worker threads as shingles are finished: (shingles just done, total shingles).
 using ShingleProgress = std::function<void(std::size_t done, std::size_t total)>;
 
-/// Samples, shingles, signatures and hashes of `surface` with resolved `params`.
+/// Samples, shingles, signatures and hashes of `surface` with resolved `params`. Throws
+/// ResourceError, before allocating, when the request would exceed `limits`.
 ShapeSignatures compute_signatures(const Surface& surface, const FingerprintParams& params,
                                    StageTimes* times = nullptr,
-                                   const ShingleProgress& progress = {});
+                                   const ShingleProgress& progress = {},
+                                   const ResourceLimits& limits = {});
 
 /// Min-hashes the signatures into a fingerprint named `name`.
 Fingerprint make_fingerprint(const ShapeSignatures& signatures, const FingerprintParams& params,
@@ -45,7 +48,8 @@ Fingerprint make_fingerprint(const ShapeSignatures& signatures, const Fingerprin
 
 /// compute_signatures + make_fingerprint; the name is the surface's file name without extension.
 Fingerprint fingerprint_surface(const Surface& surface, const FingerprintParams& params,
-                                StageTimes* times = nullptr, const ShingleProgress& progress = {});
+                                StageTimes* times = nullptr, const ShingleProgress& progress = {},
+                                const ResourceLimits& limits = {});
 
 /// "dir/bunny.ply" -> "bunny".
 std::string shape_name(const std::string& path);

@@ -7,6 +7,15 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# libFuzzer harnesses (test/fuzz, scripts/run-fuzz.sh): everything instrumented for coverage,
+# with AddressSanitizer and UndefinedBehaviorSanitizer. Needs clang.
+option(SHAPEPRINT_FUZZ "Build the libFuzzer harnesses with clang instead of the test replays" OFF)
+if(SHAPEPRINT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Open3D REQUIRED)
 find_package(TBB REQUIRED)
@@ -28,6 +37,7 @@ add_library(shapeprint
   src/util/format.cpp
   src/util/atomic_file.cpp
   src/io/read_surface.cpp
+  src/io/read_off.cpp
   src/io/write_surface.cpp
   src/io/read_scan_poses.cpp
   src/io/read_labels.cpp
@@ -126,6 +136,9 @@ option(SHAPEPRINT_BUILD_TESTS "Build the GoogleTest suite" ON)
 if(SHAPEPRINT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+if(SHAPEPRINT_BUILD_TESTS OR SHAPEPRINT_FUZZ)
+  add_subdirectory(test/fuzz)
 endif()
 
 option(SHAPEPRINT_BUILD_BENCH "Build the benchmarks" ON)

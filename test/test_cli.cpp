@@ -1,13 +1,18 @@
 // The command-line contract: subcommands, JSON keys, CSV layout, exit codes and error lines.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
 
 #include "scratch.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
@@ -272,6 +277,69 @@ TEST(Cli, AbsurdRequestsAreRefusedAtOnceNamingTheParameterToChange) {
   EXPECT_FALSE(fs::exists(dir / "bun_zipper.fp"));
 }
 
+namespace {
+
+/// Runs the CLI with `args` and kills it with SIGKILL after `delay` (or lets it finish).
+/// Returns the seconds it ran.
+double run_and_kill(const std::vector<std::string>& args, std::chrono::microseconds delay) {
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv = {const_cast<char*>(SHAPEPRINT_CLI)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(SHAPEPRINT_CLI, argv.data());
+    _exit(127);
+  }
+  if (delay.count() > 0) {
+    std::this_thread::sleep_for(delay);
+    kill(pid, SIGKILL);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+TEST(Cli, AKilledFingerprintRunNeverLeavesAPartialFileUnderTheFinalName) {
+  // A 44 MB fingerprint (m = 10^6) of a small mesh, so that encoding and writing take much of
+  // the run and kills spread over it land in the write; whatever exists under the final name
+  // must be a whole fingerprint.
+  const fs::path dir = scratch();
+  const std::string mesh = (dir / "tetrahedron.off").string();
+  std::ofstream(mesh) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                         "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const fs::path out = dir / "out", target = out / "tetrahedron.fp";
+  const std::vector<std::string> args = {"fingerprint", mesh,  "-q", "--m",       "1000000",
+                                         "--delta",     "0.2", "-o", out.string()};
+  const double whole = run_and_kill(args, std::chrono::microseconds(0));
+  ASSERT_TRUE(fs::exists(target));
+  const std::uintmax_t size = fs::file_size(target);
+  EXPECT_GT(size, 44'000'000u);
+  int complete = 0, absent = 0, mid_write = 0;
+  for (int k = 0; k < 16; ++k) {
+    fs::remove_all(out);
+    const auto delay = std::chrono::microseconds(
+        static_cast<long>(1e6 * whole * (0.5 + 0.033 * k)));  // 50 % to 100 % of the run
+    run_and_kill(args, delay);
+    if (!fs::exists(target)) {
+      ++absent;
+      // A hidden temporary left behind means the kill landed while the file was being written.
+      if (fs::exists(out))
+        for (const auto& entry : fs::directory_iterator(out))
+          mid_write += entry.path().filename().string().starts_with(".tetrahedron.fp.partial");
+      continue;
+    }
+    EXPECT_EQ(fs::file_size(target), size) << "kill after " << delay.count() << " us";
+    EXPECT_NO_THROW(shapeprint::read_fingerprint(target.string()));
+    ++complete;
+  }
+  std::printf("run %.2f s; of 16 kills %d left no file (%d of them mid-write), %d a whole one\n",
+              whole, absent, mid_write, complete);
+  EXPECT_GT(mid_write, 0);  // the kills did reach the write
+}
+
 TEST(Cli, KeepGoingFingerprintsEveryReadableInputAndNamesTheOthers) {
   SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/cup_033.off");
   SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/cup_034.off");
@@ -292,7 +360,7 @@ TEST(Cli, KeepGoingFingerprintsEveryReadableInputAndNamesTheOthers) {
   EXPECT_TRUE(fs::exists(out / "cup_033.fp"));
   EXPECT_TRUE(fs::exists(out / "cup_034.fp"));
   EXPECT_EQ(nlohmann::json::parse(r.out).size(), 2u);
-  EXPECT_NE(r.err.find("skipped " + bad + ": face 0 refers to a vertex out of range"),
+  EXPECT_NE(r.err.find("skipped " + bad + ": line 6: face 0 refers to a vertex out of range"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("skipped " + missing + ": no such file"), std::string::npos) << r.err;

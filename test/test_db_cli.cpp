@@ -185,7 +185,7 @@ TEST(DbCli, KeepGoingStoresTheGoodFilesAndNamesTheBadOnes) {
   // ... the good ones with --keep-going, the bad one named.
   CliRun kept = run("db add " + db + " " + a + " " + bad + " " + b + " -q --keep-going");
   EXPECT_EQ(kept.status, 1);
-  EXPECT_NE(kept.err.find("skipped " + bad + ": face 0 refers to a vertex out of range"),
+  EXPECT_NE(kept.err.find("skipped " + bad + ": line 6: face 0 refers to a vertex out of range"),
             std::string::npos)
       << kept.err;
   EXPECT_NE(kept.err.find("1 of 3 inputs were skipped"), std::string::npos) << kept.err;

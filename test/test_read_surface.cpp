@@ -49,13 +49,24 @@ TEST(ReadSurface, BadFilesGetOneLineErrorsNamingFileAndProblem) {
       {"does_not_exist.ply", std::nullopt, "no such file"},
       {"empty.off", "", "empty"},
       {"mesh.abc", "hello", "unsupported format"},
-      {"garbage.off", "this is not a mesh\n", "cannot parse"},
+      {"garbage.off", "this is not a mesh\n", "line 1: expected the OFF keyword"},
       {"nan.ply",
        ply_header + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" +
            "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n",
        "vertex 1 has a NaN"},
-      {"nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "cannot parse"},
-      {"inf.off", "OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", "cannot parse"},
+      {"nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "vertex 1 has a NaN"},
+      {"inf.off", "OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", "NaN or infinite"},
+      // Found by fuzzing: Open3D's OFF reader crashed on these (docs/reliability.md).
+      {"short_face.off", "OFF\n4 4 6\n0 0 0\n1 0 0\n0 0 1 0\n0 1 0\n0 0 1\n3  1 3\n",
+       "line 7: a face needs at least 3 corners"},
+      {"few_corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n",
+       "line 6: face 0 lists fewer corners than its count"},
+      {"polygon_range.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 9\n",
+       "face 0 refers to a vertex out of range"},
+      {"missing_faces.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "file ends after 1 of 2 faces"},
+      {"bad_number.off", "OFF\n3 1 0\n0 0 0\n1 0x 0\n0 1 0\n3 0 1 2\n",
+       "line 4: expected a coordinate, found '0x'"},
       {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "out of range"},
       {"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n", "out of range"},
       {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "out of range"},
@@ -106,6 +117,28 @@ TEST(ReadSurface, ReadsEveryMeshFormat) {
     EXPECT_EQ(back.vertices.size(), s.vertices.size()) << ext;
     EXPECT_NEAR(mesh_area(back), mesh_area(s), 1e-4 * mesh_area(s)) << ext;
   }
+}
+
+TEST(ReadSurface, OffVariantsGiveTheSameSurfaceAndPolygonsBecomeFans) {
+  // A unit square as two triangles; then with counts on the keyword line, comments, blank
+  // lines, CRLF, colours and one quad face instead of two triangles.
+  write_text(scratch("square.off"), "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
+  write_text(scratch("variant.off"),
+             "COFF 4 1 0 # counts here\r\n\n# a comment line\n0 0 0 255 0 0 255\n"
+             "1.0e0 0 0 0 255 0 255\n1 1 0 0 0 255 255\n0 1 0 9 9 9 9\n4 0 1 2 3 0.5 0.5 0.5\n");
+  const Surface a = read_surface(scratch("square.off").string());
+  const Surface b = read_surface(scratch("variant.off").string());
+  ASSERT_EQ(b.vertices.size(), 4u);
+  EXPECT_EQ(b.vertices[1], Eigen::Vector3d(1, 0, 0));
+  ASSERT_EQ(b.triangles.size(), 2u);
+  EXPECT_EQ(b.triangles[0], a.triangles[0]);
+  EXPECT_EQ(b.triangles[1], a.triangles[1]);
+  EXPECT_DOUBLE_EQ(mesh_area(b), 1.0);
+  // Coordinates go through single precision, as Open3D's reader kept them (read_off.h).
+  write_text(scratch("precise.off"),
+             "OFF\n3 1 0\n0.964846 0.152634 0.054403\n1 0 0\n0 1 0.1\n3 0 1 2\n");
+  EXPECT_EQ(read_surface(scratch("precise.off").string()).vertices[0],
+            Eigen::Vector3f(0.964846f, 0.152634f, 0.054403f).cast<double>());
 }
 
 TEST(ReadSurface, RangeScanBecomesCloudWithNormalsFacingTheScanner) {

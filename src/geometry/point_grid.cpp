@@ -79,6 +79,7 @@ double median_neighbour_distance(const std::vector<Eigen::Vector3d>& points) {
   for (const auto& p : points) lo = lo.min(p.array()), hi = hi.max(p.array());
   // Cells about as wide as the spacing of a surface that fills its box's diagonal squared.
   const double cell = (hi - lo).matrix().norm() / std::sqrt(static_cast<double>(n));
+  if (!(cell > 0)) return 0.0;  // every point in one place (a ball of radius 0 never grows)
   const PointGrid grid(points, cell);
   std::vector<double> nearest(n);
   tbb::parallel_for(0, n, [&](int i) {

@@ -18,6 +18,7 @@
 #include <tuple>
 
 #include "open3d_quiet.h"
+#include "read_off.h"
 #include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/util/error.h"
 
@@ -207,6 +208,8 @@ Surface read_cloud(const std::string& path, const std::string& ext, const ReadOp
     throw InputError(path, "has only " + std::to_string(cloud.points_.size()) +
                                " points; a point cloud needs at least 10");
   }
+  if (!(cloud.GetMaxBound() - cloud.GetMinBound()).any())
+    throw InputError(path, "all points lie in one place");
   std::optional<Eigen::Vector3d> viewpoint = options.viewpoint;
   if (!viewpoint && ext == ".pcd") viewpoint = pcd_viewpoint(path);
   const bool single_view = orient_cloud_normals(cloud, viewpoint, options.normal_neighbours);
@@ -237,9 +240,13 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
 
   open3d::geometry::TriangleMesh mesh;
   // Debian's Open3D sends OBJ to assimp, several times slower than its own reader
-  // (docs/performance.md).
-  bool read_ok = ext == ".obj" ? open3d::io::ReadTriangleMeshFromOBJ(path, mesh, {})
-                               : open3d::io::ReadTriangleMesh(path, mesh);
+  // (docs/performance.md); its OFF reader crashes on malformed faces (docs/reliability.md).
+  bool read_ok = true;
+  if (ext == ".off")
+    read_off(path, mesh.vertices_, mesh.triangles_);
+  else
+    read_ok = ext == ".obj" ? open3d::io::ReadTriangleMeshFromOBJ(path, mesh, {})
+                            : open3d::io::ReadTriangleMesh(path, mesh);
   if (!read_ok || mesh.triangles_.empty()) {
     if (is_cloud_format(ext)) return read_cloud(path, ext, options);
     if (read_ok && mesh.vertices_.empty()) throw InputError(path, "contains no vertices");

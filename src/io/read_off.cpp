@@ -1,0 +1,113 @@
+#include "read_off.h"
+
+#include <charconv>
+#include <fstream>
+#include <limits>
+
+#include "shapeprint/util/error.h"
+
+namespace shapeprint {
+namespace {
+
+/// Splits the significant lines of a file (comments and blank lines skipped) into numbers.
+class OffLines {
+ public:
+  explicit OffLines(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+    if (!in_) throw InputError(path, "cannot open the file");
+  }
+
+  /// The next significant line's tokens; false at the end of the file.
+  bool next(std::vector<std::string_view>& tokens) {
+    while (std::getline(in_, line_)) {
+      ++number_;
+      if (const auto hash = line_.find('#'); hash != std::string::npos) line_.resize(hash);
+      tokens.clear();
+      std::size_t i = 0;
+      while (i < line_.size()) {
+        while (i < line_.size() && is_space(line_[i])) ++i;
+        const std::size_t start = i;
+        while (i < line_.size() && !is_space(line_[i])) ++i;
+        if (i > start) tokens.emplace_back(line_.data() + start, i - start);
+      }
+      if (!tokens.empty()) return true;
+    }
+    return false;
+  }
+
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw InputError(path_, "line " + std::to_string(number_) + ": " + problem);
+  }
+
+  template <typename T>
+  T number(std::string_view token, const char* what) const {
+    T value{};
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (error != std::errc() || end != token.data() + token.size())
+      fail(std::string("expected ") + what + ", found '" + std::string(token.substr(0, 20)) + "'");
+    return value;
+  }
+
+ private:
+  static bool is_space(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+  }
+  std::string path_;
+  std::ifstream in_;
+  std::string line_;
+  long number_ = 0;
+};
+
+bool is_off_keyword(std::string_view token) {
+  for (std::string_view prefix : {"ST", "C", "N", "4"})
+    if (token.starts_with(prefix)) token.remove_prefix(prefix.size());
+  return token == "OFF";
+}
+
+}  // namespace
+
+void read_off(const std::string& path, std::vector<Eigen::Vector3d>& vertices,
+              std::vector<Eigen::Vector3i>& triangles) {
+  OffLines lines(path);
+  std::vector<std::string_view> t;
+  if (!lines.next(t) || !is_off_keyword(t[0])) lines.fail("expected the OFF keyword");
+  if (t.size() == 1 && !lines.next(t)) lines.fail("expected the vertex and face counts");
+  const std::size_t first = t.size() >= 3 && is_off_keyword(t[0]) ? 1 : 0;
+  if (t.size() < first + 2) lines.fail("expected the vertex and face counts");
+  const auto nv = lines.number<long long>(t[first], "a vertex count");
+  const auto nf = lines.number<long long>(t[first + 1], "a face count");
+  // Each vertex and face takes at least one line, so counts beyond the file's size are wrong.
+  constexpr long long kLimit = std::numeric_limits<int>::max() / 4;
+  if (nv < 0 || nf < 0 || nv > kLimit || nf > kLimit)
+    lines.fail("vertex or face count out of range");
+  vertices.clear();
+  triangles.clear();
+  for (long long v = 0; v < nv; ++v) {
+    if (!lines.next(t))
+      lines.fail("file ends after " + std::to_string(v) + " of " + std::to_string(nv) +
+                 " vertices");
+    if (t.size() < 3) lines.fail("a vertex needs 3 coordinates");
+    // Single precision, as Open3D's reader (which this one replaced) stores them, so that every
+    // OFF file keeps the fingerprint it had; OFF files rarely carry more than 7 digits.
+    vertices.emplace_back(lines.number<float>(t[0], "a coordinate"),
+                          lines.number<float>(t[1], "a coordinate"),
+                          lines.number<float>(t[2], "a coordinate"));
+  }
+  for (long long f = 0; f < nf; ++f) {
+    if (!lines.next(t))
+      lines.fail("file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
+    const auto corners = lines.number<long long>(t[0], "a corner count");
+    if (corners < 3) lines.fail("a face needs at least 3 corners");
+    if (static_cast<long long>(t.size()) < corners + 1)
+      lines.fail("face " + std::to_string(f) + " lists fewer corners than its count");
+    auto corner = [&](long long k) {
+      const auto index = lines.number<long long>(t[k + 1], "a vertex index");
+      if (index < 0 || index >= nv)
+        lines.fail("face " + std::to_string(f) + " refers to a vertex out of range");
+      return static_cast<int>(index);
+    };
+    const int a = corner(0);
+    for (long long k = 1; k + 1 < corners; ++k) triangles.emplace_back(a, corner(k), corner(k + 1));
+  }
+}
+
+}  // namespace shapeprint

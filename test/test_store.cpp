@@ -133,6 +133,38 @@ TEST_P(Store, KeepsWhatIsAddedAndRemovesByName) {
   EXPECT_EQ(names(*store), (std::vector<std::string>{"a", "c"}));  // all or nothing
 }
 
+TEST_P(Store, NamesLabelsAndSourcesWithQuotesSqlNewlinesAndNonAsciiRoundTripExactly) {
+  const std::vector<std::string> awkward = {
+      "it's \"quoted\"",           "x'); DROP TABLE shapes; --",
+      "two\nlines\tand a tab",     "Hase \u00fcber Stra\u00dfe, \u5154\u5b50, \U0001F407",
+      "back\\slash % _ wildcards",
+  };
+  const std::string where = fresh_location();
+  {
+    auto store = create_store(where, small_header());
+    std::vector<StoredShape> batch;
+    for (std::size_t i = 0; i < awkward.size(); ++i) {
+      StoredShape s = stored(synthetic(awkward[i], i + 1), awkward[(i + 1) % awkward.size()]);
+      s.record.source = "/data/" + awkward[(i + 2) % awkward.size()];
+      batch.push_back(std::move(s));
+    }
+    store->add(std::move(batch));
+  }
+  auto store = open_store(where);
+  const std::vector<ShapeRecord> records = store->list();
+  ASSERT_EQ(records.size(), awkward.size());
+  for (std::size_t i = 0; i < awkward.size(); ++i) {
+    EXPECT_EQ(records[i].name, awkward[i]);
+    EXPECT_EQ(records[i].label, awkward[(i + 1) % awkward.size()]);
+    EXPECT_EQ(records[i].source, "/data/" + awkward[(i + 2) % awkward.size()]);
+    EXPECT_EQ(store->load({records[i].id})[0].fingerprint.name, awkward[i]);
+  }
+  // Removing by an awkward name removes that shape and no other.
+  store->remove({awkward[1]});
+  EXPECT_EQ(store->list().size(), awkward.size() - 1);
+  EXPECT_EQ(names(*store)[1], awkward[2]);
+}
+
 TEST_P(Store, RefusesFingerprintsWithOtherParameters) {
   auto store = create_store(fresh_location(), small_header());
   FingerprintParams other = small_params();

@@ -56,6 +56,9 @@ TEST(ReadSurface, BadFilesGetOneLineErrorsNamingFileAndProblem) {
        "vertex 1 has a NaN"},
       {"nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "vertex 1 has a NaN"},
       {"inf.off", "OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", "NaN or infinite"},
+      // Found by fuzzing: squared distances of such coordinates overflowed into NaN.
+      {"huge.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 0\n2 0 0\n0 2 0\n2 2 0\n3 0 0\n0 3 0\n5e301 3 3\n",
+       "vertex 9 has a coordinate beyond ±1e+50 (5e+301); rescale the file"},
       // Found by fuzzing: Open3D's OFF reader crashed on these (docs/reliability.md).
       {"short_face.off", "OFF\n4 4 6\n0 0 0\n1 0 0\n0 0 1 0\n0 1 0\n0 0 1\n3  1 3\n",
        "line 7: a face needs at least 3 corners"},

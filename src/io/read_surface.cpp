@@ -21,6 +21,7 @@
 #include "read_off.h"
 #include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/util/error.h"
+#include "shapeprint/util/format.h"
 
 namespace shapeprint {
 namespace {
@@ -43,9 +44,17 @@ bool is_cloud_format(const std::string& ext) {
 }
 
 void check_finite(const std::string& path, const std::vector<Eigen::Vector3d>& points) {
+  // Beyond this, squared distances and the fourth powers in covariances overflow.
+  constexpr double kLargest = 1e50;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) {
       throw InputError(path, "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+    }
+    if (points[i].cwiseAbs().maxCoeff() > kLargest) {
+      throw InputError(path, "vertex " + std::to_string(i) + " has a coordinate beyond ±" +
+                                 significant(kLargest) + " (" +
+                                 significant(points[i].cwiseAbs().maxCoeff()) +
+                                 "); rescale the file");
     }
   }
 }

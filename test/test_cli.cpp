@@ -279,10 +279,11 @@ TEST(Cli, AbsurdRequestsAreRefusedAtOnceNamingTheParameterToChange) {
 
 namespace {
 
-/// Runs the CLI with `args` and kills it with SIGKILL after `delay` (or lets it finish).
-/// Returns the seconds it ran.
-double run_and_kill(const std::vector<std::string>& args, std::chrono::microseconds delay) {
-  const auto start = std::chrono::steady_clock::now();
+/// Runs the CLI with `args`. With `watch` set, waits until a file whose name starts with `watch`
+/// appears in `folder` (the hidden temporary of an atomic write), then after `delay` kills the
+/// run with SIGKILL. Returns whether it was killed while that file existed.
+bool run_and_kill_mid_write(const std::vector<std::string>& args, const fs::path& folder,
+                            const std::string& watch, std::chrono::microseconds delay) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv = {const_cast<char*>(SHAPEPRINT_CLI)};
@@ -291,21 +292,33 @@ double run_and_kill(const std::vector<std::string>& args, std::chrono::microseco
     execv(SHAPEPRINT_CLI, argv.data());
     _exit(127);
   }
-  if (delay.count() > 0) {
-    std::this_thread::sleep_for(delay);
-    kill(pid, SIGKILL);
-  }
+  auto temporary_exists = [&] {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(folder, ec))
+      if (entry.path().filename().string().starts_with(watch)) return true;
+    return false;
+  };
   int status = 0;
-  waitpid(pid, &status, 0);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  bool killed = false;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (!watch.empty() && temporary_exists()) {
+      std::this_thread::sleep_for(delay);
+      killed = temporary_exists();
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return killed;
 }
 
 }  // namespace
 
 TEST(Cli, AKilledFingerprintRunNeverLeavesAPartialFileUnderTheFinalName) {
-  // A 44 MB fingerprint (m = 10^6) of a small mesh, so that encoding and writing take much of
-  // the run and kills spread over it land in the write; whatever exists under the final name
-  // must be a whole fingerprint.
+  // A 44 MB fingerprint (m = 10^6) of a small mesh, so that writing takes tens of milliseconds:
+  // the run is killed while its temporary file is being written, at several points of the write,
+  // and whatever exists under the final name must then be a whole fingerprint.
   const fs::path dir = scratch();
   const std::string mesh = (dir / "tetrahedron.off").string();
   std::ofstream(mesh) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
@@ -313,31 +326,24 @@ TEST(Cli, AKilledFingerprintRunNeverLeavesAPartialFileUnderTheFinalName) {
   const fs::path out = dir / "out", target = out / "tetrahedron.fp";
   const std::vector<std::string> args = {"fingerprint", mesh,  "-q", "--m",       "1000000",
                                          "--delta",     "0.2", "-o", out.string()};
-  const double whole = run_and_kill(args, std::chrono::microseconds(0));
+  fs::create_directories(out);
+  run_and_kill_mid_write(args, out, "", std::chrono::microseconds(0));  // runs to the end
   ASSERT_TRUE(fs::exists(target));
   const std::uintmax_t size = fs::file_size(target);
   EXPECT_GT(size, 44'000'000u);
-  int complete = 0, absent = 0, mid_write = 0;
-  for (int k = 0; k < 16; ++k) {
+  int mid_write = 0;
+  for (int k = 0; k < 8; ++k) {
     fs::remove_all(out);
-    const auto delay = std::chrono::microseconds(
-        static_cast<long>(1e6 * whole * (0.5 + 0.033 * k)));  // 50 % to 100 % of the run
-    run_and_kill(args, delay);
-    if (!fs::exists(target)) {
-      ++absent;
-      // A hidden temporary left behind means the kill landed while the file was being written.
-      if (fs::exists(out))
-        for (const auto& entry : fs::directory_iterator(out))
-          mid_write += entry.path().filename().string().starts_with(".tetrahedron.fp.partial");
-      continue;
+    fs::create_directories(out);
+    const auto delay = std::chrono::microseconds(2000 * k);  // 0 to 14 ms into the write
+    mid_write += run_and_kill_mid_write(args, out, ".tetrahedron.fp.partial", delay);
+    if (fs::exists(target)) {
+      EXPECT_EQ(fs::file_size(target), size) << "kill " << delay.count() << " us into the write";
+      EXPECT_NO_THROW(shapeprint::read_fingerprint(target.string()));
     }
-    EXPECT_EQ(fs::file_size(target), size) << "kill after " << delay.count() << " us";
-    EXPECT_NO_THROW(shapeprint::read_fingerprint(target.string()));
-    ++complete;
   }
-  std::printf("run %.2f s; of 16 kills %d left no file (%d of them mid-write), %d a whole one\n",
-              whole, absent, mid_write, complete);
-  EXPECT_GT(mid_write, 0);  // the kills did reach the write
+  std::printf("of 8 kills, %d landed while the temporary file was being written\n", mid_write);
+  EXPECT_GT(mid_write, 0);
 }
 
 TEST(Cli, KeepGoingFingerprintsEveryReadableInputAndNamesTheOthers) {

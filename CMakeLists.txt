@@ -37,7 +37,12 @@ add_library(shapeprint
   src/util/format.cpp
   src/util/atomic_file.cpp
   src/io/read_surface.cpp
+  src/io/read_obj.cpp
   src/io/read_off.cpp
+  src/io/read_pcd.cpp
+  src/io/read_ply.cpp
+  src/io/read_stl.cpp
+  src/io/text_lines.cpp
   src/io/write_surface.cpp
   src/io/read_scan_poses.cpp
   src/io/read_labels.cpp

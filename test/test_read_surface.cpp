@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 #include <open3d/geometry/KDTreeFlann.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/io/PointCloudIO.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/util/error.h"
+#include "shapeprint/util/format.h"
 #include "test_support.h"
 
 using namespace shapeprint;
@@ -37,6 +40,7 @@ void expect_input_error(const fs::path& path, const std::string& what) {
 }  // namespace
 
 TEST(ReadSurface, BadFilesGetOneLineErrorsNamingFileAndProblem) {
+  using namespace std::string_literals;
   struct Case {
     const char* file;
     std::optional<std::string> content;  // nullopt: the file does not exist
@@ -72,10 +76,46 @@ TEST(ReadSurface, BadFilesGetOneLineErrorsNamingFileAndProblem) {
        "line 4: expected a coordinate, found '0x'"},
       {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "out of range"},
       {"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n", "out of range"},
-      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "out of range"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n",
+       "line 4: corner 9 is not one of the 3 vertices read so far"},
+      {"relative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n", "corner -4 is not one"},
       {"flat.off", "OFF\n3 1 0\n0 0 0\n1 1 1\n2 2 2\n3 0 1 2\n", "degenerate"},
       {"empty.stl", "solid x\nendsolid x\n", "no vertices"},
-      {"header_only.ply", ply_header + "end_header\n", "cannot parse"},
+      {"header_only.ply", ply_header + "end_header\n", "truncated: the file ends in vertex 0 of 3"},
+      // Found by fuzzing: Open3D's readers crashed, hung or leaked on these (docs/reliability.md).
+      {"polygon_range.ply",
+       ply_header + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+           "0 0 0\n1 0 0\n0 1 0\n4 0 1 2 9\n",
+       "face 0 refers to a vertex out of range"},
+      {"two_corners.ply",
+       ply_header + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+           "0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+       "face 0 has fewer than 3 corners"},
+      {"huge_count.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
+       "property float y\nproperty float z\nend_header\n",
+       "element 'vertex' claims 1000000000 instances, more than the file can hold"},
+      {"no_xyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float u\nend_header\n1\n",
+       "the vertex element needs scalar x, y and z properties"},
+      {"forward.obj", "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n",
+       "line 1: corner 1 is not one of the 0 vertices read so far"},
+      {"no_height.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 10\nHEIGHT\nDATA ascii\n",
+       "line 6: HEIGHT needs 1 value(s)"},
+      {"points.pcd",
+       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 10\nHEIGHT 1\nPOINTS 11\nDATA ascii\n",
+       "WIDTH x HEIGHT (10) differs from POINTS (11)"},
+      {"short.pcd",
+       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nDATA binary\n0123456789",
+       "truncated: 10 bytes of data for 2 points of 12 bytes"},
+      {"lzf.pcd",
+       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA binary_compressed\n"
+       "\x04\0\0\0\x0c\0\0\0\xe0\xff\xff\xff"s,
+       "the compressed data is corrupt"},
+      {"keyword.stl", "solid x\nfacet normal 0 0 1\nouter loop\ntex 1\n",
+       "line 4: unknown keyword 'tex'"},
+      {"open_facet.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n",
+       "truncated: the file ends inside a facet"},
       {"three.xyz", "0 0 0\n1 0 0\n0 1 0\n", "at least 10"},
   };
   for (const Case& c : cases) {
@@ -142,6 +182,71 @@ TEST(ReadSurface, OffVariantsGiveTheSameSurfaceAndPolygonsBecomeFans) {
              "OFF\n3 1 0\n0.964846 0.152634 0.054403\n1 0 0\n0 1 0.1\n3 0 1 2\n");
   EXPECT_EQ(read_surface(scratch("precise.off").string()).vertices[0],
             Eigen::Vector3f(0.964846f, 0.152634f, 0.054403f).cast<double>());
+}
+
+TEST(ReadSurface, PlyInEveryEncodingGivesTheSameMesh) {
+  // A unit square (a quad face) with an extra property before x and an extra element between the
+  // vertices and the faces, in text, little- and big-endian binary with double coordinates.
+  const std::vector<Eigen::Vector3d> square{{0, 0, 0}, {1, 0, 0}, {1, 1, 0.25}, {0, 1, 0}};
+  auto header = [](const std::string& format, const std::string& coordinate) {
+    return "ply\nformat " + format + " 1.0\ncomment made by hand\nelement vertex 4\n" +
+           "property uchar tag\nproperty " + coordinate + " x\nproperty " + coordinate +
+           " y\nproperty " + coordinate + " z\nelement edge 1\nproperty int a\n" +
+           "element face 1\nproperty list uchar uint vertex_indices\nend_header\n";
+  };
+  std::string text = header("ascii", "float");
+  for (const auto& v : square)
+    text += "7 " + shortest(v.x()) + " " + shortest(v.y()) + " " + shortest(v.z()) + "\n";
+  text += "5\n4 0 1 2 3\n";
+  write_text(scratch("square_ascii.ply"), text);
+  for (const bool big : {false, true}) {
+    std::string bytes = header(big ? "binary_big_endian" : "binary_little_endian", "double");
+    auto put = [&](const void* value, std::size_t size) {
+      std::string b(static_cast<const char*>(value), size);
+      if (big) std::reverse(b.begin(), b.end());
+      bytes += b;
+    };
+    for (const auto& v : square) {
+      bytes += '\x07';
+      for (int k = 0; k < 3; ++k) put(&v[k], 8);
+    }
+    const std::int32_t edge = 5;
+    put(&edge, 4);
+    bytes += '\x04';
+    for (std::uint32_t corner = 0; corner < 4; ++corner) put(&corner, 4);
+    std::ofstream(scratch(big ? "square_big.ply" : "square_little.ply"), std::ios::binary) << bytes;
+  }
+  for (const char* file : {"square_ascii.ply", "square_little.ply", "square_big.ply"}) {
+    SCOPED_TRACE(file);
+    const Surface s = read_surface(scratch(file).string());
+    EXPECT_EQ(s.vertices, square);
+    ASSERT_EQ(s.triangles.size(), 2u);  // the quad as a fan
+    EXPECT_EQ(s.triangles[0], Eigen::Vector3i(0, 1, 2));
+    EXPECT_EQ(s.triangles[1], Eigen::Vector3i(0, 2, 3));
+  }
+}
+
+TEST(ReadSurface, PcdInEveryEncodingGivesTheSamePoints) {
+  // Open3D writes the three encodings (binary_compressed is LZF, column by column).
+  open3d::geometry::PointCloud cloud;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j)
+      cloud.points_.emplace_back(0.125 * i, 0.0625 * j, 0.03125 * ((i * j) % 7));
+  cloud.normals_.assign(cloud.points_.size(), Eigen::Vector3d(0, 0, 1));  // an extra field
+  using Option = open3d::io::WritePointCloudOption;
+  for (const bool ascii : {true, false})
+    for (const bool compressed : {false, true}) {
+      if (ascii && compressed) continue;
+      SCOPED_TRACE(ascii ? "ascii" : compressed ? "binary_compressed" : "binary");
+      Option option;
+      option.write_ascii = ascii ? Option::IsAscii::Ascii : Option::IsAscii::Binary;
+      option.compressed =
+          compressed ? Option::Compressed::Compressed : Option::Compressed::Uncompressed;
+      const fs::path p = scratch("grid.pcd");
+      ASSERT_TRUE(open3d::io::WritePointCloud(p.string(), cloud, option));
+      const Surface s = read_surface(p.string());
+      EXPECT_EQ(s.vertices, cloud.points_);
+    }
 }
 
 TEST(ReadSurface, RangeScanBecomesCloudWithNormalsFacingTheScanner) {

@@ -1,61 +1,11 @@
 #include "read_off.h"
 
-#include <charconv>
-#include <fstream>
 #include <limits>
 
-#include "shapeprint/util/error.h"
+#include "text_lines.h"
 
 namespace shapeprint {
 namespace {
-
-/// Splits the significant lines of a file (comments and blank lines skipped) into numbers.
-class OffLines {
- public:
-  explicit OffLines(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw InputError(path, "cannot open the file");
-  }
-
-  /// The next significant line's tokens; false at the end of the file.
-  bool next(std::vector<std::string_view>& tokens) {
-    while (std::getline(in_, line_)) {
-      ++number_;
-      if (const auto hash = line_.find('#'); hash != std::string::npos) line_.resize(hash);
-      tokens.clear();
-      std::size_t i = 0;
-      while (i < line_.size()) {
-        while (i < line_.size() && is_space(line_[i])) ++i;
-        const std::size_t start = i;
-        while (i < line_.size() && !is_space(line_[i])) ++i;
-        if (i > start) tokens.emplace_back(line_.data() + start, i - start);
-      }
-      if (!tokens.empty()) return true;
-    }
-    return false;
-  }
-
-  [[noreturn]] void fail(const std::string& problem) const {
-    throw InputError(path_, "line " + std::to_string(number_) + ": " + problem);
-  }
-
-  template <typename T>
-  T number(std::string_view token, const char* what) const {
-    T value{};
-    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
-    if (error != std::errc() || end != token.data() + token.size())
-      fail(std::string("expected ") + what + ", found '" + std::string(token.substr(0, 20)) + "'");
-    return value;
-  }
-
- private:
-  static bool is_space(char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-  }
-  std::string path_;
-  std::ifstream in_;
-  std::string line_;
-  long number_ = 0;
-};
 
 bool is_off_keyword(std::string_view token) {
   for (std::string_view prefix : {"ST", "C", "N", "4"})
@@ -67,7 +17,7 @@ bool is_off_keyword(std::string_view token) {
 
 void read_off(const std::string& path, std::vector<Eigen::Vector3d>& vertices,
               std::vector<Eigen::Vector3i>& triangles) {
-  OffLines lines(path);
+  TextLines lines(path, '#');
   std::vector<std::string_view> t;
   if (!lines.next(t) || !is_off_keyword(t[0])) lines.fail("expected the OFF keyword");
   if (t.size() == 1 && !lines.next(t)) lines.fail("expected the vertex and face counts");

@@ -3,7 +3,6 @@
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/io/PointCloudIO.h>
-#include <open3d/io/TriangleMeshIO.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
@@ -18,7 +17,11 @@
 #include <tuple>
 
 #include "open3d_quiet.h"
+#include "read_obj.h"
 #include "read_off.h"
+#include "read_pcd.h"
+#include "read_ply.h"
+#include "read_stl.h"
 #include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/util/error.h"
 #include "shapeprint/util/format.h"
@@ -57,24 +60,6 @@ void check_finite(const std::string& path, const std::vector<Eigen::Vector3d>& p
                                  "); rescale the file");
     }
   }
-}
-
-/// The "VIEWPOINT tx ty tz qw qx qy qz" line of a PCD header gives the scanner position.
-std::optional<Eigen::Vector3d> pcd_viewpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string key;
-    fields >> key;
-    if (key == "VIEWPOINT") {
-      Eigen::Vector3d origin;
-      if (fields >> origin.x() >> origin.y() >> origin.z()) return origin;
-      return std::nullopt;
-    }
-    if (key == "DATA") break;
-  }
-  return std::nullopt;
 }
 
 // A cloud is taken for a single view when its propagated normals have a mean longer than this
@@ -202,15 +187,28 @@ bool orient_cloud_normals(open3d::geometry::PointCloud& cloud,
   return true;
 }
 
-Surface read_cloud(const std::string& path, const std::string& ext, const ReadOptions& options) {
+/// The points of a cloud file: PLY and PCD by shapeprint's readers, XYZ, XYZN and PTS by
+/// Open3D's; `viewpoint` gets a PCD file's VIEWPOINT.
+std::vector<Eigen::Vector3d> read_cloud_points(const std::string& path, const std::string& ext,
+                                               std::optional<Eigen::Vector3d>& viewpoint) {
+  if (ext == ".pcd") {
+    PcdCloud cloud = read_pcd(path);
+    viewpoint = cloud.viewpoint;
+    return std::move(cloud.points);
+  }
   open3d::geometry::PointCloud cloud;
   open3d::io::ReadPointCloudOption read_options;
   read_options.remove_nan_points = false;
   read_options.remove_infinite_points = false;
-  if (!open3d::io::ReadPointCloud(path, cloud, read_options)) {
-    throw InputError(path,
-                     "cannot parse the file as a mesh or point cloud (malformed or truncated)");
-  }
+  if (!open3d::io::ReadPointCloud(path, cloud, read_options))
+    throw InputError(path, "cannot parse the file as a point cloud (malformed or truncated)");
+  return std::move(cloud.points_);
+}
+
+Surface read_cloud(const std::string& path, std::vector<Eigen::Vector3d> points,
+                   std::optional<Eigen::Vector3d> file_viewpoint, const ReadOptions& options) {
+  open3d::geometry::PointCloud cloud;
+  cloud.points_ = std::move(points);
   if (cloud.points_.empty()) throw InputError(path, "contains no points");
   check_finite(path, cloud.points_);
   if (cloud.points_.size() < 10) {
@@ -219,8 +217,8 @@ Surface read_cloud(const std::string& path, const std::string& ext, const ReadOp
   }
   if (!(cloud.GetMaxBound() - cloud.GetMinBound()).any())
     throw InputError(path, "all points lie in one place");
-  std::optional<Eigen::Vector3d> viewpoint = options.viewpoint;
-  if (!viewpoint && ext == ".pcd") viewpoint = pcd_viewpoint(path);
+  const std::optional<Eigen::Vector3d> viewpoint =
+      options.viewpoint ? options.viewpoint : file_viewpoint;
   const bool single_view = orient_cloud_normals(cloud, viewpoint, options.normal_neighbours);
 
   Surface surface;
@@ -245,32 +243,29 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
     throw InputError(path, "unsupported format '" + ext +
                                "' (meshes: ply obj off stl; clouds: ply pcd xyz xyzn pts)");
   }
-  if (!is_mesh_format(ext)) return read_cloud(path, ext, options);
+  if (!is_mesh_format(ext)) {
+    std::optional<Eigen::Vector3d> viewpoint;
+    std::vector<Eigen::Vector3d> points = read_cloud_points(path, ext, viewpoint);
+    return read_cloud(path, std::move(points), viewpoint, options);
+  }
 
+  // Open3D's readers crash or leak on malformed meshes (docs/reliability.md), and Debian's sends
+  // OBJ to assimp, several times slower (docs/performance.md): shapeprint reads meshes itself.
   open3d::geometry::TriangleMesh mesh;
-  // Debian's Open3D sends OBJ to assimp, several times slower than its own reader
-  // (docs/performance.md); its OFF reader crashes on malformed faces (docs/reliability.md).
-  bool read_ok = true;
   if (ext == ".off")
     read_off(path, mesh.vertices_, mesh.triangles_);
+  else if (ext == ".ply")
+    read_ply(path, mesh.vertices_, mesh.triangles_);
+  else if (ext == ".obj")
+    read_obj(path, mesh.vertices_, mesh.triangles_);
   else
-    read_ok = ext == ".obj" ? open3d::io::ReadTriangleMeshFromOBJ(path, mesh, {})
-                            : open3d::io::ReadTriangleMesh(path, mesh);
-  if (!read_ok || mesh.triangles_.empty()) {
-    if (is_cloud_format(ext)) return read_cloud(path, ext, options);
-    if (read_ok && mesh.vertices_.empty()) throw InputError(path, "contains no vertices");
+    read_stl(path, mesh.vertices_, mesh.triangles_);
+  if (mesh.triangles_.empty()) {
+    if (ext == ".ply") return read_cloud(path, std::move(mesh.vertices_), std::nullopt, options);
     throw InputError(path,
-                     read_ok ? "contains no triangles"
-                             : "cannot parse the file as a triangle mesh (malformed or truncated)");
+                     mesh.vertices_.empty() ? "contains no vertices" : "contains no triangles");
   }
   check_finite(path, mesh.vertices_);
-  const int nv = static_cast<int>(mesh.vertices_.size());
-  for (std::size_t f = 0; f < mesh.triangles_.size(); ++f) {
-    const auto& t = mesh.triangles_[f];
-    if (t.minCoeff() < 0 || t.maxCoeff() >= nv) {
-      throw InputError(path, "face " + std::to_string(f) + " refers to a vertex out of range");
-    }
-  }
   mesh.RemoveDuplicatedVertices();
   mesh.RemoveDegenerateTriangles();
   mesh.RemoveUnreferencedVertices();

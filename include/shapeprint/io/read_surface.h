@@ -1,5 +1,6 @@
 // Reads a triangle mesh (PLY, OBJ, OFF, STL) or a point cloud / range scan (PLY without faces,
-// PCD, XYZ, XYZN, PTS) through Open3D, validates it, and gives clouds oriented normals.
+// PCD, XYZ, XYZN, PTS), validates it, and gives clouds oriented normals. Meshes, PLY and PCD are
+// read by shapeprint's own readers (src/io/), XYZ, XYZN and PTS by Open3D's.
 #pragma once
 
 #include <optional>

@@ -3,6 +3,7 @@
 #include <libpq-fe.h>
 
 #include <algorithm>
+#include <cctype>
 #include <memory>
 
 #include "backends.h"
@@ -55,16 +56,32 @@ Param text(const std::string& v) { return {v, false}; }
 Param text(long long v) { return {std::to_string(v), false}; }
 Param bytes(const std::string& v) { return {v, true}; }
 
+/// libpq's message (several lines, indented by tabs) as one line: blank runs become one space.
+std::string one_line(const std::string& message) {
+  std::string out;
+  for (const char c : message) {
+    const bool blank = std::isspace(static_cast<unsigned char>(c));
+    if (!blank)
+      out += c;
+    else if (!out.empty() && out.back() != ' ')
+      out += ' ';
+  }
+  if (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
 class Connection {
  public:
   Connection(const std::string& location, const StoreOptions& options)
       : shown_(displayed(location)), pg_(PQconnectdb(location.c_str()), &PQfinish) {
     if (PQstatus(pg_.get()) != CONNECTION_OK) {
-      std::string what = PQerrorMessage(pg_.get());
-      while (!what.empty() && (what.back() == '\n' || what.back() == ' ')) what.pop_back();
-      std::replace(what.begin(), what.end(), '\n', ' ');
-      throw InputError(shown_, "cannot connect to the PostgreSQL server: " + what);
+      throw InputError(shown_, "cannot connect to the PostgreSQL server: " +
+                                   one_line(PQerrorMessage(pg_.get())));
     }
+    // The server's notices (such as "terminating connection" before a shutdown) would reach
+    // stderr as extra lines; the error that follows them says what went wrong.
+    PQsetNoticeProcessor(
+        pg_.get(), [](void*, const char*) {}, nullptr);
     exec("SET client_min_messages = warning", {}, "cannot configure the session");
     run("SET lock_timeout = " +
             std::to_string(static_cast<long long>(1000 * options.lock_timeout_seconds)),
@@ -101,10 +118,7 @@ class Connection {
     const char* state = PQresultErrorField(r.get(), PG_DIAG_SQLSTATE);
     if (state && std::string(state) == "55P03")  // lock_not_available
       throw InputError(shown_, "database is locked by another process (" + doing + ")");
-    std::string what = PQresultErrorMessage(r.get());
-    std::replace(what.begin(), what.end(), '\n', ' ');
-    while (!what.empty() && what.back() == ' ') what.pop_back();
-    throw InputError(shown_, doing + ": " + what);
+    throw InputError(shown_, doing + ": " + one_line(PQresultErrorMessage(r.get())));
   }
 
   std::string shown_;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 
@@ -61,6 +62,12 @@ class Connection {
       throw InputError(path_, "not a shapeprint database, or corrupt (" + what + ")");
     if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
       throw InputError(path_, "database is locked by another process (" + what + ")");
+    // The operating system's reason says more than "disk I/O error" (a full disk, a file size
+    // limit, a read-only file system).
+    if (primary == SQLITE_IOERR || primary == SQLITE_FULL || primary == SQLITE_CANTOPEN ||
+        primary == SQLITE_READONLY)
+      if (const int error = sqlite3_system_errno(db_); error != 0)
+        what += std::string(" (") + std::strerror(error) + ")";
     throw InputError(path_, doing + ": " + what);
   }
 

@@ -28,6 +28,14 @@ std::string server_bindir() {
   return out;
 }
 
+/// Starts the server of `dir` on `port`, waiting until it accepts connections.
+bool pg_ctl_start(const std::string& bin, const std::string& dir, const std::string& run_as,
+                  int port) {
+  return shell(run_as + bin + "/pg_ctl -D " + dir + "/data -l " + dir + "/server.log -w -o \"-p " +
+               std::to_string(port) + " -k " + dir +
+               " -c listen_addresses=127.0.0.1 -c fsync=off\" start > /dev/null 2>&1") == 0;
+}
+
 std::string uri_of(int port) {
   return "postgresql://postgres@127.0.0.1:" + std::to_string(port) + "/";
 }
@@ -59,17 +67,23 @@ void start_server(const std::string& dir, std::string& run_as, int& port) {
   port = 0;
   for (int attempt = 0; attempt < 8 && port == 0; ++attempt) {
     const int candidate = 20000 + (getpid() * 7 + attempt * 131) % 30000;
-    if (shell(run_as + bin + "/pg_ctl -D " + dir + "/data -l " + dir + "/server.log -w -o \"-p " +
-              std::to_string(candidate) + " -k " + dir +
-              " -c listen_addresses=127.0.0.1 -c fsync=off\" start > /dev/null 2>&1") == 0)
-      port = candidate;
+    if (pg_ctl_start(bin, dir, run_as, candidate)) port = candidate;
   }
   if (port == 0) throw std::runtime_error("cannot start PostgreSQL (see " + dir + "/server.log)");
 }
 
-void stop_server(const std::string& dir, const std::string& run_as) {
+void halt_server(const std::string& dir, const std::string& run_as) {
   shell(run_as + server_bindir() + "/pg_ctl -D " + dir +
         "/data -m immediate stop > /dev/null 2>&1");
+}
+
+void restart_server(const std::string& dir, const std::string& run_as, int port) {
+  if (!pg_ctl_start(server_bindir(), dir, run_as, port))
+    throw std::runtime_error("cannot restart PostgreSQL (see " + dir + "/server.log)");
+}
+
+void stop_server(const std::string& dir, const std::string& run_as) {
+  halt_server(dir, run_as);
   std::error_code ignored;
   std::filesystem::remove_all(dir, ignored);
 }

@@ -13,6 +13,10 @@ namespace shapeprint::fixtures {
 void start_server(const std::string& dir, std::string& run_as, int& port);
 /// The same in a new folder under /tmp, which it returns.
 std::string start_server_in_new_folder(std::string& run_as, int& port);
+/// Stops the server in `dir` at once (as a crash or power cut would), keeping its data.
+void halt_server(const std::string& dir, const std::string& run_as);
+/// Starts the halted server of `dir` again on `port`.
+void restart_server(const std::string& dir, const std::string& run_as, int port);
 /// Stops the server in `dir` and deletes the folder.
 void stop_server(const std::string& dir, const std::string& run_as);
 /// "postgresql://postgres@127.0.0.1:PORT/": append a database name.

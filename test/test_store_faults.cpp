@@ -45,24 +45,33 @@ std::vector<std::string> write_batch(const fs::path& dir) {
   return paths;
 }
 
-/// Starts `shapeprint db add WHERE FILES -q -j 1` with stderr into `err`, writing files of at most
-/// `file_size_limit` bytes (SIGXFSZ ignored, so a write past it fails as on a full disk); returns
-/// its pid.
+/// What the add process may not do.
+struct Restrictions {
+  /// Files it writes stay below this size (SIGXFSZ ignored, so a write past it fails as on a
+  /// full disk).
+  rlim_t file_size_limit = RLIM_INFINITY;
+  /// Runs as the unprivileged user `nobody` (when the tests run as root).
+  bool as_nobody = false;
+};
+
+/// Starts `shapeprint db add WHERE FILES -q -j 1` with stderr into `err`; returns its pid.
 pid_t start_add(const std::string& where, const std::vector<std::string>& files,
-                const fs::path& err, rlim_t file_size_limit = RLIM_INFINITY) {
+                const fs::path& err, const Restrictions& restrictions = {}) {
   std::vector<std::string> args = {SHAPEPRINT_CLI, "db", "add", where};
+  if (restrictions.as_nobody && geteuid() == 0)
+    args.insert(args.begin(), {"/usr/sbin/runuser", "-u", "nobody", "--"});
   args.insert(args.end(), files.begin(), files.end());
   args.insert(args.end(), {"-q", "-j", "1"});
   const pid_t pid = fork();
   if (pid == 0) {
     if (!freopen(err.c_str(), "w", stderr)) _exit(126);
-    const rlimit limit{file_size_limit, file_size_limit};
+    const rlimit limit{restrictions.file_size_limit, restrictions.file_size_limit};
     signal(SIGXFSZ, SIG_IGN);
     if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(125);
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    execv(SHAPEPRINT_CLI, argv.data());
+    execv(argv[0], argv.data());
     _exit(127);
   }
   return pid;
@@ -286,7 +295,7 @@ TEST(SqliteStoreFaults, AFullDiskIsAClearErrorAndLosesNothing) {
   // The batch needs about 40 MB of write-ahead log; 1 MB more than the store holds is too little.
   const rlim_t limit = fs::file_size(where) + (1 << 20);
   int status = 0;
-  waitpid(start_add(where, files, err, limit), &status, 0);
+  waitpid(start_add(where, files, err, {.file_size_limit = limit}), &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
   const std::string message = read_text(err);
@@ -294,6 +303,35 @@ TEST(SqliteStoreFaults, AFullDiskIsAClearErrorAndLosesNothing) {
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
   EXPECT_NE(message.find("shapeprint: error: " + where + ": "), std::string::npos) << message;
   EXPECT_NE(message.find("(File too large)"), std::string::npos) << "the system's reason";
+  expect_intact(where, false);
+  ASSERT_EQ(add_to_the_end(where, files, err), 0) << read_text(err);
+  expect_intact(where, true);
+}
+
+TEST(SqliteStoreFaults, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
+  // Root writes through file permissions, so as root the add runs as `nobody` on a store (and
+  // folder) it may read but not write; otherwise both are made read-only.
+  const fs::path dir = scratch_dir();
+  const std::string where = (dir / "read_only.db").string();
+  create_store(where, small_header())->add({stored(synthetic("before", 1))});
+  const std::vector<std::string> files = write_batch(dir / "batch");
+  const fs::path err = dir / "add.err";
+  using fs::perms;
+  const perms read_only = perms::owner_read | perms::group_read | perms::others_read;
+  const bool root = geteuid() == 0;
+  fs::permissions(dir, read_only | perms::owner_exec | perms::group_exec | perms::others_exec |
+                           (root ? perms::owner_write : perms::none));
+  if (!root) fs::permissions(where, read_only);
+  int status = 0;
+  waitpid(start_add(where, files, err, {.as_nobody = true}), &status, 0);
+  fs::permissions(dir, perms::owner_all);
+  fs::permissions(where, read_only | perms::owner_write);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string message = read_text(err);
+  std::printf("%s", message.c_str());
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  EXPECT_NE(message.find("shapeprint: error: " + where + ": "), std::string::npos) << message;
   expect_intact(where, false);
   ASSERT_EQ(add_to_the_end(where, files, err), 0) << read_text(err);
   expect_intact(where, true);

@@ -6,6 +6,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+# Warnings on every target: the libraries, the CLI, tests, benchmarks and harnesses.
+add_compile_options(-Wall -Wextra)
 
 # libFuzzer harnesses (test/fuzz, scripts/run-fuzz.sh): everything instrumented for coverage,
 # with AddressSanitizer and UndefinedBehaviorSanitizer. Needs clang.
@@ -76,7 +80,11 @@ add_library(shapeprint
   src/retrieval/classical_mds.cpp
   src/retrieval/retrieval_scores.cpp
 )
-target_include_directories(shapeprint PUBLIC include)
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/include/shapeprint/version.h @ONLY)
+target_include_directories(shapeprint PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nlohmann_json::nlohmann_json
                       PRIVATE OpenMP::OpenMP_CXX)
 
@@ -99,9 +107,12 @@ add_library(shapeprint_plot
 )
 target_link_libraries(shapeprint_plot PUBLIC shapeprint PRIVATE PkgConfig::CAIRO)
 
-foreach(target shapeprint shapeprint_store shapeprint_plot)
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
-endforeach()
+# As other projects see them (find_package(shapeprint), docs/packaging.md).
+add_library(shapeprint::shapeprint ALIAS shapeprint)
+add_library(shapeprint::store ALIAS shapeprint_store)
+add_library(shapeprint::plot ALIAS shapeprint_plot)
+set_target_properties(shapeprint_store PROPERTIES EXPORT_NAME store)
+set_target_properties(shapeprint_plot PROPERTIES EXPORT_NAME plot)
 
 add_executable(shapeprint_cli
   apps/shapeprint/main.cpp
@@ -126,6 +137,20 @@ add_executable(shapeprint_cli
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
 target_link_libraries(shapeprint_cli PRIVATE shapeprint shapeprint_store shapeprint_plot CLI11::CLI11)
+
+install(TARGETS shapeprint shapeprint_store shapeprint_plot EXPORT shapeprintTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS shapeprint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/shapeprint ${PROJECT_BINARY_DIR}/generated/include/shapeprint
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(SHAPEPRINT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/shapeprint)
+install(EXPORT shapeprintTargets NAMESPACE shapeprint:: DESTINATION ${SHAPEPRINT_CMAKE_DIR})
+configure_package_config_file(cmake/shapeprintConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/shapeprintConfig.cmake INSTALL_DESTINATION ${SHAPEPRINT_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/shapeprintConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/shapeprintConfig.cmake
+        ${PROJECT_BINARY_DIR}/shapeprintConfigVersion.cmake DESTINATION ${SHAPEPRINT_CMAKE_DIR})
 
 # Helpers for tests and benchmarks (shared data location, shape perturbations).
 set(SHAPEPRINT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the shared real data")

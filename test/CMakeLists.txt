@@ -23,7 +23,6 @@ function(shapeprint_test name)
   endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE shapeprint shapeprint_test_support GTest::gtest_main)
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 300 LABELS ${label} PROCESSORS ${processors} ${extra})
 endfunction()
@@ -70,6 +69,13 @@ add_dependencies(test_db_cli shapeprint_cli)
 shapeprint_test(test_alignment cli)
 target_compile_definitions(test_alignment PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")
 add_dependencies(test_alignment shapeprint_cli)
+
+# find_package(shapeprint) from another project, against `cmake --install` of this build.
+add_test(NAME Package.AConsumerProjectBuildsAgainstTheInstalledPackage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check-consumer.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/off/tetrahedron.off)
+set_tests_properties(Package.AConsumerProjectBuildsAgainstTheInstalledPackage
+                     PROPERTIES LABELS cli PROCESSORS 2 TIMEOUT 600)
 
 # The layering of docs/architecture.md: no layer includes a later one.
 add_test(NAME Layers.EachIncludesOnlyLowerLayers

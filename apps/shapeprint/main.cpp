@@ -3,9 +3,11 @@
 #include <exception>
 
 #include "commands.h"
+#include "shapeprint/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"shapeprint: probabilistic fingerprints of 3D shapes, and their resemblance"};
+  app.set_version_flag("--version", shapeprint::version_line(), "print the version and exit");
   app.require_subcommand(1);
   shapeprint::cli::register_fingerprint_command(app);
   shapeprint::cli::register_compare_command(app);

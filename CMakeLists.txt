@@ -90,6 +90,7 @@ target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nl
 
 add_library(shapeprint_store
   src/store/fingerprint_store.cpp
+  src/store/fingerprint_for_store.cpp
   src/store/store_rows.cpp
   src/store/sqlite_store.cpp
   src/store/postgres_store.cpp
@@ -106,6 +107,10 @@ add_library(shapeprint_plot
   src/plot/point_render.cpp
 )
 target_link_libraries(shapeprint_plot PUBLIC shapeprint PRIVATE PkgConfig::CAIRO)
+
+# Position-independent, so that the Python extension module can link them.
+set_target_properties(shapeprint shapeprint_store shapeprint_plot PROPERTIES
+                      POSITION_INDEPENDENT_CODE ON)
 
 # As other projects see them (find_package(shapeprint), docs/packaging.md).
 add_library(shapeprint::shapeprint ALIAS shapeprint)
@@ -151,6 +156,21 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/shapeprintConfigVersion.c
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/shapeprintConfig.cmake
         ${PROJECT_BINARY_DIR}/shapeprintConfigVersion.cmake DESTINATION ${SHAPEPRINT_CMAKE_DIR})
+
+# The Python package (python/), when pybind11 is installed (scripts/install-deps.sh installs it).
+# It is built for the system's Python (Debian's numpy, pytest and Dask are installed for it),
+# not for whatever `python3` comes first on the PATH.
+if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+option(SHAPEPRINT_BUILD_PYTHON "Build the Python package" ${pybind11_FOUND})
+if(SHAPEPRINT_BUILD_PYTHON)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
 
 # Helpers for tests and benchmarks (shared data location, shape perturbations).
 set(SHAPEPRINT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the shared real data")

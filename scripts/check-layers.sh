@@ -18,7 +18,7 @@ declare -A allowed=(
   [applications]="util geometry sampling shingles signatures hashing fingerprint pipeline"
   [alignment]="util geometry fingerprint"
   [retrieval]="util fingerprint"
-  [store]="util geometry fingerprint retrieval"
+  [store]="util geometry io pipeline fingerprint retrieval"
   [plot]="util"
 )
 

@@ -77,6 +77,14 @@ add_test(NAME Package.AConsumerProjectBuildsAgainstTheInstalledPackage
 set_tests_properties(Package.AConsumerProjectBuildsAgainstTheInstalledPackage
                      PROPERTIES LABELS cli PROCESSORS 2 TIMEOUT 600)
 
+# The Python package against the library and the CLI (python/tests, pytest).
+if(SHAPEPRINT_BUILD_PYTHON)
+  add_test(NAME Python.Tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.Tests PROPERTIES LABELS cli PROCESSORS 2 TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHAPEPRINT_CLI=$<TARGET_FILE:shapeprint_cli>;SHAPEPRINT_DEFAULT_DATA=${SHAPEPRINT_DATA_DIR}")
+endif()
+
 # The layering of docs/architecture.md: no layer includes a later one.
 add_test(NAME Layers.EachIncludesOnlyLowerLayers
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh)

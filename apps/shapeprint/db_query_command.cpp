@@ -28,13 +28,10 @@ void run(const QueryCommand& c) {
   const Fingerprint query = fingerprint_for_store(c.query, *store, read);
   const std::vector<std::uint64_t> keys = min_hash_keys(query);
 
-  // The index finds (with high probability) every shape above its threshold; below it only an
-  // exhaustive pass is sure to, so "auto" uses the index only when --min asks for no less.
-  const bool use_index = c.method == "index" ||
-                         (c.method == "auto" && c.min_resemblance >= store->header().lsh_threshold);
-  const StoreQueryResult result =
-      query_store(*store, keys, c.top, c.min_resemblance,
-                  use_index ? QueryMethod::Index : QueryMethod::Exhaustive);
+  const QueryMethod method = c.method == "index"        ? QueryMethod::Index
+                             : c.method == "exhaustive" ? QueryMethod::Exhaustive
+                                                        : QueryMethod::Auto;
+  const StoreQueryResult result = query_store(*store, keys, c.top, c.min_resemblance, method);
   const std::vector<Match>& matches = result.matches;
   std::vector<std::int64_t> ids;
   for (const Match& m : matches) ids.push_back(m.id);
@@ -55,7 +52,8 @@ void run(const QueryCommand& c) {
     return;
   }
   std::fprintf(stderr, "%s: %zu %s compared, m = %d\n", query.name.c_str(), result.compared,
-               use_index ? "LSH candidates" : "stored fingerprints", store->header().params.m);
+               result.used_index ? "LSH candidates" : "stored fingerprints",
+               store->header().params.m);
   for (std::size_t i = 0; i < matches.size(); ++i) {
     const ShapeRecord& r = records.at(matches[i].id);
     std::printf("%zu\t%.4f\t%s\t%s\n", i + 1, matches[i].resemblance, r.name.c_str(),

@@ -7,18 +7,6 @@
 
 namespace shapeprint::cli {
 
-Fingerprint fingerprint_for_store(const std::string& path, const FingerprintStore& store,
-                                  const ReadOptions& read) {
-  if (is_fingerprint_file(path)) {
-    Fingerprint fp = read_fingerprint(path);
-    store.require_compatible(fp);
-    return fp;
-  }
-  // fingerprint_surface names the fingerprint after the file the surface was read from.
-  return fingerprint_surface(normalized(read_surface(path, read), store.header().normalization),
-                             store.header().params);
-}
-
 Collection load_collection(const std::string& location, const std::string& labels_path) {
   const std::unique_ptr<FingerprintStore> store = open_store(location);
   Collection c;

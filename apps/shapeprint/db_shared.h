@@ -5,14 +5,9 @@
 #include <string>
 
 #include "shapeprint/io/read_surface.h"
-#include "shapeprint/store/fingerprint_store.h"
+#include "shapeprint/store/fingerprint_for_store.h"
 
 namespace shapeprint::cli {
-
-/// The fingerprint of `path` under the store's parameters: a .fp file checked against them, or a
-/// mesh/scan read, normalised as the store asks, and fingerprinted.
-Fingerprint fingerprint_for_store(const std::string& path, const FingerprintStore& store,
-                                  const ReadOptions& read);
 
 /// Every stored shape and the estimated resemblance of every pair; labels from `labels_path` (a
 /// labels TSV, when not empty) replace the stored ones for the shapes it names.

@@ -252,10 +252,6 @@ std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
   return out;
 }
 
-bool is_fingerprint_file(const std::string& path) {
-  return std::filesystem::path(path).extension() == ".fp";
-}
-
 void print_json(const nlohmann::json& document) { std::cout << document.dump(2) << std::endl; }
 
 }  // namespace shapeprint::cli

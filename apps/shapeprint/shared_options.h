@@ -81,8 +81,6 @@ std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
     const std::vector<Surface>& surfaces, const std::vector<FingerprintParams>& scales,
     const ResourceLimits& limits, bool show_progress, SkippedInputs* skipped = nullptr);
 
-bool is_fingerprint_file(const std::string& path);
-
 /// Prints a JSON document on stdout.
 void print_json(const nlohmann::json& document);
 

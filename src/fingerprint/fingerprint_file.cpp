@@ -320,4 +320,8 @@ nlohmann::json to_json(const std::vector<Fingerprint>& scales, bool with_entries
           {"scales", list}};
 }
 
+bool is_fingerprint_file(const std::string& path) {
+  return std::filesystem::path(path).extension() == ".fp";
+}
+
 }  // namespace shapeprint

@@ -205,32 +205,57 @@ std::vector<Eigen::Vector3d> read_cloud_points(const std::string& path, const st
   return std::move(cloud.points_);
 }
 
-Surface read_cloud(const std::string& path, std::vector<Eigen::Vector3d> points,
-                   std::optional<Eigen::Vector3d> file_viewpoint, const ReadOptions& options) {
+}  // namespace
+
+Surface make_cloud(std::vector<Eigen::Vector3d> points, const std::string& name,
+                   const ReadOptions& options) {
   open3d::geometry::PointCloud cloud;
   cloud.points_ = std::move(points);
-  if (cloud.points_.empty()) throw InputError(path, "contains no points");
-  check_finite(path, cloud.points_);
+  if (cloud.points_.empty()) throw InputError(name, "contains no points");
+  check_finite(name, cloud.points_);
   if (cloud.points_.size() < 10) {
-    throw InputError(path, "has only " + std::to_string(cloud.points_.size()) +
+    throw InputError(name, "has only " + std::to_string(cloud.points_.size()) +
                                " points; a point cloud needs at least 10");
   }
   if (!(cloud.GetMaxBound() - cloud.GetMinBound()).any())
-    throw InputError(path, "all points lie in one place");
-  const std::optional<Eigen::Vector3d> viewpoint =
-      options.viewpoint ? options.viewpoint : file_viewpoint;
-  const bool single_view = orient_cloud_normals(cloud, viewpoint, options.normal_neighbours);
+    throw InputError(name, "all points lie in one place");
+  const bool single_view =
+      orient_cloud_normals(cloud, options.viewpoint, options.normal_neighbours);
 
   Surface surface;
   surface.single_view = single_view;
-  surface.viewpoint = viewpoint;
-  surface.name = path;
+  surface.viewpoint = options.viewpoint;
+  surface.name = name;
   surface.vertices = std::move(cloud.points_);
   surface.normals = std::move(cloud.normals_);
   return surface;
 }
 
-}  // namespace
+Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vector3i> triangles,
+                  const std::string& name) {
+  if (vertices.empty()) throw InputError(name, "contains no vertices");
+  if (triangles.empty()) throw InputError(name, "contains no triangles");
+  check_finite(name, vertices);
+  const int nv = static_cast<int>(vertices.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    if (triangles[f].minCoeff() < 0 || triangles[f].maxCoeff() >= nv)
+      throw InputError(name, "face " + std::to_string(f) + " refers to a vertex out of range");
+  open3d::geometry::TriangleMesh mesh;
+  mesh.vertices_ = std::move(vertices);
+  mesh.triangles_ = std::move(triangles);
+  mesh.RemoveDuplicatedVertices();
+  mesh.RemoveDegenerateTriangles();
+  mesh.RemoveUnreferencedVertices();
+
+  Surface surface;
+  surface.name = name;
+  surface.vertices = std::move(mesh.vertices_);
+  surface.triangles = std::move(mesh.triangles_);
+  if (surface.triangles.empty() || !(mesh_area(surface) > 0.0)) {
+    throw InputError(name, "mesh is degenerate (zero surface area)");
+  }
+  return surface;
+}
 
 Surface read_surface(const std::string& path, const ReadOptions& options) {
   quiet_open3d();
@@ -244,40 +269,27 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
                                "' (meshes: ply obj off stl; clouds: ply pcd xyz xyzn pts)");
   }
   if (!is_mesh_format(ext)) {
-    std::optional<Eigen::Vector3d> viewpoint;
-    std::vector<Eigen::Vector3d> points = read_cloud_points(path, ext, viewpoint);
-    return read_cloud(path, std::move(points), viewpoint, options);
+    std::optional<Eigen::Vector3d> file_viewpoint;
+    std::vector<Eigen::Vector3d> points = read_cloud_points(path, ext, file_viewpoint);
+    ReadOptions cloud_options = options;
+    if (!cloud_options.viewpoint) cloud_options.viewpoint = file_viewpoint;
+    return make_cloud(std::move(points), path, cloud_options);
   }
 
   // Open3D's readers crash or leak on malformed meshes (docs/reliability.md), and Debian's sends
   // OBJ to assimp, several times slower (docs/performance.md): shapeprint reads meshes itself.
-  open3d::geometry::TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
   if (ext == ".off")
-    read_off(path, mesh.vertices_, mesh.triangles_);
+    read_off(path, vertices, triangles);
   else if (ext == ".ply")
-    read_ply(path, mesh.vertices_, mesh.triangles_);
+    read_ply(path, vertices, triangles);
   else if (ext == ".obj")
-    read_obj(path, mesh.vertices_, mesh.triangles_);
+    read_obj(path, vertices, triangles);
   else
-    read_stl(path, mesh.vertices_, mesh.triangles_);
-  if (mesh.triangles_.empty()) {
-    if (ext == ".ply") return read_cloud(path, std::move(mesh.vertices_), std::nullopt, options);
-    throw InputError(path,
-                     mesh.vertices_.empty() ? "contains no vertices" : "contains no triangles");
-  }
-  check_finite(path, mesh.vertices_);
-  mesh.RemoveDuplicatedVertices();
-  mesh.RemoveDegenerateTriangles();
-  mesh.RemoveUnreferencedVertices();
-
-  Surface surface;
-  surface.name = path;
-  surface.vertices = std::move(mesh.vertices_);
-  surface.triangles = std::move(mesh.triangles_);
-  if (surface.triangles.empty() || !(mesh_area(surface) > 0.0)) {
-    throw InputError(path, "mesh is degenerate (zero surface area)");
-  }
-  return surface;
+    read_stl(path, vertices, triangles);
+  if (triangles.empty() && ext == ".ply") return make_cloud(std::move(vertices), path, options);
+  return make_mesh(std::move(vertices), std::move(triangles), path);
 }
 
 }  // namespace shapeprint

@@ -6,7 +6,11 @@ StoreQueryResult query_store(FingerprintStore& store, const std::vector<std::uin
                              std::size_t top, double min_resemblance, QueryMethod method) {
   StoreQueryResult out;
   std::vector<std::int64_t> ids;  // empty: every stored shape
-  if (method == QueryMethod::Index) {
+  if (method == QueryMethod::Auto)
+    method = min_resemblance >= store.header().lsh_threshold ? QueryMethod::Index
+                                                             : QueryMethod::Exhaustive;
+  out.used_index = method == QueryMethod::Index;
+  if (out.used_index) {
     ids = store.lsh_candidates(keys);
     if (ids.empty()) return out;
   }

@@ -23,6 +23,9 @@ void write_fingerprint(const Fingerprint& fingerprint, const std::string& path);
 /// magic, another format version, truncation, a checksum mismatch or an invalid header.
 std::vector<Fingerprint> read_fingerprint_scales(const std::string& path);
 
+/// Whether `path` names a fingerprint file (by its ".fp" extension), not a mesh or scan.
+bool is_fingerprint_file(const std::string& path);
+
 /// A single-scale fingerprint; throws InputError when the file holds several scales.
 Fingerprint read_fingerprint(const std::string& path);
 

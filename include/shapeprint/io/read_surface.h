@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "shapeprint/geometry/surface.h"
 
@@ -23,5 +24,15 @@ struct ReadOptions {
 /// NaN/infinite coordinates, out-of-range face indices, or a surface without area.
 /// Degenerate (zero-area) triangles and unreferenced vertices are dropped.
 Surface read_surface(const std::string& path, const ReadOptions& options = {});
+
+/// A mesh from arrays (as the Python bindings get them), validated and cleaned as read_surface
+/// cleans a file's; `name` stands for the file in messages and names the fingerprint.
+Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vector3i> triangles,
+                  const std::string& name);
+
+/// A point cloud from its points, with normals estimated and oriented as read_surface gives a
+/// scan's (towards `options.viewpoint` when set).
+Surface make_cloud(std::vector<Eigen::Vector3d> points, const std::string& name,
+                   const ReadOptions& options = {});
 
 }  // namespace shapeprint

@@ -9,11 +9,14 @@
 
 namespace shapeprint {
 
-enum class QueryMethod { Index, Exhaustive };
+/// Auto: the index when the query asks for no less than the store's LSH threshold (which the
+/// index finds with high probability), else the exhaustive pass, which alone is sure below it.
+enum class QueryMethod { Index, Exhaustive, Auto };
 
 struct StoreQueryResult {
   std::vector<Match> matches;  ///< best first (ids are the store's shape ids)
   std::size_t compared = 0;    ///< fingerprints compared: LSH candidates, or all stored
+  bool used_index = false;
 };
 
 /// At most `top` shapes with estimated resemblance >= `min_resemblance`. Both methods give the

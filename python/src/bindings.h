@@ -1,0 +1,44 @@
+// The Python bindings, one file per layer of the C++ library (as Open3D's bindings mirror its
+// tree): each adds its classes and functions to the module.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shapeprint/fingerprint/fingerprint.h"
+#include "shapeprint/geometry/surface.h"
+#include "shapeprint/pipeline/parameters.h"
+
+namespace shapeprint::python {
+
+void bind_geometry(pybind11::module_& m);     // Surface, read
+void bind_fingerprint(pybind11::module_& m);  // Fingerprint, fingerprint, load
+void bind_store(pybind11::module_& m);        // Store
+void bind_alignment(pybind11::module_& m);    // overlap, align, verify
+
+/// The options of shapeprint.fingerprint().
+struct FingerprintRequest {
+  std::optional<double> delta, rho;
+  int m = 1000;
+  std::uint64_t seed = 1;
+  std::string preset = "auto";  ///< auto, shape, scan or fragile
+  bool allow_large = false;
+};
+
+/// Fingerprints of surfaces with parameters shared by all of them, resolved as the CLI resolves
+/// several inputs, starting from `request` (a preset's).
+std::vector<Fingerprint> fingerprints_of(const std::vector<Surface>& surfaces,
+                                         const FingerprintRequest& r,
+                                         ParameterRequest request = {});
+/// The same for an iterable of Surfaces or paths.
+std::vector<Fingerprint> fingerprints_of(const pybind11::handle& items,
+                                         const FingerprintRequest& r,
+                                         const ParameterRequest& request = {});
+/// Surfaces of an iterable of Surfaces or paths (files read without the GIL).
+std::vector<Surface> surfaces_of(const pybind11::handle& items);
+
+}  // namespace shapeprint::python

@@ -1,0 +1,34 @@
+// shapeprint._shapeprint: the C++ library's errors become Python exceptions with the same
+// one-line messages (bad input: ValueError; a file that cannot be opened: OSError).
+#include <pybind11/pybind11.h>
+
+#include "bindings.h"
+#include "shapeprint/pipeline/resource_limits.h"
+#include "shapeprint/util/error.h"
+#include "shapeprint/version.h"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_shapeprint, m) {
+  m.doc() = "probabilistic fingerprints of 3D shapes (Mitra, Guibas, Giesen, Pauly, SGP 2006)";
+  m.attr("__version__") = shapeprint::kVersion;
+  m.attr("version_line") = shapeprint::version_line();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const shapeprint::InputError& e) {
+      const std::string message = e.what();
+      // A missing or unreadable file is an OSError, as Python's own open() raises.
+      if (message.ends_with(": no such file") || message.ends_with(": cannot open the file"))
+        PyErr_SetString(PyExc_OSError, e.what());
+      else
+        PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const shapeprint::IncompatibleError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  shapeprint::python::bind_geometry(m);
+  shapeprint::python::bind_fingerprint(m);
+  shapeprint::python::bind_store(m);
+  shapeprint::python::bind_alignment(m);
+}

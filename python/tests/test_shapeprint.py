@@ -1,0 +1,156 @@
+"""The Python package against the C++ library and the CLI on real data: fingerprints from numpy
+arrays equal those from files, Python and the CLI agree on resemblances, queries, overlaps and
+authentication, bad input raises ValueError or OSError with the CLI's one-line messages, and
+long calls let other Python threads run."""
+import json
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import shapeprint
+
+
+def run(cli, *args):
+    done = subprocess.run([cli, *map(str, args)], capture_output=True, text=True, check=True)
+    return done.stdout
+
+
+def same_entries(a, b):
+    ea, eb = a.entries, b.entries
+    return all(np.array_equal(ea[key], eb[key]) for key in ea)
+
+
+def test_a_fingerprint_from_numpy_arrays_equals_the_one_from_the_file(data):
+    path = data / "bunny/reconstruction/bun_zipper.ply"
+    surface = shapeprint.read(path)
+    assert surface.vertices.shape == (34834, 3) and surface.faces.shape == (69451, 3)
+    from_file = shapeprint.fingerprint(path)
+    from_arrays = shapeprint.fingerprint(
+        shapeprint.Surface(surface.vertices, surface.faces, name="bun_zipper"))
+    assert same_entries(from_file, from_arrays)
+    assert from_file.resemblance(from_arrays) == 1.0
+    # A scan: points and the normals the reader gave them.
+    scan_path = data / "bunny/scans/bun045.ply"
+    scan = shapeprint.read(scan_path)
+    assert scan.is_point_cloud and scan.single_view
+    again = shapeprint.Surface(scan.vertices, normals=scan.normals, name="bun045")
+    assert same_entries(shapeprint.fingerprint(scan_path), shapeprint.fingerprint(again))
+
+
+def test_entries_and_params_describe_the_fingerprint(data):
+    fp = shapeprint.fingerprint(data / "retrieval/shrec07_watertight/cup_033.off", m=200)
+    entries = fp.entries
+    assert fp.m == 200 and entries["hashes"].shape == (200,) and entries["hashes"].dtype == np.uint64
+    assert entries["centres"].shape == (200, 3) and entries["normals"].dtype == np.float32
+    assert np.allclose(np.linalg.norm(entries["normals"], axis=1), 1, atol=1e-5)
+    assert (entries["multiplicities"] >= 1).all() and (entries["shingles"] < fp.num_shingles).all()
+    assert fp.params["m"] == 200 and fp.params["rho"] > fp.params["delta"] > 0
+
+
+def test_python_and_the_cli_agree_on_fingerprints_and_resemblances(cli, data, tmp_path):
+    folder = data / "retrieval/shrec07_watertight"
+    paths = [folder / "fourleg_398.off", folder / "fourleg_386.off", folder / "cup_033.off"]
+    run(cli, "fingerprint", *paths, "-q", "--m", 300, "-o", tmp_path)
+    fps = shapeprint.fingerprint(paths, m=300)
+    for path, fp in zip(paths, fps):
+        assert same_entries(shapeprint.load(tmp_path / f"{path.stem}.fp"), fp)
+    compared = json.loads(run(cli, "compare", tmp_path / "fourleg_398.fp",
+                              tmp_path / "fourleg_386.fp", "--json"))
+    assert fps[0].resemblance(fps[1]) == compared["resemblance"]
+    assert fps[0].resemblance(fps[1]) > fps[0].resemblance(fps[2])
+    fps[2].save(tmp_path / "saved.fp")
+    assert same_entries(shapeprint.load(tmp_path / "saved.fp"), fps[2])
+
+
+def test_python_and_the_cli_agree_on_store_queries(cli, data, tmp_path):
+    folder = data / "retrieval/shrec07_watertight"
+    db = tmp_path / "shapes.db"
+    run(cli, "db", "init", db, "--normalize", "diagonal", "--m", 300, "-q")
+    store = shapeprint.Store(str(db))
+    store.add([folder / "fourleg_398.off", folder / "fourleg_386.off"], label="fourleg")
+    store.add([shapeprint.read(folder / "cup_033.off")], labels={"cup_033": "cup"})
+    assert store.names() == ["fourleg_398", "fourleg_386", "cup_033"] and len(store) == 3
+    query = folder / "fourleg_398.off"
+    mine = store.query(query, top=3)
+    theirs = json.loads(run(cli, "db", "query", db, query, "--top", 3, "--json"))
+    assert mine == theirs
+    assert mine[0]["name"] == "fourleg_398" and mine[0]["resemblance"] == 1.0
+    assert mine[0]["label"] == "fourleg" and mine[2]["label"] == "cup"
+    store.remove(["cup_033"])
+    assert store.names() == ["fourleg_398", "fourleg_386"]
+    with pytest.raises(ValueError, match="no shape named 'nothing' is stored"):
+        store.remove(["nothing"])
+
+
+def test_overlap_and_align_of_bunny_scans_agree_with_the_cli(cli, data):
+    scans = data / "bunny/scans"
+    mine = shapeprint.overlap(scans / "bun000.ply", scans / "bun045.ply")
+    theirs = json.loads(run(cli, "overlap", scans / "bun000.ply", scans / "bun045.ply", "--json"))
+    assert mine["resemblance"] == theirs["resemblance"] and mine["verified"] == theirs["verified"]
+    assert np.allclose(mine["a_to_b"], np.array(theirs["transform"]))
+    motion = mine["a_to_b"][:3, :3]
+    assert np.allclose(motion @ motion.T, np.eye(3), atol=1e-9)  # a rotation
+    aligned = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply", scans / "bun090.ply"])
+    assert aligned["components"] == [[0, 1, 2]]
+    assert len(aligned["transforms"]) == 3 and np.allclose(aligned["transforms"][0], np.eye(4))
+
+
+def test_verify_tells_an_unchanged_copy_from_an_edited_one(cli, data, tmp_path):
+    mesh = data / "retrieval/shrec07_watertight/cup_033.off"
+    original = shapeprint.fingerprint(mesh, preset="fragile")
+    same = shapeprint.verify(original, mesh)
+    assert same["resemblance"] == 1.0 and same["changed_vertices"] == 0.0
+    surface = shapeprint.read(mesh)
+    vertices = surface.vertices.copy()
+    vertices[vertices[:, 1] > np.median(vertices[:, 1])] *= 1.05  # half of the cup swollen
+    edited = shapeprint.verify(original, shapeprint.Surface(vertices, surface.faces))
+    assert edited["resemblance"] < 0.9 and edited["changed_vertices"] > 0.1
+    original.save(tmp_path / "cup.fp")
+    theirs = json.loads(run(cli, "verify", tmp_path / "cup.fp", mesh, "--json"))
+    assert same["resemblance"] == theirs["resemblance"]
+
+
+def test_bad_input_raises_with_the_clis_messages(tmp_path, data):
+    with pytest.raises(OSError, match="missing.ply: no such file"):
+        shapeprint.read(tmp_path / "missing.ply")
+    garbage = tmp_path / "garbage.off"
+    garbage.write_text("this is not a mesh\n")
+    with pytest.raises(ValueError, match="garbage.off: line 1: expected the OFF keyword"):
+        shapeprint.fingerprint(garbage)
+    with pytest.raises(ValueError, match="vertices must be an N x 3 array"):
+        shapeprint.Surface(np.zeros((4, 2)), np.zeros((1, 3), dtype=int))
+    with pytest.raises(ValueError, match="face 0 refers to a vertex out of range"):
+        shapeprint.Surface(np.eye(3), np.array([[0, 1, 7]]))
+    with pytest.raises(ValueError, match="has a NaN or infinite coordinate"):
+        shapeprint.Surface(np.array([[0, 0, 0], [1, np.nan, 0], [0, 1, 0]]), np.array([[0, 1, 2]]))
+    cup = data / "retrieval/shrec07_watertight/cup_033.off"
+    with pytest.raises(ValueError, match="different parameters"):
+        shapeprint.fingerprint(cup, m=100).resemblance(shapeprint.fingerprint(cup, m=200))
+    with pytest.raises(ValueError, match="choose a larger --delta"):
+        shapeprint.fingerprint(cup, delta=1e-7)
+    with pytest.raises(ValueError, match="no such database"):
+        shapeprint.Store(str(tmp_path / "none.db"))
+    with pytest.raises(ValueError, match="preset must be"):
+        shapeprint.fingerprint(cup, preset="fast")
+
+
+def test_a_long_fingerprint_lets_other_python_threads_run(data):
+    ticks = []
+    running = threading.Event()
+    running.set()
+
+    def tick():
+        while running.is_set():
+            ticks.append(1)
+
+    counter = threading.Thread(target=tick)
+    counter.start()
+    before = len(ticks)
+    shapeprint.fingerprint(data / "bunny/reconstruction/bun_zipper.ply")
+    during = len(ticks) - before
+    running.clear()
+    counter.join()
+    # Holding the GIL for the whole call would leave the counter a few switch intervals at most.
+    assert during > 1000

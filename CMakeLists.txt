@@ -195,3 +195,19 @@ option(SHAPEPRINT_BUILD_BENCH "Build the benchmarks" ON)
 if(SHAPEPRINT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# A Debian package of the CLI, the libraries, the headers, the CMake package and the Python
+# module: `cpack -G DEB` in the build folder (scripts/build-deb.sh). Shared-library dependencies
+# come from dpkg-shlibdeps; the rest are what the headers and the Python module need.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME shapeprint)
+set(CPACK_PACKAGE_VENDOR "shapeprint developers")
+set(CPACK_PACKAGE_CONTACT "shapeprint developers <shapeprint@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "probabilistic fingerprints of 3D shapes: CLI, C++ library, Python module")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libeigen3-dev, libopen3d-dev, libtbb-dev, nlohmann-json3-dev, libsqlite3-dev, libpq-dev, libcairo2-dev, python3, python3-numpy")
+include(CPack)

@@ -77,6 +77,14 @@ add_test(NAME Package.AConsumerProjectBuildsAgainstTheInstalledPackage
 set_tests_properties(Package.AConsumerProjectBuildsAgainstTheInstalledPackage
                      PROPERTIES LABELS cli PROCESSORS 2 TIMEOUT 600)
 
+# The Debian package: its files and dependencies, and the CLI and Python module unpacked from it.
+if(SHAPEPRINT_BUILD_PYTHON)
+  add_test(NAME Package.TheDebianPackageHoldsEverythingAndRunsWhereUnpacked
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check-deb.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(Package.TheDebianPackageHoldsEverythingAndRunsWhereUnpacked
+                       PROPERTIES LABELS cli PROCESSORS 2 TIMEOUT 600)
+endif()
+
 # The Python package against the library and the CLI (python/tests, pytest).
 if(SHAPEPRINT_BUILD_PYTHON)
   add_test(NAME Python.Tests

@@ -9,6 +9,7 @@ packages=(
   libsqlite3-dev libpq-dev postgresql libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-demo
   python3 python3-dev python3-numpy python3-pytest python3-pybind11 pybind11-dev
+  python3-dask python3-distributed
 )
 
 missing=()

@@ -90,7 +90,8 @@ if(SHAPEPRINT_BUILD_PYTHON)
   add_test(NAME Python.Tests
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
   set_tests_properties(Python.Tests PROPERTIES LABELS cli PROCESSORS 2 TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHAPEPRINT_CLI=$<TARGET_FILE:shapeprint_cli>;SHAPEPRINT_DEFAULT_DATA=${SHAPEPRINT_DATA_DIR}")
+    FIXTURES_REQUIRED postgres
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHAPEPRINT_CLI=$<TARGET_FILE:shapeprint_cli>;SHAPEPRINT_DEFAULT_DATA=${SHAPEPRINT_DATA_DIR};SHAPEPRINT_TEST_POSTGRES_DIR=${SHAPEPRINT_TEST_POSTGRES_DIR}")
 endif()
 
 # The layering of docs/architecture.md: no layer includes a later one.

@@ -18,6 +18,7 @@ from ._shapeprint import (  # noqa: F401
     load,
     overlap,
     read,
+    set_max_threads,
     verify,
     version_line,
 )

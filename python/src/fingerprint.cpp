@@ -123,6 +123,11 @@ void bind_fingerprint(py::module_& m) {
             write_fingerprint(fp, path.string());
           },
           py::arg("path"), "Writes a `.fp` file (atomically).")
+      .def(py::pickle(  // as the bytes of its .fp file, e.g. to send it between Dask workers
+          [](const Fingerprint& fp) { return py::bytes(encode_fingerprint({fp})); },
+          [](const py::bytes& bytes) {
+            return decode_fingerprint(std::string(bytes), "a pickled fingerprint").at(0);
+          }))
       .def("__repr__", [](const Fingerprint& fp) {
         return "<shapeprint.Fingerprint '" + fp.name + "': m " + std::to_string(fp.params.m) +
                ", " + std::to_string(fp.num_shingles) + " shingles>";

@@ -1,6 +1,9 @@
 // shapeprint._shapeprint: the C++ library's errors become Python exceptions with the same
 // one-line messages (bad input: ValueError; a file that cannot be opened: OSError).
 #include <pybind11/pybind11.h>
+#include <tbb/global_control.h>
+
+#include <memory>
 
 #include "bindings.h"
 #include "shapeprint/pipeline/resource_limits.h"
@@ -27,6 +30,18 @@ PYBIND11_MODULE(_shapeprint, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
+  m.def(
+      "set_max_threads",
+      [](int threads) {
+        if (threads < 1) throw std::invalid_argument("threads must be at least 1");
+        static std::unique_ptr<tbb::global_control> limit;
+        limit.reset();
+        limit = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, threads);
+      },
+      py::arg("threads"),
+      "Limits the threads every later call of this process uses (default: all cores), e.g. one "
+      "per Dask worker process on a machine shared by several workers.");
   shapeprint::python::bind_geometry(m);
   shapeprint::python::bind_fingerprint(m);
   shapeprint::python::bind_store(m);

@@ -90,6 +90,11 @@ class Store {
     return out;
   }
 
+  Fingerprint fingerprint(const py::handle& item) {
+    std::string source;
+    return fingerprint_of(item, *store_, source);
+  }
+
   std::vector<std::string> names() {
     std::vector<std::string> out;
     for (const ShapeRecord& r : store_->list()) out.push_back(r.name);
@@ -121,6 +126,9 @@ void bind_store(py::module_& m) {
            py::arg("min_resemblance") = 0.0, py::arg("method") = "auto",
            "The stored shapes most resembling a Fingerprint, Surface or file, best first, as "
            "dicts with the fields of `db query --json`.")
+      .def("fingerprint", &Store::fingerprint, py::arg("item"),
+           "The fingerprint `add` would store for a Surface or file (normalised and fingerprinted "
+           "under the store's parameters), or a Fingerprint checked against them.")
       .def("names", &Store::names, "The stored shapes' names, in the order they were added.")
       .def("remove", &Store::remove, py::arg("names"),
            "Removes the named shapes in one transaction (ValueError, nothing removed, when one "

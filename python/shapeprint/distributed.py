@@ -1,0 +1,143 @@
+"""Fingerprint many files on a Dask cluster and store them (docs/distributed.md).
+
+    python3 -m shapeprint.distributed add STORE FILES... [--scheduler ADDRESS | --workers N]
+
+STORE is a store made by `shapeprint db init` (an SQLite file or a PostgreSQL URI); its parameters
+are used. Workers fingerprint the files; with PostgreSQL each worker stores what it made (the
+server takes concurrent writers), with SQLite the client stores the fingerprints in batches as
+the single writer. Files whose name is already stored are skipped, so a run that was stopped
+resumes where it was; a file that cannot be fingerprinted is named with its reason and skipped.
+"""
+import argparse
+import os
+import pathlib
+import sys
+import time
+
+from . import _shapeprint
+
+_stores = {}  # per worker process: one open store per location
+
+
+def _store(location):
+    if location not in _stores:
+        _stores[location] = _shapeprint.Store(location)
+    return _stores[location]
+
+
+def _limit_threads(threads):
+    _shapeprint.set_max_threads(threads)
+
+
+def _is_server(location):
+    return location.startswith(("postgresql://", "postgres://")) or "=" in location
+
+
+def _fingerprint_file(location, path, write):
+    """On a worker: (path, fingerprint or None, error or None); stored there when `write`."""
+    try:
+        store = _store(location)
+        fingerprint = store.fingerprint(path)
+        if write:
+            store.add([fingerprint])
+            return path, None, None
+        return path, fingerprint, None
+    except (ValueError, OSError) as error:
+        return path, None, str(error)
+
+
+def add(location, files, scheduler=None, workers=2, batch=200, client=None, progress=True,
+        threads_per_worker=None):
+    """Fingerprints `files` on a Dask cluster and stores them in the store at `location`.
+
+    The cluster: `client` (a distributed.Client), else the scheduler at `scheduler`, else a
+    LocalCluster of `workers` processes sharing this machine's cores. `threads_per_worker` limits
+    the threads of each worker's fingerprints (default: the cores each worker has). Returns
+    {"stored", "already", "skipped": [(file, why)], "seconds"}.
+    """
+    from distributed import Client, LocalCluster, as_completed
+
+    start = time.monotonic()
+    location = str(location)
+    store = _shapeprint.Store(location)
+    stored = set(store.names())
+    todo, names, skipped = [], set(), []
+    for f in map(str, files):
+        name = pathlib.Path(f).stem  # what the fingerprint will be called
+        if name in stored:
+            continue
+        if name in names:
+            skipped.append((f, f"another input is also named '{name}'"))
+            continue
+        names.add(name)
+        todo.append(f)
+    already = len(files) - len(todo) - len(skipped)
+    write_on_workers = _is_server(location)
+
+    cluster = None
+    if client is None:
+        if scheduler:
+            client = Client(scheduler)
+        else:
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
+            client = Client(cluster)
+    owned = cluster is not None or scheduler
+    if threads_per_worker is None and cluster is not None:
+        threads_per_worker = max(1, (os.cpu_count() or 1) // workers)
+    if threads_per_worker:
+        client.run(_limit_threads, threads_per_worker)
+    done, failed, pending = 0, 0, []
+    try:
+        futures = client.map(_fingerprint_file, [location] * len(todo), todo,
+                             [write_on_workers] * len(todo), pure=False)
+        for _, (path, fingerprint, error) in as_completed(futures, with_results=True):
+            done += 1
+            if error:
+                failed += 1
+                skipped.append((path, error))
+                print(f"skipped {path}: {error}", file=sys.stderr)
+            elif fingerprint is not None:
+                pending.append(fingerprint)
+                if len(pending) >= batch:
+                    store.add(pending)
+                    pending = []
+            if progress and (done % 50 == 0 or done == len(todo)):
+                print(f"fingerprinted {done} of {len(todo)}", file=sys.stderr)
+        if pending:
+            store.add(pending)
+    finally:
+        if owned:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    return {"stored": len(todo) - failed, "already": already, "skipped": skipped,
+            "seconds": time.monotonic() - start}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python3 -m shapeprint.distributed",
+                                     description=__doc__.split("\n\n")[0])
+    commands = parser.add_subparsers(dest="command", required=True)
+    command = commands.add_parser("add", help="fingerprint files on a Dask cluster and store them")
+    command.add_argument("store", help="an SQLite file or a PostgreSQL URI made by `shapeprint db init`")
+    command.add_argument("files", nargs="+", help="meshes, scans or .fp files")
+    where = command.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:8786)")
+    where.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    command.add_argument("--batch", type=int, default=200, help="shapes per SQLite transaction")
+    command.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    args = parser.parse_args(argv)
+    try:
+        result = add(args.store, args.files, scheduler=args.scheduler, workers=args.workers,
+                     batch=args.batch, progress=not args.quiet)
+    except (ValueError, OSError) as error:
+        print(f"shapeprint: error: {error}", file=sys.stderr)
+        return 1
+    print(f"stored {result['stored']}, already stored {result['already']}, skipped "
+          f"{len(result['skipped'])} in {result['seconds']:.1f} s", file=sys.stderr)
+    return 1 if result["skipped"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -139,6 +139,16 @@ int add_to_the_end(const std::string& where, const std::vector<std::string>& fil
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// The add exited with status 1 and wrote one line naming the store on stderr; returns it.
+std::string expect_one_line_error(int status, const fs::path& err, const std::string& where) {
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << "status " << status;
+  const std::string message = read_text(err);
+  std::printf("%s", message.c_str());
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << testing::PrintToString(message);
+  EXPECT_TRUE(message.starts_with("shapeprint: error: " + where + ": ")) << message;
+  return message;
+}
+
 class StoreFaults : public testing::TestWithParam<std::string> {
  protected:
   std::string fresh_location() {
@@ -271,13 +281,7 @@ TEST(PostgresStoreFaults, AServerStoppedMidBatchIsAClearErrorLosesNothingAndWork
     std::this_thread::sleep_for(1ms);
   }
   ASSERT_TRUE(halted_mid_batch) << "the add ended before its transaction was seen";
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1);
-  const std::string message = read_text(err);
-  std::printf("%s", message.c_str());
-  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
-  EXPECT_TRUE(message.starts_with("shapeprint: error: postgresql://"))
-      << testing::PrintToString(message);
+  expect_one_line_error(status, err, where);
 
   restart_server(dir, run_as, port);
   expect_intact(where, false);
@@ -296,12 +300,7 @@ TEST(SqliteStoreFaults, AFullDiskIsAClearErrorAndLosesNothing) {
   const rlim_t limit = fs::file_size(where) + (1 << 20);
   int status = 0;
   waitpid(start_add(where, files, err, {.file_size_limit = limit}), &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1);
-  const std::string message = read_text(err);
-  std::printf("%s", message.c_str());
-  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
-  EXPECT_NE(message.find("shapeprint: error: " + where + ": "), std::string::npos) << message;
+  const std::string message = expect_one_line_error(status, err, where);
   EXPECT_NE(message.find("(File too large)"), std::string::npos) << "the system's reason";
   expect_intact(where, false);
   ASSERT_EQ(add_to_the_end(where, files, err), 0) << read_text(err);
@@ -326,12 +325,7 @@ TEST(SqliteStoreFaults, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
   waitpid(start_add(where, files, err, {.as_nobody = true}), &status, 0);
   fs::permissions(dir, perms::owner_all);
   fs::permissions(where, read_only | perms::owner_write);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1);
-  const std::string message = read_text(err);
-  std::printf("%s", message.c_str());
-  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
-  EXPECT_NE(message.find("shapeprint: error: " + where + ": "), std::string::npos) << message;
+  const std::string message = expect_one_line_error(status, err, where);
   expect_intact(where, false);
   ASSERT_EQ(add_to_the_end(where, files, err), 0) << read_text(err);
   expect_intact(where, true);

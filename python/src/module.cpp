@@ -36,8 +36,8 @@ PYBIND11_MODULE(_shapeprint, m) {
         if (threads < 1) throw std::invalid_argument("threads must be at least 1");
         static std::unique_ptr<tbb::global_control> limit;
         limit.reset();
-        limit = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, threads);
+        limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      threads);
       },
       py::arg("threads"),
       "Limits the threads every later call of this process uses (default: all cores), e.g. one "

@@ -35,8 +35,7 @@ std::vector<Fingerprint> fingerprints_of(const std::vector<Surface>& surfaces,
                                          const FingerprintRequest& r,
                                          ParameterRequest request = {});
 /// The same for an iterable of Surfaces or paths.
-std::vector<Fingerprint> fingerprints_of(const pybind11::handle& items,
-                                         const FingerprintRequest& r,
+std::vector<Fingerprint> fingerprints_of(const pybind11::handle& items, const FingerprintRequest& r,
                                          const ParameterRequest& request = {});
 /// Surfaces of an iterable of Surfaces or paths (files read without the GIL).
 std::vector<Surface> surfaces_of(const pybind11::handle& items);

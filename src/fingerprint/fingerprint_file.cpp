@@ -12,8 +12,6 @@
 namespace shapeprint {
 namespace {
 
-constexpr std::size_t kEntryBytes = 44;  // u64 hash, u32 occurrence, u32 multiplicity,
-                                         // u32 shingle, f32 centre[3], f32 normal[3]
 constexpr char kMagic[8] = {'S', 'H', 'P', 'P', 'R', 'N', 'T', '\0'};
 
 std::uint64_t fnv1a64(const std::string& bytes, std::size_t length) {

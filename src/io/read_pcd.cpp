@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iterator>
 
+#include "binary_value.h"
 #include "text_lines.h"
 
 namespace shapeprint {
@@ -19,24 +20,19 @@ struct Field {
 };
 
 double decode(const Field& f, const unsigned char* b) {
-  auto as = [b]<typename T>(T) {
-    T v;
-    std::memcpy(&v, b, sizeof v);
-    return static_cast<double>(v);
-  };
   switch (f.type) {
     case 'F':
-      return f.size == 4 ? as(float{}) : as(double{});
+      return f.size == 4 ? binary_value<float>(b) : binary_value<double>(b);
     case 'I':
-      return f.size == 1   ? as(std::int8_t{})
-             : f.size == 2 ? as(std::int16_t{})
-             : f.size == 4 ? as(std::int32_t{})
-                           : as(std::int64_t{});
+      return f.size == 1   ? binary_value<std::int8_t>(b)
+             : f.size == 2 ? binary_value<std::int16_t>(b)
+             : f.size == 4 ? binary_value<std::int32_t>(b)
+                           : binary_value<std::int64_t>(b);
     default:
-      return f.size == 1   ? as(std::uint8_t{})
-             : f.size == 2 ? as(std::uint16_t{})
-             : f.size == 4 ? as(std::uint32_t{})
-                           : as(std::uint64_t{});
+      return f.size == 1   ? binary_value<std::uint8_t>(b)
+             : f.size == 2 ? binary_value<std::uint16_t>(b)
+             : f.size == 4 ? binary_value<std::uint32_t>(b)
+                           : binary_value<std::uint64_t>(b);
   }
 }
 

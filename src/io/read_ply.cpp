@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "binary_value.h"
 #include "text_lines.h"
 
 namespace shapeprint {
@@ -173,28 +174,23 @@ class BodyReader {
   }
 
   static double decode(Scalar type, const unsigned char* b) {
-    auto as = [b]<typename T>(T) {
-      T v;
-      std::memcpy(&v, b, sizeof v);
-      return static_cast<double>(v);
-    };
     switch (type) {
       case Scalar::Int8:
-        return as(std::int8_t{});
+        return binary_value<std::int8_t>(b);
       case Scalar::UInt8:
-        return as(std::uint8_t{});
+        return binary_value<std::uint8_t>(b);
       case Scalar::Int16:
-        return as(std::int16_t{});
+        return binary_value<std::int16_t>(b);
       case Scalar::UInt16:
-        return as(std::uint16_t{});
+        return binary_value<std::uint16_t>(b);
       case Scalar::Int32:
-        return as(std::int32_t{});
+        return binary_value<std::int32_t>(b);
       case Scalar::UInt32:
-        return as(std::uint32_t{});
+        return binary_value<std::uint32_t>(b);
       case Scalar::Float32:
-        return as(float{});
+        return binary_value<float>(b);
       case Scalar::Float64:
-        return as(double{});
+        return binary_value<double>(b);
     }
     return 0;
   }

@@ -80,6 +80,10 @@ add_library(shapeprint
   src/retrieval/classical_mds.cpp
   src/retrieval/retrieval_scores.cpp
 )
+# The spin-image kernel vectorises only when the compiler may evaluate both arms of a select and
+# need not set errno for sqrt; neither changes a rounded result.
+set_source_files_properties(src/signatures/spin_image.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/include/shapeprint/version.h @ONLY)
 target_include_directories(shapeprint PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -8,31 +8,108 @@ namespace shapeprint {
 
 namespace {
 
-// Bilinear (soft) binning, as in Johnson's spin images: a point's weight is shared between the
-// four nearest bin centres, so bin values change smoothly as the centre or the sampling moves,
-// and codes flip less.
-class BilinearBins {
- public:
-  BilinearBins(double* bins, const SpinImageOptions& options)
-      : bins_(bins), na_(options.alpha_bins), nb_(options.beta_bins) {}
+constexpr int kChunk = 64;
 
-  /// `a` is alpha / rho.
-  void add(double a, double beta, double w) const {
-    const double fa = std::clamp(a * na_ - 0.5, 0.0, na_ - 1.0);
-    const double fb = std::clamp((beta + 1.0) * 0.5 * nb_ - 0.5, 0.0, nb_ - 1.0);
-    const int a0 = std::min(static_cast<int>(fa), na_ - 1),
-              b0 = std::min(static_cast<int>(fb), nb_ - 1);
-    const int a1 = std::min(a0 + 1, na_ - 1), b1 = std::min(b0 + 1, nb_ - 1);
-    const double ta = fa - a0, tb = fb - b0;
-    bins_[a0 * nb_ + b0] += w * (1 - ta) * (1 - tb);
-    bins_[a0 * nb_ + b1] += w * (1 - ta) * tb;
-    bins_[a1 * nb_ + b0] += w * ta * (1 - tb);
-    bins_[a1 * nb_ + b1] += w * ta * tb;
+/// A chunk of shingle points in structure-of-arrays form, so the per-point arithmetic of the
+/// spin image runs as vector instructions.
+struct PointChunk {
+  double x[kChunk], y[kChunk], z[kChunk], w[kChunk];
+  int size = 0;
+};
+
+/// Bilinear (soft) binning, as in Johnson's spin images: a point's weight is shared between the
+/// four nearest bin centres, so bin values change smoothly as the centre or the sampling moves,
+/// and codes flip less. The shares of a chunk are computed first (vectorised: no dependence
+/// between points), then added to the bins one point after the other, so every bin's sum is
+/// formed in the same order, and rounds the same way, as in a plain loop over the points.
+class SpinImageBinning {
+ public:
+  SpinImageBinning(double* bins, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
+                   double rho, const SpinImageOptions& options)
+      : bins_(bins),
+        centre_(centre),
+        normal_(normal),
+        rho_(rho),
+        height_(options.beta == SpinBeta::Height),
+        na_(options.alpha_bins),
+        nb_(options.beta_bins) {}
+
+  void add(const Eigen::Vector3d& p, double weight) {
+    chunk_.x[chunk_.size] = p.x();
+    chunk_.y[chunk_.size] = p.y();
+    chunk_.z[chunk_.size] = p.z();
+    chunk_.w[chunk_.size] = weight;
+    if (++chunk_.size == kChunk) flush();
+  }
+
+  /// Bins what is left in the chunk; returns the total weight binned.
+  double finish() {
+    flush();
+    return total_;
   }
 
  private:
+  void flush() {
+    shares();
+    for (int k = 0; k < chunk_.size; ++k) {
+      for (int c = 0; c < 4; ++c) bins_[index_[c][k]] += share_[c][k];
+      total_ += weight_[k];
+    }
+    chunk_.size = 0;
+  }
+
+  // AVX2 where the processor has it, without FMA: a fused multiply-add would round differently
+  // from the baseline build, and fingerprints must not depend on the machine.
+  __attribute__((target_clones("avx2", "default"))) void shares() {
+    if (height_)
+      shares_with<true>();
+    else
+      shares_with<false>();
+  }
+
+  template <bool kHeight>
+  [[gnu::always_inline]] void shares_with() {
+    const int n = chunk_.size;
+    const double cx = centre_.x(), cy = centre_.y(), cz = centre_.z();
+    const double nx = normal_.x(), ny = normal_.y(), nz = normal_.z();
+    const double na = na_, nb = nb_, rho = rho_;
+    const int last_a = na_ - 1, last_b = nb_ - 1, row = nb_;
+    for (int k = 0; k < n; ++k) {
+      const double yx = chunk_.x[k] - cx, yy = chunk_.y[k] - cy, yz = chunk_.z[k] - cz;
+      const double r2 = yx * yx + yy * yy + yz * yz;
+      const double along = nx * yx + ny * yy + nz * yz;
+      const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
+      const double beta = along / (kHeight ? rho : std::sqrt(r2));
+      const double fa = std::min(std::max((alpha / rho) * na - 0.5, 0.0), na - 1.0);
+      const double fb = std::min(std::max((beta + 1.0) * 0.5 * nb - 0.5, 0.0), nb - 1.0);
+      const int a0 = std::min(static_cast<int>(fa), last_a);
+      const int b0 = std::min(static_cast<int>(fb), last_b);
+      const int a1 = std::min(a0 + 1, last_a), b1 = std::min(b0 + 1, last_b);
+      const double ta = fa - a0, tb = fb - b0;
+      // A point at the centre has no direction: it adds nothing, not even to the total.
+      const bool inside = r2 > 0;
+      const double w = inside ? chunk_.w[k] : 0.0;
+      weight_[k] = w;
+      index_[0][k] = inside ? a0 * row + b0 : 0;
+      index_[1][k] = inside ? a0 * row + b1 : 0;
+      index_[2][k] = inside ? a1 * row + b0 : 0;
+      index_[3][k] = inside ? a1 * row + b1 : 0;
+      share_[0][k] = inside ? w * (1 - ta) * (1 - tb) : 0.0;
+      share_[1][k] = inside ? w * (1 - ta) * tb : 0.0;
+      share_[2][k] = inside ? w * ta * (1 - tb) : 0.0;
+      share_[3][k] = inside ? w * ta * tb : 0.0;
+    }
+  }
+
   double* bins_;
+  Eigen::Vector3d centre_, normal_;
+  double rho_;
+  bool height_;
   int na_, nb_;
+  double total_ = 0.0;
+  PointChunk chunk_;
+  int index_[4][kChunk];
+  double share_[4][kChunk], weight_[kChunk];
 };
 
 }  // namespace
@@ -48,19 +125,10 @@ SpinBeta spin_beta_from_string(const std::string& name) {
 std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
                                const Eigen::Vector3d& normal, const SpinImageOptions& options) {
   std::vector<double> image(static_cast<std::size_t>(options.alpha_bins) * options.beta_bins, 0.0);
-  const BilinearBins bins(image.data(), options);
-  double total = 0.0;
-  const double rho = shingle.rho;
-  shingle.for_each_point(measure, rho, [&](int i) {
-    const Eigen::Vector3d y = measure.points[i] - shingle.centre;
-    const double r2 = y.squaredNorm();
-    if (r2 <= 0) return;
-    const double along = normal.dot(y);
-    const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
-    const double beta = options.beta == SpinBeta::Angle ? along / std::sqrt(r2) : along / rho;
-    bins.add(alpha / rho, beta, measure.weights[i]);
-    total += measure.weights[i];
-  });
+  SpinImageBinning binning(image.data(), shingle.centre, normal, shingle.rho, options);
+  shingle.for_each_point(measure, shingle.rho,
+                         [&](int i) { binning.add(measure.points[i], measure.weights[i]); });
+  const double total = binning.finish();
   if (total > 0)
     for (double& v : image) v /= total;
   return image;

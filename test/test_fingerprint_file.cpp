@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -223,6 +225,48 @@ TEST(FingerprintFile, TruncatedFile) {
   std::string bytes = read_bytes(p);
   write_bytes(p, bytes.substr(0, bytes.size() - 100));
   expect_read_error(p, "truncated");
+}
+
+namespace {
+
+/// Decodes `bytes` with 24 MB more address space than the process has: 0 when refused as
+/// truncated, 1 for another error, 2 when memory ran out, 3 when accepted.
+int decode_with_little_memory(const std::string& bytes) {
+  long pages = 0;
+  std::ifstream("/proc/self/statm") >> pages;
+  const rlim_t limit = static_cast<rlim_t>(pages) * sysconf(_SC_PAGESIZE) + (24 << 20);
+  const rlimit bound{limit, limit};
+  setrlimit(RLIMIT_AS, &bound);
+  try {
+    decode_fingerprint(bytes, "large.fp");
+  } catch (const InputError& e) {
+    return std::string(e.what()).find("truncated") != std::string::npos ? 0 : 1;
+  } catch (const std::bad_alloc&) {
+    return 2;
+  }
+  return 3;
+}
+
+}  // namespace
+
+TEST(FingerprintFile, ATruncatedFileIsRefusedBeforeItsEntriesAreAllocated) {
+  // A 1 kB file whose header says m = 10^6 must be refused from its size, not after allocating
+  // 10^6 entries (56 MB): the fuzzer spent most of its time on such inputs.
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the address sanitizer reserves far more address space than the limit";
+#else
+  Fingerprint fp;
+  fp.params = sample_fingerprint(1, 1).params;
+  fp.params.m = kMaxFingerprintLength;
+  fp.name = "large";
+  fp.entries.resize(kMaxFingerprintLength);
+  auto p = scratch("large.fp");
+  write_fingerprint(fp, p.string());
+  const std::string head = read_bytes(p).substr(0, 1000);
+  fp.entries.clear();
+  fp.entries.shrink_to_fit();
+  EXPECT_EXIT(std::_Exit(decode_with_little_memory(head)), testing::ExitedWithCode(0), "");
+#endif
 }
 
 TEST(FingerprintFile, OtherVersionIsRefused) {

@@ -56,11 +56,12 @@ class ByteReader {
     return s;
   }
   std::size_t position() const { return pos_; }
+  /// Throws unless n more bytes are there; call before allocating for what they hold.
+  void need(std::size_t n) const {
+    if (n > end_ - pos_) throw InputError(path_, "fingerprint file is truncated");
+  }
 
  private:
-  void need(std::size_t n) {
-    if (pos_ + n > end_) throw InputError(path_, "fingerprint file is truncated");
-  }
   std::uint64_t little(int n) {
     need(n);
     std::uint64_t v = 0;
@@ -258,6 +259,8 @@ std::vector<Fingerprint> decode_fingerprint(const std::string& data, const std::
     if (count != static_cast<std::uint32_t>(fp.params.m))
       throw InputError(path, "fingerprint file is corrupt (" + std::to_string(count) +
                                  " entries, header says m = " + std::to_string(fp.params.m) + ")");
+    constexpr std::size_t kEntryBytes = 44;  // docs/file-format.md
+    r.need(kEntryBytes * count);
     const MinHashFamily family(fp.params.m, fp.params.seed);
     fp.entries.resize(count);
     for (std::uint32_t j = 0; j < count; ++j) {

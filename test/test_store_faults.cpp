@@ -54,17 +54,15 @@ struct Restrictions {
   bool as_nobody = false;
 };
 
-/// Starts `shapeprint db add WHERE FILES -q -j 1` with stderr into `err`; returns its pid.
-pid_t start_add(const std::string& where, const std::vector<std::string>& files,
-                const fs::path& err, const Restrictions& restrictions = {}) {
-  std::vector<std::string> args = {SHAPEPRINT_CLI, "db", "add", where};
+/// Starts the CLI with `args` (stderr into `err`, stdout into `out`); returns its pid.
+pid_t start_cli(std::vector<std::string> args, const fs::path& err,
+                const Restrictions& restrictions = {}, const fs::path& out = "/dev/null") {
+  args.insert(args.begin(), SHAPEPRINT_CLI);
   if (restrictions.as_nobody && geteuid() == 0)
     args.insert(args.begin(), {"/usr/sbin/runuser", "-u", "nobody", "--"});
-  args.insert(args.end(), files.begin(), files.end());
-  args.insert(args.end(), {"-q", "-j", "1"});
   const pid_t pid = fork();
   if (pid == 0) {
-    if (!freopen(err.c_str(), "w", stderr)) _exit(126);
+    if (!freopen(err.c_str(), "w", stderr) || !freopen(out.c_str(), "w", stdout)) _exit(126);
     const rlimit limit{restrictions.file_size_limit, restrictions.file_size_limit};
     signal(SIGXFSZ, SIG_IGN);
     if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(125);
@@ -75,6 +73,15 @@ pid_t start_add(const std::string& where, const std::vector<std::string>& files,
     _exit(127);
   }
   return pid;
+}
+
+/// Starts `shapeprint db add WHERE FILES -q -j 1` with stderr into `err`; returns its pid.
+pid_t start_add(const std::string& where, const std::vector<std::string>& files,
+                const fs::path& err, const Restrictions& restrictions = {}) {
+  std::vector<std::string> args = {"db", "add", where};
+  args.insert(args.end(), files.begin(), files.end());
+  args.insert(args.end(), {"-q", "-j", "1"});
+  return start_cli(args, err, restrictions);
 }
 
 /// Whether another connection is inside a write transaction of the store at `where`.
@@ -307,7 +314,7 @@ TEST(SqliteStoreFaults, AFullDiskIsAClearErrorAndLosesNothing) {
   expect_intact(where, true);
 }
 
-TEST(SqliteStoreFaults, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
+TEST(SqliteStoreFaults, AReadOnlyStoreCanBeQueriedAndAnAddIsAClearErrorThatLosesNothing) {
   // Root writes through file permissions, so as root the add runs as `nobody` on a store (and
   // folder) it may read but not write; otherwise both are made read-only.
   const fs::path dir = scratch_dir();
@@ -323,9 +330,22 @@ TEST(SqliteStoreFaults, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
   if (!root) fs::permissions(where, read_only);
   int status = 0;
   waitpid(start_add(where, files, err, {.as_nobody = true}), &status, 0);
+  // Reading needs no write access: list and query work, though SQLite cannot create its log.
+  const fs::path listed = dir / "list.out", answer = dir / "query.out";
+  int list_status = 0, query_status = 0;
+  waitpid(start_cli({"db", "list", where}, dir / "list.err", {.as_nobody = true}, listed),
+          &list_status, 0);
+  waitpid(start_cli({"db", "query", where, files[0], "--top", "1"}, dir / "query.err",
+                    {.as_nobody = true}, answer),
+          &query_status, 0);
   fs::permissions(dir, perms::owner_all);
   fs::permissions(where, read_only | perms::owner_write);
   const std::string message = expect_one_line_error(status, err, where);
+  EXPECT_NE(message.find("readonly"), std::string::npos) << message;
+  EXPECT_EQ(list_status, 0) << read_text(dir / "list.err");
+  EXPECT_EQ(read_text(listed).rfind("before\t", 0), 0u) << read_text(listed);
+  EXPECT_EQ(query_status, 0) << read_text(dir / "query.err");
+  EXPECT_NE(read_text(answer).find("before"), std::string::npos) << read_text(answer);
   expect_intact(where, false);
   ASSERT_EQ(add_to_the_end(where, files, err), 0) << read_text(err);
   expect_intact(where, true);

@@ -2,6 +2,7 @@
 // transaction, so a failed or interrupted batch leaves the file as it was and a second writer
 // waits (busy timeout) instead of failing.
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -39,11 +40,14 @@ std::string utc_now() {
 
 class Connection {
  public:
-  Connection(const std::string& path, int flags, const StoreOptions& options) : path_(path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+  /// Opens `location` (a path, or a URI with SQLITE_OPEN_URI); messages name `path`.
+  Connection(const std::string& location, int flags, const StoreOptions& options,
+             const std::string& path = {})
+      : path_(path.empty() ? location : path) {
+    if (sqlite3_open_v2(location.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
       const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
       sqlite3_close(db_);
-      throw InputError(path, "cannot open the database: " + message);
+      throw InputError(path_, "cannot open the database: " + message);
     }
     sqlite3_extended_result_codes(db_, 1);
     sqlite3_busy_timeout(db_, static_cast<int>(1000 * options.lock_timeout_seconds));
@@ -296,6 +300,32 @@ class SqliteStore final : public FingerprintStore {
   std::unique_ptr<Connection> c_;
 };
 
+/// Whether this process may change the store: the file and the folder SQLite keeps its
+/// write-ahead log in are both writable.
+bool writable(const std::string& path) {
+  const std::string folder = std::filesystem::absolute(path).parent_path().string();
+  return access(path.c_str(), W_OK) == 0 && access(folder.c_str(), W_OK) == 0;
+}
+
+/// How to read a store this process cannot write (read-only media, another user's archive).
+/// SQLite needs to create the log's index to read a WAL database in the usual way; with no log
+/// left (no writer has it open) the file is complete and is opened as immutable; with one,
+/// read-only through the index its writer keeps.
+std::string read_only_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (const char ch : std::filesystem::absolute(path).string()) {
+    if (ch == '%' || ch == '?' || ch == '#') {
+      static const char* const hex = "0123456789ABCDEF";
+      const auto byte = static_cast<unsigned char>(ch);
+      uri += '%', uri += hex[byte >> 4], uri += hex[byte & 15];
+    } else {
+      uri += ch;
+    }
+  }
+  std::error_code ec;
+  return uri + (std::filesystem::exists(path + "-wal", ec) ? "?mode=ro" : "?immutable=1");
+}
+
 void use_wal(const Connection& c) {
   c.exec("PRAGMA journal_mode = WAL", "cannot switch to WAL mode");
   c.exec("PRAGMA foreign_keys = ON", "cannot enable foreign keys");
@@ -341,8 +371,14 @@ std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path,
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw InputError(path, "no such database (create one with: shapeprint db init " + path + ")");
-  auto c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE, options);
-  use_wal(*c);
+  std::unique_ptr<Connection> c;
+  if (writable(path)) {
+    c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE, options);
+    use_wal(*c);
+  } else {
+    c = std::make_unique<Connection>(read_only_uri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
+                                     options, path);
+  }
   StoreHeader header = read_header(*c);
   return std::make_unique<SqliteStore>(std::move(c), std::move(header));
 }

@@ -29,10 +29,9 @@ MinHashFamily::MinHashFamily(int m, std::uint64_t seed) : a_(m), b_(m) {
   }
 }
 
-std::uint64_t MinHashFamily::reduce(std::uint64_t hash) { return mod_mersenne61(hash); }
-
-std::uint64_t MinHashFamily::rank_reduced(int j, std::uint64_t reduced) const {
-  return mod_mersenne61(static_cast<unsigned __int128>(a_[j]) * reduced + b_[j]);
+std::uint64_t MinHashFamily::rank(int j, std::uint64_t hash) const {
+  const std::uint64_t x = mod_mersenne61(hash);
+  return mod_mersenne61(static_cast<unsigned __int128>(a_[j]) * x + b_[j]);
 }
 
 std::uint64_t occurrence_key(std::uint64_t hash, std::uint32_t occurrence) {
@@ -49,18 +48,16 @@ std::vector<MinHashEntry> min_hash(const std::vector<std::uint64_t>& hashes,
   std::unordered_map<std::uint64_t, std::uint32_t> multiplicity;
   std::vector<std::uint32_t> occurrence(hashes.size());
   for (std::size_t i = 0; i < hashes.size(); ++i) occurrence[i] = ++multiplicity[hashes[i]];
-  std::vector<std::uint64_t> keys(hashes.size()), reduced(hashes.size());
-  for (std::size_t i = 0; i < hashes.size(); ++i) {
+  std::vector<std::uint64_t> keys(hashes.size());
+  for (std::size_t i = 0; i < hashes.size(); ++i)
     keys[i] = occurrence_key(hashes[i], occurrence[i]);
-    reduced[i] = MinHashFamily::reduce(keys[i]);
-  }
 
   std::vector<MinHashEntry> entries(family.size());
   tbb::parallel_for(0, family.size(), [&](int j) {
     std::uint64_t best_rank = std::numeric_limits<std::uint64_t>::max();
     std::size_t best = 0;
     for (std::size_t i = 0; i < keys.size(); ++i) {
-      const std::uint64_t r = family.rank_reduced(j, reduced[i]);
+      const std::uint64_t r = family.rank(j, keys[i]);
       if (r < best_rank || (r == best_rank && keys[i] < keys[best])) {
         best_rank = r;
         best = i;

@@ -19,13 +19,7 @@ class MinHashFamily {
 
   int size() const { return static_cast<int>(a_.size()); }
   /// pi_j(hash): the rank the j-th "expert" gives to `hash` (smaller wins).
-  std::uint64_t rank(int j, std::uint64_t hash) const { return rank_reduced(j, reduce(hash)); }
-
-  /// `hash` mod p, the part of the rank that does not depend on j: computed once per hash when
-  /// one hash is ranked by every permutation.
-  static std::uint64_t reduce(std::uint64_t hash);
-  /// pi_j of a hash already reduced mod p.
-  std::uint64_t rank_reduced(int j, std::uint64_t reduced) const;
+  std::uint64_t rank(int j, std::uint64_t hash) const;
 
  private:
   std::vector<std::uint64_t> a_, b_;

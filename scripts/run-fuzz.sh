@@ -25,5 +25,5 @@ for format in "${formats[@]}"; do
   "build-fuzz/test/fuzz/fuzz_$format" "build-fuzz/corpus/$format" "test/fuzz/corpus/$format" \
     -runs="$runs" -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="build-fuzz/findings/$format/" -print_final_stats=1 2>&1 |
-    grep -E "^#[0-9]+ *(DONE|INITED)|stat::number_of_executed_units|ERROR|SUMMARY|Test unit written" || true
+    grep -E "^#[0-9]+[[:space:]]*(DONE|INITED)|stat::number_of_executed_units|ERROR|SUMMARY|Test unit written" || true
 done

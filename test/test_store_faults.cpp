@@ -341,7 +341,7 @@ TEST(SqliteStoreFaults, AReadOnlyStoreCanBeQueriedAndAnAddIsAClearErrorThatLoses
   fs::permissions(dir, perms::owner_all);
   fs::permissions(where, read_only | perms::owner_write);
   const std::string message = expect_one_line_error(status, err, where);
-  EXPECT_NE(message.find("readonly"), std::string::npos) << message;
+  EXPECT_NE(message.find("is read-only for this user"), std::string::npos) << message;
   EXPECT_EQ(list_status, 0) << read_text(dir / "list.err");
   EXPECT_EQ(read_text(listed).rfind("before\t", 0), 0u) << read_text(listed);
   EXPECT_EQ(query_status, 0) << read_text(dir / "query.err");

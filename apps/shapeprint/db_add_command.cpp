@@ -31,6 +31,7 @@ void run(const AddCommand& c) {
   auto threads = limit_threads(c.jobs);
   const auto start = std::chrono::steady_clock::now();
   const std::unique_ptr<FingerprintStore> store = open_store(c.location);
+  store->require_writable();  // before fingerprinting what could not be stored
   const std::map<std::string, std::string> labels =
       c.labels.empty() ? std::map<std::string, std::string>{} : read_labels(c.labels);
   ReadOptions read;

@@ -167,10 +167,18 @@ StoreHeader read_header(const Connection& c) {
 
 class SqliteStore final : public FingerprintStore {
  public:
-  SqliteStore(std::unique_ptr<Connection> c, StoreHeader header)
-      : FingerprintStore(c->path(), std::move(header)), c_(std::move(c)) {}
+  SqliteStore(std::unique_ptr<Connection> c, StoreHeader header, bool read_only = false)
+      : FingerprintStore(c->path(), std::move(header)), c_(std::move(c)), read_only_(read_only) {}
+
+  void require_writable() const override {
+    if (read_only_)
+      throw InputError(location(),
+                       "is read-only for this user (the file or its folder cannot be written); "
+                       "nothing was changed");
+  }
 
   void add(const std::vector<StoredShape>& shapes) override {
+    require_writable();
     for (const StoredShape& s : shapes) require_compatible(s.fingerprint);
     Transaction t(*c_);
     Statement insert(*c_,
@@ -208,6 +216,7 @@ class SqliteStore final : public FingerprintStore {
   }
 
   void remove(const std::vector<std::string>& names) override {
+    require_writable();
     Transaction t(*c_);
     Statement find(*c_, "SELECT id FROM shapes WHERE name = ?");
     Statement drop_buckets(*c_, "DELETE FROM lsh_buckets WHERE shape = ?");
@@ -298,6 +307,7 @@ class SqliteStore final : public FingerprintStore {
             s.real(5)};
   }
   std::unique_ptr<Connection> c_;
+  bool read_only_;
 };
 
 /// Whether this process may change the store: the file and the folder SQLite keeps its
@@ -371,16 +381,17 @@ std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path,
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw InputError(path, "no such database (create one with: shapeprint db init " + path + ")");
+  const bool read_only = !writable(path);
   std::unique_ptr<Connection> c;
-  if (writable(path)) {
-    c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE, options);
-    use_wal(*c);
-  } else {
+  if (read_only) {
     c = std::make_unique<Connection>(read_only_uri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
                                      options, path);
+  } else {
+    c = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE, options);
+    use_wal(*c);
   }
   StoreHeader header = read_header(*c);
-  return std::make_unique<SqliteStore>(std::move(c), std::move(header));
+  return std::make_unique<SqliteStore>(std::move(c), std::move(header), read_only);
 }
 
 }  // namespace shapeprint

@@ -65,6 +65,10 @@ class FingerprintStore {
   /// Ids of the shapes sharing at least one LSH bucket with `keys` (the stored index).
   virtual std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) = 0;
 
+  /// Throws InputError naming the store when this process cannot change it (a read-only file or
+  /// folder): checked by add and remove, and worth checking before long work that ends in one.
+  virtual void require_writable() const {}
+
   /// Throws IncompatibleError naming the store when `fingerprint` cannot be stored or queried here.
   void require_compatible(const Fingerprint& fingerprint) const;
 

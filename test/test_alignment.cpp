@@ -155,7 +155,7 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
   const std::vector<ScanPose> all = read_scan_poses(conf);
   auto name = [](const ScanPose& s) { return fs::path(s.file).stem().string(); };
   std::string files;
-  for (const auto& s : all) files += " " + (fs::path(conf).parent_path() / s.file).string();
+  for (const auto& s : all) (files += ' ') += (fs::path(conf).parent_path() / s.file).string();
   const fs::path out = fixtures::scratch_dir() / "aligned";
   const CliRun r = run("align" + files + " -o " + out.string() + " --json -q");
   ASSERT_EQ(r.status, 0) << r.err;

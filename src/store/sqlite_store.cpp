@@ -167,11 +167,11 @@ StoreHeader read_header(const Connection& c) {
 
 class SqliteStore final : public FingerprintStore {
  public:
-  SqliteStore(std::unique_ptr<Connection> c, StoreHeader header, bool read_only = false)
-      : FingerprintStore(c->path(), std::move(header)), c_(std::move(c)), read_only_(read_only) {}
+  SqliteStore(std::unique_ptr<Connection> c, StoreHeader header)
+      : FingerprintStore(c->path(), std::move(header)), c_(std::move(c)) {}
 
   void require_writable() const override {
-    if (read_only_)
+    if (sqlite3_db_readonly(c_->get(), "main") == 1)
       throw InputError(location(),
                        "is read-only for this user (the file or its folder cannot be written); "
                        "nothing was changed");
@@ -307,7 +307,6 @@ class SqliteStore final : public FingerprintStore {
             s.real(5)};
   }
   std::unique_ptr<Connection> c_;
-  bool read_only_;
 };
 
 /// Whether this process may change the store: the file and the folder SQLite keeps its
@@ -381,9 +380,8 @@ std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path,
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw InputError(path, "no such database (create one with: shapeprint db init " + path + ")");
-  const bool read_only = !writable(path);
   std::unique_ptr<Connection> c;
-  if (read_only) {
+  if (!writable(path)) {
     c = std::make_unique<Connection>(read_only_uri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
                                      options, path);
   } else {
@@ -391,7 +389,7 @@ std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path,
     use_wal(*c);
   }
   StoreHeader header = read_header(*c);
-  return std::make_unique<SqliteStore>(std::move(c), std::move(header), read_only);
+  return std::make_unique<SqliteStore>(std::move(c), std::move(header));
 }
 
 }  // namespace shapeprint

@@ -12,6 +12,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "../util/huge_page_allocator.h"
 #include "shapeprint/util/error.h"
 #include "shapeprint/util/invariant_random.h"
 
@@ -62,8 +63,8 @@ struct Element {
 /// (mesh edges, near cloud points) and within `groups` (the corners and points of one split
 /// triangle, all mutually connected).
 struct Elements {
-  std::vector<Element> items;
-  std::vector<std::pair<int, int>> links;
+  std::vector<Element, HugePageAllocator<Element>> items;
+  std::vector<std::pair<int, int>, HugePageAllocator<std::pair<int, int>>> links;
   std::vector<int> group_offsets{0};
   std::vector<int> group_members;
 

@@ -221,44 +221,63 @@ TEST(AlignCli, BadInputIsReportedAndUnjoinableScansAreTheirOwnComponents) {
   EXPECT_TRUE(result["transforms"].contains("cup_033"));
 }
 
-TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
-  // Ten virtual scans of one mesh, each read back from a file as a user's scans would be.
-  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_162.off");
-  const Surface mesh = read_surface(path);
-  const fs::path dir = fixtures::scratch_dir();
-  fs::create_directories(dir);
+namespace {
+
+/// Ten virtual scans of a mesh, each read back from a file as a user's scans would be, with
+/// their fingerprints at `align`'s parameters and their ground-truth poses.
+struct VirtualSet {
+  Surface mesh;
   std::vector<Surface> scans;
   std::vector<Eigen::Isometry3d> truth;
-  ReadOptions scanner_at_origin;
-  scanner_at_origin.viewpoint = Eigen::Vector3d::Zero();
-  for (const auto& v : fixtures::virtual_scans(mesh, {})) {
-    const std::string file = (dir / (v.name + ".ply")).string();
-    write_surface(v.scan, file);
-    scans.push_back(read_surface(file, scanner_at_origin));
-    truth.push_back(v.to_world);
-  }
-  fs::remove_all(dir);
-  const double reference = reference_diagonal(scans);
-  ParameterRequest request;
-  make_alignment_preset(request);
-  const FingerprintParams p = resolve_parameters(request, reference);
-  std::vector<Fingerprint> fps;
-  for (const Surface& x : scans) fps.push_back(fingerprint_surface(x, p));
+  std::vector<Fingerprint> fingerprints;
   AlignmentOptions options;
-  options.registration.voxel_size = 0.01 * reference;
+
+  explicit VirtualSet(const std::string& path) : mesh(read_surface(path)) {
+    const fs::path dir = fixtures::scratch_dir();
+    fs::create_directories(dir);
+    ReadOptions scanner_at_origin;
+    scanner_at_origin.viewpoint = Eigen::Vector3d::Zero();
+    for (const auto& v : fixtures::virtual_scans(mesh, {})) {
+      const std::string file = (dir / (v.name + ".ply")).string();
+      write_surface(v.scan, file);
+      scans.push_back(read_surface(file, scanner_at_origin));
+      truth.push_back(v.to_world);
+    }
+    fs::remove_all(dir);
+    const double reference = reference_diagonal(scans);
+    ParameterRequest request;
+    make_alignment_preset(request);
+    const FingerprintParams p = resolve_parameters(request, reference);
+    for (const Surface& x : scans) fingerprints.push_back(fingerprint_surface(x, p));
+    options.registration.voxel_size = 0.01 * reference;
+  }
+
+  /// Every scan's pose in `a` within 2 degrees and 1 % of the mesh's diagonal of the truth.
+  void expect_true_poses(const ScanAlignment& a) const {
+    const double diagonal = bounding_box_diagonal(mesh);
+    for (std::size_t i = 1; i < scans.size(); ++i) {
+      const Eigen::Matrix4d est = a.to_common[i];
+      const Eigen::Matrix4d want = (truth[0].inverse() * truth[i]).matrix();
+      EXPECT_LT(
+          rotation_degrees(want.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>()), 2.0)
+          << i;
+      EXPECT_LT((est.topRightCorner<3, 1>() - want.topRightCorner<3, 1>()).norm(), 0.01 * diagonal)
+          << i;
+    }
+  }
+};
+
+}  // namespace
+
+TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_162.off");
+  const VirtualSet set(path);
+  const auto& [mesh, scans, truth, fps, base] = set;
+  AlignmentOptions options = base;
   const ScanAlignment a = align_scans(scans, fps, options);
   ASSERT_EQ(a.components.size(), 1u);
   EXPECT_LE(a.attempts.size(), 14u);  // the default budget: ceil(1.5 (n - 1))
-  const double diagonal = bounding_box_diagonal(mesh);
-  for (std::size_t i = 1; i < scans.size(); ++i) {
-    const Eigen::Matrix4d est = a.to_common[i];
-    const Eigen::Matrix4d want = (truth[0].inverse() * truth[i]).matrix();
-    EXPECT_LT(rotation_degrees(want.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>()),
-              2.0)
-        << i;
-    EXPECT_LT((est.topRightCorner<3, 1>() - want.topRightCorner<3, 1>()).norm(), 0.01 * diagonal)
-        << i;
-  }
+  set.expect_true_poses(a);
   // Most registrations start from the fingerprints' verified motion, none needs all pairs.
   EXPECT_GE(std::count_if(a.attempts.begin(), a.attempts.end(),
                           [](const auto& t) { return t.result.used_guess; }),
@@ -369,4 +388,23 @@ TEST(FragmentsCli, FitsTwoPiecesOfABrokenMeshBackTogether) {
   RecordProperty("plain_resemblance", std::to_string(result["plain_resemblance"].get<double>()));
   EXPECT_TRUE(fs::exists(dir / "fitted.ply"));
   EXPECT_TRUE(fs::exists(dir / "fitted.png"));
+}
+
+TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersScanners) {
+  // An ant's views: a flank laid onto the other flank turned 180 degrees fits the one scan it
+  // was registered against, but puts points where the group's other scanners saw empty space.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_081.off");
+  const VirtualSet set(path);
+  const ScanAlignment a = align_scans(set.scans, set.fingerprints, set.options);
+  ASSERT_EQ(a.components.size(), 1u);
+  set.expect_true_poses(a);
+  // A registration of two single scans passed every closeness test and was refused by the
+  // free-space test alone.
+  const RegistrationOptions& r = set.options.registration;
+  EXPECT_TRUE(std::any_of(a.attempts.begin(), a.attempts.end(), [&](const auto& t) {
+    return t.source_scan >= 0 && !t.result.accepted && t.result.fitness >= r.min_fitness &&
+           t.result.rmse <= r.max_rmse * r.voxel_size &&
+           t.result.normal_agreement >= r.min_normal_agreement &&
+           t.result.free_space_violation > r.max_free_space_violation;
+  }));
 }

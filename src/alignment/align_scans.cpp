@@ -51,6 +51,36 @@ std::vector<Eigen::Vector3d> centres(const std::vector<MatchedShingle>& m, bool 
   return out;
 }
 
+/// Every `stride`-th point of `cloud`, moved by `motion`.
+std::vector<Eigen::Vector3d> thinned(const Surface& cloud, const Eigen::Matrix4d& motion,
+                                     std::size_t stride) {
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < cloud.vertices.size(); i += stride)
+    out.push_back(motion.topLeftCorner<3, 3>() * cloud.vertices[i] + motion.topRightCorner<3, 1>());
+  return out;
+}
+
+/// Both ways, the largest share of one group's points (moved by `s_to_t` or its inverse) in
+/// front of what one of the other group's scanners saw. A registration of two single scans
+/// tests only their own scanners; the other members can still rule the merge out.
+double groups_free_space_violation(const Group& source, const Group& target,
+                                   const Eigen::Matrix4d& s_to_t, double tolerance) {
+  constexpr std::size_t kPointsTested = 20000;
+  auto stride = [&](const Surface& c) {
+    return std::max<std::size_t>(1, c.vertices.size() / kPointsTested);
+  };
+  double worst = 0;
+  const std::vector<Eigen::Vector3d> moved_source =
+      thinned(source.cloud, s_to_t, stride(source.cloud));
+  for (const ScannerView& v : target.views)
+    worst = std::max(worst, free_space_violation(moved_source, target.cloud, v, tolerance));
+  const std::vector<Eigen::Vector3d> moved_target =
+      thinned(target.cloud, s_to_t.inverse(), stride(target.cloud));
+  for (const ScannerView& v : source.views)
+    worst = std::max(worst, free_space_violation(moved_target, source.cloud, v, tolerance));
+  return worst;
+}
+
 }  // namespace
 
 Fingerprint merge_fingerprints(const Fingerprint& a, const Fingerprint& b,
@@ -150,6 +180,24 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
         points_near(target_cloud.vertices, centres(hints.matches, false), hint_radius),
         options.registration, guess, whole ? groups[source].views : own_view(scans[c.scan_a]),
         whole ? groups[target].views : own_view(scans[c.scan_b]));
+    // The source group's frame onto the target group's.
+    Eigen::Matrix4d s_to_t = attempt.result.source_to_target;
+    if (!whole) {
+      auto member = [&](const Group& g, int scan) {
+        return g.to_group[std::find(g.scans.begin(), g.scans.end(), scan) - g.scans.begin()];
+      };
+      s_to_t =
+          member(groups[target], c.scan_b) * s_to_t * member(groups[source], c.scan_a).inverse();
+      if (attempt.result.accepted &&
+          groups[source].scans.size() + groups[target].scans.size() > 2) {
+        const RegistrationOptions& r = options.registration;
+        attempt.result.free_space_violation =
+            std::max(attempt.result.free_space_violation,
+                     groups_free_space_violation(groups[source], groups[target], s_to_t,
+                                                 r.free_space_tolerance * r.voxel_size));
+        attempt.result.accepted = attempt.result.free_space_violation <= r.max_free_space_violation;
+      }
+    }
     out.attempts.push_back(attempt);
     if (on_attempt) on_attempt(attempt);
     if (!attempt.result.accepted) {
@@ -159,16 +207,6 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
           for (int sb : groups[c.b].scans)
             push(fingerprints[sa], fingerprints[sb], {0, 0, c.a, c.b, sa, sb});
       continue;
-    }
-
-    // The source group's frame onto the target group's.
-    Eigen::Matrix4d s_to_t = attempt.result.source_to_target;
-    if (!whole) {
-      auto member = [&](const Group& g, int scan) {
-        return g.to_group[std::find(g.scans.begin(), g.scans.end(), scan) - g.scans.begin()];
-      };
-      s_to_t =
-          member(groups[target], c.scan_b) * s_to_t * member(groups[source], c.scan_a).inverse();
     }
     Group merged;
     merged.scans = groups[target].scans;

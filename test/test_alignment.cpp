@@ -408,3 +408,13 @@ TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersS
            t.result.free_space_violation > r.max_free_space_violation;
   }));
 }
+
+TEST(AlignScans, AThinShapeJoinsAlthoughOtherScannersSawItsFinsEdgeOn) {
+  // A fish seen from above: its fins stand edge-on to some scanners, which saw past them. Their
+  // points are in front of what those scanners recorded, yet no contradiction.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/fish_237.off");
+  const VirtualSet set(path);
+  const ScanAlignment a = align_scans(set.scans, set.fingerprints, set.options);
+  ASSERT_EQ(a.components.size(), 1u);
+  set.expect_true_poses(a);
+}

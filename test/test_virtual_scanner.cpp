@@ -89,3 +89,54 @@ TEST(FreeSpace, ATruePoseLeavesTheOtherScannersFreeSpaceEmptyAWrongOneDoesNot) {
   farther.pretranslate(Eigen::Vector3d(0, 0, 0.1 * diagonal));
   EXPECT_LT(free_space_violation(in_b(farther), b.scan, view, tolerance), 0.02);
 }
+
+namespace {
+
+/// What a scanner at the origin looking along +z saw: a near plane (z = 1) left of the image
+/// centre and a far one (z = 2) right of it, one point per pixel of `pixel` radians.
+Surface depth_step(double pixel) {
+  Surface seen;
+  for (int u = -20; u <= 20; ++u)
+    for (int v = -20; v <= 20; ++v) {
+      const double depth = u < 0 ? 1.0 : 2.0;
+      seen.vertices.push_back(depth * Eigen::Vector3d(u * pixel, v * pixel, 1.0));
+    }
+  return seen;
+}
+
+}  // namespace
+
+TEST(FreeSpace, PointsAtADepthEdgeOfTheViewAreNotInItsFreeSpace) {
+  const double pixel = 0.01;
+  const Surface seen = depth_step(pixel);
+  const ScannerView view{Eigen::Vector3d::Zero(), 0, seen.vertices.size()};
+  // The near plane continued a fraction of a pixel past its edge, where the nearest ray hit the
+  // far plane: the ray beside it saw the near plane there, so nothing says the space was empty.
+  std::vector<Eigen::Vector3d> edge;
+  for (double u : {0.2, 0.4})
+    for (int v = -20; v <= 20; ++v) edge.emplace_back(u * pixel, v * pixel, 1.0);
+  EXPECT_LT(free_space_violation(edge, seen, view, 0.05), 0.02);
+  // The same points two pixels further right are in front of the far plane on every side.
+  for (auto& p : edge) p.x() += 2 * pixel;
+  EXPECT_GT(free_space_violation(edge, seen, view, 0.05), 0.98);
+}
+
+TEST(FreeSpace, ASurfaceTheScannerWouldSeeEdgeOnSaysNothing) {
+  const double pixel = 0.01;
+  const Surface seen = depth_step(pixel);
+  const ScannerView view{Eigen::Vector3d::Zero(), 0, seen.vertices.size()};
+  // A fin in front of the far plane that contains the rays of one pixel column: a scanner gets
+  // no return from it, so its absence from the view is no contradiction.
+  const double u = 5 * pixel;
+  std::vector<Eigen::Vector3d> fin, normals;
+  for (double z = 1.2; z < 1.85; z += 0.05)
+    for (int v = -20; v <= 20; ++v) {
+      fin.push_back(z * Eigen::Vector3d(u, v * pixel, 1.0));
+      normals.push_back(Eigen::Vector3d(1.0, 0.0, -u).normalized());
+    }
+  EXPECT_GT(free_space_violation(fin, seen, view, 0.05), 0.98);  // without normals: in front
+  EXPECT_EQ(free_space_violation(fin, seen, view, 0.05, normals), 0.0);
+  // Turned to face the scanner, the same points are a contradiction.
+  for (auto& n : normals) n = Eigen::Vector3d(0, 0, -1);
+  EXPECT_GT(free_space_violation(fin, seen, view, 0.05, normals), 0.98);
+}

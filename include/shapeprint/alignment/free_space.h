@@ -18,9 +18,13 @@ struct ScannerView {
 };
 
 /// Share of `points` (in the frame of `cloud`) that lie more than `tolerance` in front of the
-/// surface `view` saw along the same ray, among those whose ray the view covered (a seen point
-/// within 1.5 of the view's median angular spacing). 0 when fewer than 50 points are covered.
+/// nearest surface `view` saw along the rays within 1.5 of its median angular spacing, among the
+/// points whose ray the view covered. With `normals` (one per point, same frame), points whose
+/// surface the view would see at more than 75 degrees incidence are left out: scanners return
+/// nothing from such surfaces, so their rays say nothing about them. 0 when fewer than 50 points
+/// are covered.
 double free_space_violation(const std::vector<Eigen::Vector3d>& points, const Surface& cloud,
-                            const ScannerView& view, double tolerance);
+                            const ScannerView& view, double tolerance,
+                            const std::vector<Eigen::Vector3d>& normals = {});
 
 }  // namespace shapeprint

@@ -32,7 +32,7 @@ struct RegistrationOptions {
   double min_normal_agreement = 0.8;
   /// ... and, where the scanner positions are known, at most this share of either cloud's points
   /// in front of a surface the other's scanners saw (free_space.h) ...
-  double max_free_space_violation = 0.1;
+  double max_free_space_violation = 0.07;
   double free_space_tolerance = 2.0;  ///< ... by more than this (voxels)
   std::size_t min_hint_points = 100;  ///< fewer hinted points: take features from the whole cloud
   int seed = 1;                       ///< RANSAC's random seed (Open3D's global generator)

@@ -133,16 +133,15 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
       else  // a group's frame is its first member's (align_scans keeps the target's frame)
         e = pose_error(t.result.source_to_target, Eigen::Matrix4d::Identity(),
                        truth[t.source_scans[0]], truth[t.target_scans[0]], diag);
-      std::fprintf(stderr,
-                   "  %zu onto %zu scans%s: verified %.3f r %.3f fitness %.3f rmse/voxel %.3f "
-                   "normals %.3f free-space %.3f %s %s (error %.1f deg, %.1f %%)\n",
-                   t.source_scans.size(), t.target_scans.size(),
-                   t.source_scan >= 0 ? " (via scans)" : "", t.verified, t.resemblance,
-                   t.result.fitness, t.result.rmse / options.registration.voxel_size,
-                   t.result.normal_agreement, t.result.free_space_violation,
-                   t.result.used_guess ? "guess" : "ransac",
-                   t.result.accepted ? "ACCEPTED" : "rejected", e.rotation_degrees,
-                   e.translation_percent);
+      std::fprintf(
+          stderr,
+          "  %zu onto %zu scans%s: verified %.3f r %.3f fitness %.3f rmse/voxel %.3f "
+          "normals %.3f free-space %.3f %s %s (error %.1f deg, %.1f %%)\n",
+          t.source_scans.size(), t.target_scans.size(), t.source_scan >= 0 ? " (via scans)" : "",
+          t.verified, t.resemblance, t.result.fitness,
+          t.result.rmse / options.registration.voxel_size, t.result.normal_agreement,
+          t.result.free_space_violation, t.result.used_guess ? "guess" : "ransac",
+          t.result.accepted ? "ACCEPTED" : "rejected", e.rotation_degrees, e.translation_percent);
     });
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     const ScanAlignment b = align_scans(surfaces, fps, options);

@@ -51,18 +51,15 @@ std::vector<Eigen::Vector3d> centres(const std::vector<MatchedShingle>& m, bool 
   return out;
 }
 
-/// Every `stride`-th point of `cloud` and its normal, moved by `motion`.
-std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> thinned(
-    const Surface& cloud, const Eigen::Matrix4d& motion, std::size_t stride) {
-  const Eigen::Matrix3d rotation = motion.topLeftCorner<3, 3>();
-  const Eigen::Vector3d translation = motion.topRightCorner<3, 1>();
-  std::vector<Eigen::Vector3d> points, normals;
+/// Every `stride`-th point of `cloud` and its normal (when it has normals).
+Surface thinned(const Surface& cloud, std::size_t stride) {
+  Surface out;
+  const bool normals = cloud.normals.size() == cloud.vertices.size();
   for (std::size_t i = 0; i < cloud.vertices.size(); i += stride) {
-    points.push_back(rotation * cloud.vertices[i] + translation);
-    if (cloud.normals.size() == cloud.vertices.size())
-      normals.push_back(rotation * cloud.normals[i]);
+    out.vertices.push_back(cloud.vertices[i]);
+    if (normals) out.normals.push_back(cloud.normals[i]);
   }
-  return {points, normals};
+  return out;
 }
 
 /// Both ways, the largest share of one group's points (moved by `s_to_t` or its inverse) in
@@ -75,15 +72,15 @@ double groups_free_space_violation(const Group& source, const Group& target,
     return std::max<std::size_t>(1, c.vertices.size() / kPointsTested);
   };
   double worst = 0;
-  const auto [source_points, source_normals] = thinned(source.cloud, s_to_t, stride(source.cloud));
+  const Surface moved_source = transformed(thinned(source.cloud, stride(source.cloud)), s_to_t);
   for (const ScannerView& v : target.views)
-    worst = std::max(
-        worst, free_space_violation(source_points, target.cloud, v, tolerance, source_normals));
-  const auto [target_points, target_normals] =
-      thinned(target.cloud, s_to_t.inverse(), stride(target.cloud));
+    worst = std::max(worst, free_space_violation(moved_source.vertices, target.cloud, v, tolerance,
+                                                 moved_source.normals));
+  const Surface moved_target =
+      transformed(thinned(target.cloud, stride(target.cloud)), s_to_t.inverse());
   for (const ScannerView& v : source.views)
-    worst = std::max(
-        worst, free_space_violation(target_points, source.cloud, v, tolerance, target_normals));
+    worst = std::max(worst, free_space_violation(moved_target.vertices, source.cloud, v, tolerance,
+                                                 moved_target.normals));
   return worst;
 }
 

@@ -66,11 +66,6 @@ double worst_free_space_violation(const Prepared& s, const Prepared& t, const Su
                                   const std::vector<ScannerView>& target_views,
                                   const Eigen::Matrix4d& source_to_target, double tolerance) {
   double worst = 0;
-  auto rotated = [](const std::vector<Eigen::Vector3d>& normals, const Eigen::Matrix4d& motion) {
-    std::vector<Eigen::Vector3d> out;
-    for (const Eigen::Vector3d& n : normals) out.push_back(motion.topLeftCorner<3, 3>() * n);
-    return out;
-  };
   if (!target_views.empty()) {
     const std::vector<Eigen::Vector3d> points = transformed(s.cloud->points_, source_to_target);
     const std::vector<Eigen::Vector3d> normals = rotated(s.cloud->normals_, source_to_target);

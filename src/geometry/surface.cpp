@@ -56,12 +56,22 @@ std::vector<Eigen::Vector3d> transformed(std::span<const Eigen::Vector3d> points
   return out;
 }
 
+std::vector<Eigen::Vector3d> rotated(std::span<const Eigen::Vector3d> directions,
+                                     const Eigen::Matrix4d& motion) {
+  const Eigen::Matrix3d r = motion.topLeftCorner<3, 3>();
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(directions.size());
+  for (const Eigen::Vector3d& n : directions) out.push_back(r * n);
+  return out;
+}
+
 Surface transformed(const Surface& surface, const Eigen::Matrix4d& motion) {
   Surface out = surface;
   out.vertices = transformed(surface.vertices, motion);
-  const Eigen::Matrix3d r = motion.topLeftCorner<3, 3>();
-  for (Eigen::Vector3d& n : out.normals) n = r * n;
-  if (surface.viewpoint) out.viewpoint = r * *surface.viewpoint + motion.topRightCorner<3, 1>();
+  out.normals = rotated(surface.normals, motion);
+  if (surface.viewpoint)
+    out.viewpoint =
+        motion.topLeftCorner<3, 3>() * *surface.viewpoint + motion.topRightCorner<3, 1>();
   return out;
 }
 

@@ -34,6 +34,10 @@ double mesh_area(const Surface& surface);
 std::vector<Eigen::Vector3d> transformed(std::span<const Eigen::Vector3d> points,
                                          const Eigen::Matrix4d& motion);
 
+/// The directions (normals) turned by the rotation of `motion`: R n.
+std::vector<Eigen::Vector3d> rotated(std::span<const Eigen::Vector3d> directions,
+                                     const Eigen::Matrix4d& motion);
+
 /// A copy of the surface moved by the rigid motion `motion`: vertices and viewpoint by R p + t,
 /// normals by R; triangles and flags unchanged.
 Surface transformed(const Surface& surface, const Eigen::Matrix4d& motion);

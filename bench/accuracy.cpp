@@ -13,8 +13,9 @@
 #include <filesystem>
 #include <map>
 #include <numeric>
-#include <set>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "shapeprint/fingerprint/resemblance.h"
@@ -44,17 +45,22 @@ Measured measure(const std::string& name, const Surface& surface, const Fingerpr
   return m;
 }
 
+/// A signature's bytes as a hashable key.
+std::string key(const Signature& x) { return std::string(x.begin(), x.end()); }
+
 std::vector<Signature> rare_only(const std::vector<Signature>& s, std::size_t max_count) {
-  std::map<Signature, std::size_t> count;
-  for (const auto& x : s) ++count[x];
+  std::unordered_map<std::string, std::size_t> count;
+  for (const auto& x : s) ++count[key(x)];
   std::vector<Signature> out;
   for (const auto& x : s)
-    if (count[x] <= max_count) out.push_back(x);
+    if (count[key(x)] <= max_count) out.push_back(x);
   return out;
 }
 
 double set_resemblance(const std::vector<Signature>& a, const std::vector<Signature>& b) {
-  std::set<Signature> sa(a.begin(), a.end()), sb(b.begin(), b.end());
+  std::unordered_set<std::string> sa, sb;
+  for (const auto& x : a) sa.insert(key(x));
+  for (const auto& x : b) sb.insert(key(x));
   std::size_t common = 0;
   for (const auto& x : sa) common += sb.count(x);
   return static_cast<double>(common) / (sa.size() + sb.size() - common);

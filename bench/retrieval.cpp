@@ -192,7 +192,9 @@ void synthetic_store(std::size_t n) {
       const bool relative = i < 200;
       const std::vector<std::uint64_t> base = relative ? min_hash_keys(queries[i / 10]) : common;
       StoredShape s;
-      s.record.name = "s" + std::to_string(i);
+      char name[32];
+      std::snprintf(name, sizeof name, "s%zu", i);
+      s.record.name = name;
       s.record.source = "/synthetic/" + s.record.name;
       s.fingerprint = fixtures::synthetic_fingerprint(
           h.params, s.record.name,

@@ -252,8 +252,13 @@ struct VirtualSet {
     options.registration.voxel_size = 0.01 * reference;
   }
 
-  /// Every scan's pose in `a` within 2 degrees and 1 % of the mesh's diagonal of the truth.
-  void expect_true_poses(const ScanAlignment& a) const {
+  /// The scans aligned with `options`.
+  ScanAlignment align() const { return align_scans(scans, fingerprints, options); }
+
+  /// `a` joins every scan in one component, each pose within 2 degrees and 1 % of the mesh's
+  /// diagonal of the truth.
+  void expect_joined_in_true_poses(const ScanAlignment& a) const {
+    ASSERT_EQ(a.components.size(), 1u);
     const double diagonal = bounding_box_diagonal(mesh);
     for (std::size_t i = 1; i < scans.size(); ++i) {
       const Eigen::Matrix4d est = a.to_common[i];
@@ -274,10 +279,9 @@ TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
   const VirtualSet set(path);
   const auto& [mesh, scans, truth, fps, base] = set;
   AlignmentOptions options = base;
-  const ScanAlignment a = align_scans(scans, fps, options);
-  ASSERT_EQ(a.components.size(), 1u);
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
   EXPECT_LE(a.attempts.size(), 14u);  // the default budget: ceil(1.5 (n - 1))
-  set.expect_true_poses(a);
   // Most registrations start from the fingerprints' verified motion, none needs all pairs.
   EXPECT_GE(std::count_if(a.attempts.begin(), a.attempts.end(),
                           [](const auto& t) { return t.result.used_guess; }),
@@ -395,9 +399,8 @@ TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersS
   // was registered against, but puts points where the group's other scanners saw empty space.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_081.off");
   const VirtualSet set(path);
-  const ScanAlignment a = align_scans(set.scans, set.fingerprints, set.options);
-  ASSERT_EQ(a.components.size(), 1u);
-  set.expect_true_poses(a);
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
   // A registration of two single scans passed every closeness test and was refused by the
   // free-space test alone.
   const RegistrationOptions& r = set.options.registration;
@@ -414,7 +417,5 @@ TEST(AlignScans, AThinShapeJoinsAlthoughOtherScannersSawItsFinsEdgeOn) {
   // points are in front of what those scanners recorded, yet no contradiction.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/fish_237.off");
   const VirtualSet set(path);
-  const ScanAlignment a = align_scans(set.scans, set.fingerprints, set.options);
-  ASSERT_EQ(a.components.size(), 1u);
-  set.expect_true_poses(a);
+  set.expect_joined_in_true_poses(set.align());
 }

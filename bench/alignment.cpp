@@ -124,6 +124,17 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
     tbb::parallel_for(std::size_t{0}, surfaces.size(),
                       [&](std::size_t i) { fps[i] = fingerprint_surface(surfaces[i], params); });
     const double diag = bounding_box_diagonal(mesh);
+    std::vector<std::vector<Eigen::Vector3d>> world(surfaces.size());
+    for (std::size_t i = 0; verbose && i < surfaces.size(); ++i)
+      world[i] = transformed(surfaces[i].vertices, truth[i].matrix());
+    // The share of the source scans' points (in their true poses) within 1 % of the diagonal of
+    // the target scans': whether the pair could register at all.
+    auto true_overlap = [&](const std::vector<int>& source, const std::vector<int>& target) {
+      std::vector<Eigen::Vector3d> from, to;
+      for (int i : source) from.insert(from.end(), world[i].begin(), world[i].end());
+      for (int i : target) to.insert(to.end(), world[i].begin(), world[i].end());
+      return fixtures::overlap_fraction(from, to, 0.01 * diag);
+    };
     const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
       if (!verbose) return;
       Errors e{NAN, NAN};
@@ -136,12 +147,14 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
       std::fprintf(
           stderr,
           "  %zu onto %zu scans%s: verified %.3f r %.3f fitness %.3f rmse/voxel %.3f "
-          "normals %.3f free-space %.3f %s %s (error %.1f deg, %.1f %%)\n",
+          "normals %.3f free-space %.3f %s %s (error %.1f deg, %.1f %%; true overlap %.2f)\n",
           t.source_scans.size(), t.target_scans.size(), t.source_scan >= 0 ? " (via scans)" : "",
           t.verified, t.resemblance, t.result.fitness,
           t.result.rmse / options.registration.voxel_size, t.result.normal_agreement,
           t.result.free_space_violation, t.result.used_guess ? "guess" : "ransac",
-          t.result.accepted ? "ACCEPTED" : "rejected", e.rotation_degrees, e.translation_percent);
+          t.result.accepted ? "ACCEPTED" : "rejected", e.rotation_degrees, e.translation_percent,
+          t.source_scan >= 0 ? true_overlap({t.source_scan}, {t.target_scan})
+                             : true_overlap(t.source_scans, t.target_scans));
     });
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     const ScanAlignment b = align_scans(surfaces, fps, options);

@@ -1,8 +1,9 @@
 // Does a score track partial-scan overlap? Virtual range scans (test/support/virtual_scanner)
 // of shared meshes and the real bunny scans, fingerprinted at scan parameters; for every pair
 // the true overlap from the ground-truth poses, the plain resemblance and the verified overlap
-// (verify_overlap). Prints per object the ROC AUC of each score (pairs overlapping >= 0.3
-// against < 0.05), the verified motion's error on the overlapping pairs and the time per pair.
+// (verify_overlap), and the clouds' own fit at the verified motion. Prints per object the ROC AUC
+// of each score (pairs overlapping >= 0.3 against < 0.05), the verified motion's error on the
+// overlapping pairs and the time per pair.
 //
 //   build/bench/overlap [--meshes FILE...] [--delta F] [--rho F] [--m M] [--tolerance F]
 #include <tbb/parallel_for.h>
@@ -15,6 +16,7 @@
 
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -39,7 +41,8 @@ struct PosedCloud {
 };
 
 struct Scores {
-  std::vector<double> resemblance_pos, resemblance_neg, verified_pos, verified_neg;
+  std::vector<double> resemblance_pos, resemblance_neg, verified_pos, verified_neg, fit_pos,
+      fit_neg;
   std::vector<double> rotation_errors, translation_errors;  // degrees, % of the diagonal
   double seconds = 0;
   std::size_t pairs = 0;
@@ -54,6 +57,21 @@ struct Settings {
 };
 
 using fixtures::rotation_degrees;
+
+/// Share of `from` (every point, or about 2000 evenly taken) that `motion` brings within `radius`
+/// of a point of `grid`: the fit of the clouds themselves at the verified motion.
+double fit_at_motion(const std::vector<Eigen::Vector3d>& from, const Eigen::Matrix4d& motion,
+                     const PointGrid& grid, double radius) {
+  const std::size_t stride = std::max<std::size_t>(1, from.size() / 2000);
+  std::size_t hits = 0, total = 0;
+  for (std::size_t k = 0; k < from.size(); k += stride, ++total) {
+    bool hit = false;
+    grid.visit_ball(motion.topLeftCorner<3, 3>() * from[k] + motion.topRightCorner<3, 1>(), radius,
+                    [&](int, double) { hit = true; });
+    hits += hit;
+  }
+  return total ? static_cast<double>(hits) / total : 0.0;
+}
 
 /// Scores every pair of `clouds` (of one object, diagonal `diagonal`).
 Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, const Settings& s) {
@@ -71,6 +89,9 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
     fps[i] = fingerprint_surface(clouds[i].scan, params);
     world[i] = transformed(clouds[i].scan, clouds[i].to_world.matrix()).vertices;
   });
+  const double fit_radius = s.tolerance * params.sampling.delta;
+  std::vector<PointGrid> grids;
+  for (const PosedCloud& c : clouds) grids.emplace_back(c.scan.vertices, fit_radius);
   VerifyOptions verify;
   verify.tolerance = s.tolerance * params.sampling.delta;
   verify.max_normal_angle_deg = s.angle;
@@ -95,8 +116,15 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
             clouds[i].name.c_str(), clouds[j].name.c_str(), o, r, v.matches, v.inliers, v.verified,
             rotation_degrees(truth.topLeftCorner<3, 3>().transpose() *
                              v.a_to_b.topLeftCorner<3, 3>()));
+      const double fit =
+          v.inliers < 3
+              ? 0.0
+              : std::min(fit_at_motion(clouds[i].scan.vertices, v.a_to_b, grids[j], fit_radius),
+                         fit_at_motion(clouds[j].scan.vertices, v.a_to_b.inverse(), grids[i],
+                                       fit_radius));
       if (o >= 0.3) {
         out.resemblance_pos.push_back(r), out.verified_pos.push_back(v.verified);
+        out.fit_pos.push_back(fit);
         if (v.inliers >= 3) {
           const Eigen::Matrix3d d =
               truth.topLeftCorner<3, 3>().transpose() * v.a_to_b.topLeftCorner<3, 3>();
@@ -106,7 +134,9 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
               diagonal);
         }
       }
-      if (o < 0.05) out.resemblance_neg.push_back(r), out.verified_neg.push_back(v.verified);
+      if (o < 0.05)
+        out.resemblance_neg.push_back(r), out.verified_neg.push_back(v.verified),
+            out.fit_neg.push_back(fit);
     }
   return out;
 }
@@ -247,34 +277,39 @@ int main(int argc, char** argv) {
       s.delta, s.rho, s.m, s.tolerance, s.angle);
   std::printf(
       "| object | scans | pairs >= 0.3 / < 0.05 | AUC resemblance | AUC verified | "
+      "AUC clouds' fit at the verified motion | "
       "median rotation error deg | median translation error %% | ms per pair |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
-  std::vector<double> aucs_r, aucs_v;
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> aucs_r, aucs_v, aucs_f;
   auto report = [&](const std::string& name, std::size_t scans, const Scores& sc) {
     const double ar = roc_auc(sc.resemblance_pos, sc.resemblance_neg);
     const double av = roc_auc(sc.verified_pos, sc.verified_neg);
-    std::printf("| %s | %zu | %zu / %zu | %.3f | %.3f | %.2f | %.2f | %.3f |\n", name.c_str(),
-                scans, sc.resemblance_pos.size(), sc.resemblance_neg.size(), ar, av,
-                median(sc.rotation_errors), median(sc.translation_errors),
+    const double af = roc_auc(sc.fit_pos, sc.fit_neg);
+    std::printf("| %s | %zu | %zu / %zu | %.3f | %.3f | %.3f | %.2f | %.2f | %.3f |\n",
+                name.c_str(), scans, sc.resemblance_pos.size(), sc.resemblance_neg.size(), ar, av,
+                af, median(sc.rotation_errors), median(sc.translation_errors),
                 1e3 * sc.seconds / std::max<std::size_t>(1, sc.pairs));
     std::fflush(stdout);
-    return std::make_pair(ar, av);
+    return std::make_tuple(ar, av, af);
   };
   std::vector<PosedCloud> first_set;
   for (const std::string& relative : meshes) {
     const Surface mesh = read_surface(data + "/" + relative);
     const std::vector<PosedCloud> clouds = scanned(mesh, dir);
     if (first_set.empty()) first_set = clouds;
-    const auto [ar, av] = report(fs::path(relative).stem().string(), clouds.size(),
-                                 score_object(clouds, bounding_box_diagonal(mesh), s));
-    if (!std::isnan(ar)) aucs_r.push_back(ar), aucs_v.push_back(av);  // NaN: no negative pairs
+    const auto [ar, av, af] = report(fs::path(relative).stem().string(), clouds.size(),
+                                     score_object(clouds, bounding_box_diagonal(mesh), s));
+    // NaN: no negative pairs
+    if (!std::isnan(ar)) aucs_r.push_back(ar), aucs_v.push_back(av), aucs_f.push_back(af);
   }
-  double mean_r = 0, mean_v = 0;
-  for (std::size_t k = 0; k < aucs_r.size(); ++k) mean_r += aucs_r[k], mean_v += aucs_v[k];
+  double mean_r = 0, mean_v = 0, mean_f = 0;
+  for (std::size_t k = 0; k < aucs_r.size(); ++k)
+    mean_r += aucs_r[k], mean_v += aucs_v[k], mean_f += aucs_f[k];
   if (!aucs_r.empty())
     std::printf(
-        "| mean over the %zu virtual sets with both kinds of pairs | | | %.3f | %.3f | | | |\n",
-        aucs_r.size(), mean_r / aucs_r.size(), mean_v / aucs_v.size());
+        "| mean over the %zu virtual sets with both kinds of pairs | | | %.3f | %.3f | %.3f | | | "
+        "|\n",
+        aucs_r.size(), mean_r / aucs_r.size(), mean_v / aucs_v.size(), mean_f / aucs_f.size());
   if (bunny) {
     const Surface full = read_surface(data + "/bunny/reconstruction/bun_zipper.ply");
     std::vector<PosedCloud> clouds;

@@ -135,6 +135,14 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
       for (int i : target) to.insert(to.end(), world[i].begin(), world[i].end());
       return fixtures::overlap_fraction(from, to, 0.01 * diag);
     };
+    // "scan 3", or a group's members "scans {3* 5 7}", * marking the one registered.
+    auto list = [](const std::vector<int>& scans, int via) {
+      if (scans.size() == 1) return "scan " + std::to_string(scans[0]);
+      std::string out;
+      for (int i : scans)
+        out += (out.empty() ? "" : " ") + std::to_string(i) + (i == via ? "*" : "");
+      return "scans {" + out + "}";
+    };
     const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
       if (!verbose) return;
       Errors e{NAN, NAN};
@@ -146,13 +154,14 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
                        truth[t.source_scans[0]], truth[t.target_scans[0]], diag);
       std::fprintf(
           stderr,
-          "  %zu onto %zu scans%s: verified %.3f r %.3f fitness %.3f rmse/voxel %.3f "
+          "  %s onto %s%s: verified %.3f r %.3f fitness %.3f rmse/voxel %.3f "
           "normals %.3f free-space %.3f %s %s (error %.1f deg, %.1f %%; true overlap %.2f)\n",
-          t.source_scans.size(), t.target_scans.size(), t.source_scan >= 0 ? " (via scans)" : "",
-          t.verified, t.resemblance, t.result.fitness,
-          t.result.rmse / options.registration.voxel_size, t.result.normal_agreement,
-          t.result.free_space_violation, t.result.used_guess ? "guess" : "ransac",
-          t.result.accepted ? "ACCEPTED" : "rejected", e.rotation_degrees, e.translation_percent,
+          list(t.source_scans, t.source_scan).c_str(), list(t.target_scans, t.target_scan).c_str(),
+          t.source_scan >= 0 ? " (via single scans)" : "", t.verified, t.resemblance,
+          t.result.fitness, t.result.rmse / options.registration.voxel_size,
+          t.result.normal_agreement, t.result.free_space_violation,
+          t.result.used_guess ? "guess" : "ransac", t.result.accepted ? "ACCEPTED" : "rejected",
+          e.rotation_degrees, e.translation_percent,
           t.source_scan >= 0 ? true_overlap({t.source_scan}, {t.target_scan})
                              : true_overlap(t.source_scans, t.target_scans));
     });

@@ -419,3 +419,26 @@ TEST(AlignScans, AThinShapeJoinsAlthoughOtherScannersSawItsFinsEdgeOn) {
   const VirtualSet set(path);
   set.expect_joined_in_true_poses(set.align());
 }
+
+TEST(AlignScans, AGuessThatFitsLittleOfTheScanLosesToAPoseThatFitsMore) {
+  // Views 8 and 9 of this ant (both from above) overlap 0.74. The fingerprints' verified motion
+  // lays one onto the other turned 180 degrees, its left side on its right, and ICP from there
+  // passes every test while fitting only 37 % of the view; RANSAC's pose fits 65 % and is right.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_092.off");
+  VirtualSet set(path);
+  set.scans = {set.scans[8], set.scans[9]};
+  set.truth = {set.truth[8], set.truth[9]};
+  set.fingerprints = {set.fingerprints[8], set.fingerprints[9]};
+  const ScanAlignment a = set.align();
+  ASSERT_EQ(a.attempts.size(), 1u);
+  EXPECT_FALSE(a.attempts[0].result.used_guess);
+  set.expect_joined_in_true_poses(a);
+
+  // Accepting any guess that passes, as before, keeps the turned pose.
+  set.options.registration.confident_fitness = 0;
+  const ScanAlignment old = set.align();
+  ASSERT_EQ(old.components.size(), 1u);
+  EXPECT_GT(rotation_degrees(old.to_common[1].topLeftCorner<3, 3>().transpose() *
+                             (set.truth[0].inverse() * set.truth[1]).rotation()),
+            90.0);
+}

@@ -144,12 +144,11 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
   const SingleThreadedOpenMP one_thread;
   const Prepared s = prepare(source, source_region, o);
   const Prepared t = prepare(target, target_region, o);
+  std::optional<PairRegistration> guessed;
   if (initial_guess) {
-    PairRegistration guessed = refine_and_check(s, t, clouds, *initial_guess, o);
-    if (guessed.accepted) {
-      guessed.used_guess = true;
-      return guessed;
-    }
+    guessed = refine_and_check(s, t, clouds, *initial_guess, o);
+    guessed->used_guess = true;
+    if (guessed->accepted && guessed->fitness >= o.confident_fitness) return *guessed;
   }
   const bool used_hints =
       s.hinted.size() >= o.min_hint_points && t.hinted.size() >= o.min_hint_points;
@@ -177,6 +176,10 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
   }
   PairRegistration out = refine_and_check(s, t, clouds, global.transformation_, o);
   out.used_hints = used_hints;
+  // A guess that passed with little overlap may have laid a symmetric part onto its twin: the
+  // pose that fits more of the source wins.
+  if (guessed && guessed->accepted && !(out.accepted && out.fitness > guessed->fitness))
+    return *guessed;
   return out;
 }
 

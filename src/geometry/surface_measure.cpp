@@ -75,13 +75,24 @@ struct Elements {
   }
 };
 
+constexpr int kPrefetchAhead = 16;  // triangles
+
 Elements mesh_elements(const Surface& surface, double spacing) {
   Elements e;
   const int nv = static_cast<int>(surface.vertices.size());
   e.items.resize(nv);
   for (int v = 0; v < nv; ++v) e.items[v].position = surface.vertices[v];
   e.links.reserve(3 * surface.triangles.size());
-  for (int t = 0; t < static_cast<int>(surface.triangles.size()); ++t) {
+  const int nt = static_cast<int>(surface.triangles.size());
+  for (int t = 0; t < nt; ++t) {
+    // A fine mesh's corners lie far apart in memory: ask for those of a triangle further on now,
+    // so their cache misses overlap with this triangle's work.
+    if (t + kPrefetchAhead < nt)
+      for (int k = 0; k < 3; ++k) {
+        const int v = surface.triangles[t + kPrefetchAhead][k];
+        __builtin_prefetch(&surface.vertices[v]);
+        __builtin_prefetch(&e.items[v], 1);
+      }
     const Eigen::Vector3i& tri = surface.triangles[t];
     const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]],
                           &c = surface.vertices[tri[2]];

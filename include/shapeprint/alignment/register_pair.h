@@ -34,6 +34,8 @@ struct RegistrationOptions {
   /// in front of a surface the other's scanners saw (free_space.h) ...
   double max_free_space_violation = 0.07;
   double free_space_tolerance = 2.0;  ///< ... by more than this (voxels)
+  /// An initial guess accepted with a fitness below this is also checked against RANSAC's pose.
+  double confident_fitness = 0.6;
   std::size_t min_hint_points = 100;  ///< fewer hinted points: take features from the whole cloud
   int seed = 1;                       ///< RANSAC's random seed (Open3D's global generator)
 };
@@ -52,7 +54,8 @@ struct PairRegistration {
 /// Registers `source` onto `target` (point clouds or meshes' vertices, with normals or not).
 /// `source_region` / `target_region` (may be empty) flag the points in the hinted overlap.
 /// With `initial_guess` (e.g. verify_overlap's motion), ICP from it is tried first and kept when
-/// it passes the acceptance test; otherwise, or without a guess, FPFH + RANSAC as above. Runs
+/// it passes the acceptance test with at least `confident_fitness`; otherwise, or without a
+/// guess, FPFH + RANSAC as above, and the accepted pose with the larger fitness is kept. Runs
 /// single-threaded inside Open3D, so the same input gives the same result on every run.
 /// `source_views` / `target_views` (may be empty) say where the scanners of each cloud stood.
 PairRegistration register_pair(const Surface& source, const Surface& target,

@@ -74,16 +74,27 @@ void report(const char* method, const std::vector<fixtures::PosedScan>& scans,
               worst_r, worst_t, first.size(), scans.size());
 }
 
-/// Worst pose error over every component (each relative to its first scan) against `truth`.
-Errors worst_error(const ScanAlignment& a, const std::vector<Eigen::Isometry3d>& truth,
-                   double diag) {
+/// Worst pose error over every component (each relative to its first scan) against `truth`;
+/// `displacement` (if given) gets the worst distance, in % of `diag`, between where the estimated
+/// and the true pose put each scan's centroid (`centroids`, in the scans' own frames). The
+/// translation error is that of the scanner's position, which a rotation error moves by its
+/// lever arm (the virtual scanner stands 1.5 diagonals from the object).
+Errors worst_error(const ScanAlignment& a, const std::vector<Eigen::Isometry3d>& truth, double diag,
+                   const std::vector<Eigen::Vector3d>& centroids = {},
+                   double* displacement = nullptr) {
   Errors worst{0, 0};
+  if (displacement) *displacement = 0;
   for (const auto& c : a.components)
     for (int i : c) {
       const Errors e =
           pose_error(a.to_common[i], a.to_common[c.front()], truth[i], truth[c.front()], diag);
       worst.rotation_degrees = std::max(worst.rotation_degrees, e.rotation_degrees);
       worst.translation_percent = std::max(worst.translation_percent, e.translation_percent);
+      if (!displacement) continue;
+      const Eigen::Matrix4d est = a.to_common[c.front()].inverse() * a.to_common[i];
+      const Eigen::Matrix4d want = (truth[c.front()].inverse() * truth[i]).matrix();
+      const Eigen::Vector4d p = centroids[i].homogeneous();
+      *displacement = std::max(*displacement, 100 * (est * p - want * p).norm() / diag);
     }
   return worst;
 }
@@ -98,9 +109,10 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
   std::printf("## Virtual scan sets (8 views around at 15 deg, 2 from above)\n\n");
   std::printf(
       "| mesh | scans | components | registrations (budget) | worst rotation deg | "
-      "worst translation %% | from verified motion | repeats | seconds |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  int whole = 0, exact = 0, repeat = 0;
+      "worst translation %% | worst centroid displacement %% | from verified motion | guess "
+      "checks | repeats | seconds |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  int whole = 0, exact = 0, repeat = 0, placed = 0, both = 0, both_placed = 0;
   for (const std::string& relative : meshes) {
     const Surface mesh = read_surface(data + "/" + relative);
     std::vector<Surface> surfaces;
@@ -170,15 +182,22 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
     bool same = a.components == b.components && a.attempts.size() == b.attempts.size();
     for (std::size_t i = 0; same && i < a.to_common.size(); ++i)
       same = a.to_common[i] == b.to_common[i];
-    const Errors e = worst_error(a, truth, diag);
+    std::vector<Eigen::Vector3d> centroids;
+    for (const Surface& x : surfaces)
+      centroids.push_back(Eigen::Map<const Eigen::Matrix3Xd>(x.vertices[0].data(), 3,
+                                                             static_cast<int>(x.vertices.size()))
+                              .rowwise()
+                              .mean());
+    double displacement = 0;
+    const Errors e = worst_error(a, truth, diag, centroids, &displacement);
     const std::size_t guessed = std::count_if(a.attempts.begin(), a.attempts.end(), [](auto& t) {
       return t.result.accepted && t.result.used_guess;
     });
     const int budget = static_cast<int>(std::ceil(1.5 * (surfaces.size() - 1)));
-    std::printf("| %s | %zu | %zu | %zu (%d) | %.2f | %.2f | %zu | %s | %.1f |\n",
+    std::printf("| %s | %zu | %zu | %zu (%d) | %.2f | %.2f | %.2f | %zu | %zu | %s | %.1f |\n",
                 fs::path(relative).stem().c_str(), surfaces.size(), a.components.size(),
-                a.attempts.size(), budget, e.rotation_degrees, e.translation_percent, guessed,
-                same ? "yes" : "no", seconds);
+                a.attempts.size(), budget, e.rotation_degrees, e.translation_percent, displacement,
+                guessed, a.guess_checks, same ? "yes" : "no", seconds);
     std::fflush(stdout);
     if (!png_dir.empty()) {
       // The largest component as aligned (in its first scan's frame), coloured by scan.
@@ -200,14 +219,20 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
                     stem.c_str(), largest.size(), e.rotation_degrees);
       write_point_render_png(png_dir + "/" + stem + "_aligned.png", title, points, colours, legend);
     }
+    const bool right = e.rotation_degrees <= 2 && e.translation_percent <= 1;
+    const bool right_at_centroid = e.rotation_degrees <= 2 && displacement <= 1;
     whole += a.components.size() == 1;
-    exact += e.rotation_degrees <= 2 && e.translation_percent <= 1;
+    exact += right;
+    placed += right_at_centroid;
+    both += right && a.components.size() == 1;
+    both_placed += right_at_centroid && a.components.size() == 1;
     repeat += same;
   }
   std::printf(
-      "\none component: %d of %zu; every accepted pose within 2 deg and 1 %%: %d of %zu; "
-      "same result twice: %d of %zu\n",
-      whole, meshes.size(), exact, meshes.size(), repeat, meshes.size());
+      "\none component: %d of %zu; every accepted pose within 2 deg and 1 %%: %d of %zu (both: "
+      "%d); within 2 deg and 1 %% at the scans' centroids: %d (both: %d); same result twice: %d "
+      "of %zu\n",
+      whole, meshes.size(), exact, meshes.size(), both, placed, both_placed, repeat, meshes.size());
   fs::remove_all(dir);
   return 0;
 }

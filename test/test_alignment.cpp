@@ -398,7 +398,10 @@ TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersS
   // An ant's views: a flank laid onto the other flank turned 180 degrees fits the one scan it
   // was registered against, but puts points where the group's other scanners saw empty space.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_081.off");
-  const VirtualSet set(path);
+  VirtualSet set(path);
+  // Ranked by the verified overlap alone, the groups try such a pair of single scans (with the
+  // guess checks, the wrong pose never comes up on this set).
+  set.options.check_guesses = false;
   const ScanAlignment a = set.align();
   set.expect_joined_in_true_poses(a);
   // A registration of two single scans passed every closeness test and was refused by the
@@ -441,4 +444,22 @@ TEST(AlignScans, AGuessThatFitsLittleOfTheScanLosesToAPoseThatFitsMore) {
   EXPECT_GT(rotation_degrees(old.to_common[1].topLeftCorner<3, 3>().transpose() *
                              (set.truth[0].inverse() * set.truth[1]).rotation()),
             90.0);
+}
+
+TEST(AlignScans, PairsWhoseVerifiedMotionFitsAfterIcpAreTriedFirst) {
+  // A human's front and back resemble each other as much as two neighbouring views do. Ranked
+  // by the verified overlap alone, most of the budget went to such pairs, which cannot register,
+  // and the ten views ended in five groups; tried first, the pairs whose verified motion passes
+  // the acceptance test after ICP join all ten in the true poses.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/human_001.off");
+  VirtualSet set(path);
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
+  EXPECT_LE(a.attempts.size(), 14u);
+  EXPECT_GT(a.guess_checks, 0u);
+
+  set.options.check_guesses = false;
+  const ScanAlignment unchecked = set.align();
+  EXPECT_GT(unchecked.components.size(), 1u);
+  EXPECT_EQ(unchecked.guess_checks, 0u);
 }

@@ -136,6 +136,7 @@ void run(const AlignCommand& c) {
       {"transforms", transforms},
       {"components", comps},
       {"registrations", a.attempts.size()},
+      {"guess_checks", a.guess_checks},
       {"accepted", std::count_if(a.attempts.begin(), a.attempts.end(),
                                  [](const RegistrationAttempt& t) { return t.result.accepted; })},
       {"voxel", options.registration.voxel_size},
@@ -151,7 +152,9 @@ void run(const AlignCommand& c) {
     print_json(result);
     return;
   }
-  std::printf("%zu registrations tried; %zu component(s)\n", a.attempts.size(), components.size());
+  std::printf("%zu registrations tried", a.attempts.size());
+  if (a.guess_checks > 0) std::printf(" (candidates ranked by %zu ICP checks)", a.guess_checks);
+  std::printf("; %zu component(s)\n", components.size());
   for (const auto& comp : components) std::printf("  %s\n", group_text(comp, names).c_str());
   if (components.size() > 1)
     std::printf("scans in different components could not be joined (see %s/log.tsv)\n",
@@ -195,6 +198,9 @@ void register_align_command(CLI::App& app) {
                   "registrations tried at most; 0: 1.5 (n - 1) for n scans")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub->add_flag("!--no-guess-checks", c->options.check_guesses,
+                "rank candidate pairs by the verified overlap alone, without an ICP check of "
+                "each pair's verified motion (faster, worse on self-similar shapes)");
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

@@ -30,14 +30,44 @@ std::vector<ScannerView> own_view(const Surface& scan) {
   return {{*scan.viewpoint, 0, scan.vertices.size()}};
 }
 
+/// A pair of groups (or of their scans) that may overlap, ranked best first: by the fitness of
+/// the verified motion after ICP when that pose passes the acceptance test (check_guess), then
+/// by the verified overlap and the resemblance.
 struct Candidate {
   double verified, resemblance;
   int a, b;                      // group ids, a < b
   int scan_a = -1, scan_b = -1;  // a scan of each group, or -1: the whole groups
+  double checked_fitness = 0;    // 0: not checked, or the checked pose failed
   bool operator<(const Candidate& o) const {
-    return std::tie(verified, resemblance, o.a, o.b, o.scan_a, o.scan_b) <
-           std::tie(o.verified, o.resemblance, a, b, scan_a, scan_b);
+    return std::tie(checked_fitness, verified, resemblance, o.a, o.b, o.scan_a, o.scan_b) <
+           std::tie(o.checked_fitness, o.verified, o.resemblance, a, b, scan_a, scan_b);
   }
+};
+
+/// Matched shingle pairs a verified motion needs before ICP may start from it.
+constexpr std::size_t kMotionInliers = 3;
+
+/// The matched shingles of `from` and `to`, and the rigid motion most of them agree with
+/// (centres within 2 delta): where a registration of the two starts.
+struct MatchedMotion {
+  OverlapHints hints;
+  VerifiedOverlap verified;
+};
+
+MatchedMotion matched_motion(const Fingerprint& from, const Fingerprint& to) {
+  MatchedMotion m;
+  m.hints = overlap_hints(from, to);
+  VerifyOptions verify;
+  verify.tolerance = 2 * from.params.sampling.delta;
+  m.verified = verify_matches(m.hints, verify);
+  return m;
+}
+
+/// One side of a candidate pair: its fingerprint, points and scanners.
+struct Side {
+  const Fingerprint& fingerprint;
+  const Surface& cloud;
+  const std::vector<ScannerView>& views;
 };
 
 void append(Surface& into, const Surface& part) {
@@ -134,15 +164,29 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
                          : static_cast<int>(std::ceil(1.5 * static_cast<double>(n - 1)));
 
   std::priority_queue<Candidate> heap;
-  auto push = [&](const Fingerprint& x, const Fingerprint& y, Candidate c) {
-    const VerifiedOverlap v = verify_overlap(x, y);
+  std::size_t checks = 0;
+  auto push = [&](const Side& x, const Side& y, Candidate c) {
+    const VerifiedOverlap v = verify_overlap(x.fingerprint, y.fingerprint);
     if (v.resemblance.resemblance < options.min_resemblance) return;
     c.verified = v.verified;
     c.resemblance = v.resemblance.resemblance;
+    if (options.check_guesses) {
+      const MatchedMotion m = matched_motion(x.fingerprint, y.fingerprint);
+      if (m.verified.inliers >= kMotionInliers) {
+        ++checks;
+        const PairRegistration check = check_guess(x.cloud, y.cloud, options.registration,
+                                                   m.verified.a_to_b, x.views, y.views);
+        if (check.accepted) c.checked_fitness = check.fitness;
+      }
+    }
     heap.push(c);
   };
+  auto group_side = [&](int g) {
+    return Side{groups[g].fingerprint, groups[g].cloud, groups[g].views};
+  };
   auto push_groups = [&](int a, int b) {
-    push(groups[a].fingerprint, groups[b].fingerprint, {0, 0, std::min(a, b), std::max(a, b)});
+    const int lo = std::min(a, b), hi = std::max(a, b);
+    push(group_side(lo), group_side(hi), {0, 0, lo, hi});
   };
   for (std::size_t a = 0; a < groups.size(); ++a)
     for (std::size_t b = a + 1; b < groups.size(); ++b)
@@ -163,10 +207,9 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     const Surface& target_cloud = whole ? groups[target].cloud : groups[c.scan_b].cloud;
     const Fingerprint& source_fp = whole ? groups[source].fingerprint : fingerprints[c.scan_a];
     const Fingerprint& target_fp = whole ? groups[target].fingerprint : fingerprints[c.scan_b];
-    const OverlapHints hints = overlap_hints(source_fp, target_fp);
-    VerifyOptions verify;
-    verify.tolerance = 2 * source_fp.params.sampling.delta;
-    const VerifiedOverlap verified = verify_matches(hints, verify);
+    const MatchedMotion matched = matched_motion(source_fp, target_fp);
+    const OverlapHints& hints = matched.hints;
+    const VerifiedOverlap& verified = matched.verified;
     RegistrationAttempt attempt;
     attempt.source_scans = groups[source].scans;
     attempt.target_scans = groups[target].scans;
@@ -176,7 +219,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     attempt.verified = verified.verified;
     attempt.hints = hints.matches.size();
     std::optional<Eigen::Matrix4d> guess;
-    if (options.start_from_verified && verified.inliers >= 3) guess = verified.a_to_b;
+    if (options.start_from_verified && verified.inliers >= kMotionInliers) guess = verified.a_to_b;
     attempt.result = register_pair(
         source_cloud, target_cloud,
         points_near(source_cloud.vertices, centres(hints.matches, true), hint_radius),
@@ -208,7 +251,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       if (whole && (groups[c.a].scans.size() > 1 || groups[c.b].scans.size() > 1))
         for (int sa : groups[c.a].scans)
           for (int sb : groups[c.b].scans)
-            push(fingerprints[sa], fingerprints[sb], {0, 0, c.a, c.b, sa, sb});
+            push(group_side(sa), group_side(sb), {0, 0, c.a, c.b, sa, sb});  // scan i: group i
       continue;
     }
     Group merged;
@@ -248,6 +291,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     out.components.push_back(members);
   }
   std::sort(out.components.begin(), out.components.end());
+  out.guess_checks = checks;
   return out;
 }
 

@@ -24,7 +24,8 @@ struct Prepared {
   std::vector<std::size_t> hinted;  // indices into cloud
 };
 
-Prepared prepare(const Surface& s, const std::vector<bool>& region, const RegistrationOptions& o) {
+Prepared prepare(const Surface& s, const std::vector<bool>& region, const RegistrationOptions& o,
+                 bool features = true) {
   PointCloud full;
   full.points_ = s.vertices;
   if (s.normals.size() == s.vertices.size()) full.normals_ = s.normals;
@@ -34,6 +35,7 @@ Prepared prepare(const Surface& s, const std::vector<bool>& region, const Regist
     p.cloud->EstimateNormals(
         open3d::geometry::KDTreeSearchParamHybrid(o.normal_radius * o.voxel_size, 30));
   p.cloud->NormalizeNormals();
+  if (!features) return p;
   p.features = reg::ComputeFPFHFeature(
       *p.cloud, open3d::geometry::KDTreeSearchParamHybrid(o.feature_radius * o.voxel_size, 100));
   if (region.size() == s.vertices.size()) {
@@ -180,6 +182,19 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
   // pose that fits more of the source wins.
   if (guessed && guessed->accepted && !(out.accepted && out.fitness > guessed->fitness))
     return *guessed;
+  return out;
+}
+
+PairRegistration check_guess(const Surface& source, const Surface& target,
+                             const RegistrationOptions& o, const Eigen::Matrix4d& guess,
+                             const std::vector<ScannerView>& source_views,
+                             const std::vector<ScannerView>& target_views) {
+  const Clouds clouds{source, target, source_views, target_views};
+  const SingleThreadedOpenMP one_thread;
+  const Prepared s = prepare(source, {}, o, false);
+  const Prepared t = prepare(target, {}, o, false);
+  PairRegistration out = refine_and_check(s, t, clouds, guess, o);
+  out.used_guess = true;
   return out;
 }
 

@@ -1,9 +1,10 @@
 // Automatic scan alignment (paper, Section 5 and Figure 7): fingerprints say which scans
 // probably overlap, so an expensive global registration is tried only where it is likely to
-// succeed. All pairs go into a max-heap keyed by their verified overlap (verify_overlap; ties by
-// resemblance); the best pair is registered (register_pair, starting from the verified motion,
-// else with features from its overlap hints); on success the two groups merge, the merged
-// fingerprint is the element-wise minimum of theirs (min-hash of the union, keeping each
+// succeed. All pairs go into a max-heap keyed first by the fitness of their verified motion
+// after ICP, when that pose passes the acceptance test, then by their verified overlap
+// (verify_overlap; ties by resemblance); the best pair is registered (register_pair, starting from
+// the verified motion, else with features from its overlap hints); on success the two groups merge,
+// the merged fingerprint is the element-wise minimum of theirs (min-hash of the union, keeping each
 // winner's multiplicity and shingle location moved into the merged frame), and only the heap
 // entries of the merged group are recomputed. When two groups fail to merge, the pairs of their
 // single scans join the heap, since one well-overlapping scan pair can join what the groups'
@@ -33,6 +34,11 @@ struct AlignmentOptions {
   /// Start each registration from the verified motion of the pair's matched shingles (when at
   /// least 3 agree) before falling back to FPFH + RANSAC.
   bool start_from_verified = true;
+  /// Rank candidate pairs by how well their verified motion fits after ICP when it passes the
+  /// acceptance test (register_pair.h: check_guess), before the verified overlap: on
+  /// self-similar shapes the fingerprints rank a front and a back view as high as two
+  /// neighbouring ones. Costs one ICP per candidate pair (reported as guess_checks).
+  bool check_guesses = true;
 };
 
 /// One global registration tried.
@@ -50,6 +56,7 @@ struct ScanAlignment {
   std::vector<Eigen::Matrix4d> to_common;
   std::vector<std::vector<int>> components;   ///< scan indices, each sorted; singletons included
   std::vector<RegistrationAttempt> attempts;  ///< in the order tried
+  std::size_t guess_checks = 0;               ///< ICP checks of candidates' verified motions
 };
 
 /// `fingerprints[i]` is scan i's, all comparable. Calls `on_attempt` (if set) after each

@@ -66,4 +66,10 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
                                const std::vector<ScannerView>& source_views = {},
                                const std::vector<ScannerView>& target_views = {});
 
+/// ICP from `guess` and the acceptance test alone (no RANSAC): whether the pose passes.
+PairRegistration check_guess(const Surface& source, const Surface& target,
+                             const RegistrationOptions& options, const Eigen::Matrix4d& guess,
+                             const std::vector<ScannerView>& source_views = {},
+                             const std::vector<ScannerView>& target_views = {});
+
 }  // namespace shapeprint

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/geometry/point_grid.h"
@@ -42,7 +43,7 @@ struct PosedCloud {
 
 struct Scores {
   std::vector<double> resemblance_pos, resemblance_neg, verified_pos, verified_neg, fit_pos,
-      fit_neg;
+      fit_neg, checked_pos, checked_neg;
   std::vector<double> rotation_errors, translation_errors;  // degrees, % of the diagonal
   double seconds = 0;
   std::size_t pairs = 0;
@@ -91,7 +92,11 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
   });
   const double fit_radius = s.tolerance * params.sampling.delta;
   std::vector<PointGrid> grids;
-  for (const PosedCloud& c : clouds) grids.emplace_back(c.scan.vertices, fit_radius);
+  std::vector<Surface> surfaces;
+  for (const PosedCloud& c : clouds)
+    grids.emplace_back(c.scan.vertices, fit_radius), surfaces.push_back(c.scan);
+  RegistrationOptions registration;  // as `align` registers them
+  registration.voxel_size = default_voxel_size(surfaces);
   VerifyOptions verify;
   verify.tolerance = s.tolerance * params.sampling.delta;
   verify.max_normal_angle_deg = s.angle;
@@ -122,8 +127,16 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
               : std::min(fit_at_motion(clouds[i].scan.vertices, v.a_to_b, grids[j], fit_radius),
                          fit_at_motion(clouds[j].scan.vertices, v.a_to_b.inverse(), grids[i],
                                        fit_radius));
+      // ICP from the verified motion and `align`'s acceptance test: the fitness if it passes.
+      double checked = 0;
+      if (v.inliers >= 3) {
+        const PairRegistration c =
+            check_guess(clouds[i].scan, clouds[j].scan, registration, v.a_to_b);
+        if (c.accepted) checked = c.fitness;
+      }
       if (o >= 0.3) {
         out.resemblance_pos.push_back(r), out.verified_pos.push_back(v.verified);
+        out.checked_pos.push_back(checked);
         out.fit_pos.push_back(fit);
         if (v.inliers >= 3) {
           const Eigen::Matrix3d d =
@@ -136,7 +149,7 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
       }
       if (o < 0.05)
         out.resemblance_neg.push_back(r), out.verified_neg.push_back(v.verified),
-            out.fit_neg.push_back(fit);
+            out.fit_neg.push_back(fit), out.checked_neg.push_back(checked);
     }
   return out;
 }
@@ -277,39 +290,43 @@ int main(int argc, char** argv) {
       s.delta, s.rho, s.m, s.tolerance, s.angle);
   std::printf(
       "| object | scans | pairs >= 0.3 / < 0.05 | AUC resemblance | AUC verified | "
-      "AUC clouds' fit at the verified motion | "
+      "AUC clouds' fit at the verified motion | AUC checked fit (ICP + acceptance test) | "
       "median rotation error deg | median translation error %% | ms per pair |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<double> aucs_r, aucs_v, aucs_f;
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> aucs_r, aucs_v, aucs_f, aucs_c;
   auto report = [&](const std::string& name, std::size_t scans, const Scores& sc) {
     const double ar = roc_auc(sc.resemblance_pos, sc.resemblance_neg);
     const double av = roc_auc(sc.verified_pos, sc.verified_neg);
     const double af = roc_auc(sc.fit_pos, sc.fit_neg);
-    std::printf("| %s | %zu | %zu / %zu | %.3f | %.3f | %.3f | %.2f | %.2f | %.3f |\n",
+    const double ac = roc_auc(sc.checked_pos, sc.checked_neg);
+    std::printf("| %s | %zu | %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %.3f |\n",
                 name.c_str(), scans, sc.resemblance_pos.size(), sc.resemblance_neg.size(), ar, av,
-                af, median(sc.rotation_errors), median(sc.translation_errors),
+                af, ac, median(sc.rotation_errors), median(sc.translation_errors),
                 1e3 * sc.seconds / std::max<std::size_t>(1, sc.pairs));
     std::fflush(stdout);
-    return std::make_tuple(ar, av, af);
+    return std::make_tuple(ar, av, af, ac);
   };
   std::vector<PosedCloud> first_set;
   for (const std::string& relative : meshes) {
     const Surface mesh = read_surface(data + "/" + relative);
     const std::vector<PosedCloud> clouds = scanned(mesh, dir);
     if (first_set.empty()) first_set = clouds;
-    const auto [ar, av, af] = report(fs::path(relative).stem().string(), clouds.size(),
-                                     score_object(clouds, bounding_box_diagonal(mesh), s));
+    const auto [ar, av, af, ac] = report(fs::path(relative).stem().string(), clouds.size(),
+                                         score_object(clouds, bounding_box_diagonal(mesh), s));
     // NaN: no negative pairs
-    if (!std::isnan(ar)) aucs_r.push_back(ar), aucs_v.push_back(av), aucs_f.push_back(af);
+    if (!std::isnan(ar))
+      aucs_r.push_back(ar), aucs_v.push_back(av), aucs_f.push_back(af), aucs_c.push_back(ac);
   }
-  double mean_r = 0, mean_v = 0, mean_f = 0;
+  double mean_r = 0, mean_v = 0, mean_f = 0, mean_c = 0;
   for (std::size_t k = 0; k < aucs_r.size(); ++k)
-    mean_r += aucs_r[k], mean_v += aucs_v[k], mean_f += aucs_f[k];
+    mean_r += aucs_r[k], mean_v += aucs_v[k], mean_f += aucs_f[k], mean_c += aucs_c[k];
   if (!aucs_r.empty())
     std::printf(
-        "| mean over the %zu virtual sets with both kinds of pairs | | | %.3f | %.3f | %.3f | | | "
+        "| mean over the %zu virtual sets with both kinds of pairs | | | %.3f | %.3f | %.3f | %.3f "
+        "| | | "
         "|\n",
-        aucs_r.size(), mean_r / aucs_r.size(), mean_v / aucs_v.size(), mean_f / aucs_f.size());
+        aucs_r.size(), mean_r / aucs_r.size(), mean_v / aucs_v.size(), mean_f / aucs_f.size(),
+        mean_c / aucs_c.size());
   if (bunny) {
     const Surface full = read_surface(data + "/bunny/reconstruction/bun_zipper.ply");
     std::vector<PosedCloud> clouds;

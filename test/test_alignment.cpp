@@ -318,6 +318,29 @@ TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {
   EXPECT_LE(near["consistent_pairs"].size(), near["pairs"].size());
   EXPECT_GT(near["region_fraction_a"].get<double>(), 0.0);
   EXPECT_LE(near["region_fraction_a"].get<double>(), 1.0);
+  // With both clouds: ICP from the verified motion passes on the overlapping pair, not on the
+  // front and back, and its pose is bun045's true pose relative to bun000.
+  EXPECT_GT(near["checked"].get<double>(), 0.5);
+  if (far.contains("checked")) {
+    EXPECT_EQ(far["checked"].get<double>(), 0.0);
+  }
+  const auto poses = fixtures::bunny_scans(fixtures::data_dir());
+  const auto pose = [&](const std::string& name) {
+    return std::find_if(poses.begin(), poses.end(), [&](const auto& p) { return p.name == name; })
+        ->to_world;
+  };
+  Eigen::Matrix4d moved;
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k) moved(r, k) = near["checked_transform"][r][k].get<double>();
+  const Eigen::Matrix4d truth = (pose("bun045").inverse() * pose("bun000")).matrix();
+  EXPECT_LT(rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * moved.topLeftCorner<3, 3>()),
+            2.0);
+
+  // .fp inputs have no clouds: no check.
+  const CliRun fp = run("fingerprint -q " + a + " --delta 0.003 --rho 0.02 -o " + dir.string());
+  ASSERT_EQ(fp.status, 0) << fp.err;
+  const auto from_fp = overlap((dir / "bun000.fp").string(), c);
+  EXPECT_FALSE(from_fp.contains("checked"));
 }
 
 TEST(OverlapCli, VerifiedScoreAndTransformMatchTheGroundTruth) {

@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/io/write_surface.h"
@@ -91,6 +92,15 @@ void run(const OverlapCommand& c) {
   VerifyOptions verify_options;
   verify_options.tolerance = 2 * fps[0].params.sampling.delta;
   const VerifiedOverlap verified = verify_matches(hints, verify_options);
+  // With both clouds at hand: ICP from the verified motion and `align`'s acceptance test.
+  std::optional<PairRegistration> checked;
+  if (surfaces[0] && surfaces[1] && verified.inliers >= 3) {
+    RegistrationOptions registration;
+    registration.voxel_size = default_voxel_size(std::vector<Surface>{*surfaces[0], *surfaces[1]});
+    checked =
+        check_guess(as_oriented_cloud(*surfaces[0]), as_oriented_cloud(*surfaces[1]), registration,
+                    verified.a_to_b, own_view(*surfaces[0]), own_view(*surfaces[1]));
+  }
   const double rho = fps[0].params.shingles.rho;
   const std::vector<MatchedShingle> consistent = consistent_matches(hints.matches, rho / 2);
   Side side_a, side_b;
@@ -128,6 +138,10 @@ void run(const OverlapCommand& c) {
                           {"verified_pairs", verified.inliers},
                           {"transform", transform_rows(verified.a_to_b)},
                           {"files", written}};
+    if (checked) {
+      out["checked"] = checked->accepted ? checked->fitness : 0.0;
+      out["checked_transform"] = transform_rows(checked->source_to_target);
+    }
     if (share_a >= 0) out["region_fraction_a"] = share_a;
     if (share_b >= 0) out["region_fraction_b"] = share_b;
     print_json(out);
@@ -140,6 +154,10 @@ void run(const OverlapCommand& c) {
   std::printf(
       "verified %.4f\t(%d min-hashes from %zu matched pairs that one rigid motion explains)\n",
       verified.verified, verified.inlier_components, verified.inliers);
+  if (checked)
+    std::printf("checked %.4f\t(after ICP from that motion: fitness %.3f, %s)\n",
+                checked->accepted ? checked->fitness : 0.0, checked->fitness,
+                checked->accepted ? "accepted" : "rejected by align's test");
   if (share_a >= 0)
     std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fps[0].name.c_str(),
                 100 * share_a);
@@ -165,7 +183,9 @@ void register_overlap_command(CLI::App& app) {
                 "print {resemblance, matches, m, pairs: [{a: [x,y,z], b: [x,y,z]}], "
                 "consistent_pairs (those keeping their mutual distances within rho/2), verified "
                 "(share of the m min-hashes whose matched shingles one rigid motion explains), "
-                "verified_pairs, transform (4 x 4 rows, moving a onto b), files, "
+                "verified_pairs, transform (4 x 4 rows, moving a onto b), checked and "
+                "checked_transform (when both are shapes: the fitness after ICP from transform "
+                "if it passes align's acceptance test, else 0, and that ICP's pose), files, "
                 "region_fraction_a/b (share in the consistent region)}");
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });

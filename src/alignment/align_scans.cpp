@@ -25,11 +25,6 @@ struct Group {
   std::vector<ScannerView> views;  // where the members' scanners stood, in the group's frame
 };
 
-std::vector<ScannerView> own_view(const Surface& scan) {
-  if (!scan.viewpoint) return {};
-  return {{*scan.viewpoint, 0, scan.vertices.size()}};
-}
-
 /// A pair of groups (or of their scans) that may overlap, ranked best first: by the fitness of
 /// the verified motion after ICP when that pose passes the acceptance test (check_guess), then
 /// by the verified overlap and the resemblance.

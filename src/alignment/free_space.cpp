@@ -45,4 +45,9 @@ double free_space_violation(const std::vector<Eigen::Vector3d>& points, const Su
   return covered < 50 ? 0.0 : static_cast<double>(in_front) / covered;
 }
 
+std::vector<ScannerView> own_view(const Surface& scan) {
+  if (!scan.viewpoint) return {};
+  return {{*scan.viewpoint, 0, scan.vertices.size()}};
+}
+
 }  // namespace shapeprint

@@ -17,6 +17,9 @@ struct ScannerView {
   std::size_t first = 0, last = 0;  ///< points [first, last) of the cloud
 };
 
+/// The scan's own scanner, seeing all its points, when the scan has a viewpoint; else none.
+std::vector<ScannerView> own_view(const Surface& scan);
+
 /// Share of `points` (in the frame of `cloud`) that lie more than `tolerance` in front of the
 /// nearest surface `view` saw along the rays within 1.5 of its median angular spacing, among the
 /// points whose ray the view covered. With `normals` (one per point, same frame), points whose

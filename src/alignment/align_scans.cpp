@@ -1,5 +1,7 @@
 #include "shapeprint/alignment/align_scans.h"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -160,32 +162,39 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
 
   std::priority_queue<Candidate> heap;
   std::size_t checks = 0;
-  auto push = [&](const Side& x, const Side& y, Candidate c) {
-    const VerifiedOverlap v = verify_overlap(x.fingerprint, y.fingerprint);
-    if (v.resemblance.resemblance < options.min_resemblance) return;
-    c.verified = v.verified;
-    c.resemblance = v.resemblance.resemblance;
-    if (options.check_guesses) {
-      const MatchedMotion m = matched_motion(x.fingerprint, y.fingerprint);
-      if (m.verified.inliers >= kMotionInliers) {
-        ++checks;
-        const PairRegistration check = check_guess(x.cloud, y.cloud, options.registration,
-                                                   m.verified.a_to_b, x.views, y.views);
-        if (check.accepted) c.checked_fitness = check.fitness;
-      }
-    }
-    heap.push(c);
-  };
   auto group_side = [&](int g) {
     return Side{groups[g].fingerprint, groups[g].cloud, groups[g].views};
   };
-  auto push_groups = [&](int a, int b) {
-    const int lo = std::min(a, b), hi = std::max(a, b);
-    push(group_side(lo), group_side(hi), {0, 0, lo, hi});
+  // Scores a batch of candidates (their groups, or scans: scan i is group i) in parallel and
+  // pushes those resembling enough; the heap's order does not depend on the order of pushes.
+  auto push_all = [&](std::vector<Candidate> batch) {
+    std::vector<char> kept(batch.size(), 0), checked(batch.size(), 0);
+    tbb::parallel_for(std::size_t{0}, batch.size(), [&](std::size_t k) {
+      Candidate& c = batch[k];
+      const Side x = group_side(c.scan_a >= 0 ? c.scan_a : c.a);
+      const Side y = group_side(c.scan_b >= 0 ? c.scan_b : c.b);
+      const VerifiedOverlap v = verify_overlap(x.fingerprint, y.fingerprint);
+      if (v.resemblance.resemblance < options.min_resemblance) return;
+      kept[k] = 1;
+      c.verified = v.verified;
+      c.resemblance = v.resemblance.resemblance;
+      if (!options.check_guesses) return;
+      const MatchedMotion m = matched_motion(x.fingerprint, y.fingerprint);
+      if (m.verified.inliers < kMotionInliers) return;
+      checked[k] = 1;
+      const PairRegistration check =
+          check_guess(x.cloud, y.cloud, options.registration, m.verified.a_to_b, x.views, y.views);
+      if (check.accepted) c.checked_fitness = check.fitness;
+    });
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      if (kept[k]) heap.push(batch[k]);
+      checks += checked[k];
+    }
   };
-  for (std::size_t a = 0; a < groups.size(); ++a)
-    for (std::size_t b = a + 1; b < groups.size(); ++b)
-      push_groups(static_cast<int>(a), static_cast<int>(b));
+  std::vector<Candidate> initial;
+  for (int a = 0; a < static_cast<int>(groups.size()); ++a)
+    for (int b = a + 1; b < static_cast<int>(groups.size()); ++b) initial.push_back({0, 0, a, b});
+  push_all(std::move(initial));
 
   ScanAlignment out;
   while (!heap.empty() && static_cast<int>(out.attempts.size()) < budget) {
@@ -243,10 +252,12 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     if (on_attempt) on_attempt(attempt);
     if (!attempt.result.accepted) {
       // Try the groups' single scans against each other, best first.
-      if (whole && (groups[c.a].scans.size() > 1 || groups[c.b].scans.size() > 1))
+      if (whole && (groups[c.a].scans.size() > 1 || groups[c.b].scans.size() > 1)) {
+        std::vector<Candidate> scan_pairs;
         for (int sa : groups[c.a].scans)
-          for (int sb : groups[c.b].scans)
-            push(group_side(sa), group_side(sb), {0, 0, c.a, c.b, sa, sb});  // scan i: group i
+          for (int sb : groups[c.b].scans) scan_pairs.push_back({0, 0, c.a, c.b, sa, sb});
+        push_all(std::move(scan_pairs));
+      }
       continue;
     }
     Group merged;
@@ -269,8 +280,10 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     groups[source].alive = groups[target].alive = false;
     groups.push_back(std::move(merged));
     const int id = static_cast<int>(groups.size()) - 1;
+    std::vector<Candidate> with_merged;
     for (int g = 0; g < id; ++g)
-      if (groups[g].alive) push_groups(g, id);
+      if (groups[g].alive) with_merged.push_back({0, 0, g, id});
+    push_all(std::move(with_merged));
   }
 
   out.to_common.assign(scans.size(), Eigen::Matrix4d::Identity());

@@ -122,14 +122,14 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
             rotation_degrees(truth.topLeftCorner<3, 3>().transpose() *
                              v.a_to_b.topLeftCorner<3, 3>()));
       const double fit =
-          v.inliers < 3
+          v.inliers < kMinMotionInliers
               ? 0.0
               : std::min(fit_at_motion(clouds[i].scan.vertices, v.a_to_b, grids[j], fit_radius),
                          fit_at_motion(clouds[j].scan.vertices, v.a_to_b.inverse(), grids[i],
                                        fit_radius));
       // ICP from the verified motion and `align`'s acceptance test: the fitness if it passes.
       double checked = 0;
-      if (v.inliers >= 3) {
+      if (v.inliers >= kMinMotionInliers) {
         const PairRegistration c =
             check_guess(clouds[i].scan, clouds[j].scan, registration, v.a_to_b);
         if (c.accepted) checked = c.fitness;
@@ -138,7 +138,7 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
         out.resemblance_pos.push_back(r), out.verified_pos.push_back(v.verified);
         out.checked_pos.push_back(checked);
         out.fit_pos.push_back(fit);
-        if (v.inliers >= 3) {
+        if (v.inliers >= kMinMotionInliers) {
           const Eigen::Matrix3d d =
               truth.topLeftCorner<3, 3>().transpose() * v.a_to_b.topLeftCorner<3, 3>();
           out.rotation_errors.push_back(rotation_degrees(d));

@@ -94,7 +94,7 @@ void run(const OverlapCommand& c) {
   const VerifiedOverlap verified = verify_matches(hints, verify_options);
   // With both clouds at hand: ICP from the verified motion and `align`'s acceptance test.
   std::optional<PairRegistration> checked;
-  if (surfaces[0] && surfaces[1] && verified.inliers >= 3) {
+  if (surfaces[0] && surfaces[1] && verified.inliers >= kMinMotionInliers) {
     RegistrationOptions registration;
     registration.voxel_size = default_voxel_size(std::vector<Surface>{*surfaces[0], *surfaces[1]});
     checked =

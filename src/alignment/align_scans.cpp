@@ -41,9 +41,6 @@ struct Candidate {
   }
 };
 
-/// Matched shingle pairs a verified motion needs before ICP may start from it.
-constexpr std::size_t kMotionInliers = 3;
-
 /// The matched shingles of `from` and `to`, and the rigid motion most of them agree with
 /// (centres within 2 delta): where a registration of the two starts.
 struct MatchedMotion {
@@ -173,14 +170,13 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       Candidate& c = batch[k];
       const Side x = group_side(c.scan_a >= 0 ? c.scan_a : c.a);
       const Side y = group_side(c.scan_b >= 0 ? c.scan_b : c.b);
-      const VerifiedOverlap v = verify_overlap(x.fingerprint, y.fingerprint);
-      if (v.resemblance.resemblance < options.min_resemblance) return;
-      kept[k] = 1;
-      c.verified = v.verified;
-      c.resemblance = v.resemblance.resemblance;
-      if (!options.check_guesses) return;
+      // verify_overlap's own default: the matches verified within 2 delta.
       const MatchedMotion m = matched_motion(x.fingerprint, y.fingerprint);
-      if (m.verified.inliers < kMotionInliers) return;
+      if (m.verified.resemblance.resemblance < options.min_resemblance) return;
+      kept[k] = 1;
+      c.verified = m.verified.verified;
+      c.resemblance = m.verified.resemblance.resemblance;
+      if (!options.check_guesses || m.verified.inliers < kMinMotionInliers) return;
       checked[k] = 1;
       const PairRegistration check =
           check_guess(x.cloud, y.cloud, options.registration, m.verified.a_to_b, x.views, y.views);
@@ -223,7 +219,8 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     attempt.verified = verified.verified;
     attempt.hints = hints.matches.size();
     std::optional<Eigen::Matrix4d> guess;
-    if (options.start_from_verified && verified.inliers >= kMotionInliers) guess = verified.a_to_b;
+    if (options.start_from_verified && verified.inliers >= kMinMotionInliers)
+      guess = verified.a_to_b;
     attempt.result = register_pair(
         source_cloud, target_cloud,
         points_near(source_cloud.vertices, centres(hints.matches, true), hint_radius),

@@ -93,7 +93,7 @@ VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& o
     m.push_back({x.centre_a.cast<double>(), x.centre_b.cast<double>(),
                  x.normal_a.cast<double>().normalized(), x.normal_b.cast<double>().normalized(),
                  static_cast<int>(x.components)});
-  if (m.size() < 3) return out;
+  if (m.size() < kMinMotionInliers) return out;
   const double cos_angle = std::cos(o.max_normal_angle_deg * M_PI / 180);
   ElementRng rng(o.seed);
   Eigen::Matrix4d best_motion;
@@ -111,7 +111,7 @@ VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& o
     Eigen::Matrix4d unused;
     chance = best_consensus(shuffled, o, cos_angle, rng, unused).components;
   }
-  if (best.inliers.size() < 3) return out;
+  if (best.inliers.size() < kMinMotionInliers) return out;
   // Refit to the inliers (least squares); kept when it explains at least as much.
   Eigen::Matrix3Xd from(3, best.inliers.size()), to(3, best.inliers.size());
   for (std::size_t k = 0; k < best.inliers.size(); ++k)
@@ -119,7 +119,7 @@ VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& o
   const Eigen::Matrix4d fit = Eigen::umeyama(from, to, false);
   Consensus refined =
       consensus(m, fit.topLeftCorner<3, 3>(), fit.topRightCorner<3, 1>(), o.tolerance, cos_angle);
-  if (refined.components >= best.components && refined.inliers.size() >= 3) {
+  if (refined.components >= best.components && refined.inliers.size() >= kMinMotionInliers) {
     best = std::move(refined);
     best_motion = fit;
   }

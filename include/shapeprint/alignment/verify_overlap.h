@@ -23,6 +23,9 @@ struct VerifyOptions {
   bool subtract_chance = false;
 };
 
+/// Inlier matches a verified motion needs: with fewer, `a_to_b` is the identity, not a pose.
+constexpr std::size_t kMinMotionInliers = 3;
+
 struct VerifiedOverlap {
   /// Agreeing components won by inlier matches, less the chance level, over m: in
   /// [0, resemblance].

@@ -74,6 +74,7 @@ add_library(shapeprint
   src/alignment/verify_overlap.cpp
   src/alignment/register_pair.cpp
   src/alignment/align_scans.cpp
+  src/alignment/refine_poses.cpp
   src/retrieval/lsh_bands.cpp
   src/retrieval/packed_fingerprints.cpp
   src/retrieval/lsh_index.cpp

@@ -16,6 +16,8 @@
 #include <functional>
 
 #include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/alignment/free_space.h"
+#include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -176,6 +178,21 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
           e.rotation_degrees, e.translation_percent,
           t.source_scan >= 0 ? true_overlap({t.source_scan}, {t.target_scan})
                              : true_overlap(t.source_scans, t.target_scans));
+      // A wrong pose between two scans: would the true pose have passed, and fitted as well?
+      const bool single =
+          t.source_scan >= 0 || (t.source_scans.size() == 1 && t.target_scans.size() == 1);
+      if (!t.result.accepted || !single || !(e.rotation_degrees > 2)) return;
+      const int s = t.source_scan >= 0 ? t.source_scan : t.source_scans[0];
+      const int g = t.source_scan >= 0 ? t.target_scan : t.target_scans[0];
+      const PairRegistration at_truth = check_guess(surfaces[s], surfaces[g], options.registration,
+                                                    (truth[g].inverse() * truth[s]).matrix(),
+                                                    own_view(surfaces[s]), own_view(surfaces[g]));
+      std::fprintf(
+          stderr,
+          "    from the true pose: fitness %.3f rmse/voxel %.3f normals %.3f free-space %.3f %s\n",
+          at_truth.fitness, at_truth.rmse / options.registration.voxel_size,
+          at_truth.normal_agreement, at_truth.free_space_violation,
+          at_truth.accepted ? "passes" : "fails");
     });
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     const ScanAlignment b = align_scans(surfaces, fps, options);
@@ -190,6 +207,17 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
                               .mean());
     double displacement = 0;
     const Errors e = worst_error(a, truth, diag, centroids, &displacement);
+    for (std::size_t c = 0; verbose && c < a.components.size(); ++c) {
+      std::fprintf(stderr, "  component %zu, errors per scan:", c);
+      for (int i : a.components[c]) {
+        const int first = a.components[c].front();
+        const Errors s =
+            pose_error(a.to_common[i], a.to_common[first], truth[i], truth[first], diag);
+        std::fprintf(stderr, " %d: %.2f deg %.2f %%;", i, s.rotation_degrees,
+                     s.translation_percent);
+      }
+      std::fprintf(stderr, "\n");
+    }
     const std::size_t guessed = std::count_if(a.attempts.begin(), a.attempts.end(), [](auto& t) {
       return t.result.accepted && t.result.used_guess;
     });
@@ -254,6 +282,10 @@ int main(int argc, char** argv) {
   app.add_flag("--verbose", verbose, "virtual sets: every registration with its true error");
   std::string png_dir;
   app.add_option("--png-dir", png_dir, "virtual sets: write MESH_aligned.png (largest component)");
+  double min_fitness = RegistrationOptions{}.min_fitness;
+  int rounds = RefinementOptions{}.rounds;
+  app.add_option("--refinement-rounds", rounds, "joint refinement steps at the end (0: none)");
+  app.add_option("--min-fitness", min_fitness, "accept: share of the smaller cloud matched");
   app.add_flag("--no-guess", no_guess, "register from FPFH + RANSAC only, not the verified motion");
   app.add_option("--virtual", virtual_meshes,
                  "align virtual scan sets of these meshes (relative to the data folder) instead");
@@ -274,6 +306,8 @@ int main(int argc, char** argv) {
   }
   AlignmentOptions options;
   options.start_from_verified = !no_guess;
+  options.registration.min_fitness = min_fitness;
+  options.refinement.rounds = rounds;
   if (!virtual_meshes.empty()) return virtual_sets(data, virtual_meshes, options, verbose, png_dir);
   std::vector<fixtures::PosedScan> scans = fixtures::bunny_scans(data);
   if (count > 0 && count < scans.size()) scans.resize(count);

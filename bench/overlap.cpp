@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/alignment/verify_overlap.h"
@@ -43,7 +44,7 @@ struct PosedCloud {
 
 struct Scores {
   std::vector<double> resemblance_pos, resemblance_neg, verified_pos, verified_neg, fit_pos,
-      fit_neg, checked_pos, checked_neg;
+      fit_neg, checked_pos, checked_neg, registered_pos, registered_neg;
   std::vector<double> rotation_errors, translation_errors;  // degrees, % of the diagonal
   double seconds = 0;
   std::size_t pairs = 0;
@@ -52,7 +53,7 @@ struct Scores {
 struct Settings {
   double delta = 0.011, rho = 0.075, tolerance = 2.0, angle = 25, overlap_radius = 0.005;
   int m = 1000;
-  bool print_pairs = false, subtract_chance = false;
+  bool print_pairs = false, subtract_chance = false, register_pairs = false;
   std::string signature = "quantised", beta = "angle";
   int projection_bits = 12;
 };
@@ -101,6 +102,24 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
   verify.tolerance = s.tolerance * params.sampling.delta;
   verify.max_normal_angle_deg = s.angle;
   verify.subtract_chance = s.subtract_chance;
+  // With --registered: every pair registered as `align` registers it (ICP from the verified
+  // motion, else FPFH + RANSAC), the fitness if it passes: what a full registration per pair says.
+  std::vector<std::vector<double>> registered(clouds.size(),
+                                              std::vector<double>(clouds.size(), NAN));
+  if (s.register_pairs) {
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t i = 0; i < clouds.size(); ++i)
+      for (std::size_t j = i + 1; j < clouds.size(); ++j) pairs.push_back({i, j});
+    tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) {
+      const auto [i, j] = pairs[k];
+      const VerifiedOverlap v = verify_overlap(fps[i], fps[j], verify);
+      std::optional<Eigen::Matrix4d> guess;
+      if (v.inliers >= kMinMotionInliers) guess = v.a_to_b;
+      const PairRegistration r =
+          register_pair(clouds[i].scan, clouds[j].scan, {}, {}, registration, guess);
+      registered[i][j] = r.accepted ? r.fitness : 0.0;
+    });
+  }
   Scores out;
   for (std::size_t i = 0; i < clouds.size(); ++i)
     for (std::size_t j = i + 1; j < clouds.size(); ++j) {
@@ -137,6 +156,7 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
       if (o >= 0.3) {
         out.resemblance_pos.push_back(r), out.verified_pos.push_back(v.verified);
         out.checked_pos.push_back(checked);
+        out.registered_pos.push_back(registered[i][j]);
         out.fit_pos.push_back(fit);
         if (v.inliers >= kMinMotionInliers) {
           const Eigen::Matrix3d d =
@@ -149,7 +169,8 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
       }
       if (o < 0.05)
         out.resemblance_neg.push_back(r), out.verified_neg.push_back(v.verified),
-            out.fit_neg.push_back(fit), out.checked_neg.push_back(checked);
+            out.fit_neg.push_back(fit), out.checked_neg.push_back(checked),
+            out.registered_neg.push_back(registered[i][j]);
     }
   return out;
 }
@@ -267,6 +288,8 @@ int main(int argc, char** argv) {
   app.add_option("--angle", s.angle, "verification normal tolerance, degrees");
   app.add_option("--bunny", bunny, "also the real bunny scans");
   app.add_flag("--pairs", s.print_pairs, "print every pair");
+  app.add_flag("--registered", s.register_pairs,
+               "also register every pair as align does (slow): column AUC registered fit");
   app.add_option("--signature", s.signature, "quantised or sign-projections");
   app.add_option("--projection-bits", s.projection_bits, "bits of a sign-projections signature");
   app.add_option("--spin-beta", s.beta, "angle (the paper's) or height (Johnson's)");
@@ -291,42 +314,46 @@ int main(int argc, char** argv) {
   std::printf(
       "| object | scans | pairs >= 0.3 / < 0.05 | AUC resemblance | AUC verified | "
       "AUC clouds' fit at the verified motion | AUC checked fit (ICP + acceptance test) | "
-      "median rotation error deg | median translation error %% | ms per pair |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<double> aucs_r, aucs_v, aucs_f, aucs_c;
+      "AUC registered fit | median rotation error deg | median translation error %% | ms per "
+      "pair |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> aucs_r, aucs_v, aucs_f, aucs_c, aucs_g;
   auto report = [&](const std::string& name, std::size_t scans, const Scores& sc) {
     const double ar = roc_auc(sc.resemblance_pos, sc.resemblance_neg);
     const double av = roc_auc(sc.verified_pos, sc.verified_neg);
     const double af = roc_auc(sc.fit_pos, sc.fit_neg);
     const double ac = roc_auc(sc.checked_pos, sc.checked_neg);
-    std::printf("| %s | %zu | %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %.3f |\n",
-                name.c_str(), scans, sc.resemblance_pos.size(), sc.resemblance_neg.size(), ar, av,
-                af, ac, median(sc.rotation_errors), median(sc.translation_errors),
-                1e3 * sc.seconds / std::max<std::size_t>(1, sc.pairs));
+    const double ag = s.register_pairs ? roc_auc(sc.registered_pos, sc.registered_neg) : NAN;
+    std::printf(
+        "| %s | %zu | %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %.3f |\n",
+        name.c_str(), scans, sc.resemblance_pos.size(), sc.resemblance_neg.size(), ar, av, af, ac,
+        ag, median(sc.rotation_errors), median(sc.translation_errors),
+        1e3 * sc.seconds / std::max<std::size_t>(1, sc.pairs));
     std::fflush(stdout);
-    return std::make_tuple(ar, av, af, ac);
+    return std::make_tuple(ar, av, af, ac, ag);
   };
   std::vector<PosedCloud> first_set;
   for (const std::string& relative : meshes) {
     const Surface mesh = read_surface(data + "/" + relative);
     const std::vector<PosedCloud> clouds = scanned(mesh, dir);
     if (first_set.empty()) first_set = clouds;
-    const auto [ar, av, af, ac] = report(fs::path(relative).stem().string(), clouds.size(),
-                                         score_object(clouds, bounding_box_diagonal(mesh), s));
+    const auto [ar, av, af, ac, ag] = report(fs::path(relative).stem().string(), clouds.size(),
+                                             score_object(clouds, bounding_box_diagonal(mesh), s));
     // NaN: no negative pairs
     if (!std::isnan(ar))
-      aucs_r.push_back(ar), aucs_v.push_back(av), aucs_f.push_back(af), aucs_c.push_back(ac);
+      aucs_r.push_back(ar), aucs_v.push_back(av), aucs_f.push_back(af), aucs_c.push_back(ac),
+          aucs_g.push_back(ag);
   }
-  double mean_r = 0, mean_v = 0, mean_f = 0, mean_c = 0;
+  double mean_r = 0, mean_v = 0, mean_f = 0, mean_c = 0, mean_g = 0;
   for (std::size_t k = 0; k < aucs_r.size(); ++k)
-    mean_r += aucs_r[k], mean_v += aucs_v[k], mean_f += aucs_f[k], mean_c += aucs_c[k];
+    mean_r += aucs_r[k], mean_v += aucs_v[k], mean_f += aucs_f[k], mean_c += aucs_c[k],
+        mean_g += aucs_g[k];
   if (!aucs_r.empty())
     std::printf(
         "| mean over the %zu virtual sets with both kinds of pairs | | | %.3f | %.3f | %.3f | %.3f "
-        "| | | "
-        "|\n",
+        "| %.3f | | | |\n",
         aucs_r.size(), mean_r / aucs_r.size(), mean_v / aucs_v.size(), mean_f / aucs_f.size(),
-        mean_c / aucs_c.size());
+        mean_c / aucs_c.size(), mean_g / aucs_g.size());
   if (bunny) {
     const Surface full = read_surface(data + "/bunny/reconstruction/bun_zipper.ply");
     std::vector<PosedCloud> clouds;

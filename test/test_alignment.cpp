@@ -486,3 +486,101 @@ TEST(AlignScans, PairsWhoseVerifiedMotionFitsAfterIcpAreTriedFirst) {
   EXPECT_GT(unchecked.components.size(), 1u);
   EXPECT_EQ(unchecked.guess_checks, 0u);
 }
+
+TEST(AlignScans, EveryScanRegisteredAgainOntoAllTheOthersSitsInItsTruePose) {
+  // The registrations that join this ant's views form a tree, and their errors add up along
+  // it: one view ends 0.6 degrees off, which at the scanner's distance moves its position by
+  // more than 1 % of the diagonal. Registered once more onto all nine others, every view is
+  // within the limits.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_092.off");
+  VirtualSet set(path);
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
+  EXPECT_EQ(a.refinement_registrations, 20u);  // 10 scans, 2 rounds
+  EXPECT_GT(a.refined_poses, 15u);
+
+  set.options.refinement.rounds = 0;
+  const ScanAlignment tree = set.align();
+  ASSERT_EQ(tree.components.size(), 1u);
+  EXPECT_EQ(tree.refinement_registrations, 0u);
+  const double diagonal = bounding_box_diagonal(set.mesh);
+  double worst = 0;
+  for (std::size_t i = 1; i < set.scans.size(); ++i) {
+    const Eigen::Matrix4d want = (set.truth[0].inverse() * set.truth[i]).matrix();
+    worst = std::max(
+        worst,
+        (tree.to_common[i].topRightCorner<3, 1>() - want.topRightCorner<3, 1>()).norm() / diagonal);
+  }
+  EXPECT_GT(worst, 0.01);
+}
+
+TEST(RefinePoses, PosesPerturbedByAFractionOfADegreeReturnToTheTruth) {
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_162.off");
+  const VirtualSet set(path);
+  const std::size_t n = set.scans.size();
+  std::vector<Surface> clouds;
+  std::vector<Eigen::Matrix4d> start;
+  std::vector<int> all;
+  const double diagonal = bounding_box_diagonal(set.mesh);
+  const Eigen::Vector3d centre =
+      set.truth[0].inverse() *
+      Eigen::Map<const Eigen::Matrix3Xd>(set.mesh.vertices[0].data(), 3,
+                                         static_cast<int>(set.mesh.vertices.size()))
+          .rowwise()
+          .mean();
+  for (std::size_t i = 0; i < n; ++i) {
+    clouds.push_back(as_oriented_cloud(set.scans[i]));
+    // Every scan but the first turned 0.5 degrees about the object's centre, on an axis of its
+    // own, and shifted 0.2 % of the diagonal: the size of the errors a tree of registrations
+    // leaves.
+    const Eigen::Vector3d axis =
+        Eigen::Vector3d(1.0, std::sin(1.0 + i), std::cos(2.0 * i)).normalized();
+    const Eigen::Isometry3d truth = set.truth[0].inverse() * set.truth[i];
+    Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+    if (i > 0) {
+      error = Eigen::Translation3d(centre) * Eigen::AngleAxisd(0.5 * M_PI / 180, axis) *
+              Eigen::Translation3d(-centre + 0.002 * diagonal * axis.unitOrthogonal());
+    }
+    start.push_back((error * truth).matrix());
+    all.push_back(static_cast<int>(i));
+  }
+  auto worst_degrees = [&](const std::vector<Eigen::Matrix4d>& poses) {
+    double worst = 0;
+    for (std::size_t i = 1; i < n; ++i) {
+      const Eigen::Matrix3d want = (set.truth[0].inverse() * set.truth[i]).rotation();
+      worst = std::max(worst, rotation_degrees(want.transpose() * poses[i].topLeftCorner<3, 3>()));
+    }
+    return worst;
+  };
+  ASSERT_GT(worst_degrees(start), 0.45);
+  const RefinedPoses refined = refine_poses(clouds, start, {all}, set.options.registration);
+  EXPECT_EQ(refined.registrations, 2 * n);
+  EXPECT_LT(worst_degrees(refined.to_common), 0.25);
+  EXPECT_EQ(refined.to_common[0], Eigen::Matrix4d::Identity());
+  // The same input gives the same poses, bit for bit.
+  EXPECT_EQ(refine_poses(clouds, start, {all}, set.options.registration).to_common,
+            refined.to_common);
+  // Two scans keep their one registration.
+  EXPECT_EQ(refine_poses(clouds, start, {{0, 1}}, set.options.registration).to_common, start);
+}
+
+TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
+  // Two groups of this octopus's views failed to merge, and a pair of their single scans then
+  // passed every test with the octopus turned over, its arms on its arms, at a fitness of 0.29.
+  // Over the 21 virtual scan sets every pose that passed below 0.3 was wrong, every right one
+  // fitted 0.48 or more; on the bunny's 45 scan pairs the right ones fitted 0.354 or more.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/octopus_121.off");
+  VirtualSet set(path);
+  ASSERT_EQ(set.options.registration.min_fitness, 0.3);
+  set.expect_joined_in_true_poses(set.align());
+
+  set.options.registration.min_fitness = 0.2;
+  const ScanAlignment lax = set.align();
+  double worst = 0;
+  for (const auto& c : lax.components)
+    for (int i : c)
+      worst = std::max(
+          worst, rotation_degrees(lax.to_common[i].topLeftCorner<3, 3>().transpose() *
+                                  (set.truth[c.front()].inverse() * set.truth[i]).rotation()));
+  EXPECT_GT(worst, 90.0);
+}

@@ -137,6 +137,8 @@ void run(const AlignCommand& c) {
       {"components", comps},
       {"registrations", a.attempts.size()},
       {"guess_checks", a.guess_checks},
+      {"refinement",
+       {{"registrations", a.refinement_registrations}, {"accepted", a.refined_poses}}},
       {"accepted", std::count_if(a.attempts.begin(), a.attempts.end(),
                                  [](const RegistrationAttempt& t) { return t.result.accepted; })},
       {"voxel", options.registration.voxel_size},
@@ -154,7 +156,11 @@ void run(const AlignCommand& c) {
   }
   std::printf("%zu registrations tried", a.attempts.size());
   if (a.guess_checks > 0) std::printf(" (candidates ranked by %zu ICP checks)", a.guess_checks);
-  std::printf("; %zu component(s)\n", components.size());
+  std::printf("; %zu component(s)", components.size());
+  if (a.refinement_registrations > 0)
+    std::printf("; %zu of %zu poses refined against all the other scans", a.refined_poses,
+                a.refinement_registrations);
+  std::printf("\n");
   for (const auto& comp : components) std::printf("  %s\n", group_text(comp, names).c_str());
   if (components.size() > 1)
     std::printf("scans in different components could not be joined (see %s/log.tsv)\n",
@@ -201,6 +207,11 @@ void register_align_command(CLI::App& app) {
   sub->add_flag("!--no-guess-checks", c->options.check_guesses,
                 "rank candidate pairs by the verified overlap alone, without an ICP check of "
                 "each pair's verified motion (faster, worse on self-similar shapes)");
+  sub->add_option("--refinement-rounds", c->options.refinement.rounds,
+                  "at the end, register every scan again onto all the others of its component, "
+                  "this many times (0: keep the poses of the registrations)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

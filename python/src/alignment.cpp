@@ -40,7 +40,7 @@ py::dict overlap(const py::object& a, const py::object& b, int m) {
   return out;
 }
 
-py::dict align(const py::iterable& scans, int m, int max_registrations) {
+py::dict align(const py::iterable& scans, int m, int max_registrations, int refinement_rounds) {
   const std::vector<Surface> surfaces = surfaces_of(scans);
   if (surfaces.size() < 2) throw std::invalid_argument("align needs at least two scans");
   ParameterRequest preset;
@@ -51,6 +51,7 @@ py::dict align(const py::iterable& scans, int m, int max_registrations) {
   const std::vector<Fingerprint> fps = fingerprints_of(surfaces, r, preset);
   AlignmentOptions options;
   options.max_registrations = max_registrations;
+  options.refinement.rounds = refinement_rounds;
   options.registration.voxel_size = default_voxel_size(surfaces);
   ScanAlignment alignment;
   {
@@ -63,6 +64,7 @@ py::dict align(const py::iterable& scans, int m, int max_registrations) {
   out["transforms"] = transforms;
   out["components"] = alignment.components;
   out["registrations"] = alignment.attempts.size();
+  out["refined_poses"] = alignment.refined_poses;
   return out;
 }
 
@@ -94,8 +96,11 @@ void bind_alignment(py::module_& m) {
         "shingles one rigid motion (a_to_b, 4 x 4) carries onto each other. Fingerprints, or "
         "Surfaces / files fingerprinted with shared parameters.");
   m.def("align", &align, py::arg("scans"), py::arg("m") = 1000, py::arg("max_registrations") = 0,
+        py::arg("refinement_rounds") = RefinementOptions{}.rounds,
         "Aligns range scans (Surfaces or files) as `shapeprint align` does: per scan the 4 x 4 "
-        "motion into the frame of its component's first scan, and the components.");
+        "motion into the frame of its component's first scan, and the components; "
+        "refinement_rounds times at the end every scan is registered again onto all the others "
+        "of its component (0: not).");
   m.def("verify", &verify, py::arg("original"), py::arg("suspect"),
         "Authenticates a suspect mesh (Surface or file) against an original's (fragile) "
         "fingerprint: resemblance and the shares of unchanged, changed and uncovered vertices.");

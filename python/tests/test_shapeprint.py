@@ -95,6 +95,10 @@ def test_overlap_and_align_of_bunny_scans_agree_with_the_cli(cli, data):
     aligned = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply", scans / "bun090.ply"])
     assert aligned["components"] == [[0, 1, 2]]
     assert len(aligned["transforms"]) == 3 and np.allclose(aligned["transforms"][0], np.eye(4))
+    assert aligned["refined_poses"] > 0
+    tree = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply", scans / "bun090.ply"],
+                            refinement_rounds=0)
+    assert tree["refined_poses"] == 0 and tree["components"] == [[0, 1, 2]]
 
 
 def test_verify_tells_an_unchanged_copy_from_an_edited_one(cli, data, tmp_path):

@@ -297,6 +297,13 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
   }
   std::sort(out.components.begin(), out.components.end());
   out.guess_checks = checks;
+  std::vector<Surface> clouds;  // the first n groups are the scans themselves
+  for (std::size_t i = 0; i < n; ++i) clouds.push_back(std::move(groups[i].cloud));
+  RefinedPoses refined =
+      refine_poses(clouds, out.to_common, out.components, options.registration, options.refinement);
+  out.to_common = std::move(refined.to_common);
+  out.refinement_registrations = refined.registrations;
+  out.refined_poses = refined.accepted;
   return out;
 }
 

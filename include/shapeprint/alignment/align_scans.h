@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "shapeprint/alignment/refine_poses.h"
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/fingerprint/fingerprint.h"
 #include "shapeprint/geometry/surface.h"
@@ -39,6 +40,10 @@ struct AlignmentOptions {
   /// self-similar shapes the fingerprints rank a front and a back view as high as two
   /// neighbouring ones. Costs one ICP per candidate pair (reported as guess_checks).
   bool check_guesses = true;
+  /// At the end, each scan of a component is registered again onto all the others
+  /// (refine_poses.h), so every overlap decides the poses, not only the registrations that
+  /// joined them. Not counted in the budget.
+  RefinementOptions refinement;
 };
 
 /// One global registration tried.
@@ -57,6 +62,8 @@ struct ScanAlignment {
   std::vector<std::vector<int>> components;   ///< scan indices, each sorted; singletons included
   std::vector<RegistrationAttempt> attempts;  ///< in the order tried
   std::size_t guess_checks = 0;               ///< ICP checks of candidates' verified motions
+  std::size_t refinement_registrations = 0;   ///< ICP runs of the joint refinement
+  std::size_t refined_poses = 0;              ///< of those, the poses that passed and were taken
 };
 
 /// `fingerprints[i]` is scan i's, all comparable. Calls `on_attempt` (if set) after each

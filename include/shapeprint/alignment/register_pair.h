@@ -22,7 +22,10 @@ struct RegistrationOptions {
   int ransac_iterations = 200000;  ///< RANSAC iterations at most
   double ransac_confidence = 0.999;
   double icp_distance = 1.0;  ///< correspondence distance of the ICP refinement and of fitness
-  double min_fitness = 0.2;   ///< accept: share of the smaller cloud within icp_distance ...
+  /// accept: share of the source's points within icp_distance of the target ... On the bunny's
+  /// 45 scan pairs every right pose fitted at least 0.354; on the virtual scan sets of 21 meshes
+  /// the registrations that passed below 0.3 were all wrong (docs/alignment.md).
+  double min_fitness = 0.3;
   /// ... with an inlier RMSE at most this. Surfaces laid together in a wrong pose still find
   /// partners within icp_distance, but at distances spread over the whole range (RMSE near
   /// 0.58 icp_distance); a right pose leaves only scanner noise. On the bunny scan pairs

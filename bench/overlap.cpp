@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <optional>
 
+#include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/resemblance.h"
@@ -40,11 +42,13 @@ struct PosedCloud {
   std::string name;
   Surface scan;                // as read back from a file (normals estimated by the reader)
   Eigen::Isometry3d to_world;  // scanner frame -> object frame
+  /// What `align` gets: read with the scanner at the origin when it is known (virtual scans).
+  Surface for_alignment;
 };
 
 struct Scores {
   std::vector<double> resemblance_pos, resemblance_neg, verified_pos, verified_neg, fit_pos,
-      fit_neg, checked_pos, checked_neg, registered_pos, registered_neg;
+      fit_neg, checked_pos, checked_neg, registered_pos, registered_neg, aligned_pos, aligned_neg;
   std::vector<double> rotation_errors, translation_errors;  // degrees, % of the diagonal
   double seconds = 0;
   std::size_t pairs = 0;
@@ -120,6 +124,24 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
       registered[i][j] = r.accepted ? r.fitness : 0.0;
     });
   }
+  // The scans aligned as `shapeprint align` aligns them, and each pair's overlap in those poses.
+  std::vector<std::vector<double>> after_align;
+  {
+    ParameterRequest preset;
+    make_alignment_preset(preset);
+    const FingerprintParams align_params = resolve_parameters(preset, reference_diagonal(surfaces));
+    std::vector<Surface> scans;
+    for (const PosedCloud& c : clouds) scans.push_back(c.for_alignment);
+    std::vector<Fingerprint> align_fps(scans.size());
+    tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t i) {
+      align_fps[i] = fingerprint_surface(scans[i], align_params);
+    });
+    AlignmentOptions options;
+    options.registration = registration;
+    const ScanAlignment a = align_scans(scans, align_fps, options);
+    after_align = aligned_overlaps(scans, a.to_common, a.components, registration.voxel_size,
+                                   registration.icp_distance * registration.voxel_size);
+  }
   Scores out;
   for (std::size_t i = 0; i < clouds.size(); ++i)
     for (std::size_t j = i + 1; j < clouds.size(); ++j) {
@@ -157,6 +179,7 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
         out.resemblance_pos.push_back(r), out.verified_pos.push_back(v.verified);
         out.checked_pos.push_back(checked);
         out.registered_pos.push_back(registered[i][j]);
+        out.aligned_pos.push_back(std::min(after_align[i][j], after_align[j][i]));
         out.fit_pos.push_back(fit);
         if (v.inliers >= kMinMotionInliers) {
           const Eigen::Matrix3d d =
@@ -170,7 +193,8 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
       if (o < 0.05)
         out.resemblance_neg.push_back(r), out.verified_neg.push_back(v.verified),
             out.fit_neg.push_back(fit), out.checked_neg.push_back(checked),
-            out.registered_neg.push_back(registered[i][j]);
+            out.registered_neg.push_back(registered[i][j]),
+            out.aligned_neg.push_back(std::min(after_align[i][j], after_align[j][i]));
     }
   return out;
 }
@@ -187,7 +211,9 @@ std::vector<PosedCloud> scanned(const Surface& mesh, const fs::path& dir) {
   for (fixtures::VirtualScan& v : fixtures::virtual_scans(mesh, {})) {
     const std::string path = (dir / (v.name + ".ply")).string();
     write_surface(v.scan, path);
-    out.push_back({v.name, read_surface(path), v.to_world});
+    ReadOptions scanner_at_origin;  // the scan is in its scanner's frame
+    scanner_at_origin.viewpoint = Eigen::Vector3d::Zero();
+    out.push_back({v.name, read_surface(path), v.to_world, read_surface(path, scanner_at_origin)});
   }
   return out;
 }
@@ -314,50 +340,55 @@ int main(int argc, char** argv) {
   std::printf(
       "| object | scans | pairs >= 0.3 / < 0.05 | AUC resemblance | AUC verified | "
       "AUC clouds' fit at the verified motion | AUC checked fit (ICP + acceptance test) | "
-      "AUC registered fit | median rotation error deg | median translation error %% | ms per "
+      "AUC registered fit | AUC overlap after align | median rotation error deg | median "
+      "translation error %% | ms per "
       "pair |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<double> aucs_r, aucs_v, aucs_f, aucs_c, aucs_g;
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> aucs_r, aucs_v, aucs_f, aucs_c, aucs_g, aucs_a;
   auto report = [&](const std::string& name, std::size_t scans, const Scores& sc) {
     const double ar = roc_auc(sc.resemblance_pos, sc.resemblance_neg);
     const double av = roc_auc(sc.verified_pos, sc.verified_neg);
     const double af = roc_auc(sc.fit_pos, sc.fit_neg);
     const double ac = roc_auc(sc.checked_pos, sc.checked_neg);
     const double ag = s.register_pairs ? roc_auc(sc.registered_pos, sc.registered_neg) : NAN;
+    const double aa = roc_auc(sc.aligned_pos, sc.aligned_neg);
     std::printf(
-        "| %s | %zu | %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %.3f |\n",
+        "| %s | %zu | %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %.3f |\n",
         name.c_str(), scans, sc.resemblance_pos.size(), sc.resemblance_neg.size(), ar, av, af, ac,
-        ag, median(sc.rotation_errors), median(sc.translation_errors),
+        ag, aa, median(sc.rotation_errors), median(sc.translation_errors),
         1e3 * sc.seconds / std::max<std::size_t>(1, sc.pairs));
     std::fflush(stdout);
-    return std::make_tuple(ar, av, af, ac, ag);
+    return std::make_tuple(ar, av, af, ac, ag, aa);
   };
   std::vector<PosedCloud> first_set;
   for (const std::string& relative : meshes) {
     const Surface mesh = read_surface(data + "/" + relative);
     const std::vector<PosedCloud> clouds = scanned(mesh, dir);
     if (first_set.empty()) first_set = clouds;
-    const auto [ar, av, af, ac, ag] = report(fs::path(relative).stem().string(), clouds.size(),
-                                             score_object(clouds, bounding_box_diagonal(mesh), s));
+    const auto [ar, av, af, ac, ag, aa] =
+        report(fs::path(relative).stem().string(), clouds.size(),
+               score_object(clouds, bounding_box_diagonal(mesh), s));
     // NaN: no negative pairs
     if (!std::isnan(ar))
       aucs_r.push_back(ar), aucs_v.push_back(av), aucs_f.push_back(af), aucs_c.push_back(ac),
-          aucs_g.push_back(ag);
+          aucs_g.push_back(ag), aucs_a.push_back(aa);
   }
-  double mean_r = 0, mean_v = 0, mean_f = 0, mean_c = 0, mean_g = 0;
+  double mean_r = 0, mean_v = 0, mean_f = 0, mean_c = 0, mean_g = 0, mean_a = 0;
   for (std::size_t k = 0; k < aucs_r.size(); ++k)
     mean_r += aucs_r[k], mean_v += aucs_v[k], mean_f += aucs_f[k], mean_c += aucs_c[k],
-        mean_g += aucs_g[k];
+        mean_g += aucs_g[k], mean_a += aucs_a[k];
+  const double sets = static_cast<double>(aucs_r.size());
   if (!aucs_r.empty())
     std::printf(
         "| mean over the %zu virtual sets with both kinds of pairs | | | %.3f | %.3f | %.3f | %.3f "
-        "| %.3f | | | |\n",
-        aucs_r.size(), mean_r / aucs_r.size(), mean_v / aucs_v.size(), mean_f / aucs_f.size(),
-        mean_c / aucs_c.size(), mean_g / aucs_g.size());
+        "| %.3f | %.3f | | | |\n",
+        aucs_r.size(), mean_r / sets, mean_v / sets, mean_f / sets, mean_c / sets, mean_g / sets,
+        mean_a / sets);
   if (bunny) {
     const Surface full = read_surface(data + "/bunny/reconstruction/bun_zipper.ply");
     std::vector<PosedCloud> clouds;
-    for (auto& p : fixtures::bunny_scans(data)) clouds.push_back({p.name, p.scan, p.to_world});
+    for (auto& p : fixtures::bunny_scans(data))
+      clouds.push_back({p.name, p.scan, p.to_world, p.scan});
     report("bunny (real scans)", clouds.size(),
            score_object(clouds, bounding_box_diagonal(full), s));
     if (!png_dir.empty())

@@ -188,6 +188,24 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
   }
   RecordProperty("worst_rotation_degrees", std::to_string(worst_rotation));
   RecordProperty("worst_translation_of_diagonal", std::to_string(worst_translation));
+
+  // The overlap of every pair in the poses found, against the same share in the true poses.
+  std::vector<std::vector<Eigen::Vector3d>> world;
+  for (const auto& s : all)
+    world.push_back(
+        transformed(read_surface((fs::path(conf).parent_path() / s.file).string()).vertices,
+                    s.to_world.matrix()));
+  const double voxel = result["voxel"].get<double>();
+  double worst_overlap = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const double reported = result["overlaps"][name(all[i])][name(all[j])].get<double>();
+      const double truth = fixtures::overlap_fraction(world[i], world[j], voxel);
+      EXPECT_NEAR(reported, truth, 0.1) << name(all[i]) << " on " << name(all[j]);
+      worst_overlap = std::max(worst_overlap, std::abs(reported - truth));
+    }
+  RecordProperty("worst_overlap_error", std::to_string(worst_overlap));
   EXPECT_TRUE(fs::exists(out / "component_1.ply"));
   EXPECT_TRUE(fs::exists(out / "aligned.png"));
   EXPECT_TRUE(fs::exists(out / "log.tsv"));

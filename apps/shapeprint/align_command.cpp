@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/plot/palette.h"
@@ -132,11 +133,21 @@ void run(const AlignCommand& c) {
     for (int i : comp) list.push_back(names[i]);
     comps.push_back(list);
   }
+  // Each pair of a component: how much of one scan lies on the other in the poses found.
+  const RegistrationOptions& r = options.registration;
+  const std::vector<std::vector<double>> shares = aligned_overlaps(
+      surfaces, a.to_common, a.components, r.voxel_size, r.icp_distance * r.voxel_size);
+  nlohmann::json overlaps = nlohmann::json::object();
+  for (const auto& comp : a.components)
+    for (int i : comp)
+      for (int j : comp)
+        if (i != j) overlaps[names[i]][names[j]] = shares[i][j];
   const nlohmann::json result = {
       {"transforms", transforms},
       {"components", comps},
       {"registrations", a.attempts.size()},
       {"guess_checks", a.guess_checks},
+      {"overlaps", overlaps},
       {"refinement",
        {{"registrations", a.refinement_registrations}, {"accepted", a.refined_poses}}},
       {"accepted", std::count_if(a.attempts.begin(), a.attempts.end(),

@@ -5,6 +5,7 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/applications/authenticate.h"
@@ -65,6 +66,15 @@ py::dict align(const py::iterable& scans, int m, int max_registrations, int refi
   out["components"] = alignment.components;
   out["registrations"] = alignment.attempts.size();
   out["refined_poses"] = alignment.refined_poses;
+  const RegistrationOptions& reg = options.registration;
+  const std::vector<std::vector<double>> shares =
+      aligned_overlaps(surfaces, alignment.to_common, alignment.components, reg.voxel_size,
+                       reg.icp_distance * reg.voxel_size);
+  const auto n = static_cast<py::ssize_t>(shares.size());
+  py::array_t<double> overlaps({n, n});
+  for (std::size_t i = 0; i < shares.size(); ++i)
+    for (std::size_t j = 0; j < shares.size(); ++j) overlaps.mutable_at(i, j) = shares[i][j];
+  out["overlaps"] = overlaps;
   return out;
 }
 
@@ -98,7 +108,8 @@ void bind_alignment(py::module_& m) {
   m.def("align", &align, py::arg("scans"), py::arg("m") = 1000, py::arg("max_registrations") = 0,
         py::arg("refinement_rounds") = RefinementOptions{}.rounds,
         "Aligns range scans (Surfaces or files) as `shapeprint align` does: per scan the 4 x 4 "
-        "motion into the frame of its component's first scan, and the components; "
+        "motion into the frame of its component's first scan, the components, and overlaps[i][j], "
+        "the share of scan i on scan j in those poses; "
         "refinement_rounds times at the end every scan is registered again onto all the others "
         "of its component (0: not).");
   m.def("verify", &verify, py::arg("original"), py::arg("suspect"),

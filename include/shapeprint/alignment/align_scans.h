@@ -8,7 +8,8 @@
 // winner's multiplicity and shingle location moved into the merged frame), and only the heap
 // entries of the merged group are recomputed. When two groups fail to merge, the pairs of their
 // single scans join the heap, since one well-overlapping scan pair can join what the groups'
-// union could not. It stops when the heap is empty or the registration budget is spent.
+// union could not. It stops when the heap is empty or the registration budget is spent; then
+// every scan is registered again onto the rest of its component (refine_poses.h).
 #pragma once
 
 #include <Eigen/Core>

@@ -571,12 +571,16 @@ TEST(RefinePoses, PosesPerturbedByAFractionOfADegreeReturnToTheTruth) {
     return worst;
   };
   ASSERT_GT(worst_degrees(start), 0.45);
-  const RefinedPoses refined = refine_poses(clouds, start, {all}, set.options.registration);
-  EXPECT_EQ(refined.registrations, 2 * n);
-  EXPECT_LT(worst_degrees(refined.to_common), 0.25);
+  // Every scan moves at once towards the others, which are off too, so a step overshoots
+  // (worst 0.54, 0.26, 0.28, 0.17 degrees after 1-4 rounds); repeated, the steps converge.
+  RefinementOptions six;
+  six.rounds = 6;
+  const RefinedPoses refined = refine_poses(clouds, start, {all}, set.options.registration, six);
+  EXPECT_EQ(refined.registrations, 6 * n);
+  EXPECT_LT(worst_degrees(refined.to_common), 0.15);
   EXPECT_EQ(refined.to_common[0], Eigen::Matrix4d::Identity());
   // The same input gives the same poses, bit for bit.
-  EXPECT_EQ(refine_poses(clouds, start, {all}, set.options.registration).to_common,
+  EXPECT_EQ(refine_poses(clouds, start, {all}, set.options.registration, six).to_common,
             refined.to_common);
   // Two scans keep their one registration.
   EXPECT_EQ(refine_poses(clouds, start, {{0, 1}}, set.options.registration).to_common, start);

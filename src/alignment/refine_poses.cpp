@@ -31,6 +31,11 @@ RefinedPoses refine_poses(const std::vector<Surface>& clouds,
                           const RefinementOptions& options) {
   RefinedPoses out;
   out.to_common = to_common;
+  // A finer voxel, with the same correspondence distance and RMSE limit as lengths.
+  RegistrationOptions fine = registration;
+  fine.voxel_size *= options.voxel_scale;
+  fine.icp_distance /= options.voxel_scale;
+  fine.max_rmse /= options.voxel_scale;
   for (const std::vector<int>& members : components) {
     const std::size_t m = members.size();
     if (m < 3) continue;
@@ -41,7 +46,7 @@ RefinedPoses refine_poses(const std::vector<Surface>& clouds,
         const int scan = members[k];
         const PairRegistration r =
             check_guess(clouds[scan], others_in_common_frame(clouds, out.to_common, members, scan),
-                        registration, out.to_common[scan]);
+                        fine, out.to_common[scan]);
         passed[k] = r.accepted;
         next[k] = r.accepted ? r.source_to_target : out.to_common[scan];
       });

@@ -218,13 +218,15 @@ void assign_keys(SurfaceMeasure& measure) {
   const int n = measure.num_points();
   const double radius = 4 * measure.key_quantum;
   std::vector<double> bulge(n);
+  measure.local_centroids.resize(n);
   tbb::parallel_for(0, n, [&](int i) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double weight = 0;
     measure.grid.visit_ball(positions[i], radius, [&](int j, double) {
       sum += measure.weights[j] * positions[j], weight += measure.weights[j];
     });
-    bulge[i] = weight > 0 ? (positions[i] - sum / weight).norm() : 0.0;
+    measure.local_centroids[i] = weight > 0 ? (sum / weight).eval() : positions[i];
+    bulge[i] = (positions[i] - measure.local_centroids[i]).norm();
   });
   std::vector<char> is_anchor(n, 0);
   tbb::parallel_for(0, n, [&](int i) {

@@ -13,8 +13,9 @@ namespace {
 
 // Bytes per element of the pipeline's arrays (measured with sizeof on the types involved,
 // rounded up for allocator overhead): a quadrature point carries position, normal, weight,
-// patch, key, phase and a grid slot; a sample its point, normal, spin image, signature and hash.
-constexpr double kBytesPerQuadraturePoint = 100;
+// patch, key, phase, local centroid and a grid slot; a sample its point, normal, spin image,
+// signature and hash.
+constexpr double kBytesPerQuadraturePoint = 125;
 constexpr double kBytesPerSample = 320;
 constexpr double kBytesPerEntry = 64;
 

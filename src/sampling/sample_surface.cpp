@@ -20,17 +20,12 @@ namespace {
 
 constexpr std::uint64_t kPlacementPurpose = 0x5a3b;
 
-/// A unit tangent at point i that turns with the shape: towards the nearest anchor-like feature
-/// (the area centroid of the points within the key radius), or any perpendicular on a flat spot.
+/// A unit tangent at point i that turns with the shape: towards the area centroid of the points
+/// near it (SurfaceMeasure::local_centroids), or any perpendicular on a flat spot.
 Eigen::Vector3d tangent_direction(const SurfaceMeasure& measure, int i) {
   const Eigen::Vector3d& n = measure.normals[i];
   if (n.isZero()) return n;  // a fold without a normal: no tangent plane to draw in
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double weight = 0;
-  measure.grid.visit_ball(measure.points[i], 4 * measure.key_quantum, [&](int j, double) {
-    sum += measure.weights[j] * measure.points[j], weight += measure.weights[j];
-  });
-  Eigen::Vector3d t = sum / weight - measure.points[i];
+  Eigen::Vector3d t = measure.local_centroids[i] - measure.points[i];
   t -= t.dot(n) * n;
   if (t.norm() > 1e-9 * measure.key_quantum) return t.normalized();
   return n.unitOrthogonal();

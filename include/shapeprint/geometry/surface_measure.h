@@ -41,6 +41,9 @@ struct SurfaceMeasure {
   /// surface near the point, so an edit leaves the draws elsewhere unchanged.
   std::vector<std::uint64_t> keys;
   std::vector<double> phases;
+  /// Area centroid of the points within 4 key quanta of each point: how far a point lies from
+  /// it picks the anchors, and the direction to it orients the sampler's draws.
+  std::vector<Eigen::Vector3d> local_centroids;
 
   // Patches: connected pieces of the surface inside one cell of side `patch_size`, linked when
   // they touch (CSR adjacency), each with a ball that holds all its points.

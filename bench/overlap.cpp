@@ -16,7 +16,6 @@
 #include <optional>
 
 #include "shapeprint/alignment/align_scans.h"
-#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/resemblance.h"
@@ -138,9 +137,7 @@ Scores score_object(const std::vector<PosedCloud>& clouds, double diagonal, cons
     });
     AlignmentOptions options;
     options.registration = registration;
-    const ScanAlignment a = align_scans(scans, align_fps, options);
-    after_align = aligned_overlaps(scans, a.to_common, a.components, registration.voxel_size,
-                                   registration.icp_distance * registration.voxel_size);
+    after_align = align_scans(scans, align_fps, options).overlaps;
   }
   Scores out;
   for (std::size_t i = 0; i < clouds.size(); ++i)

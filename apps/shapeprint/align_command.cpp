@@ -9,7 +9,6 @@
 
 #include "commands.h"
 #include "shapeprint/alignment/align_scans.h"
-#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/plot/palette.h"
@@ -105,9 +104,7 @@ void run(const AlignCommand& c) {
       const Eigen::Vector3d colour(rgb[0], rgb[1], rgb[2]);
       legend.push_back({names[i], colour});
       const Surface moved = transformed(surfaces[i], a.to_common[i]);
-      merged.vertices.insert(merged.vertices.end(), moved.vertices.begin(), moved.vertices.end());
-      if (moved.normals.size() == moved.vertices.size())
-        merged.normals.insert(merged.normals.end(), moved.normals.begin(), moved.normals.end());
+      append_points(merged, moved);
       colours.insert(colours.end(), moved.vertices.size(), colour);
     }
     if (merged.normals.size() != merged.vertices.size()) merged.normals.clear();
@@ -134,14 +131,11 @@ void run(const AlignCommand& c) {
     comps.push_back(list);
   }
   // Each pair of a component: how much of one scan lies on the other in the poses found.
-  const RegistrationOptions& r = options.registration;
-  const std::vector<std::vector<double>> shares = aligned_overlaps(
-      surfaces, a.to_common, a.components, r.voxel_size, r.icp_distance * r.voxel_size);
   nlohmann::json overlaps = nlohmann::json::object();
   for (const auto& comp : a.components)
     for (int i : comp)
       for (int j : comp)
-        if (i != j) overlaps[names[i]][names[j]] = shares[i][j];
+        if (i != j) overlaps[names[i]][names[j]] = a.overlaps[i][j];
   const nlohmann::json result = {
       {"transforms", transforms},
       {"components", comps},

@@ -5,7 +5,6 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "shapeprint/alignment/align_scans.h"
-#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/applications/authenticate.h"
@@ -66,10 +65,7 @@ py::dict align(const py::iterable& scans, int m, int max_registrations, int refi
   out["components"] = alignment.components;
   out["registrations"] = alignment.attempts.size();
   out["refined_poses"] = alignment.refined_poses;
-  const RegistrationOptions& reg = options.registration;
-  const std::vector<std::vector<double>> shares =
-      aligned_overlaps(surfaces, alignment.to_common, alignment.components, reg.voxel_size,
-                       reg.icp_distance * reg.voxel_size);
+  const std::vector<std::vector<double>>& shares = alignment.overlaps;
   const auto n = static_cast<py::ssize_t>(shares.size());
   py::array_t<double> overlaps({n, n});
   for (std::size_t i = 0; i < shares.size(); ++i)

@@ -64,11 +64,6 @@ struct Side {
   const std::vector<ScannerView>& views;
 };
 
-void append(Surface& into, const Surface& part) {
-  into.vertices.insert(into.vertices.end(), part.vertices.begin(), part.vertices.end());
-  into.normals.insert(into.normals.end(), part.normals.begin(), part.normals.end());
-}
-
 std::vector<Eigen::Vector3d> centres(const std::vector<MatchedShingle>& m, bool of_a) {
   std::vector<Eigen::Vector3d> out;
   for (const MatchedShingle& x : m) out.push_back((of_a ? x.centre_a : x.centre_b).cast<double>());
@@ -271,7 +266,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       merged.views.push_back(
           {s_to_t.topLeftCorner<3, 3>() * v.position + s_to_t.topRightCorner<3, 1>(),
            v.first + offset, v.last + offset});
-    append(merged.cloud, transformed(groups[source].cloud, s_to_t));
+    append_points(merged.cloud, transformed(groups[source].cloud, s_to_t));
     merged.fingerprint =
         merge_fingerprints(groups[target].fingerprint, groups[source].fingerprint, s_to_t);
     groups[source].alive = groups[target].alive = false;
@@ -304,6 +299,9 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
   out.to_common = std::move(refined.to_common);
   out.refinement_registrations = refined.registrations;
   out.refined_poses = refined.accepted;
+  const RegistrationOptions& r = options.registration;
+  out.overlaps = aligned_overlaps(scans, out.to_common, out.components, r.voxel_size,
+                                  r.icp_distance * r.voxel_size);
   return out;
 }
 

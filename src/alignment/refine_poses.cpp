@@ -6,24 +6,6 @@
 
 namespace shapeprint {
 
-namespace {
-
-/// Every member of `members` but `left_out`, moved into the common frame, as one cloud.
-Surface others_in_common_frame(const std::vector<Surface>& clouds,
-                               const std::vector<Eigen::Matrix4d>& to_common,
-                               const std::vector<int>& members, int left_out) {
-  Surface out;
-  for (int scan : members) {
-    if (scan == left_out) continue;
-    const Surface moved = transformed(clouds[scan], to_common[scan]);
-    out.vertices.insert(out.vertices.end(), moved.vertices.begin(), moved.vertices.end());
-    out.normals.insert(out.normals.end(), moved.normals.begin(), moved.normals.end());
-  }
-  return out;
-}
-
-}  // namespace
-
 RefinedPoses refine_poses(const std::vector<Surface>& clouds,
                           const std::vector<Eigen::Matrix4d>& to_common,
                           const std::vector<std::vector<int>>& components,
@@ -40,13 +22,18 @@ RefinedPoses refine_poses(const std::vector<Surface>& clouds,
     const std::size_t m = members.size();
     if (m < 3) continue;
     for (int round = 0; round < options.rounds; ++round) {
+      std::vector<Surface> moved(m);
+      tbb::parallel_for(std::size_t{0}, m, [&](std::size_t k) {
+        moved[k] = transformed(clouds[members[k]], out.to_common[members[k]]);
+      });
       std::vector<Eigen::Matrix4d> next(m);
       std::vector<char> passed(m, 0);
       tbb::parallel_for(std::size_t{0}, m, [&](std::size_t k) {
         const int scan = members[k];
-        const PairRegistration r =
-            check_guess(clouds[scan], others_in_common_frame(clouds, out.to_common, members, scan),
-                        fine, out.to_common[scan]);
+        Surface others;  // every other member, in the common frame
+        for (std::size_t o = 0; o < m; ++o)
+          if (o != k) append_points(others, moved[o]);
+        const PairRegistration r = check_guess(clouds[scan], others, fine, out.to_common[scan]);
         passed[k] = r.accepted;
         next[k] = r.accepted ? r.source_to_target : out.to_common[scan];
       });

@@ -65,6 +65,12 @@ std::vector<Eigen::Vector3d> rotated(std::span<const Eigen::Vector3d> directions
   return out;
 }
 
+void append_points(Surface& into, const Surface& part) {
+  into.vertices.insert(into.vertices.end(), part.vertices.begin(), part.vertices.end());
+  if (part.normals.size() == part.vertices.size())
+    into.normals.insert(into.normals.end(), part.normals.begin(), part.normals.end());
+}
+
 Surface transformed(const Surface& surface, const Eigen::Matrix4d& motion) {
   Surface out = surface;
   out.vertices = transformed(surface.vertices, motion);

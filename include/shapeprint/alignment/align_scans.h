@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/alignment/refine_poses.h"
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/fingerprint/fingerprint.h"
@@ -65,6 +66,9 @@ struct ScanAlignment {
   std::size_t guess_checks = 0;               ///< ICP checks of candidates' verified motions
   std::size_t refinement_registrations = 0;   ///< ICP runs of the joint refinement
   std::size_t refined_poses = 0;              ///< of those, the poses that passed and were taken
+  /// overlaps[i][j]: the share of scan i on scan j in the poses found, within the ICP distance
+  /// (aligned_overlaps.h); 0 across components.
+  std::vector<std::vector<double>> overlaps;
 };
 
 /// `fingerprints[i]` is scan i's, all comparable. Calls `on_attempt` (if set) after each

@@ -42,6 +42,10 @@ std::vector<Eigen::Vector3d> rotated(std::span<const Eigen::Vector3d> directions
 /// normals by R; triangles and flags unchanged.
 Surface transformed(const Surface& surface, const Eigen::Matrix4d& motion);
 
+/// Appends `part`'s points to `into`, and its normals when it has one per point (triangles are
+/// not carried over).
+void append_points(Surface& into, const Surface& part);
+
 /// The surface as points with outward unit normals: a cloud as it is; a mesh's vertices with
 /// area-weighted normals of their triangles (oriented by the file's winding).
 Surface as_oriented_cloud(const Surface& surface);

@@ -169,11 +169,13 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
       std::fprintf(
           stderr,
           "  %s onto %s%s: verified %.3f r %.3f fitness %.3f rmse/voxel %.3f "
-          "normals %.3f free-space %.3f %s %s (error %.1f deg, %.1f %%; true overlap %.2f)\n",
+          "normals %.3f stability %.4f free-space %.3f %s %s (error %.1f deg, %.1f %%; true "
+          "overlap "
+          "%.2f)\n",
           list(t.source_scans, t.source_scan).c_str(), list(t.target_scans, t.target_scan).c_str(),
           t.source_scan >= 0 ? " (via single scans)" : "", t.verified, t.resemblance,
           t.result.fitness, t.result.rmse / options.registration.voxel_size,
-          t.result.normal_agreement, t.result.free_space_violation,
+          t.result.normal_agreement, t.result.stability, t.result.free_space_violation,
           t.result.used_guess ? "guess" : "ransac", t.result.accepted ? "ACCEPTED" : "rejected",
           e.rotation_degrees, e.translation_percent,
           t.source_scan >= 0 ? true_overlap({t.source_scan}, {t.target_scan})
@@ -189,9 +191,10 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
                                                     own_view(surfaces[s]), own_view(surfaces[g]));
       std::fprintf(
           stderr,
-          "    from the true pose: fitness %.3f rmse/voxel %.3f normals %.3f free-space %.3f %s\n",
+          "    from the true pose: fitness %.3f rmse/voxel %.3f normals %.3f stability %.4f "
+          "free-space %.3f %s\n",
           at_truth.fitness, at_truth.rmse / options.registration.voxel_size,
-          at_truth.normal_agreement, at_truth.free_space_violation,
+          at_truth.normal_agreement, at_truth.stability, at_truth.free_space_violation,
           at_truth.accepted ? "passes" : "fails");
     });
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -331,12 +334,15 @@ int main(int argc, char** argv) {
                     [&](std::size_t i) { fps[i] = fingerprint_surface(surfaces[i], params); });
   const double fingerprinting = std::chrono::duration<double>(Clock::now() - start).count();
   const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
-    std::fprintf(stderr, "tried r=%.3f hints=%zu: fitness %.3f rmse %.5f normals %.3f %s %s\n",
-                 t.resemblance, t.hints, t.result.fitness, t.result.rmse, t.result.normal_agreement,
-                 t.result.used_guess   ? "from the verified motion"
-                 : t.result.used_hints ? "RANSAC on the hints"
-                                       : "RANSAC on the whole clouds",
-                 t.result.accepted ? "ACCEPTED" : "rejected");
+    std::fprintf(
+        stderr,
+        "tried r=%.3f hints=%zu: fitness %.3f rmse %.5f normals %.3f stability %.4f %s %s\n",
+        t.resemblance, t.hints, t.result.fitness, t.result.rmse, t.result.normal_agreement,
+        t.result.stability,
+        t.result.used_guess   ? "from the verified motion"
+        : t.result.used_hints ? "RANSAC on the hints"
+                              : "RANSAC on the whole clouds",
+        t.result.accepted ? "ACCEPTED" : "rejected");
   });
   const double guided = std::chrono::duration<double>(Clock::now() - start).count();
   std::printf("## Bunny scans: %zu scans, delta %.4g, rho %.4g, voxel %.4g, model diagonal %.4f\n",
@@ -363,9 +369,11 @@ int main(int argc, char** argv) {
                                   scans[i].to_world, scans[j].to_world, diag);
       std::fprintf(
           stderr,
-          "pair %s %s: fitness %.3f rmse %.5f normals %.3f -> %s (error %.2f deg, %.2f %%)\n",
+          "pair %s %s: fitness %.3f rmse %.5f normals %.3f stability %.4f -> %s (error %.2f deg, "
+          "%.2f %%)\n",
           scans[i].name.c_str(), scans[j].name.c_str(), r.fitness, r.rmse, r.normal_agreement,
-          r.accepted ? "accepted" : "rejected", e.rotation_degrees, e.translation_percent);
+          r.stability, r.accepted ? "accepted" : "rejected", e.rotation_degrees,
+          e.translation_percent);
       if (r.accepted) edges.push_back({r.fitness, int(i), int(j), r.source_to_target});
     }
   // Maximum spanning forest by fitness; poses by walking it from each component's first scan.

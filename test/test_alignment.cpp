@@ -149,6 +149,55 @@ TEST(RegisterPair, FindsTheTrueMotionOfOverlappingScansAndRefusesUnrelatedOnes) 
   EXPECT_FALSE(register_pair(as_oriented_cloud(cup), a.scan, {}, {}, options).accepted);
 }
 
+namespace {
+
+/// Points of the surface x(theta, z) = radius(theta, z) (cos theta, sin theta, 0) + (0, 0, z)
+/// for theta in [first, last] (radians) and z in [0, 1], about 0.01 apart, with outward normals.
+template <class Radius>
+Surface patch_about_the_z_axis(double first, double last, Radius radius) {
+  auto at = [&](double t, double z) {
+    return Eigen::Vector3d(radius(t, z) * std::cos(t), radius(t, z) * std::sin(t), z);
+  };
+  Surface cloud;
+  constexpr double step = 0.01, h = 1e-6;
+  for (double t = first; t <= last; t += step)
+    for (double z = 0; z <= 1; z += step) {
+      const Eigen::Vector3d n =
+          ((at(t + h, z) - at(t - h, z)).cross(at(t, z + h) - at(t, z - h))).normalized();
+      cloud.vertices.push_back(at(t, z));
+      cloud.normals.push_back(n);
+    }
+  return cloud;
+}
+
+}  // namespace
+
+TEST(RegisterPair, TwoPatchesThatCanSlideOnEachOtherAreRefusedAsUndetermined) {
+  // Two views of a surface of revolution overlap well in their true pose, and in every pose
+  // turned about its axis or moved along it: no test of fit can say which is right.
+  RegistrationOptions o;
+  o.voxel_size = 0.02;
+  const Eigen::Matrix4d same = Eigen::Matrix4d::Identity();
+  auto cylinder = [](double, double) { return 1.0; };
+  const PairRegistration sliding = check_guess(patch_about_the_z_axis(0.0, 1.6, cylinder),
+                                               patch_about_the_z_axis(0.5, 2.1, cylinder), o, same);
+  EXPECT_GT(sliding.fitness, 0.6);
+  EXPECT_LT(sliding.stability, 0.1 * o.min_stability);
+  EXPECT_FALSE(sliding.accepted);
+  RegistrationOptions lax = o;
+  lax.min_stability = 0;
+  EXPECT_TRUE(check_guess(patch_about_the_z_axis(0.0, 1.6, cylinder),
+                          patch_about_the_z_axis(0.5, 2.1, cylinder), lax, same)
+                  .accepted);
+  // Bumps on the same cylinder hold the pose.
+  auto bumpy = [](double t, double z) { return 1.0 + 0.1 * std::sin(6 * t) * std::sin(6 * z); };
+  const PairRegistration held = check_guess(patch_about_the_z_axis(0.0, 1.6, bumpy),
+                                            patch_about_the_z_axis(0.5, 2.1, bumpy), o, same);
+  EXPECT_GT(held.stability, 2 * o.min_stability);
+  EXPECT_TRUE(held.accepted);
+  EXPECT_LT(rotation_degrees(held.source_to_target.topLeftCorner<3, 3>()), 0.5);
+}
+
 TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
   SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
   SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper.ply");
@@ -287,6 +336,17 @@ struct VirtualSet {
       EXPECT_LT((est.topRightCorner<3, 1>() - want.topRightCorner<3, 1>()).norm(), 0.01 * diagonal)
           << i;
     }
+  }
+
+  /// The largest rotation error of a scan's pose relative to the first scan of its component.
+  double worst_rotation_degrees(const ScanAlignment& a) const {
+    double worst = 0;
+    for (const auto& c : a.components)
+      for (int i : c)
+        worst =
+            std::max(worst, rotation_degrees(a.to_common[i].topLeftCorner<3, 3>().transpose() *
+                                             (truth[c.front()].inverse() * truth[i]).rotation()));
+    return worst;
   }
 };
 
@@ -586,6 +646,23 @@ TEST(RefinePoses, PosesPerturbedByAFractionOfADegreeReturnToTheTruth) {
   EXPECT_EQ(refine_poses(clouds, start, {{0, 1}}, set.options.registration).to_common, start);
 }
 
+TEST(AlignScans, ViewsOfACupThatCouldTurnAboutItsAxisAreNotJoinedInAWrongPose) {
+  // Most views of this cup see a surface of revolution, and before the stability test they all
+  // joined in one component with views turned up to 176 degrees about the axis: the turned
+  // poses fitted better than the true ones. Now such pairs are refused, and what joins is right.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/cup_036.off");
+  const VirtualSet set(path);
+  const ScanAlignment a = set.align();
+  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
+  const RegistrationOptions& o = set.options.registration;
+  const auto slid = std::count_if(a.attempts.begin(), a.attempts.end(), [&](const auto& t) {
+    const PairRegistration& r = t.result;
+    return r.fitness >= o.min_fitness && r.rmse <= o.max_rmse * o.voxel_size &&
+           r.normal_agreement >= o.min_normal_agreement && r.stability < o.min_stability;
+  });
+  EXPECT_GE(slid, 3);
+}
+
 TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
   // Two groups of this octopus's views failed to merge, and a pair of their single scans then
   // passed every test with the octopus turned over, its arms on its arms, at a fitness of 0.29.
@@ -597,12 +674,5 @@ TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
   set.expect_joined_in_true_poses(set.align());
 
   set.options.registration.min_fitness = 0.2;
-  const ScanAlignment lax = set.align();
-  double worst = 0;
-  for (const auto& c : lax.components)
-    for (int i : c)
-      worst = std::max(
-          worst, rotation_degrees(lax.to_common[i].topLeftCorner<3, 3>().transpose() *
-                                  (set.truth[c.front()].inverse() * set.truth[i]).rotation()));
-  EXPECT_GT(worst, 90.0);
+  EXPECT_GT(set.worst_rotation_degrees(set.align()), 90.0);
 }

@@ -67,7 +67,7 @@ void run(const AlignCommand& c) {
   std::filesystem::create_directories(c.out);
   std::ofstream log(std::filesystem::path(c.out) / "log.tsv");
   log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
-         "normal_agreement\taccepted\n";
+         "normal_agreement\tstability\taccepted\n";
   int attempt_number = 0;
   const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
     ++attempt_number;
@@ -77,7 +77,7 @@ void run(const AlignCommand& c) {
     log << attempt_number << '\t' << group_text(t.source_scans, names) << '\t'
         << group_text(t.target_scans, names) << '\t' << via << '\t' << t.resemblance << '\t'
         << t.verified << '\t' << t.hints << '\t' << start << '\t' << t.result.fitness << '\t'
-        << t.result.rmse << '\t' << t.result.normal_agreement << '\t'
+        << t.result.rmse << '\t' << t.result.normal_agreement << '\t' << t.result.stability << '\t'
         << (t.result.accepted ? "yes" : "no") << '\n';
     if (!c.shape.quiet)
       std::fprintf(stderr,
@@ -201,6 +201,10 @@ void register_align_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--min-normal-agreement", r.min_normal_agreement,
                   "accept: share of inlier pairs with normals within 45 degrees")
+      ->capture_default_str();
+  sub->add_option("--min-stability", r.min_stability,
+                  "accept: how firmly the overlap holds the pose (0: scans that can slide on "
+                  "each other, such as views of a cup turned about its axis, are accepted too)")
       ->capture_default_str();
   sub->add_option("--min-resemblance", c->options.min_resemblance,
                   "pairs resembling less are never registered")

@@ -90,14 +90,16 @@ void run(const FragmentsCommand& c) {
                 {"fitness", r.fitness},
                 {"rmse", r.rmse},
                 {"normal_agreement", r.normal_agreement},
+                {"stability", r.stability},
                 {"fitted", r.accepted},
                 {"files", files}});
   } else {
     std::printf(
         "complement resemblance %.4f (%zu matched shingle pairs, %zu consistent); plain %.4f\n",
         hints.resemblance.resemblance, hints.matches.size(), consistent.size(), plain);
-    std::printf("%s: fitness %.3f, rmse %.3g, normal agreement %.3f\n",
-                r.accepted ? "fitted" : "no fit found", r.fitness, r.rmse, r.normal_agreement);
+    std::printf("%s: fitness %.3f, rmse %.3g, normal agreement %.3f, stability %.4f\n",
+                r.accepted ? "fitted" : "no fit found", r.fitness, r.rmse, r.normal_agreement,
+                r.stability);
     std::printf("B into A's frame:\n");
     for (int i = 0; i < 4; ++i)
       std::printf("  %10.6f %10.6f %10.6f %10.6f\n", r.source_to_target(i, 0),
@@ -127,6 +129,10 @@ void register_fragments_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--min-fitness", c->registration.min_fitness,
                   "accept: share of the smaller fragment matched")
+      ->capture_default_str();
+  sub->add_option("--min-stability", c->registration.min_stability,
+                  "accept: how firmly the fracture faces hold the fit (0: faces that can slide "
+                  "on each other, such as flat cuts, are accepted too)")
       ->capture_default_str();
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });

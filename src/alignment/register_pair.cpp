@@ -9,7 +9,9 @@
 #include <open3d/pipelines/registration/TransformationEstimation.h>
 #include <open3d/utility/Random.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 
 namespace shapeprint {
@@ -93,6 +95,36 @@ struct Clouds {
 };
 
 /// Refines `guess` by point-to-plane ICP and applies the acceptance test.
+/// PairRegistration::stability of the partners `pairs` at `source_to_target`.
+double pose_stability(const PointCloud& source, const PointCloud& target,
+                      const open3d::pipelines::registration::CorrespondenceSet& pairs,
+                      const Eigen::Matrix4d& source_to_target) {
+  if (pairs.size() < 6) return 0.0;
+  const Eigen::Matrix3d rotation = source_to_target.topLeftCorner<3, 3>();
+  const Eigen::Vector3d shift = source_to_target.topRightCorner<3, 1>();
+  std::vector<Eigen::Vector3d> points(pairs.size());
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    centre += points[k] = rotation * source.points_[pairs[k][0]] + shift;
+  centre /= static_cast<double>(pairs.size());
+  double spread = 0;
+  for (const Eigen::Vector3d& x : points) spread += (x - centre).squaredNorm();
+  spread = std::sqrt(spread / static_cast<double>(pairs.size()));
+  if (!(spread > 0)) return 0.0;
+  Eigen::Matrix<double, 6, 6> normal_matrix = Eigen::Matrix<double, 6, 6>::Zero();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const Eigen::Vector3d& n = target.normals_[pairs[k][1]];
+    Eigen::Matrix<double, 6, 1> row;
+    row << ((points[k] - centre) / spread).cross(n), n;
+    normal_matrix += row * row.transpose();
+  }
+  const Eigen::Matrix<double, 6, 1> eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(normal_matrix,
+                                                                 Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  return eigenvalues[5] > 0 ? eigenvalues[0] / eigenvalues[5] : 0.0;
+}
+
 PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Clouds& clouds,
                                   const Eigen::Matrix4d& guess, const RegistrationOptions& o) {
   const double icp_distance = o.icp_distance * o.voxel_size;
@@ -112,8 +144,10 @@ PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Cl
   out.normal_agreement = check.correspondence_set_.empty()
                              ? 0.0
                              : static_cast<double>(agreeing) / check.correspondence_set_.size();
+  out.stability =
+      pose_stability(*s.cloud, *t.cloud, check.correspondence_set_, out.source_to_target);
   out.accepted = out.fitness >= o.min_fitness && out.rmse <= o.max_rmse * o.voxel_size &&
-                 out.normal_agreement >= o.min_normal_agreement;
+                 out.normal_agreement >= o.min_normal_agreement && out.stability >= o.min_stability;
   if (out.accepted) {
     out.free_space_violation = worst_free_space_violation(
         s, t, clouds.source, clouds.target, clouds.source_views, clouds.target_views,

@@ -33,6 +33,12 @@ struct RegistrationOptions {
   double max_rmse = 0.52;
   /// ... and at least this share of the inlier pairs with normals within 45 degrees.
   double min_normal_agreement = 0.8;
+  /// ... and a stability (PairRegistration::stability) at least this: where the two scans can
+  /// slide on each other (a cup turned about its axis) the pose is not determined, and the one
+  /// ICP ends in is as likely wrong. Over the registrations tried on the 21 virtual scan sets
+  /// and the bunny's 45 pairs, the cups' were at most 0.0020 (almost all wrong), every other
+  /// at least 0.0113.
+  double min_stability = 0.005;
   /// ... and, where the scanner positions are known, at most this share of either cloud's points
   /// in front of a surface the other's scanners saw (free_space.h) ...
   double max_free_space_violation = 0.07;
@@ -45,9 +51,13 @@ struct RegistrationOptions {
 
 struct PairRegistration {
   Eigen::Matrix4d source_to_target = Eigen::Matrix4d::Identity();
-  double fitness = 0.0;               ///< share of the source's (downsampled) points with a partner
-  double rmse = 0.0;                  ///< of those partners, absolute length
-  double normal_agreement = 0.0;      ///< share of the partners whose normals agree within 45 deg
+  double fitness = 0.0;           ///< share of the source's (downsampled) points with a partner
+  double rmse = 0.0;              ///< of those partners, absolute length
+  double normal_agreement = 0.0;  ///< share of the partners whose normals agree within 45 deg
+  /// How firmly the partners hold the pose: the smallest over the largest eigenvalue of the
+  /// point-to-plane ICP's 6 x 6 normal matrix (rotations scaled by the partners' spread). Near 0
+  /// when some motion slides the source along the target (a surface of revolution, a plane).
+  double stability = 0.0;
   double free_space_violation = 0.0;  ///< the largest share over the scanner views (0: none known)
   bool used_hints = false;
   bool used_guess = false;  ///< accepted from the initial guess, without RANSAC

@@ -40,7 +40,8 @@ py::dict overlap(const py::object& a, const py::object& b, int m) {
   return out;
 }
 
-py::dict align(const py::iterable& scans, int m, int max_registrations, int refinement_rounds) {
+py::dict align(const py::iterable& scans, int m, int max_registrations, int refinement_rounds,
+               double min_stability) {
   const std::vector<Surface> surfaces = surfaces_of(scans);
   if (surfaces.size() < 2) throw std::invalid_argument("align needs at least two scans");
   ParameterRequest preset;
@@ -52,6 +53,7 @@ py::dict align(const py::iterable& scans, int m, int max_registrations, int refi
   AlignmentOptions options;
   options.max_registrations = max_registrations;
   options.refinement.rounds = refinement_rounds;
+  options.registration.min_stability = min_stability;
   options.registration.voxel_size = default_voxel_size(surfaces);
   ScanAlignment alignment;
   {
@@ -103,11 +105,13 @@ void bind_alignment(py::module_& m) {
         "Surfaces / files fingerprinted with shared parameters.");
   m.def("align", &align, py::arg("scans"), py::arg("m") = 1000, py::arg("max_registrations") = 0,
         py::arg("refinement_rounds") = RefinementOptions{}.rounds,
+        py::arg("min_stability") = RegistrationOptions{}.min_stability,
         "Aligns range scans (Surfaces or files) as `shapeprint align` does: per scan the 4 x 4 "
         "motion into the frame of its component's first scan, the components, and overlaps[i][j], "
         "the share of scan i on scan j in those poses; "
         "refinement_rounds times at the end every scan is registered again onto all the others "
-        "of its component (0: not).");
+        "of its component (0: not); pairs whose overlap holds the pose less firmly than "
+        "min_stability (scans that can slide on each other) are not joined (0: they are).");
   m.def("verify", &verify, py::arg("original"), py::arg("suspect"),
         "Authenticates a suspect mesh (Surface or file) against an original's (fragile) "
         "fingerprint: resemblance and the shares of unchanged, changed and uncovered vertices.");

@@ -103,6 +103,10 @@ def test_overlap_and_align_of_bunny_scans_agree_with_the_cli(cli, data):
     tree = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply", scans / "bun090.ply"],
                             refinement_rounds=0)
     assert tree["refined_poses"] == 0 and tree["components"] == [[0, 1, 2]]
+    # No overlap holds a pose that firmly (the stability is at most 1): nothing is joined.
+    apart = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply", scans / "bun090.ply"],
+                             min_stability=1.0)
+    assert apart["components"] == [[0], [1], [2]]
 
 
 def test_verify_tells_an_unchanged_copy_from_an_edited_one(cli, data, tmp_path):

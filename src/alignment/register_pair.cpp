@@ -94,7 +94,6 @@ struct Clouds {
   const std::vector<ScannerView>& target_views;
 };
 
-/// Refines `guess` by point-to-plane ICP and applies the acceptance test.
 /// PairRegistration::stability of the partners `pairs` at `source_to_target`.
 double pose_stability(const PointCloud& source, const PointCloud& target,
                       const open3d::pipelines::registration::CorrespondenceSet& pairs,
@@ -125,6 +124,7 @@ double pose_stability(const PointCloud& source, const PointCloud& target,
   return eigenvalues[5] > 0 ? eigenvalues[0] / eigenvalues[5] : 0.0;
 }
 
+/// Refines `guess` by point-to-plane ICP and applies the acceptance test.
 PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Clouds& clouds,
                                   const Eigen::Matrix4d& guess, const RegistrationOptions& o) {
   const double icp_distance = o.icp_distance * o.voxel_size;

@@ -169,9 +169,8 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
       std::fprintf(
           stderr,
           "  %s onto %s%s: verified %.3f r %.3f fitness %.3f rmse/voxel %.3f "
-          "normals %.3f stability %.4f free-space %.3f %s %s (error %.1f deg, %.1f %%; true "
-          "overlap "
-          "%.2f)\n",
+          "normals %.3f stability %.4f free-space %.3f %s %s "
+          "(error %.1f deg, %.1f %%; true overlap %.2f)\n",
           list(t.source_scans, t.source_scan).c_str(), list(t.target_scans, t.target_scan).c_str(),
           t.source_scan >= 0 ? " (via single scans)" : "", t.verified, t.resemblance,
           t.result.fitness, t.result.rmse / options.registration.voxel_size,

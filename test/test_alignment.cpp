@@ -179,16 +179,15 @@ TEST(RegisterPair, TwoPatchesThatCanSlideOnEachOtherAreRefusedAsUndetermined) {
   o.voxel_size = 0.02;
   const Eigen::Matrix4d same = Eigen::Matrix4d::Identity();
   auto cylinder = [](double, double) { return 1.0; };
-  const PairRegistration sliding = check_guess(patch_about_the_z_axis(0.0, 1.6, cylinder),
-                                               patch_about_the_z_axis(0.5, 2.1, cylinder), o, same);
+  const Surface a = patch_about_the_z_axis(0.0, 1.6, cylinder);
+  const Surface b = patch_about_the_z_axis(0.5, 2.1, cylinder);
+  const PairRegistration sliding = check_guess(a, b, o, same);
   EXPECT_GT(sliding.fitness, 0.6);
   EXPECT_LT(sliding.stability, 0.1 * o.min_stability);
   EXPECT_FALSE(sliding.accepted);
   RegistrationOptions lax = o;
   lax.min_stability = 0;
-  EXPECT_TRUE(check_guess(patch_about_the_z_axis(0.0, 1.6, cylinder),
-                          patch_about_the_z_axis(0.5, 2.1, cylinder), lax, same)
-                  .accepted);
+  EXPECT_TRUE(check_guess(a, b, lax, same).accepted);
   // Bumps on the same cylinder hold the pose.
   auto bumpy = [](double t, double z) { return 1.0 + 0.1 * std::sin(6 * t) * std::sin(6 * z); };
   const PairRegistration held = check_guess(patch_about_the_z_axis(0.0, 1.6, bumpy),

@@ -288,6 +288,10 @@ int main(int argc, char** argv) {
   int rounds = RefinementOptions{}.rounds;
   app.add_option("--refinement-rounds", rounds, "joint refinement steps at the end (0: none)");
   app.add_option("--min-fitness", min_fitness, "accept: share of the smaller cloud matched");
+  double max_free_space = RegistrationOptions{}.max_free_space_violation;
+  app.add_option("--max-free-space", max_free_space,
+                 "virtual sets: refuse a pose that puts more than this share of points where a "
+                 "scanner saw empty space");
   app.add_flag("--no-guess", no_guess, "register from FPFH + RANSAC only, not the verified motion");
   app.add_option("--virtual", virtual_meshes,
                  "align virtual scan sets of these meshes (relative to the data folder) instead");
@@ -309,6 +313,7 @@ int main(int argc, char** argv) {
   AlignmentOptions options;
   options.start_from_verified = !no_guess;
   options.registration.min_fitness = min_fitness;
+  options.registration.max_free_space_violation = max_free_space;
   options.refinement.rounds = rounds;
   if (!virtual_meshes.empty()) return virtual_sets(data, virtual_meshes, options, verbose, png_dir);
   std::vector<fixtures::PosedScan> scans = fixtures::bunny_scans(data);

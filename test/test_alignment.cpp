@@ -662,6 +662,21 @@ TEST(AlignScans, ViewsOfACupThatCouldTurnAboutItsAxisAreNotJoinedInAWrongPose) {
   EXPECT_GE(slid, 3);
 }
 
+TEST(AlignScans, AViewOfACupTurnedSlightlyAboutItsAxisIsRefusedByTheOtherScanners) {
+  // View 8 looks into this cup from above. Laid onto side views 0 and 7 turned 11 degrees about
+  // the axis, it passes every closeness test and the stability test (the handle holds the pose,
+  // if weakly), but then 6.7 % of its covered points lie where the side views' scanners saw
+  // empty space; every right pose over the 21 virtual sets put at most 0.4 % there. Refused,
+  // the view joins later, in its true pose.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/cup_033.off");
+  const VirtualSet set(path);
+  const ScanAlignment a = set.align();
+  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
+  EXPECT_TRUE(std::any_of(a.components.begin(), a.components.end(), [](const auto& c) {
+    return std::count(c.begin(), c.end(), 0) && std::count(c.begin(), c.end(), 8);
+  }));
+}
+
 TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
   // Two groups of this octopus's views failed to merge, and a pair of their single scans then
   // passed every test with the octopus turned over, its arms on its arms, at a fitness of 0.29.

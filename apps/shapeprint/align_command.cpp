@@ -206,6 +206,11 @@ void register_align_command(CLI::App& app) {
                   "accept: how firmly the overlap holds the pose (0: scans that can slide on "
                   "each other, such as views of a cup turned about its axis, are accepted too)")
       ->capture_default_str();
+  sub->add_option("--max-free-space", r.max_free_space_violation,
+                  "accept, for scans with a --viewpoint: share of either scan's points that lie "
+                  "where the other's scanner saw empty space at most this")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   sub->add_option("--min-resemblance", c->options.min_resemblance,
                   "pairs resembling less are never registered")
       ->capture_default_str();

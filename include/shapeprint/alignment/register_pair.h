@@ -40,8 +40,10 @@ struct RegistrationOptions {
   /// at least 0.0113.
   double min_stability = 0.005;
   /// ... and, where the scanner positions are known, at most this share of either cloud's points
-  /// in front of a surface the other's scanners saw (free_space.h) ...
-  double max_free_space_violation = 0.07;
+  /// in front of a surface the other's scanners saw (free_space.h). Over the registrations of
+  /// the 21 virtual scan sets, right poses put at most 0.4 % there (more only onto a group that
+  /// already held a wrong view); a cup's view turned 11 degrees about its axis, 6.7 % ...
+  double max_free_space_violation = 0.03;
   double free_space_tolerance = 2.0;  ///< ... by more than this (voxels)
   /// An initial guess accepted with a fitness below this is also checked against RANSAC's pose.
   double confident_fitness = 0.6;

@@ -566,15 +566,18 @@ TEST(AlignScans, PairsWhoseVerifiedMotionFitsAfterIcpAreTriedFirst) {
 
 TEST(AlignScans, EveryScanRegisteredAgainOntoAllTheOthersSitsInItsTruePose) {
   // The registrations that join this ant's views form a tree, and their errors add up along
-  // it: one view ends 0.6 degrees off, which at the scanner's distance moves its position by
-  // more than 1 % of the diagonal. Registered once more onto all nine others, every view is
-  // within the limits.
+  // it: without the polish one view ends 0.6 degrees off, which at the scanner's distance moves
+  // its position by more than 1 % of the diagonal. Registered once more onto all nine others,
+  // every view is within the limits, with the polish or without it.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_092.off");
   VirtualSet set(path);
   const ScanAlignment a = set.align();
   set.expect_joined_in_true_poses(a);
   EXPECT_EQ(a.refinement_registrations, 20u);  // 10 scans, 2 rounds
   EXPECT_GT(a.refined_poses, 15u);
+
+  set.options.registration.polish_width = 0;
+  set.expect_joined_in_true_poses(set.align());
 
   set.options.refinement.rounds = 0;
   const ScanAlignment tree = set.align();
@@ -675,6 +678,20 @@ TEST(AlignScans, AViewOfACupTurnedSlightlyAboutItsAxisIsRefusedByTheOtherScanner
   EXPECT_TRUE(std::any_of(a.components.begin(), a.components.end(), [](const auto& c) {
     return std::count(c.begin(), c.end(), 0) && std::count(c.begin(), c.end(), 8);
   }));
+}
+
+TEST(AlignScans, TwoGroupsJoinedAcrossASeamOfLittleOverlapSitInTheirTruePoses) {
+  // This cat's views form two groups of four, which meet where they overlap 0.38. Registered by
+  // plain least squares, partners where one group's surface ends inside the other's pulled the
+  // second group 1 degree aside, and the joint refinement only brought it to 0.67 degrees, 1.75 %
+  // of the diagonal at the scanner. The polish gives those partners no weight.
+  SHAPEPRINT_REQUIRE_DATA(path, "articulated/tosca/cat0.off");
+  VirtualSet set(path);
+  ASSERT_GT(set.options.registration.polish_width, 0.0);
+  set.expect_joined_in_true_poses(set.align());
+
+  set.options.registration.polish_width = 0;
+  EXPECT_GT(set.worst_rotation_degrees(set.align()), 0.5);
 }
 
 TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {

@@ -6,6 +6,7 @@
 #include <open3d/pipelines/registration/CorrespondenceChecker.h>
 #include <open3d/pipelines/registration/Feature.h>
 #include <open3d/pipelines/registration/Registration.h>
+#include <open3d/pipelines/registration/RobustKernel.h>
 #include <open3d/pipelines/registration/TransformationEstimation.h>
 #include <open3d/utility/Random.h>
 
@@ -124,17 +125,14 @@ double pose_stability(const PointCloud& source, const PointCloud& target,
   return eigenvalues[5] > 0 ? eigenvalues[0] / eigenvalues[5] : 0.0;
 }
 
-/// Refines `guess` by point-to-plane ICP and applies the acceptance test.
-PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Clouds& clouds,
-                                  const Eigen::Matrix4d& guess, const RegistrationOptions& o) {
+/// The acceptance test of the pose `transformation` (without the free-space part).
+PairRegistration check_pose(const Prepared& s, const Prepared& t,
+                            const Eigen::Matrix4d& transformation, const RegistrationOptions& o) {
   const double icp_distance = o.icp_distance * o.voxel_size;
-  const reg::RegistrationResult refined = reg::RegistrationICP(
-      *s.cloud, *t.cloud, icp_distance, guess, reg::TransformationEstimationPointToPlane(),
-      reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
   const reg::RegistrationResult check =
-      reg::EvaluateRegistration(*s.cloud, *t.cloud, icp_distance, refined.transformation_);
+      reg::EvaluateRegistration(*s.cloud, *t.cloud, icp_distance, transformation);
   PairRegistration out;
-  out.source_to_target = refined.transformation_;
+  out.source_to_target = transformation;
   out.fitness = check.fitness_;
   out.rmse = check.inlier_rmse_;
   const Eigen::Matrix3d rotation = out.source_to_target.topLeftCorner<3, 3>();
@@ -148,6 +146,26 @@ PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Cl
       pose_stability(*s.cloud, *t.cloud, check.correspondence_set_, out.source_to_target);
   out.accepted = out.fitness >= o.min_fitness && out.rmse <= o.max_rmse * o.voxel_size &&
                  out.normal_agreement >= o.min_normal_agreement && out.stability >= o.min_stability;
+  return out;
+}
+
+/// Refines `guess` by point-to-plane ICP and applies the acceptance test.
+PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Clouds& clouds,
+                                  const Eigen::Matrix4d& guess, const RegistrationOptions& o) {
+  const double icp_distance = o.icp_distance * o.voxel_size;
+  const reg::RegistrationResult refined = reg::RegistrationICP(
+      *s.cloud, *t.cloud, icp_distance, guess, reg::TransformationEstimationPointToPlane(),
+      reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
+  PairRegistration out = check_pose(s, t, refined.transformation_, o);
+  if (out.accepted && o.polish_width > 0) {
+    const reg::RegistrationResult polished =
+        reg::RegistrationICP(*s.cloud, *t.cloud, icp_distance, refined.transformation_,
+                             reg::TransformationEstimationPointToPlane(
+                                 std::make_shared<reg::TukeyLoss>(o.polish_width * o.voxel_size)),
+                             reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
+    PairRegistration p = check_pose(s, t, polished.transformation_, o);
+    if (p.accepted) out = p;
+  }
   if (out.accepted) {
     out.free_space_violation = worst_free_space_violation(
         s, t, clouds.source, clouds.target, clouds.source_views, clouds.target_views,

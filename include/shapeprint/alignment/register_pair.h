@@ -22,6 +22,12 @@ struct RegistrationOptions {
   int ransac_iterations = 200000;  ///< RANSAC iterations at most
   double ransac_confidence = 0.999;
   double icp_distance = 1.0;  ///< correspondence distance of the ICP refinement and of fitness
+  /// A pose that passes is polished by one more ICP from it, with Tukey's biweight of this width:
+  /// partners further than that from the other's tangent plane get no weight. Where one scan's
+  /// surface ends inside the other's, such partners lie on the wrong part and pull a plain least
+  /// squares fit aside, a bias that a chain of registrations adds up (docs/alignment.md). The
+  /// polished pose is kept when it passes the test too. 0: no polish.
+  double polish_width = 0.25;
   /// accept: share of the source's points within icp_distance of the target ... On the bunny's
   /// 45 scan pairs every right pose fitted at least 0.354; on the virtual scan sets of 21 meshes
   /// the registrations that passed below 0.3 were all wrong (docs/alignment.md).

@@ -256,7 +256,16 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
   RecordProperty("worst_overlap_error", std::to_string(worst_overlap));
   EXPECT_TRUE(fs::exists(out / "component_1.ply"));
   EXPECT_TRUE(fs::exists(out / "aligned.png"));
-  EXPECT_TRUE(fs::exists(out / "log.tsv"));
+  std::ifstream log(out / "log.tsv");
+  std::string header;
+  std::getline(log, header);
+  EXPECT_EQ(header,
+            "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
+            "normal_agreement\tstability\tfree_space\taccepted");
+  std::size_t rows = 0;
+  for (std::string line; std::getline(log, line); ++rows)
+    EXPECT_EQ(std::count(line.begin(), line.end(), '\t'), 13) << line;
+  EXPECT_EQ(rows, result["registrations"].get<std::size_t>());
 }
 
 TEST(AlignCli, BadInputIsReportedAndUnjoinableScansAreTheirOwnComponents) {

@@ -67,7 +67,7 @@ void run(const AlignCommand& c) {
   std::filesystem::create_directories(c.out);
   std::ofstream log(std::filesystem::path(c.out) / "log.tsv");
   log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
-         "normal_agreement\tstability\taccepted\n";
+         "normal_agreement\tstability\tfree_space\taccepted\n";
   int attempt_number = 0;
   const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
     ++attempt_number;
@@ -78,7 +78,7 @@ void run(const AlignCommand& c) {
         << group_text(t.target_scans, names) << '\t' << via << '\t' << t.resemblance << '\t'
         << t.verified << '\t' << t.hints << '\t' << start << '\t' << t.result.fitness << '\t'
         << t.result.rmse << '\t' << t.result.normal_agreement << '\t' << t.result.stability << '\t'
-        << (t.result.accepted ? "yes" : "no") << '\n';
+        << t.result.free_space_violation << '\t' << (t.result.accepted ? "yes" : "no") << '\n';
     if (!c.shape.quiet)
       std::fprintf(stderr,
                    "registration %d: %s onto %s (%s; verified %.3f, resemblance %.3f): fitness "

@@ -18,6 +18,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "report_errors.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -364,7 +365,7 @@ void robustness_experiment(const std::string& data, const FingerprintParams& bas
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   CLI::App app("shapeprint accuracy experiments");
   std::string out, experiments = "scans,articulation,robustness";
   double delta = 0.003, rho = 0.02, normal_radius = 0, overlap_radius = 0.005;
@@ -407,4 +408,9 @@ int main(int argc, char** argv) {
   if (experiments.find("articulation") != std::string::npos)
     articulation_experiment(data, relative, rho_fractions, out);
   if (experiments.find("robustness") != std::string::npos) robustness_experiment(data, base);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
 }

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "report_errors.h"
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/alignment/free_space.h"
 #include "shapeprint/alignment/register_pair.h"
@@ -269,7 +270,7 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   CLI::App app("fingerprint-guided scan alignment vs exhaustive pairwise registration");
   double delta = 0, rho = 0, voxel = 0;  // 0: as `shapeprint align` chooses them
   std::size_t count = 0;
@@ -414,4 +415,9 @@ int main(int argc, char** argv) {
   }
   const double exhaustive = std::chrono::duration<double>(Clock::now() - start).count();
   report("baseline: every pair registered", scans, poses, comps, tried, exhaustive, diag);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
 }

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "report_errors.h"
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/alignment/verify_overlap.h"
@@ -287,7 +288,7 @@ void write_pictures(const std::string& dir, const std::vector<PosedCloud>& virtu
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   CLI::App app("verified overlap against the true overlap of virtual and real range scans");
   Settings s;
   std::vector<std::string> meshes = {"retrieval/shrec07_watertight/airplane_061.off",
@@ -392,4 +393,9 @@ int main(int argc, char** argv) {
       write_pictures(png_dir, first_set, clouds, bounding_box_diagonal(full), s);
   }
   fs::remove_all(dir);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
 }

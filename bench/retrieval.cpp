@@ -21,6 +21,7 @@
 #include <map>
 #include <random>
 
+#include "report_errors.h"
 #include "shapeprint/io/read_labels.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -273,7 +274,7 @@ void real_shapes() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   CLI::App app("retrieval benchmark: exhaustive vs LSH index, store size and throughput");
   std::size_t synthetic = 1000000, store_shapes = 10000;
   int queries = 200, exhaustive_queries = 30;
@@ -287,4 +288,9 @@ int main(int argc, char** argv) {
   if (synthetic > 0) synthetic_in_memory(synthetic, queries, std::min(queries, exhaustive_queries));
   if (store_shapes > 0) synthetic_store(store_shapes);
   if (!no_real) real_shapes();
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
 }

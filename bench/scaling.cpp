@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "report_errors.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
@@ -58,7 +59,7 @@ double fingerprint_seconds(const Surface& s, const ParameterRequest& request, in
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   CLI::App app{"fingerprint cost against tessellation and delta"};
   int jobs = 1, repeats = 3;
   std::string png_dir;
@@ -110,4 +111,9 @@ int main(int argc, char** argv) {
                         "shingles (thousands; delta 2 % .. 0.5 % of the diagonal)",
                         "seconds (one core)", {by_delta});
   }
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "report_errors.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -19,7 +20,7 @@
 
 using namespace shapeprint;
 
-int main() {
+int bench_main() {
   const std::string dir = fixtures::data_dir();
   if (dir.empty()) {
     std::fprintf(stderr, "shared data missing: set SHAPEPRINT_DATA\n");
@@ -87,4 +88,7 @@ int main() {
                 r_others[r_others.size() / 2], r_others.back(), above, worst.c_str());
     std::fflush(stdout);
   }
+  return 0;
 }
+
+int main(int, char** argv) { return shapeprint::bench::report_errors(argv[0], bench_main); }

@@ -13,6 +13,7 @@
 #include <map>
 #include <random>
 
+#include "report_errors.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
 #include "test_support.h"
@@ -39,7 +40,7 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   CLI::App app("signature code match rates on corresponding bunny-scan shingles");
   double delta = 0.003, rho = 0.02;
   std::vector<int> bins = {8};
@@ -102,4 +103,9 @@ int main(int argc, char** argv) {
     std::printf("\n");
     std::fflush(stdout);
   }
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
 }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "report_errors.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -22,7 +23,7 @@
 
 using namespace shapeprint;
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   CLI::App app{"the paper's Table 1: seconds per stage of the fingerprint of the shared meshes"};
   int jobs = 0;
   app.add_option("--jobs", jobs, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
@@ -75,4 +76,9 @@ int main(int argc, char** argv) {
                 read + parameters + t.sampling + t.spin_images + t.rabin + t.min_hash + write,
                 row.paper.c_str());
   }
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
 }

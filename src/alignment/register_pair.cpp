@@ -152,19 +152,18 @@ PairRegistration check_pose(const Prepared& s, const Prepared& t,
 /// Refines `guess` by point-to-plane ICP and applies the acceptance test.
 PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Clouds& clouds,
                                   const Eigen::Matrix4d& guess, const RegistrationOptions& o) {
-  const double icp_distance = o.icp_distance * o.voxel_size;
-  const reg::RegistrationResult refined = reg::RegistrationICP(
-      *s.cloud, *t.cloud, icp_distance, guess, reg::TransformationEstimationPointToPlane(),
-      reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
-  PairRegistration out = check_pose(s, t, refined.transformation_, o);
+  auto icp = [&](const Eigen::Matrix4d& from, const reg::TransformationEstimationPointToPlane& e) {
+    return reg::RegistrationICP(*s.cloud, *t.cloud, o.icp_distance * o.voxel_size, from, e,
+                                reg::ICPConvergenceCriteria(1e-7, 1e-7, 60))
+        .transformation_;
+  };
+  PairRegistration out =
+      check_pose(s, t, icp(guess, reg::TransformationEstimationPointToPlane()), o);
   if (out.accepted && o.polish_width > 0) {
-    const reg::RegistrationResult polished =
-        reg::RegistrationICP(*s.cloud, *t.cloud, icp_distance, refined.transformation_,
-                             reg::TransformationEstimationPointToPlane(
-                                 std::make_shared<reg::TukeyLoss>(o.polish_width * o.voxel_size)),
-                             reg::ICPConvergenceCriteria(1e-7, 1e-7, 60));
-    PairRegistration p = check_pose(s, t, polished.transformation_, o);
-    if (p.accepted) out = p;
+    const reg::TransformationEstimationPointToPlane tukey(
+        std::make_shared<reg::TukeyLoss>(o.polish_width * o.voxel_size));
+    PairRegistration polished = check_pose(s, t, icp(out.source_to_target, tukey), o);
+    if (polished.accepted) out = polished;
   }
   if (out.accepted) {
     out.free_space_violation = worst_free_space_violation(

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -24,14 +25,26 @@ class PointGrid {
     const double r2 = radius * radius;
     Eigen::Array3i lo, hi;
     if (!cell_range(p, radius, lo, hi)) return;
-    // Cells are numbered z fastest, so each (x, y) column of the range is one run of points.
+    // Cells are numbered z fastest, so each (x, y) column of the range is one run of points. The
+    // points of a run inside the ball are listed first and visited after, in the same order:
+    // whether a point is inside is close to a coin toss, and a branch on it is mispredicted often.
+    constexpr int kChunk = 32;
+    int inside[kChunk];
+    double distances[kChunk];
     for (int x = lo.x(); x <= hi.x(); ++x)
       for (int y = lo.y(); y <= hi.y(); ++y) {
         const std::size_t column = (static_cast<std::size_t>(x) * cells_[1] + y) * cells_[2];
         const int last = begin_[column + hi.z() + 1];
-        for (int k = begin_[column + lo.z()]; k < last; ++k) {
-          const double d2 = (sorted_[k] - p).squaredNorm();
-          if (d2 <= r2) visit(order_[k], d2);
+        for (int from = begin_[column + lo.z()]; from < last; from += kChunk) {
+          const int to = std::min(last, from + kChunk);
+          int count = 0;
+          for (int k = from; k < to; ++k) {
+            const double d2 = (sorted_[k] - p).squaredNorm();
+            inside[count] = k;
+            distances[count] = d2;
+            count += d2 <= r2;
+          }
+          for (int c = 0; c < count; ++c) visit(order_[inside[c]], distances[c]);
         }
       }
   }

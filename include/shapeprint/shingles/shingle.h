@@ -42,8 +42,19 @@ struct Shingle {
       if (run.whole && radius == rho) {
         for (int i = run.first; i < run.last; ++i) f(i);
       } else {
-        for (int i = run.first; i < run.last; ++i)
-          if ((measure.points[i] - centre).squaredNorm() <= r2) f(i);
+        // The points inside are listed first and visited after, in the same order: a branch
+        // on the distance test would be mispredicted often in a run the ball cuts.
+        constexpr int kChunk = 32;
+        int inside[kChunk];
+        for (int from = run.first; from < run.last; from += kChunk) {
+          const int to = std::min(run.last, from + kChunk);
+          int count = 0;
+          for (int i = from; i < to; ++i) {
+            inside[count] = i;
+            count += (measure.points[i] - centre).squaredNorm() <= r2;
+          }
+          for (int c = 0; c < count; ++c) f(inside[c]);
+        }
       }
     }
   }

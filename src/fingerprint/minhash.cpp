@@ -9,16 +9,6 @@
 #include "shapeprint/util/invariant_random.h"
 
 namespace shapeprint {
-namespace {
-
-std::uint64_t mod_mersenne61(unsigned __int128 x) {
-  constexpr std::uint64_t p = MinHashFamily::kPrime;
-  std::uint64_t r = static_cast<std::uint64_t>(x & p) + static_cast<std::uint64_t>(x >> 61);
-  r = (r & p) + (r >> 61);
-  return r >= p ? r - p : r;
-}
-
-}  // namespace
 
 MinHashFamily::MinHashFamily(int m, std::uint64_t seed) : a_(m), b_(m) {
   std::mt19937_64 rng(seed ^ 0x6d696e68617368ULL);  // "minhash"
@@ -27,11 +17,6 @@ MinHashFamily::MinHashFamily(int m, std::uint64_t seed) : a_(m), b_(m) {
     a_[j] = pick_a(rng);
     b_[j] = pick_b(rng);
   }
-}
-
-std::uint64_t MinHashFamily::rank(int j, std::uint64_t hash) const {
-  const std::uint64_t x = mod_mersenne61(hash);
-  return mod_mersenne61(static_cast<unsigned __int128>(a_[j]) * x + b_[j]);
 }
 
 std::uint64_t occurrence_key(std::uint64_t hash, std::uint32_t occurrence) {
@@ -51,13 +36,15 @@ std::vector<MinHashEntry> min_hash(const std::vector<std::uint64_t>& hashes,
   std::vector<std::uint64_t> keys(hashes.size());
   for (std::size_t i = 0; i < hashes.size(); ++i)
     keys[i] = occurrence_key(hashes[i], occurrence[i]);
+  std::vector<std::uint64_t> reduced(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) reduced[i] = MinHashFamily::reduce(keys[i]);
 
   std::vector<MinHashEntry> entries(family.size());
   tbb::parallel_for(0, family.size(), [&](int j) {
     std::uint64_t best_rank = std::numeric_limits<std::uint64_t>::max();
     std::size_t best = 0;
     for (std::size_t i = 0; i < keys.size(); ++i) {
-      const std::uint64_t r = family.rank(j, keys[i]);
+      const std::uint64_t r = family.rank_of_reduced(j, reduced[i]);
       if (r < best_rank || (r == best_rank && keys[i] < keys[best])) {
         best_rank = r;
         best = i;

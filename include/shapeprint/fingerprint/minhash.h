@@ -19,7 +19,18 @@ class MinHashFamily {
 
   int size() const { return static_cast<int>(a_.size()); }
   /// pi_j(hash): the rank the j-th "expert" gives to `hash` (smaller wins).
-  std::uint64_t rank(int j, std::uint64_t hash) const;
+  std::uint64_t rank(int j, std::uint64_t hash) const { return rank_of_reduced(j, reduce(hash)); }
+
+  /// `hash` mod p, all pi_j depends on: reduce once when ranking a hash under every permutation.
+  static std::uint64_t reduce(unsigned __int128 x) {
+    std::uint64_t r = static_cast<std::uint64_t>(x & kPrime) + static_cast<std::uint64_t>(x >> 61);
+    r = (r & kPrime) + (r >> 61);
+    return r >= kPrime ? r - kPrime : r;
+  }
+  /// pi_j of a hash already reduced by reduce().
+  std::uint64_t rank_of_reduced(int j, std::uint64_t reduced) const {
+    return reduce(static_cast<unsigned __int128>(a_[j]) * reduced + b_[j]);
+  }
 
  private:
   std::vector<std::uint64_t> a_, b_;

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "report_errors.h"
 #include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -23,7 +24,7 @@
 
 using namespace shapeprint;
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   CLI::App app{"spin images: shapeprint against PCL"};
   int repeats = 3;
   std::string file = "bunny/reconstruction/bun_zipper.ply";
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
   const tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
   const auto path = fixtures::data_file(file);
   if (!path) {
-    std::fprintf(stderr, "shared data missing: set SHAPEPRINT_DATA\n");
+    std::fprintf(stderr, "%s: error: %s: not in the shared data (set SHAPEPRINT_DATA)\n", argv[0],
+                 file.c_str());
     return 1;
   }
   const Surface mesh = read_surface(*path);
@@ -89,4 +91,9 @@ int main(int argc, char** argv) {
   std::printf("| %s | %zu | %zu (PCL: %zu) | %.4g | %.3f | %.3f | %.1f |\n",
               shape_name(file).c_str(), mesh.vertices.size(), signatures.samples.size(), images,
               params.shingles.rho, ours, theirs, theirs / ours);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
 }

@@ -37,6 +37,7 @@ set_tests_properties(PostgresServer.Stop PROPERTIES FIXTURES_CLEANUP postgres LA
 
 shapeprint_test(test_rabin_hash)
 shapeprint_test(test_minhash)
+shapeprint_test(test_point_grid)
 shapeprint_test(test_read_surface data)
 shapeprint_test(test_fingerprint_file)
 shapeprint_test(test_sampling data)

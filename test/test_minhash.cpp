@@ -51,6 +51,24 @@ TEST(MinHash, FamilyIsDeterministicAndAPermutationOfSmallUniverse) {
   EXPECT_EQ(ranks.size(), 5000u);
 }
 
+TEST(MinHash, RankIsAffineModuloTheMersennePrime) {
+  // pi_j(x) = a x + b mod p: consecutive inputs differ by the same a mod p, and inputs that
+  // differ by p rank alike, whatever the size of the input.
+  const MinHashFamily f(3, 4);
+  constexpr std::uint64_t p = MinHashFamily::kPrime;
+  for (int j = 0; j < 3; ++j) {
+    const auto step = [&](std::uint64_t x) { return (f.rank(j, x + 1) + p - f.rank(j, x)) % p; };
+    const std::uint64_t a = step(0);
+    for (std::uint64_t x : {std::uint64_t{1}, std::uint64_t{12345}, p - 2, p, 3 * p + 17})
+      EXPECT_EQ(step(x), a) << "permutation " << j << " at " << x;
+    for (std::uint64_t x : {std::uint64_t{0}, std::uint64_t{99}, p - 1}) {
+      EXPECT_EQ(f.rank(j, x + p), f.rank(j, x)) << "permutation " << j << " at " << x;
+      EXPECT_LT(f.rank(j, x), p);
+    }
+    EXPECT_EQ(f.rank(j, ~std::uint64_t{0}), f.rank(j, ~std::uint64_t{0} - 7 * p));
+  }
+}
+
 TEST(MinHash, EntryIsTheMinimumRankAndCarriesMultiplicity) {
   std::vector<std::uint64_t> hashes{10, 20, 20, 30, 20};
   Fingerprint fp = fingerprint_of(hashes, 50, 1);

@@ -103,3 +103,32 @@ TEST(Shingle, HorseLegsAreSeparatePieces) {
   EXPECT_GT(nearest_dropped, 2 * o.spacing);   // 10.4 spacings measured
   EXPECT_GT(shingles_with_dropped_parts, 0u);  // legs, ears: some balls hold several pieces
 }
+
+TEST(Shingle, ForEachPointVisitsTheRunsPointsWithinTheRadiusInRunOrder) {
+  // Against a plain walk over the same runs, at the shingle's radius and at radii that cut most
+  // runs (patches hold more points than the chunks the walk lists them in).
+  SHAPEPRINT_REQUIRE_DATA(path, "articulated/sumner_horse/horse_ref.obj");
+  Surface horse = read_surface(path);
+  SurfaceMeasureOptions o;
+  o.spacing = 0.005 * bounding_box_diagonal(horse);
+  SurfaceMeasure measure = build_surface_measure(horse, o);
+  ShingleExtractor extractor(measure);
+  const double rho = 0.08 * bounding_box_diagonal(horse);
+  std::size_t runs_longer_than_a_chunk = 0;
+  for (int i = 0; i < measure.num_points(); i += 211) {
+    const Shingle& shingle =
+        extractor.extract(SurfacePoint{measure.points[i], measure.normals[i], i}, rho);
+    for (double radius : {rho, rho / 4, rho / 2.7, 2 * rho}) {
+      std::vector<int> expected, seen;
+      const double r = std::min(radius, rho);
+      for (const Shingle::Run& run : shingle.runs) {
+        runs_longer_than_a_chunk += run.last - run.first > 32;
+        for (int k = run.first; k < run.last; ++k)
+          if ((measure.points[k] - shingle.centre).squaredNorm() <= r * r) expected.push_back(k);
+      }
+      shingle.for_each_point(measure, radius, [&](int k) { seen.push_back(k); });
+      EXPECT_EQ(seen, expected) << "centre " << i << " radius " << radius;
+    }
+  }
+  EXPECT_GT(runs_longer_than_a_chunk, 0u);
+}

@@ -22,8 +22,17 @@ struct PointChunk {
 /// and codes flip less. The shares of a chunk are computed first (vectorised: no dependence
 /// between points), then added to the bins one point after the other, so every bin's sum is
 /// formed in the same order, and rounds the same way, as in a plain loop over the points.
+///
+/// The four bins of a point are its corner bin (a0, b0) and the ones after it in alpha and beta.
+/// Neighbouring points mostly share them, so the four sums stay in registers while the corner
+/// stays the same: through memory, every addition would wait for the store of the one before.
+/// The bins are laid out with a spare column and a spare row, so that the four are distinct for
+/// every corner: where a0 or b0 is the last bin, the shares past it are exactly zero (the
+/// fraction towards the next bin is 0) and go to a spare bin, where clamped indices would have
+/// added them, as +0, to the corner itself. So the bins come out bit for bit the same.
 class SpinImageBinning {
  public:
+  /// `bins` holds (alpha_bins + 1) rows of (beta_bins + 1), zeroed: the image and the spares.
   SpinImageBinning(double* bins, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
                    double rho, const SpinImageOptions& options)
       : bins_(bins),
@@ -32,7 +41,8 @@ class SpinImageBinning {
         rho_(rho),
         height_(options.beta == SpinBeta::Height),
         na_(options.alpha_bins),
-        nb_(options.beta_bins) {}
+        nb_(options.beta_bins),
+        row_(options.beta_bins + 1) {}
 
   void add(const Eigen::Vector3d& p, double weight) {
     chunk_.x[chunk_.size] = p.x();
@@ -50,11 +60,28 @@ class SpinImageBinning {
 
  private:
   void flush() {
+    if (chunk_.size == 0) return;
     shares();
+    const int row = row_;
+    int current = corner_[0];
+    double* b = bins_ + current;
+    double r0 = b[0], r1 = b[1], r2 = b[row], r3 = b[row + 1];
+    double total = total_;
     for (int k = 0; k < chunk_.size; ++k) {
-      for (int c = 0; c < 4; ++c) bins_[index_[c][k]] += share_[c][k];
-      total_ += weight_[k];
+      if (corner_[k] != current) {
+        b[0] = r0, b[1] = r1, b[row] = r2, b[row + 1] = r3;
+        current = corner_[k];
+        b = bins_ + current;
+        r0 = b[0], r1 = b[1], r2 = b[row], r3 = b[row + 1];
+      }
+      r0 += share_[0][k];
+      r1 += share_[1][k];
+      r2 += share_[2][k];
+      r3 += share_[3][k];
+      total += weight_[k];
     }
+    b[0] = r0, b[1] = r1, b[row] = r2, b[row + 1] = r3;
+    total_ = total;
     chunk_.size = 0;
   }
 
@@ -73,7 +100,7 @@ class SpinImageBinning {
     const double cx = centre_.x(), cy = centre_.y(), cz = centre_.z();
     const double nx = normal_.x(), ny = normal_.y(), nz = normal_.z();
     const double na = na_, nb = nb_, rho = rho_;
-    const int last_a = na_ - 1, last_b = nb_ - 1, row = nb_;
+    const int last_a = na_ - 1, last_b = nb_ - 1, row = row_;
     for (int k = 0; k < n; ++k) {
       const double yx = chunk_.x[k] - cx, yy = chunk_.y[k] - cy, yz = chunk_.z[k] - cz;
       const double r2 = yx * yx + yy * yy + yz * yz;
@@ -84,16 +111,12 @@ class SpinImageBinning {
       const double fb = std::min(std::max((beta + 1.0) * 0.5 * nb - 0.5, 0.0), nb - 1.0);
       const int a0 = std::min(static_cast<int>(fa), last_a);
       const int b0 = std::min(static_cast<int>(fb), last_b);
-      const int a1 = std::min(a0 + 1, last_a), b1 = std::min(b0 + 1, last_b);
       const double ta = fa - a0, tb = fb - b0;
       // A point at the centre has no direction: it adds nothing, not even to the total.
       const bool inside = r2 > 0;
       const double w = inside ? chunk_.w[k] : 0.0;
       weight_[k] = w;
-      index_[0][k] = inside ? a0 * row + b0 : 0;
-      index_[1][k] = inside ? a0 * row + b1 : 0;
-      index_[2][k] = inside ? a1 * row + b0 : 0;
-      index_[3][k] = inside ? a1 * row + b1 : 0;
+      corner_[k] = inside ? a0 * row + b0 : 0;
       share_[0][k] = inside ? w * (1 - ta) * (1 - tb) : 0.0;
       share_[1][k] = inside ? w * (1 - ta) * tb : 0.0;
       share_[2][k] = inside ? w * ta * (1 - tb) : 0.0;
@@ -105,10 +128,10 @@ class SpinImageBinning {
   Eigen::Vector3d centre_, normal_;
   double rho_;
   bool height_;
-  int na_, nb_;
+  int na_, nb_, row_;
   double total_ = 0.0;
   PointChunk chunk_;
-  int index_[4][kChunk];
+  int corner_[kChunk];
   double share_[4][kChunk], weight_[kChunk];
 };
 
@@ -124,11 +147,15 @@ SpinBeta spin_beta_from_string(const std::string& name) {
 
 std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
                                const Eigen::Vector3d& normal, const SpinImageOptions& options) {
-  std::vector<double> image(static_cast<std::size_t>(options.alpha_bins) * options.beta_bins, 0.0);
-  SpinImageBinning binning(image.data(), shingle.centre, normal, shingle.rho, options);
+  const int na = options.alpha_bins, nb = options.beta_bins;
+  std::vector<double> padded(static_cast<std::size_t>(na + 1) * (nb + 1), 0.0);
+  SpinImageBinning binning(padded.data(), shingle.centre, normal, shingle.rho, options);
   shingle.for_each_point(measure, shingle.rho,
                          [&](int i) { binning.add(measure.points[i], measure.weights[i]); });
   const double total = binning.finish();
+  std::vector<double> image(static_cast<std::size_t>(na) * nb);
+  for (int a = 0; a < na; ++a)
+    std::copy_n(padded.begin() + a * (nb + 1), nb, image.begin() + a * nb);
   if (total > 0)
     for (double& v : image) v /= total;
   return image;

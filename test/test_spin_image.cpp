@@ -133,44 +133,49 @@ TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
   const double diag = bounding_box_diagonal(bunny);
   const SurfaceMeasure measure = measure_of(bunny, 0.004 * diag);
   ShingleExtractor extractor(measure);
-  for (const SpinBeta beta : {SpinBeta::Angle, SpinBeta::Height}) {
-    SpinImageOptions o;
-    o.beta = beta;
-    o.alpha_bins = 5;
-    o.beta_bins = 7;
-    for (int v = 0; v < static_cast<int>(bunny.vertices.size()); v += 997) {
-      const SurfacePoint c = project_to_surface(measure, bunny.vertices[v]);
-      const double rho = 0.1 * diag;
-      const Shingle& shingle = extractor.extract(c, rho);
-      const Eigen::Vector3d n = shingle_normal(measure, shingle, rho / 4, c.normal);
-      std::vector<double> expected(o.alpha_bins * o.beta_bins, 0.0);
-      double total = 0;
-      for (int i : shingle.points(measure)) {
-        const Eigen::Vector3d y = measure.points[i] - shingle.centre;
-        const double r2 = y.squaredNorm();
-        if (r2 <= 0) continue;
-        const double along = n.dot(y);
-        const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
-        const double b = beta == SpinBeta::Angle ? along / std::sqrt(r2) : along / rho;
-        const double fa = std::clamp(alpha / rho * o.alpha_bins - 0.5, 0.0, o.alpha_bins - 1.0);
-        const double fb = std::clamp((b + 1.0) * 0.5 * o.beta_bins - 0.5, 0.0, o.beta_bins - 1.0);
-        const int a0 = std::min(static_cast<int>(fa), o.alpha_bins - 1);
-        const int b0 = std::min(static_cast<int>(fb), o.beta_bins - 1);
-        const int a1 = std::min(a0 + 1, o.alpha_bins - 1), b1 = std::min(b0 + 1, o.beta_bins - 1);
-        const double ta = fa - a0, tb = fb - b0, w = measure.weights[i];
-        expected[a0 * o.beta_bins + b0] += w * (1 - ta) * (1 - tb);
-        expected[a0 * o.beta_bins + b1] += w * (1 - ta) * tb;
-        expected[a1 * o.beta_bins + b0] += w * ta * (1 - tb);
-        expected[a1 * o.beta_bins + b1] += w * ta * tb;
-        total += w;
+  // Images of one row or one column too: the last bins' neighbours are where the binning sends
+  // the shares past them.
+  const std::pair<int, int> shapes[] = {{5, 7}, {1, 6}, {4, 1}, {1, 1}};
+  for (const SpinBeta beta : {SpinBeta::Angle, SpinBeta::Height})
+    for (const auto& [alpha_bins, beta_bins] : shapes) {
+      SpinImageOptions o;
+      o.beta = beta;
+      o.alpha_bins = alpha_bins;
+      o.beta_bins = beta_bins;
+      for (int v = 0; v < static_cast<int>(bunny.vertices.size()); v += 997) {
+        const SurfacePoint c = project_to_surface(measure, bunny.vertices[v]);
+        const double rho = 0.1 * diag;
+        const Shingle& shingle = extractor.extract(c, rho);
+        const Eigen::Vector3d n = shingle_normal(measure, shingle, rho / 4, c.normal);
+        std::vector<double> expected(o.alpha_bins * o.beta_bins, 0.0);
+        double total = 0;
+        for (int i : shingle.points(measure)) {
+          const Eigen::Vector3d y = measure.points[i] - shingle.centre;
+          const double r2 = y.squaredNorm();
+          if (r2 <= 0) continue;
+          const double along = n.dot(y);
+          const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
+          const double b = beta == SpinBeta::Angle ? along / std::sqrt(r2) : along / rho;
+          const double fa = std::clamp(alpha / rho * o.alpha_bins - 0.5, 0.0, o.alpha_bins - 1.0);
+          const double fb = std::clamp((b + 1.0) * 0.5 * o.beta_bins - 0.5, 0.0, o.beta_bins - 1.0);
+          const int a0 = std::min(static_cast<int>(fa), o.alpha_bins - 1);
+          const int b0 = std::min(static_cast<int>(fb), o.beta_bins - 1);
+          const int a1 = std::min(a0 + 1, o.alpha_bins - 1), b1 = std::min(b0 + 1, o.beta_bins - 1);
+          const double ta = fa - a0, tb = fb - b0, w = measure.weights[i];
+          expected[a0 * o.beta_bins + b0] += w * (1 - ta) * (1 - tb);
+          expected[a0 * o.beta_bins + b1] += w * (1 - ta) * tb;
+          expected[a1 * o.beta_bins + b0] += w * ta * (1 - tb);
+          expected[a1 * o.beta_bins + b1] += w * ta * tb;
+          total += w;
+        }
+        for (double& e : expected) e /= total;
+        const std::vector<double> image = spin_image(measure, shingle, n, o);
+        ASSERT_EQ(image.size(), expected.size());
+        for (std::size_t k = 0; k < image.size(); ++k)
+          EXPECT_EQ(image[k], expected[k])
+              << "vertex " << v << ", bin " << k << " of " << alpha_bins << " x " << beta_bins;
       }
-      for (double& e : expected) e /= total;
-      const std::vector<double> image = spin_image(measure, shingle, n, o);
-      ASSERT_EQ(image.size(), expected.size());
-      for (std::size_t k = 0; k < image.size(); ++k)
-        EXPECT_EQ(image[k], expected[k]) << "vertex " << v << ", bin " << k;
     }
-  }
 }
 
 TEST(SpinImage, IndependentOfTriangulation) {

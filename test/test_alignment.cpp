@@ -346,6 +346,15 @@ struct VirtualSet {
     }
   }
 
+  /// The set joins in its true poses with `options`, and once `without` has changed them some
+  /// pose ends more than `degrees` off: what `without` turns off is what keeps the set right.
+  template <class Change>
+  void expect_needed(Change&& without, double degrees) {
+    expect_joined_in_true_poses(align());
+    without(options);
+    EXPECT_GT(worst_rotation_degrees(align()), degrees);
+  }
+
   /// The largest rotation error of a scan's pose relative to the first scan of its component.
   double worst_rotation_degrees(const ScanAlignment& a) const {
     double worst = 0;
@@ -697,10 +706,7 @@ TEST(AlignScans, TwoGroupsJoinedAcrossASeamOfLittleOverlapSitInTheirTruePoses) {
   SHAPEPRINT_REQUIRE_DATA(path, "articulated/tosca/cat0.off");
   VirtualSet set(path);
   ASSERT_GT(set.options.registration.polish_width, 0.0);
-  set.expect_joined_in_true_poses(set.align());
-
-  set.options.registration.polish_width = 0;
-  EXPECT_GT(set.worst_rotation_degrees(set.align()), 0.5);
+  set.expect_needed([](AlignmentOptions& o) { o.registration.polish_width = 0; }, 0.5);
 }
 
 TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
@@ -711,8 +717,5 @@ TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/octopus_121.off");
   VirtualSet set(path);
   ASSERT_EQ(set.options.registration.min_fitness, 0.3);
-  set.expect_joined_in_true_poses(set.align());
-
-  set.options.registration.min_fitness = 0.2;
-  EXPECT_GT(set.worst_rotation_degrees(set.align()), 90.0);
+  set.expect_needed([](AlignmentOptions& o) { o.registration.min_fitness = 0.2; }, 90.0);
 }

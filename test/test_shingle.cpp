@@ -57,6 +57,20 @@ void expect_single_sheet(const Surface& s) {
   EXPECT_NEAR(area, disc, 0.06 * disc);
 }
 
+/// The horse's measure at a fine quadrature spacing (0.5 % of its diagonal), and a shingle radius
+/// (8 %) at which balls around a leg also hold the neighbouring leg.
+struct HorseMeasure {
+  double spacing = 0, rho = 0;
+  SurfaceMeasure measure;
+  explicit HorseMeasure(const std::string& path) {
+    const Surface horse = read_surface(path);
+    SurfaceMeasureOptions o;
+    o.spacing = spacing = 0.005 * bounding_box_diagonal(horse);
+    measure = build_surface_measure(horse, o);
+    rho = 0.08 * bounding_box_diagonal(horse);
+  }
+};
+
 }  // namespace
 
 TEST(Shingle, MeshKeepsOnlyTheComponentOfTheCentre) {
@@ -71,12 +85,10 @@ TEST(Shingle, HorseLegsAreSeparatePieces) {
   // On a real mesh: a ball around a point of a leg also contains the neighbouring leg, which is
   // a different piece; the shingle never contains a point whose geodesic distance is large.
   SHAPEPRINT_REQUIRE_DATA(path, "articulated/sumner_horse/horse_ref.obj");
-  Surface horse = read_surface(path);
-  SurfaceMeasureOptions o;
-  o.spacing = 0.005 * bounding_box_diagonal(horse);
-  SurfaceMeasure measure = build_surface_measure(horse, o);
+  const HorseMeasure horse(path);
+  const SurfaceMeasure& measure = horse.measure;
   ShingleExtractor extractor(measure);
-  const double rho = 0.08 * bounding_box_diagonal(horse);
+  const double rho = horse.rho;
   std::size_t shingles_with_dropped_parts = 0;
   double nearest_dropped = std::numeric_limits<double>::infinity();
   for (int i = 0; i < measure.num_points(); i += 97) {
@@ -99,21 +111,19 @@ TEST(Shingle, HorseLegsAreSeparatePieces) {
     nearest_dropped = std::min(nearest_dropped, closest);
     shingles_with_dropped_parts += shingle.size() < ball;
   }
-  RecordProperty("nearest_dropped_in_spacings", std::to_string(nearest_dropped / o.spacing));
-  EXPECT_GT(nearest_dropped, 2 * o.spacing);   // 10.4 spacings measured
-  EXPECT_GT(shingles_with_dropped_parts, 0u);  // legs, ears: some balls hold several pieces
+  RecordProperty("nearest_dropped_in_spacings", std::to_string(nearest_dropped / horse.spacing));
+  EXPECT_GT(nearest_dropped, 2 * horse.spacing);  // 10.4 spacings measured
+  EXPECT_GT(shingles_with_dropped_parts, 0u);     // legs, ears: some balls hold several pieces
 }
 
 TEST(Shingle, ForEachPointVisitsTheRunsPointsWithinTheRadiusInRunOrder) {
   // Against a plain walk over the same runs, at the shingle's radius and at radii that cut most
   // runs (patches hold more points than the chunks the walk lists them in).
   SHAPEPRINT_REQUIRE_DATA(path, "articulated/sumner_horse/horse_ref.obj");
-  Surface horse = read_surface(path);
-  SurfaceMeasureOptions o;
-  o.spacing = 0.005 * bounding_box_diagonal(horse);
-  SurfaceMeasure measure = build_surface_measure(horse, o);
+  const HorseMeasure horse(path);
+  const SurfaceMeasure& measure = horse.measure;
   ShingleExtractor extractor(measure);
-  const double rho = 0.08 * bounding_box_diagonal(horse);
+  const double rho = horse.rho;
   std::size_t runs_longer_than_a_chunk = 0;
   for (int i = 0; i < measure.num_points(); i += 211) {
     const Shingle& shingle =

@@ -41,8 +41,7 @@ class SpinImageBinning {
         rho_(rho),
         height_(options.beta == SpinBeta::Height),
         na_(options.alpha_bins),
-        nb_(options.beta_bins),
-        row_(options.beta_bins + 1) {}
+        nb_(options.beta_bins) {}
 
   void add(const Eigen::Vector3d& p, double weight) {
     chunk_.x[chunk_.size] = p.x();
@@ -62,7 +61,7 @@ class SpinImageBinning {
   void flush() {
     if (chunk_.size == 0) return;
     shares();
-    const int row = row_;
+    const int row = nb_ + 1;  // with the spare column
     int current = corner_[0];
     double* b = bins_ + current;
     double r0 = b[0], r1 = b[1], r2 = b[row], r3 = b[row + 1];
@@ -100,7 +99,7 @@ class SpinImageBinning {
     const double cx = centre_.x(), cy = centre_.y(), cz = centre_.z();
     const double nx = normal_.x(), ny = normal_.y(), nz = normal_.z();
     const double na = na_, nb = nb_, rho = rho_;
-    const int last_a = na_ - 1, last_b = nb_ - 1, row = row_;
+    const int last_a = na_ - 1, last_b = nb_ - 1, row = nb_ + 1;
     for (int k = 0; k < n; ++k) {
       const double yx = chunk_.x[k] - cx, yy = chunk_.y[k] - cy, yz = chunk_.z[k] - cz;
       const double r2 = yx * yx + yy * yy + yz * yz;
@@ -128,7 +127,7 @@ class SpinImageBinning {
   Eigen::Vector3d centre_, normal_;
   double rho_;
   bool height_;
-  int na_, nb_, row_;
+  int na_, nb_;
   double total_ = 0.0;
   PointChunk chunk_;
   int corner_[kChunk];

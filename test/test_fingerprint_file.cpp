@@ -65,12 +65,12 @@ void expect_read_error(const fs::path& p, const std::string& what) {
 
 /// Expects comparing `a` with `b` to throw IncompatibleError naming every one of `differences`.
 void expect_incompatible(const Fingerprint& a, const Fingerprint& b,
-                         std::initializer_list<const char*> differences) {
+                         std::initializer_list<std::string> differences) {
   try {
     estimate_resemblance(a, b);
     FAIL() << "compared fingerprints that differ in " << *differences.begin();
   } catch (const IncompatibleError& e) {
-    for (const char* d : differences)
+    for (const std::string& d : differences)
       EXPECT_NE(std::string(e.what()).find(d), std::string::npos) << e.what();
   }
 }
@@ -332,7 +332,22 @@ TEST(FingerprintFile, VersionTwoFileIsReadAsTheOldAlgorithmAndRefusesNewFingerpr
   const Fingerprint old = read_fingerprint(older_file(fp, 2).string());
   EXPECT_EQ(old.params.algorithm, 1u);
   EXPECT_EQ(old.entries.size(), fp.entries.size());
-  expect_incompatible(old, fp, {"algorithm 1 vs 2"});
+  expect_incompatible(old, fp, {"algorithm 1 vs " + std::to_string(kAlgorithmVersion)});
+}
+
+TEST(FingerprintFile, FingerprintOfAnEarlierAlgorithmRefusesTheCurrentOne) {
+  // Algorithm 2 computed spin images in double precision: at fine quantisation its signatures
+  // differ from today's, so its files must not meet new ones.
+  const Fingerprint fp = sample_fingerprint(32, 1);
+  Fingerprint earlier = fp;
+  earlier.params.algorithm = kAlgorithmVersion - 1;
+  auto p = scratch("earlier.fp");
+  write_fingerprint(earlier, p.string());
+  const Fingerprint back = read_fingerprint(p.string());
+  EXPECT_EQ(back.params.algorithm, kAlgorithmVersion - 1);
+  expect_incompatible(back, fp,
+                      {"algorithm " + std::to_string(kAlgorithmVersion - 1) + " vs " +
+                       std::to_string(kAlgorithmVersion)});
 }
 
 TEST(FingerprintFile, NotAFingerprint) {

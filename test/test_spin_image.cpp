@@ -123,11 +123,50 @@ TEST(SpinImage, InvariantUnderRigidMotionAndReordering) {
   }
 }
 
+namespace {
+
+/// Johnson's bilinear binning written out one point after the other, in the arithmetic type T:
+/// float is what spin_image() computes (algorithm 3), double what it computed before.
+template <class T>
+std::vector<double> plain_spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
+                                     const Eigen::Vector3d& n, const SpinImageOptions& o) {
+  const int na = o.alpha_bins, nb = o.beta_bins;
+  const T nx = n.x(), ny = n.y(), nz = n.z(), fna = na, fnb = nb;
+  const T alpha_scale = na / shingle.rho, inverse_rho = 1.0 / shingle.rho;
+  std::vector<double> image(na * nb, 0.0);
+  double total = 0;
+  for (int i : shingle.points(measure)) {
+    const Eigen::Vector3d d = measure.points[i] - shingle.centre;
+    const T yx = d.x(), yy = d.y(), yz = d.z();
+    const T r2 = yx * yx + yy * yy + yz * yz;
+    if (!(r2 > 0)) continue;
+    const T along = nx * yx + ny * yy + nz * yz;
+    const T alpha = std::sqrt(std::max(T(0), r2 - along * along));
+    const T b = o.beta == SpinBeta::Angle ? along / std::sqrt(r2) : along * inverse_rho;
+    const T fa = std::clamp(alpha * alpha_scale - T(0.5), T(0), fna - 1);
+    const T fb = std::clamp((b + 1) * T(0.5) * fnb - T(0.5), T(0), fnb - 1);
+    const int a0 = std::min(static_cast<int>(fa), na - 1);
+    const int b0 = std::min(static_cast<int>(fb), nb - 1);
+    const int a1 = std::min(a0 + 1, na - 1), b1 = std::min(b0 + 1, nb - 1);
+    const T ta = fa - a0, tb = fb - b0, w = static_cast<T>(measure.weights[i]);
+    image[a0 * nb + b0] += w * (1 - ta) * (1 - tb);
+    image[a0 * nb + b1] += w * (1 - ta) * tb;
+    image[a1 * nb + b0] += w * ta * (1 - tb);
+    image[a1 * nb + b1] += w * ta * tb;
+    total += w;
+  }
+  for (double& v : image) v /= total;
+  return image;
+}
+
+}  // namespace
+
 TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
   // The binning is computed in vectorised chunks; every bin must still be the same sum, added in
   // the same order, as one point after the other, whatever instructions the processor has, so a
-  // fingerprint never depends on the machine. The reference is Johnson's bilinear binning
-  // written out per point.
+  // fingerprint never depends on the machine. And single precision moves a bin by less than 1e-7 of
+  // the shingle's mass from the exact (double) image, far below the default quantisation step
+  // of 1/24 of it.
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
   const Surface bunny = read_surface(path);
   const double diag = bounding_box_diagonal(bunny);
@@ -136,6 +175,7 @@ TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
   // Images of one row or one column too: the last bins' neighbours are where the binning sends
   // the shares past them.
   const std::pair<int, int> shapes[] = {{5, 7}, {1, 6}, {4, 1}, {1, 1}};
+  double worst_against_double = 0;
   for (const SpinBeta beta : {SpinBeta::Angle, SpinBeta::Height})
     for (const auto& [alpha_bins, beta_bins] : shapes) {
       SpinImageOptions o;
@@ -147,35 +187,19 @@ TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
         const double rho = 0.1 * diag;
         const Shingle& shingle = extractor.extract(c, rho);
         const Eigen::Vector3d n = shingle_normal(measure, shingle, rho / 4, c.normal);
-        std::vector<double> expected(o.alpha_bins * o.beta_bins, 0.0);
-        double total = 0;
-        for (int i : shingle.points(measure)) {
-          const Eigen::Vector3d y = measure.points[i] - shingle.centre;
-          const double r2 = y.squaredNorm();
-          if (r2 <= 0) continue;
-          const double along = n.dot(y);
-          const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
-          const double b = beta == SpinBeta::Angle ? along / std::sqrt(r2) : along / rho;
-          const double fa = std::clamp(alpha / rho * o.alpha_bins - 0.5, 0.0, o.alpha_bins - 1.0);
-          const double fb = std::clamp((b + 1.0) * 0.5 * o.beta_bins - 0.5, 0.0, o.beta_bins - 1.0);
-          const int a0 = std::min(static_cast<int>(fa), o.alpha_bins - 1);
-          const int b0 = std::min(static_cast<int>(fb), o.beta_bins - 1);
-          const int a1 = std::min(a0 + 1, o.alpha_bins - 1), b1 = std::min(b0 + 1, o.beta_bins - 1);
-          const double ta = fa - a0, tb = fb - b0, w = measure.weights[i];
-          expected[a0 * o.beta_bins + b0] += w * (1 - ta) * (1 - tb);
-          expected[a0 * o.beta_bins + b1] += w * (1 - ta) * tb;
-          expected[a1 * o.beta_bins + b0] += w * ta * (1 - tb);
-          expected[a1 * o.beta_bins + b1] += w * ta * tb;
-          total += w;
-        }
-        for (double& e : expected) e /= total;
+        const std::vector<double> expected = plain_spin_image<float>(measure, shingle, n, o);
+        const std::vector<double> exact = plain_spin_image<double>(measure, shingle, n, o);
         const std::vector<double> image = spin_image(measure, shingle, n, o);
         ASSERT_EQ(image.size(), expected.size());
-        for (std::size_t k = 0; k < image.size(); ++k)
+        for (std::size_t k = 0; k < image.size(); ++k) {
           EXPECT_EQ(image[k], expected[k])
               << "vertex " << v << ", bin " << k << " of " << alpha_bins << " x " << beta_bins;
+          worst_against_double = std::max(worst_against_double, std::abs(image[k] - exact[k]));
+        }
       }
     }
+  EXPECT_LT(worst_against_double, 1e-6);
+  EXPECT_GT(worst_against_double, 0.0);  // the reference in double is a different computation
 }
 
 TEST(SpinImage, IndependentOfTriangulation) {

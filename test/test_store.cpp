@@ -12,6 +12,7 @@
 #include "postgres_server.h"
 #include "scratch.h"
 #include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/store/fingerprint_for_store.h"
 #include "shapeprint/store/fingerprint_store.h"
 #include "shapeprint/util/error.h"
 #include "store_fixtures.h"
@@ -133,6 +134,31 @@ TEST_P(Store, RefusesFingerprintsWithOtherParameters) {
     EXPECT_NE(std::string(e.what()).find("'x'"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(store->list().empty());
+}
+
+TEST_P(Store, AStoreOfAnEarlierAlgorithmKeepsItsShapesButComputesNoNewOnes) {
+  // Its fingerprints would not meet what this build computes: adding or querying a shape must
+  // fail with the reason, not label new signatures with the old algorithm.
+  StoreHeader header = small_header();
+  header.params.algorithm = kAlgorithmVersion - 1;
+  const std::string where = fresh_location();
+  auto store = create_store(where, header);
+  store->add({stored(synthetic("a", 1, nullptr, 0, header.params))});
+  Surface tetrahedron;
+  tetrahedron.name = "tetrahedron.off";
+  tetrahedron.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tetrahedron.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  try {
+    fingerprint_for_store(tetrahedron, *store);
+    FAIL() << "computed a fingerprint for a store of algorithm " << header.params.algorithm;
+  } catch (const IncompatibleError& e) {
+    const std::string expected =
+        "holds fingerprints of algorithm " + std::to_string(kAlgorithmVersion - 1) +
+        ", and this build computes algorithm " + std::to_string(kAlgorithmVersion);
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(where, 0), 0u) << e.what();
+  }
+  EXPECT_EQ(names(*open_store(where)), (std::vector<std::string>{"a"}));
 }
 
 TEST_P(Store, FailedBatchLeavesTheStoreAsItWas) {

@@ -37,6 +37,10 @@ class StageTimer {
 ShapeSignatures compute_signatures(const Surface& surface, const FingerprintParams& params,
                                    StageTimes* times, const ShingleProgress& progress,
                                    const ResourceLimits& limits) {
+  if (params.algorithm != kAlgorithmVersion)
+    throw IncompatibleError(surface.name + ": parameters of algorithm " +
+                            std::to_string(params.algorithm) + ", and this build computes only " +
+                            std::to_string(kAlgorithmVersion));
   ShapeSignatures out;
   SurfaceMeasure measure;
   {

@@ -11,9 +11,12 @@ namespace {
 constexpr int kChunk = 64;
 
 /// A chunk of shingle points in structure-of-arrays form, so the per-point arithmetic of the
-/// spin image runs as vector instructions.
+/// spin image runs as vector instructions. Single precision, so an instruction handles eight
+/// points instead of four: the offsets from the centre are taken in double first, so they keep
+/// a precision relative to rho, and a bin moves by about 1e-7 of the shingle's mass, far below
+/// the quantisation step (algorithm 3; docs/performance.md).
 struct PointChunk {
-  double x[kChunk], y[kChunk], z[kChunk], w[kChunk];
+  float x[kChunk], y[kChunk], z[kChunk], w[kChunk];
   int size = 0;
 };
 
@@ -44,10 +47,10 @@ class SpinImageBinning {
         nb_(options.beta_bins) {}
 
   void add(const Eigen::Vector3d& p, double weight) {
-    chunk_.x[chunk_.size] = p.x();
-    chunk_.y[chunk_.size] = p.y();
-    chunk_.z[chunk_.size] = p.z();
-    chunk_.w[chunk_.size] = weight;
+    chunk_.x[chunk_.size] = static_cast<float>(p.x() - centre_.x());
+    chunk_.y[chunk_.size] = static_cast<float>(p.y() - centre_.y());
+    chunk_.z[chunk_.size] = static_cast<float>(p.z() - centre_.z());
+    chunk_.w[chunk_.size] = static_cast<float>(weight);
     if (++chunk_.size == kChunk) flush();
   }
 
@@ -85,7 +88,8 @@ class SpinImageBinning {
   }
 
   // AVX2 where the processor has it, without FMA: a fused multiply-add would round differently
-  // from the baseline build, and fingerprints must not depend on the machine.
+  // from the baseline build, and fingerprints must not depend on the machine. For the same
+  // reason the divisions and square roots are the exact ones, not the approximate reciprocals.
   __attribute__((target_clones("avx2", "default"))) void shares() {
     if (height_)
       shares_with<true>();
@@ -96,30 +100,30 @@ class SpinImageBinning {
   template <bool kHeight>
   [[gnu::always_inline]] void shares_with() {
     const int n = chunk_.size;
-    const double cx = centre_.x(), cy = centre_.y(), cz = centre_.z();
-    const double nx = normal_.x(), ny = normal_.y(), nz = normal_.z();
-    const double na = na_, nb = nb_, rho = rho_;
+    const float nx = normal_.x(), ny = normal_.y(), nz = normal_.z();
+    const float na = na_, nb = nb_;
+    const float alpha_scale = na_ / rho_, inverse_rho = 1.0 / rho_;
     const int last_a = na_ - 1, last_b = nb_ - 1, row = nb_ + 1;
     for (int k = 0; k < n; ++k) {
-      const double yx = chunk_.x[k] - cx, yy = chunk_.y[k] - cy, yz = chunk_.z[k] - cz;
-      const double r2 = yx * yx + yy * yy + yz * yz;
-      const double along = nx * yx + ny * yy + nz * yz;
-      const double alpha = std::sqrt(std::max(0.0, r2 - along * along));
-      const double beta = along / (kHeight ? rho : std::sqrt(r2));
-      const double fa = std::min(std::max((alpha / rho) * na - 0.5, 0.0), na - 1.0);
-      const double fb = std::min(std::max((beta + 1.0) * 0.5 * nb - 0.5, 0.0), nb - 1.0);
+      const float yx = chunk_.x[k], yy = chunk_.y[k], yz = chunk_.z[k];
+      const float r2 = yx * yx + yy * yy + yz * yz;
+      const float along = nx * yx + ny * yy + nz * yz;
+      const float alpha = std::sqrt(std::max(0.0f, r2 - along * along));
+      const float beta = kHeight ? along * inverse_rho : along / std::sqrt(r2);
+      const float fa = std::min(std::max(alpha * alpha_scale - 0.5f, 0.0f), na - 1.0f);
+      const float fb = std::min(std::max((beta + 1.0f) * 0.5f * nb - 0.5f, 0.0f), nb - 1.0f);
       const int a0 = std::min(static_cast<int>(fa), last_a);
       const int b0 = std::min(static_cast<int>(fb), last_b);
-      const double ta = fa - a0, tb = fb - b0;
+      const float ta = fa - a0, tb = fb - b0;
       // A point at the centre has no direction: it adds nothing, not even to the total.
       const bool inside = r2 > 0;
-      const double w = inside ? chunk_.w[k] : 0.0;
+      const float w = inside ? chunk_.w[k] : 0.0f;
       weight_[k] = w;
       corner_[k] = inside ? a0 * row + b0 : 0;
-      share_[0][k] = inside ? w * (1 - ta) * (1 - tb) : 0.0;
-      share_[1][k] = inside ? w * (1 - ta) * tb : 0.0;
-      share_[2][k] = inside ? w * ta * (1 - tb) : 0.0;
-      share_[3][k] = inside ? w * ta * tb : 0.0;
+      share_[0][k] = inside ? w * (1 - ta) * (1 - tb) : 0.0f;
+      share_[1][k] = inside ? w * (1 - ta) * tb : 0.0f;
+      share_[2][k] = inside ? w * ta * (1 - tb) : 0.0f;
+      share_[3][k] = inside ? w * ta * tb : 0.0f;
     }
   }
 
@@ -131,7 +135,7 @@ class SpinImageBinning {
   double total_ = 0.0;
   PointChunk chunk_;
   int corner_[kChunk];
-  double share_[4][kChunk], weight_[kChunk];
+  float share_[4][kChunk], weight_[kChunk];
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 // degrees, translation in % of the model's diagonal), relative to the first scan's frame.
 //
 //   build/bench/alignment [--delta D] [--rho R] [--voxel V] [--scans N] [--baseline]
+//                         [--from-truth]
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include "report_errors.h"
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/alignment/free_space.h"
+#include "shapeprint/alignment/refine_poses.h"
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
@@ -280,6 +282,10 @@ int bench_main(int argc, char** argv) {
   app.add_option("--voxel", voxel, "registration voxel (absolute); default 1 %");
   app.add_option("--scans", count, "use the first N scans of bun.conf (0 = all)");
   app.add_flag("--baseline", baseline, "also register every pair");
+  bool from_truth = false;
+  app.add_flag("--from-truth", from_truth,
+               "also refine jointly from the ground-truth poses: how far the data move bun.conf, "
+               "and the guided poses against where that refinement ends");
   std::vector<std::string> virtual_meshes;
   bool virtual_default = false, no_guess = false, verbose = false;
   app.add_flag("--verbose", verbose, "virtual sets: every registration with its true error");
@@ -355,6 +361,27 @@ int bench_main(int argc, char** argv) {
   report("fingerprint-guided (fingerprinting included)", scans, a.to_common, a.components,
          a.attempts.size(), guided, diag);
   std::printf("(fingerprinting alone: %.1f s)\n", fingerprinting);
+  if (from_truth) {
+    // bun.conf is itself a registration; the same joint refinement `align` ends with, started
+    // at it, shows how far the scans' own overlaps would move it.
+    std::vector<Eigen::Matrix4d> truth;
+    std::vector<int> all;
+    for (std::size_t i = 0; i < scans.size(); ++i) {
+      truth.push_back((scans[0].to_world.inverse() * scans[i].to_world).matrix());
+      all.push_back(static_cast<int>(i));
+    }
+    start = Clock::now();
+    const RefinedPoses refined =
+        refine_poses(surfaces, truth, {all}, options.registration, options.refinement);
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    report("joint refinement started at the ground truth, against the ground truth", scans,
+           refined.to_common, {all}, refined.registrations, seconds, diag);
+    std::vector<fixtures::PosedScan> refined_truth = scans;
+    for (std::size_t i = 0; i < scans.size(); ++i)
+      refined_truth[i].to_world = scans[0].to_world * Eigen::Isometry3d(refined.to_common[i]);
+    report("fingerprint-guided, against the refined ground truth", refined_truth, a.to_common,
+           a.components, a.attempts.size(), guided, diag);
+  }
   if (!baseline) return 0;
 
   start = Clock::now();

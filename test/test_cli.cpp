@@ -69,6 +69,12 @@ TEST(Cli, FingerprintCompareInfoMatrixOnRealMeshes) {
   CliRun info = run("info " + fa + " --json");
   ASSERT_EQ(info.status, 0) << info.err;
   EXPECT_EQ(nlohmann::json::parse(info.out)["parameters"]["m"], 200);
+  CliRun text = run("info " + fa);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(
+      text.out.find("algorithm       " + std::to_string(shapeprint::kAlgorithmVersion) + "\n"),
+      std::string::npos)
+      << text.out;
 
   const fs::path csv = dir / "matrix.csv", png = dir / "matrix.png";
   CliRun matrix = run("matrix " + fa + " " + fb + " " + (dir / "cup_033.fp").string() + " --csv " +

@@ -40,6 +40,10 @@ void print_scale(const Fingerprint& fp) {
   std::printf("rabin           k = %d, polynomial x^%d + 0x%llx\n", p.rabin.bits, p.rabin.bits,
               static_cast<unsigned long long>(p.rabin.polynomial));
   std::printf("min-hash        m = %d, seed %llu\n", p.m, static_cast<unsigned long long>(p.seed));
+  std::printf("algorithm       %u%s\n", p.algorithm,
+              p.algorithm == kAlgorithmVersion ? ""
+                                               : " (an earlier pipeline: compare it only with "
+                                                 "fingerprints of the same algorithm)");
 }
 
 void run(const InfoCommand& c) {

@@ -126,16 +126,20 @@ TEST(SpinImage, InvariantUnderRigidMotionAndReordering) {
 namespace {
 
 /// Johnson's bilinear binning written out one point after the other, in the arithmetic type T:
-/// float is what spin_image() computes (algorithm 3), double what it computed before.
+/// float is what spin_image() computes (algorithm 3), double what it computed before. The i-th
+/// point visited is added to copy i % copies of the image, and the copies are summed in order.
 template <class T>
 std::vector<double> plain_spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
-                                     const Eigen::Vector3d& n, const SpinImageOptions& o) {
+                                     const Eigen::Vector3d& n, const SpinImageOptions& o,
+                                     int copies) {
   const int na = o.alpha_bins, nb = o.beta_bins;
   const T nx = n.x(), ny = n.y(), nz = n.z(), fna = na, fnb = nb;
   const T alpha_scale = na / shingle.rho, inverse_rho = 1.0 / shingle.rho;
-  std::vector<double> image(na * nb, 0.0);
-  double total = 0;
+  std::vector<std::vector<double>> image(copies, std::vector<double>(na * nb, 0.0));
+  std::vector<double> totals(copies, 0.0);
+  int visited = 0;
   for (int i : shingle.points(measure)) {
+    const int c = visited++ % copies;
     const Eigen::Vector3d d = measure.points[i] - shingle.centre;
     const T yx = d.x(), yy = d.y(), yz = d.z();
     const T r2 = yx * yx + yy * yy + yz * yz;
@@ -149,22 +153,29 @@ std::vector<double> plain_spin_image(const SurfaceMeasure& measure, const Shingl
     const int b0 = std::min(static_cast<int>(fb), nb - 1);
     const int a1 = std::min(a0 + 1, na - 1), b1 = std::min(b0 + 1, nb - 1);
     const T ta = fa - a0, tb = fb - b0, w = static_cast<T>(measure.weights[i]);
-    image[a0 * nb + b0] += w * (1 - ta) * (1 - tb);
-    image[a0 * nb + b1] += w * (1 - ta) * tb;
-    image[a1 * nb + b0] += w * ta * (1 - tb);
-    image[a1 * nb + b1] += w * ta * tb;
-    total += w;
+    image[c][a0 * nb + b0] += w * (1 - ta) * (1 - tb);
+    image[c][a0 * nb + b1] += w * (1 - ta) * tb;
+    image[c][a1 * nb + b0] += w * ta * (1 - tb);
+    image[c][a1 * nb + b1] += w * ta * tb;
+    totals[c] += w;
   }
-  for (double& v : image) v /= total;
-  return image;
+  std::vector<double> sum(na * nb, 0.0);
+  double total = 0;
+  for (int c = 0; c < copies; ++c) {
+    for (int k = 0; k < na * nb; ++k) sum[k] += image[c][k];
+    total += totals[c];
+  }
+  for (double& v : sum) v /= total;
+  return sum;
 }
 
 }  // namespace
 
 TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
-  // The binning is computed in vectorised chunks; every bin must still be the same sum, added in
-  // the same order, as one point after the other, whatever instructions the processor has, so a
-  // fingerprint never depends on the machine. And single precision moves a bin by less than 1e-7 of
+  // The binning is computed in vectorised chunks into four copies of the image; every bin must
+  // still be the same sums, added in the same order, as one point after the other into the copy
+  // its place picks, whatever instructions the processor has, so a fingerprint never depends on
+  // the machine. And single precision moves a bin by less than 1e-7 of
   // the shingle's mass from the exact (double) image, far below the default quantisation step
   // of 1/24 of it.
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
@@ -187,8 +198,8 @@ TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
         const double rho = 0.1 * diag;
         const Shingle& shingle = extractor.extract(c, rho);
         const Eigen::Vector3d n = shingle_normal(measure, shingle, rho / 4, c.normal);
-        const std::vector<double> expected = plain_spin_image<float>(measure, shingle, n, o);
-        const std::vector<double> exact = plain_spin_image<double>(measure, shingle, n, o);
+        const std::vector<double> expected = plain_spin_image<float>(measure, shingle, n, o, 4);
+        const std::vector<double> exact = plain_spin_image<double>(measure, shingle, n, o, 1);
         const std::vector<double> image = spin_image(measure, shingle, n, o);
         ASSERT_EQ(image.size(), expected.size());
         for (std::size_t k = 0; k < image.size(); ++k) {

@@ -23,19 +23,24 @@ struct PointChunk {
 /// Bilinear (soft) binning, as in Johnson's spin images: a point's weight is shared between the
 /// four nearest bin centres, so bin values change smoothly as the centre or the sampling moves,
 /// and codes flip less. The shares of a chunk are computed first (vectorised: no dependence
-/// between points), then added to the bins one point after the other, so every bin's sum is
-/// formed in the same order, and rounds the same way, as in a plain loop over the points.
+/// between points), then added to the bins.
 ///
-/// The four bins of a point are its corner bin (a0, b0) and the ones after it in alpha and beta.
-/// Neighbouring points mostly share them, so the four sums stay in registers while the corner
-/// stays the same: through memory, every addition would wait for the store of the one before.
-/// The bins are laid out with a spare column and a spare row, so that the four are distinct for
-/// every corner: where a0 or b0 is the last bin, the shares past it are exactly zero (the
-/// fraction towards the next bin is 0) and go to a spare bin, where clamped indices would have
-/// added them, as +0, to the corner itself. So the bins come out bit for bit the same.
+/// The four bins of a point are its corner bin (a0, b0) and the ones after it in alpha and beta,
+/// and neighbouring points mostly share them: added to one image, each addition would wait for
+/// the one before. So consecutive points go to kCopies copies of the image in turn, and the
+/// copies are summed at the end. Every bin is then a fixed sequence of additions, the same on
+/// every machine, with no branch on the data. The copies have a spare column and a spare row for
+/// the shares past the last bins, which are exactly zero, so no index needs clamping.
 class SpinImageBinning {
  public:
-  /// `bins` holds (alpha_bins + 1) rows of (beta_bins + 1), zeroed: the image and the spares.
+  static constexpr int kCopies = 4;
+
+  /// The layout of `bins`: kCopies copies of (alpha_bins + 1) rows of (beta_bins + 1).
+  static std::size_t copy_size(const SpinImageOptions& o) {
+    return static_cast<std::size_t>(o.alpha_bins + 1) * (o.beta_bins + 1);
+  }
+
+  /// `bins` holds kCopies * copy_size(options) zeros.
   SpinImageBinning(double* bins, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
                    double rho, const SpinImageOptions& options)
       : bins_(bins),
@@ -44,7 +49,8 @@ class SpinImageBinning {
         rho_(rho),
         height_(options.beta == SpinBeta::Height),
         na_(options.alpha_bins),
-        nb_(options.beta_bins) {}
+        nb_(options.beta_bins),
+        copy_(static_cast<int>(copy_size(options))) {}
 
   void add(const Eigen::Vector3d& p, double weight) {
     chunk_.x[chunk_.size] = static_cast<float>(p.x() - centre_.x());
@@ -57,33 +63,28 @@ class SpinImageBinning {
   /// Bins what is left in the chunk; returns the total weight binned.
   double finish() {
     flush();
-    return total_;
+    double total = 0;
+    for (double t : totals_) total += t;
+    return total;
   }
 
  private:
+  // kChunk is a multiple of kCopies, so point k of a chunk goes to the copy its place in the
+  // whole sequence picks.
+  static_assert(kChunk % kCopies == 0);
+
   void flush() {
     if (chunk_.size == 0) return;
     shares();
     const int row = nb_ + 1;  // with the spare column
-    int current = corner_[0];
-    double* b = bins_ + current;
-    double r0 = b[0], r1 = b[1], r2 = b[row], r3 = b[row + 1];
-    double total = total_;
     for (int k = 0; k < chunk_.size; ++k) {
-      if (corner_[k] != current) {
-        b[0] = r0, b[1] = r1, b[row] = r2, b[row + 1] = r3;
-        current = corner_[k];
-        b = bins_ + current;
-        r0 = b[0], r1 = b[1], r2 = b[row], r3 = b[row + 1];
-      }
-      r0 += share_[0][k];
-      r1 += share_[1][k];
-      r2 += share_[2][k];
-      r3 += share_[3][k];
-      total += weight_[k];
+      double* b = bins_ + (k % kCopies) * copy_ + corner_[k];
+      b[0] += share_[0][k];
+      b[1] += share_[1][k];
+      b[row] += share_[2][k];
+      b[row + 1] += share_[3][k];
+      totals_[k % kCopies] += weight_[k];
     }
-    b[0] = r0, b[1] = r1, b[row] = r2, b[row + 1] = r3;
-    total_ = total;
     chunk_.size = 0;
   }
 
@@ -131,8 +132,8 @@ class SpinImageBinning {
   Eigen::Vector3d centre_, normal_;
   double rho_;
   bool height_;
-  int na_, nb_;
-  double total_ = 0.0;
+  int na_, nb_, copy_;
+  double totals_[kCopies] = {};
   PointChunk chunk_;
   int corner_[kChunk];
   float share_[4][kChunk], weight_[kChunk];
@@ -151,14 +152,16 @@ SpinBeta spin_beta_from_string(const std::string& name) {
 std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
                                const Eigen::Vector3d& normal, const SpinImageOptions& options) {
   const int na = options.alpha_bins, nb = options.beta_bins;
-  std::vector<double> padded(static_cast<std::size_t>(na + 1) * (nb + 1), 0.0);
-  SpinImageBinning binning(padded.data(), shingle.centre, normal, shingle.rho, options);
+  const std::size_t copy = SpinImageBinning::copy_size(options);
+  std::vector<double> copies(SpinImageBinning::kCopies * copy, 0.0);
+  SpinImageBinning binning(copies.data(), shingle.centre, normal, shingle.rho, options);
   shingle.for_each_point(measure, shingle.rho,
                          [&](int i) { binning.add(measure.points[i], measure.weights[i]); });
   const double total = binning.finish();
-  std::vector<double> image(static_cast<std::size_t>(na) * nb);
-  for (int a = 0; a < na; ++a)
-    std::copy_n(padded.begin() + a * (nb + 1), nb, image.begin() + a * nb);
+  std::vector<double> image(static_cast<std::size_t>(na) * nb, 0.0);
+  for (int c = 0; c < SpinImageBinning::kCopies; ++c)
+    for (int a = 0; a < na; ++a)
+      for (int b = 0; b < nb; ++b) image[a * nb + b] += copies[c * copy + a * (nb + 1) + b];
   if (total > 0)
     for (double& v : image) v /= total;
   return image;

@@ -22,8 +22,9 @@ namespace shapeprint {
 /// and parameters would give other signatures, so that old and new fingerprints refuse to meet.
 /// 1: per-triangle quadrature, kd-tree shingles (format version 2 files). 2: quadrature merged
 /// per cell (independent of tessellation), patch-graph shingles, projection onto the measure.
-/// 3: spin-image coordinates and shares in single precision (at the default quantisation the
-/// signatures of every shared shape stayed the same; at fine quantisation they differ).
+/// 3: spin-image coordinates and shares in single precision, added into four copies of the
+/// image (at the default quantisation the signatures of every shared shape stayed the same; at
+/// fine quantisation they differ).
 constexpr std::uint32_t kAlgorithmVersion = 3;
 
 /// The largest fingerprint length m a .fp file holds.

@@ -213,6 +213,35 @@ TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
   EXPECT_GT(worst_against_double, 0.0);  // the reference in double is a different computation
 }
 
+TEST(SpinImage, AQuadraturePointAtTheCentreAddsNothing) {
+  // A shingle centred exactly on a quadrature point: that point has no direction (0/0 for the
+  // angle) and must add nothing, not even a NaN, for either beta.
+  SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
+  const Surface bunny = read_surface(path);
+  const double diag = bounding_box_diagonal(bunny);
+  const SurfaceMeasure measure = measure_of(bunny, 0.004 * diag);
+  ShingleExtractor extractor(measure);
+  for (const SpinBeta beta : {SpinBeta::Angle, SpinBeta::Height}) {
+    SpinImageOptions o;
+    o.beta = beta;
+    for (int j = 0; j < measure.num_points(); j += 1999) {
+      const SurfacePoint c{measure.points[j], measure.normals[j], j};
+      const Shingle& shingle = extractor.extract(c, 0.1 * diag);
+      const Eigen::Vector3d n = shingle_normal(measure, shingle, 0.025 * diag, c.normal);
+      const std::vector<double> image = spin_image(measure, shingle, n, o);
+      const std::vector<double> expected = plain_spin_image<float>(measure, shingle, n, o, 4);
+      double sum = 0;
+      for (std::size_t k = 0; k < image.size(); ++k) {
+        ASSERT_TRUE(std::isfinite(image[k])) << "point " << j << ", bin " << k;
+        EXPECT_EQ(image[k], expected[k]) << "point " << j << ", bin " << k;
+        sum += image[k];
+      }
+      // The four shares of a point are float products: they sum to its weight within ~1e-7.
+      EXPECT_NEAR(sum, 1.0, 1e-6) << "point " << j;
+    }
+  }
+}
+
 TEST(SpinImage, IndependentOfTriangulation) {
   // The same surface meshed differently (the zippered bunny and its decimation) gives nearly
   // the same spin image at the same point; different points give clearly different ones.

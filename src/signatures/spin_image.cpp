@@ -110,7 +110,8 @@ class SpinImageBinning {
       const float r2 = yx * yx + yy * yy + yz * yz;
       const float along = nx * yx + ny * yy + nz * yz;
       const float alpha = std::sqrt(std::max(0.0f, r2 - along * along));
-      const float beta = kHeight ? along * inverse_rho : along / std::sqrt(r2);
+      // At the centre itself (r2 = 0) the angle is 0/0: 0 instead, so no NaN reaches the casts.
+      const float beta = kHeight ? along * inverse_rho : r2 > 0 ? along / std::sqrt(r2) : 0.0f;
       const float fa = std::min(std::max(alpha * alpha_scale - 0.5f, 0.0f), na - 1.0f);
       const float fb = std::min(std::max((beta + 1.0f) * 0.5f * nb - 0.5f, 0.0f), nb - 1.0f);
       const int a0 = std::min(static_cast<int>(fa), last_a);

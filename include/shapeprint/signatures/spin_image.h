@@ -38,7 +38,7 @@ struct SpinImageOptions {
 };
 
 /// Fraction of the shingle's area in each (alpha, beta) bin, alpha-major, with bilinear
-/// interpolation between bin centres. Sums to 1.
+/// interpolation between bin centres. Sums to 1 (within 1e-6: the shares are single precision).
 /// `normal` is the shingle's normal (shingle_normal), alpha runs over [0, shingle.rho].
 std::vector<double> spin_image(const SurfaceMeasure& measure, const Shingle& shingle,
                                const Eigen::Vector3d& normal, const SpinImageOptions& options);

@@ -127,6 +127,13 @@ TEST(Cli, CompareMatrixAndExactAgreeWithTheLibraryOnTwoShapes) {
   EXPECT_NEAR(off_diagonal, expected.resemblance, 1e-6) << first;
   EXPECT_EQ(second.rfind("teddy_162," + first.substr(first.rfind(',') + 1) + ",1", 0), 0u)
       << second;
+  // The table on stdout, as printf would lay it out.
+  CliRun table = run("matrix " + fa + " " + fb);
+  ASSERT_EQ(table.status, 0) << table.err;
+  char expected_row[96];
+  std::snprintf(expected_row, sizeof expected_row, "\n%-16.16s %8.3f %8.3f\n", "fourleg_398", 1.0,
+                expected.resemblance);
+  EXPECT_NE(table.out.find(expected_row), std::string::npos) << table.out;
 
   CliRun exact = run("exact " + a + " " + b + " --json");
   ASSERT_EQ(exact.status, 0) << exact.err;

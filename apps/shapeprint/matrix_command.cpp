@@ -1,6 +1,7 @@
 // shapeprint matrix FILES...: pairwise resemblance matrix (Figure 5) as a table, CSV and heat map.
 #include <tbb/parallel_for.h>
 
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -25,6 +26,21 @@ struct MatrixCommand {
   bool keep_going = false;
   ShapeOptions shape;
 };
+
+/// Appends `v` as printf's "%.6g" (an ostream's default) writes it, or with `width` and
+/// `precision` as "%*.*f". std::to_chars gives the same digits several times faster than printf,
+/// which formatting the million numbers of a 1000-shape matrix twice had spent a third of the
+/// run in.
+void append_number(std::string& out, double v, int width = 0, int precision = -1) {
+  char digits[64];
+  const auto end =
+      precision < 0
+          ? std::to_chars(digits, digits + sizeof digits, v, std::chars_format::general, 6).ptr
+          : std::to_chars(digits, digits + sizeof digits, v, std::chars_format::fixed, precision)
+                .ptr;
+  if (end - digits < width) out.append(width - (end - digits), ' ');
+  out.append(digits, end);
+}
 
 /// Reads .fp files as they are; fingerprints every other file with parameters shared by all.
 /// With --keep-going, what cannot be read goes into `skipped` and is left out.
@@ -112,10 +128,11 @@ void run(const MatrixCommand& c) {
       std::ofstream out(temporary);
       for (const auto& name : names) out << "," << csv_field(name);
       out << "\n";
+      std::string row;
       for (std::size_t i = 0; i < n; ++i) {
-        out << csv_field(names[i]);
-        for (std::size_t j = 0; j < n; ++j) out << "," << r[i][j];
-        out << "\n";
+        row = csv_field(names[i]);
+        for (std::size_t j = 0; j < n; ++j) row += ',', append_number(row, r[i][j]);
+        out << row << "\n";
       }
       if (!out) throw InputError(c.csv, "cannot write the CSV file");
     });
@@ -134,10 +151,11 @@ void run(const MatrixCommand& c) {
     std::printf("%-16s", "");
     for (const auto& name : names) std::printf(" %8.8s", name.c_str());
     std::printf("\n");
+    std::string row;
     for (std::size_t i = 0; i < n; ++i) {
-      std::printf("%-16.16s", names[i].c_str());
-      for (std::size_t j = 0; j < n; ++j) std::printf(" %8.3f", r[i][j]);
-      std::printf("\n");
+      row.clear();
+      for (std::size_t j = 0; j < n; ++j) row += ' ', append_number(row, r[i][j], 8, 3);
+      std::printf("%-16.16s%s\n", names[i].c_str(), row.c_str());
     }
   }
   skipped.throw_if_any(c.files.size());

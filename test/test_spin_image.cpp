@@ -169,6 +169,17 @@ std::vector<double> plain_spin_image(const SurfaceMeasure& measure, const Shingl
   return sum;
 }
 
+/// The zippered bunny and its measure at a quadrature spacing of 0.4 % of its diagonal.
+struct BunnyMeasure {
+  explicit BunnyMeasure(const std::string& path)
+      : bunny(read_surface(path)),
+        diag(bounding_box_diagonal(bunny)),
+        measure(measure_of(bunny, 0.004 * diag)) {}
+  Surface bunny;
+  double diag;
+  SurfaceMeasure measure;
+};
+
 }  // namespace
 
 TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
@@ -179,10 +190,8 @@ TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
   // the shingle's mass from the exact (double) image, far below the default quantisation step
   // of 1/24 of it.
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
-  const Surface bunny = read_surface(path);
-  const double diag = bounding_box_diagonal(bunny);
-  const SurfaceMeasure measure = measure_of(bunny, 0.004 * diag);
-  ShingleExtractor extractor(measure);
+  const BunnyMeasure b(path);
+  ShingleExtractor extractor(b.measure);
   // Images of one row or one column too: the last bins' neighbours are where the binning sends
   // the shares past them.
   const std::pair<int, int> shapes[] = {{5, 7}, {1, 6}, {4, 1}, {1, 1}};
@@ -193,14 +202,14 @@ TEST(SpinImage, EqualsThePlainLoopOverThePointsBitForBit) {
       o.beta = beta;
       o.alpha_bins = alpha_bins;
       o.beta_bins = beta_bins;
-      for (int v = 0; v < static_cast<int>(bunny.vertices.size()); v += 997) {
-        const SurfacePoint c = project_to_surface(measure, bunny.vertices[v]);
-        const double rho = 0.1 * diag;
+      for (int v = 0; v < static_cast<int>(b.bunny.vertices.size()); v += 997) {
+        const SurfacePoint c = project_to_surface(b.measure, b.bunny.vertices[v]);
+        const double rho = 0.1 * b.diag;
         const Shingle& shingle = extractor.extract(c, rho);
-        const Eigen::Vector3d n = shingle_normal(measure, shingle, rho / 4, c.normal);
-        const std::vector<double> expected = plain_spin_image<float>(measure, shingle, n, o, 4);
-        const std::vector<double> exact = plain_spin_image<double>(measure, shingle, n, o, 1);
-        const std::vector<double> image = spin_image(measure, shingle, n, o);
+        const Eigen::Vector3d n = shingle_normal(b.measure, shingle, rho / 4, c.normal);
+        const std::vector<double> expected = plain_spin_image<float>(b.measure, shingle, n, o, 4);
+        const std::vector<double> exact = plain_spin_image<double>(b.measure, shingle, n, o, 1);
+        const std::vector<double> image = spin_image(b.measure, shingle, n, o);
         ASSERT_EQ(image.size(), expected.size());
         for (std::size_t k = 0; k < image.size(); ++k) {
           EXPECT_EQ(image[k], expected[k])
@@ -217,19 +226,17 @@ TEST(SpinImage, AQuadraturePointAtTheCentreAddsNothing) {
   // A shingle centred exactly on a quadrature point: that point has no direction (0/0 for the
   // angle) and must add nothing, not even a NaN, for either beta.
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
-  const Surface bunny = read_surface(path);
-  const double diag = bounding_box_diagonal(bunny);
-  const SurfaceMeasure measure = measure_of(bunny, 0.004 * diag);
-  ShingleExtractor extractor(measure);
+  const BunnyMeasure b(path);
+  ShingleExtractor extractor(b.measure);
   for (const SpinBeta beta : {SpinBeta::Angle, SpinBeta::Height}) {
     SpinImageOptions o;
     o.beta = beta;
-    for (int j = 0; j < measure.num_points(); j += 1999) {
-      const SurfacePoint c{measure.points[j], measure.normals[j], j};
-      const Shingle& shingle = extractor.extract(c, 0.1 * diag);
-      const Eigen::Vector3d n = shingle_normal(measure, shingle, 0.025 * diag, c.normal);
-      const std::vector<double> image = spin_image(measure, shingle, n, o);
-      const std::vector<double> expected = plain_spin_image<float>(measure, shingle, n, o, 4);
+    for (int j = 0; j < b.measure.num_points(); j += 1999) {
+      const SurfacePoint c{b.measure.points[j], b.measure.normals[j], j};
+      const Shingle& shingle = extractor.extract(c, 0.1 * b.diag);
+      const Eigen::Vector3d n = shingle_normal(b.measure, shingle, 0.025 * b.diag, c.normal);
+      const std::vector<double> image = spin_image(b.measure, shingle, n, o);
+      const std::vector<double> expected = plain_spin_image<float>(b.measure, shingle, n, o, 4);
       double sum = 0;
       for (std::size_t k = 0; k < image.size(); ++k) {
         ASSERT_TRUE(std::isfinite(image[k])) << "point " << j << ", bin " << k;

@@ -49,8 +49,7 @@ class SpinImageBinning {
         rho_(rho),
         height_(options.beta == SpinBeta::Height),
         na_(options.alpha_bins),
-        nb_(options.beta_bins),
-        copy_(static_cast<int>(copy_size(options))) {}
+        nb_(options.beta_bins) {}
 
   void add(const Eigen::Vector3d& p, double weight) {
     chunk_.x[chunk_.size] = static_cast<float>(p.x() - centre_.x());
@@ -76,9 +75,9 @@ class SpinImageBinning {
   void flush() {
     if (chunk_.size == 0) return;
     shares();
-    const int row = nb_ + 1;  // with the spare column
+    const int row = nb_ + 1, copy = (na_ + 1) * row;  // with the spare column and row
     for (int k = 0; k < chunk_.size; ++k) {
-      double* b = bins_ + (k % kCopies) * copy_ + corner_[k];
+      double* b = bins_ + (k % kCopies) * copy + corner_[k];
       b[0] += share_[0][k];
       b[1] += share_[1][k];
       b[row] += share_[2][k];
@@ -133,7 +132,7 @@ class SpinImageBinning {
   Eigen::Vector3d centre_, normal_;
   double rho_;
   bool height_;
-  int na_, nb_, copy_;
+  int na_, nb_;
   double totals_[kCopies] = {};
   PointChunk chunk_;
   int corner_[kChunk];

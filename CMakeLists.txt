@@ -68,7 +68,6 @@ add_library(shapeprint
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
   src/pipeline/resource_limits.cpp
-  src/applications/authenticate.cpp
   src/alignment/free_space.cpp
   src/alignment/overlap_hints.cpp
   src/alignment/verify_overlap.cpp
@@ -104,6 +103,20 @@ add_library(shapeprint_store
 )
 target_link_libraries(shapeprint_store PUBLIC shapeprint PRIVATE SQLite::SQLite3 PostgreSQL::PostgreSQL)
 
+# The workflow floor: what the command line, the Python module and any other front end do,
+# one function per header (docs/architecture.md).
+add_library(shapeprint_applications
+  src/applications/fingerprint_batch.cpp
+  src/applications/authenticate.cpp
+  src/applications/check_overlap.cpp
+  src/applications/compare_matrix.cpp
+  src/applications/fit_fragments.cpp
+  src/applications/align_scan_set.cpp
+  src/applications/shape_store.cpp
+  src/applications/motion_json.cpp
+)
+target_link_libraries(shapeprint_applications PUBLIC shapeprint shapeprint_store)
+
 add_library(shapeprint_plot
   src/plot/heatmap.cpp
   src/plot/line_plot.cpp
@@ -115,14 +128,16 @@ add_library(shapeprint_plot
 target_link_libraries(shapeprint_plot PUBLIC shapeprint PRIVATE PkgConfig::CAIRO)
 
 # Position-independent, so that the Python extension module can link them.
-set_target_properties(shapeprint shapeprint_store shapeprint_plot PROPERTIES
+set_target_properties(shapeprint shapeprint_store shapeprint_applications shapeprint_plot PROPERTIES
                       POSITION_INDEPENDENT_CODE ON)
 
 # As other projects see them (find_package(shapeprint), docs/packaging.md).
 add_library(shapeprint::shapeprint ALIAS shapeprint)
 add_library(shapeprint::store ALIAS shapeprint_store)
 add_library(shapeprint::plot ALIAS shapeprint_plot)
+add_library(shapeprint::applications ALIAS shapeprint_applications)
 set_target_properties(shapeprint_store PROPERTIES EXPORT_NAME store)
+set_target_properties(shapeprint_applications PROPERTIES EXPORT_NAME applications)
 set_target_properties(shapeprint_plot PROPERTIES EXPORT_NAME plot)
 
 add_executable(shapeprint_cli
@@ -147,9 +162,10 @@ add_executable(shapeprint_cli
   apps/shapeprint/fragments_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
-target_link_libraries(shapeprint_cli PRIVATE shapeprint shapeprint_store shapeprint_plot CLI11::CLI11)
+target_link_libraries(shapeprint_cli PRIVATE shapeprint_applications shapeprint_plot CLI11::CLI11)
 
-install(TARGETS shapeprint shapeprint_store shapeprint_plot EXPORT shapeprintTargets
+install(TARGETS shapeprint shapeprint_store shapeprint_applications shapeprint_plot
+        EXPORT shapeprintTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS shapeprint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/shapeprint ${PROJECT_BINARY_DIR}/generated/include/shapeprint

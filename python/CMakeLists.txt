@@ -8,7 +8,7 @@ pybind11_add_module(_shapeprint
   src/store.cpp
   src/alignment.cpp
 )
-target_link_libraries(_shapeprint PRIVATE shapeprint shapeprint_store)
+target_link_libraries(_shapeprint PRIVATE shapeprint_applications)
 set_target_properties(_shapeprint PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/shapeprint)
 file(GLOB SHAPEPRINT_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shapeprint/*.py)

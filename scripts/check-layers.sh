@@ -15,11 +15,11 @@ declare -A allowed=(
   [hashing]="util"
   [fingerprint]="util geometry sampling shingles signatures hashing"
   [pipeline]="util geometry sampling shingles signatures hashing fingerprint"
-  [applications]="util geometry sampling shingles signatures hashing fingerprint pipeline"
   [alignment]="util geometry fingerprint"
   [retrieval]="util fingerprint"
   [store]="util geometry io pipeline fingerprint retrieval"
   [plot]="util"
+  [applications]="util geometry io sampling shingles signatures hashing fingerprint pipeline alignment retrieval store"
 )
 
 status=0

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <set>
 
 #include "commands.h"
-#include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/applications/align_scan_set.h"
+#include "shapeprint/applications/motion_json.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/plot/palette.h"
@@ -20,22 +20,13 @@
 namespace shapeprint::cli {
 namespace {
 
-constexpr std::size_t kMinPoints = 100;
-
 struct AlignCommand {
   std::vector<std::string> scans;
   std::string out;
   bool json = false;
-  double voxel = 0.0;
-  AlignmentOptions options;
+  ScanSetOptions options;
   ShapeOptions shape;
 };
-
-nlohmann::json rows(const Eigen::Matrix4d& m) {
-  nlohmann::json out = nlohmann::json::array();
-  for (int i = 0; i < 4; ++i) out.push_back({m(i, 0), m(i, 1), m(i, 2), m(i, 3)});
-  return out;
-}
 
 std::string group_text(const std::vector<int>& scans, const std::vector<std::string>& names) {
   std::string s = "{";
@@ -45,31 +36,24 @@ std::string group_text(const std::vector<int>& scans, const std::vector<std::str
 
 void run(const AlignCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
-  if (c.scans.size() < 2) throw std::invalid_argument("align needs at least two scans");
   std::vector<std::string> names;
   for (const std::string& p : c.scans) names.push_back(shape_name(p));
-  if (std::set<std::string>(names.begin(), names.end()).size() != names.size())
-    throw std::invalid_argument("two scans have the same file name; names must be unique");
-  const std::vector<Surface> surfaces = read_surfaces(c.scans, c.shape);
-  for (std::size_t i = 0; i < surfaces.size(); ++i)
-    if (surfaces[i].vertices.size() < kMinPoints)
-      throw InputError(c.scans[i], "has " + std::to_string(surfaces[i].vertices.size()) +
-                                       " points; alignment needs at least " +
-                                       std::to_string(kMinPoints));
-  const std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
-  if (scales.size() != 1) throw std::invalid_argument("align uses one scale: give one --rho");
-  const auto made = fingerprint_surfaces(surfaces, scales, c.shape.limits(), !c.shape.quiet);
-  std::vector<Fingerprint> fps;
-  for (const auto& m : made) fps.push_back(m[0]);
-
-  AlignmentOptions options = c.options;
-  options.registration.voxel_size = c.voxel > 0 ? c.voxel : default_voxel_size(surfaces);
-  std::filesystem::create_directories(c.out);
-  std::ofstream log(std::filesystem::path(c.out) / "log.tsv");
-  log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
-         "normal_agreement\tstability\tfree_space\taccepted\n";
+  std::vector<std::size_t> kept;
+  const std::vector<Surface> surfaces =
+      read_surfaces(c.scans, c.shape.read_options(), !c.shape.quiet, nullptr, kept);
+  ScanSetOptions options = c.options;
+  options.batch = c.shape.batch_options();
+  std::ofstream log;
+  // Once the scans have passed align_scan_set's checks, before the work.
+  auto begin_output = [&](const BatchParameters& p) {
+    c.shape.report(p);
+    std::filesystem::create_directories(c.out);
+    log.open(std::filesystem::path(c.out) / "log.tsv");
+    log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
+           "normal_agreement\tstability\tfree_space\taccepted\n";
+  };
   int attempt_number = 0;
-  const ScanAlignment a = align_scans(surfaces, fps, options, [&](const RegistrationAttempt& t) {
+  auto on_attempt = [&](const RegistrationAttempt& t) {
     ++attempt_number;
     const std::string via =
         t.source_scan < 0 ? "groups" : names[t.source_scan] + " onto " + names[t.target_scan];
@@ -87,27 +71,28 @@ void run(const AlignCommand& c) {
                    group_text(t.target_scans, names).c_str(), via.c_str(), t.verified,
                    t.resemblance, t.result.fitness, t.result.rmse, start,
                    t.result.accepted ? "accepted" : "rejected");
-  });
+  };
+  const ScanSetAlignment set =
+      align_scan_set(surfaces, options, !c.shape.quiet, c.scans, begin_output, on_attempt);
+  const ScanAlignment& a = set.alignment;
 
   // One coloured cloud per component, largest first; a picture of the largest.
-  std::vector<std::vector<int>> components = a.components;
-  std::stable_sort(components.begin(), components.end(),
-                   [](const auto& x, const auto& y) { return x.size() > y.size(); });
+  const std::vector<std::vector<int>>& components = set.components_by_size;
   nlohmann::json files = nlohmann::json::array();
   for (std::size_t k = 0; k < components.size(); ++k) {
-    Surface merged;
+    ComponentCloud cloud = component_cloud(surfaces, a, components[k]);
+    Surface& merged = cloud.points;
     merged.name = "component " + std::to_string(k + 1);
     std::vector<Eigen::Vector3d> colours;
+    for (int i : cloud.scan_of_point) {
+      const auto rgb = categorical_colour(i);
+      colours.emplace_back(rgb[0], rgb[1], rgb[2]);
+    }
     std::vector<std::pair<std::string, Eigen::Vector3d>> legend;
     for (int i : components[k]) {
       const auto rgb = categorical_colour(i);
-      const Eigen::Vector3d colour(rgb[0], rgb[1], rgb[2]);
-      legend.push_back({names[i], colour});
-      const Surface moved = transformed(surfaces[i], a.to_common[i]);
-      append_points(merged, moved);
-      colours.insert(colours.end(), moved.vertices.size(), colour);
+      legend.push_back({names[i], Eigen::Vector3d(rgb[0], rgb[1], rgb[2])});
     }
-    if (merged.normals.size() != merged.vertices.size()) merged.normals.clear();
     const std::string ply =
         (std::filesystem::path(c.out) / ("component_" + std::to_string(k + 1) + ".ply")).string();
     write_surface(merged, ply, colours);
@@ -123,7 +108,8 @@ void run(const AlignCommand& c) {
   }
 
   nlohmann::json transforms = nlohmann::json::object();
-  for (std::size_t i = 0; i < names.size(); ++i) transforms[names[i]] = rows(a.to_common[i]);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    transforms[names[i]] = motion_to_json(a.to_common[i]);
   nlohmann::json comps = nlohmann::json::array();
   for (const auto& comp : components) {
     nlohmann::json list = nlohmann::json::array();
@@ -144,10 +130,9 @@ void run(const AlignCommand& c) {
       {"overlaps", overlaps},
       {"refinement",
        {{"registrations", a.refinement_registrations}, {"accepted", a.refined_poses}}},
-      {"accepted", std::count_if(a.attempts.begin(), a.attempts.end(),
-                                 [](const RegistrationAttempt& t) { return t.result.accepted; })},
-      {"voxel", options.registration.voxel_size},
-      {"parameters", to_json(scales[0])},
+      {"accepted", set.accepted},
+      {"voxel", set.voxel_size},
+      {"parameters", to_json(set.params)},
       {"files", files}};
   const std::string json_path = (std::filesystem::path(c.out) / "alignment.json").string();
   write_atomically(json_path, [&](const std::string& temporary) {
@@ -177,9 +162,7 @@ void run(const AlignCommand& c) {
 
 void register_align_command(CLI::App& app) {
   auto c = std::make_shared<AlignCommand>();
-  // Scans overlap in parts, so shingles must be small enough to lie inside the overlap.
-  make_alignment_preset(c->shape.request);
-  c->shape.scan_defaults_for_scans = false;  // align has its own (rho 7 %, delta 1 %)
+  c->shape.batch = alignment_batch_defaults();  // align has its own preset (rho 7 %, delta 1 %)
   CLI::App* sub = app.add_subcommand(
       "align",
       "align range scans into one frame, registering only pairs that fingerprints "
@@ -191,10 +174,10 @@ void register_align_command(CLI::App& app) {
       ->required();
   sub->add_flag("--json", c->json,
                 "print {transforms: {scan: 4x4 rows}, components, registrations, ...}");
-  sub->add_option("--voxel", c->voxel,
+  sub->add_option("--voxel", c->options.alignment.registration.voxel_size,
                   "registration voxel (length); default 1% of the largest scan's diagonal")
       ->check(CLI::PositiveNumber);
-  RegistrationOptions& r = c->options.registration;
+  RegistrationOptions& r = c->options.alignment.registration;
   sub->add_option("--min-fitness", r.min_fitness, "accept: share of the smaller cloud matched")
       ->capture_default_str();
   sub->add_option("--max-rmse", r.max_rmse, "accept: inlier RMSE at most this, in voxels")
@@ -211,17 +194,17 @@ void register_align_command(CLI::App& app) {
                   "where the other's scanner saw empty space at most this")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  sub->add_option("--min-resemblance", c->options.min_resemblance,
+  sub->add_option("--min-resemblance", c->options.alignment.min_resemblance,
                   "pairs resembling less are never registered")
       ->capture_default_str();
-  sub->add_option("--max-registrations", c->options.max_registrations,
+  sub->add_option("--max-registrations", c->options.alignment.max_registrations,
                   "registrations tried at most; 0: 1.5 (n - 1) for n scans")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  sub->add_flag("!--no-guess-checks", c->options.check_guesses,
+  sub->add_flag("!--no-guess-checks", c->options.alignment.check_guesses,
                 "rank candidate pairs by the verified overlap alone, without an ICP check of "
                 "each pair's verified motion (faster, worse on self-similar shapes)");
-  sub->add_option("--refinement-rounds", c->options.refinement.rounds,
+  sub->add_option("--refinement-rounds", c->options.alignment.refinement.rounds,
                   "at the end, register every scan again onto all the others of its component, "
                   "this many times (0: keep the poses of the registrations)")
       ->check(CLI::NonNegativeNumber)

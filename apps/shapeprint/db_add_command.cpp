@@ -1,17 +1,12 @@
 // shapeprint db add DB FILES...: fingerprints the files in parallel (or takes .fp files) and
 // stores them all in one transaction: the whole batch, or nothing (with --keep-going: every file
 // that could be fingerprinted, in one transaction).
-#include <tbb/parallel_for.h>
-
 #include <chrono>
 #include <cstdio>
 #include <memory>
 
 #include "db_shared.h"
 #include "shapeprint/io/read_labels.h"
-#include "shapeprint/pipeline/fingerprint_shape.h"
-#include "shapeprint/util/error.h"
-#include "shapeprint/util/progress.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {
@@ -31,51 +26,18 @@ void run(const AddCommand& c) {
   auto threads = limit_threads(c.jobs);
   const auto start = std::chrono::steady_clock::now();
   const std::unique_ptr<FingerprintStore> store = open_store(c.location);
-  store->require_writable();  // before fingerprinting what could not be stored
-  const std::map<std::string, std::string> labels =
-      c.labels.empty() ? std::map<std::string, std::string>{} : read_labels(c.labels);
-  ReadOptions read;
-  if (c.viewpoint.size() == 3)
-    read.viewpoint = Eigen::Vector3d(c.viewpoint[0], c.viewpoint[1], c.viewpoint[2]);
-
-  std::vector<StoredShape> shapes(c.files.size());
-  std::vector<bool> failed(c.files.size(), false);
-  SkippedInputs skipped;
-  ProgressBar progress("fingerprinting", c.files.size(), !c.quiet && c.files.size() > 1);
-  tbb::parallel_for(std::size_t{0}, c.files.size(), [&](std::size_t i) {
-    StoredShape& s = shapes[i];
-    auto skip = [&](const std::exception& e) {
-      skipped.add(c.files[i], e.what());
-      failed[i] = true;
-      progress.advance();
-    };
-    try {
-      s.fingerprint = fingerprint_for_store(c.files[i], *store, read);
-    } catch (const InputError& e) {
-      if (!c.keep_going) throw;
-      return skip(e);
-    } catch (const IncompatibleError& e) {
-      if (!c.keep_going) throw;
-      return skip(e);
-    }
-    s.record.name = s.fingerprint.name;
-    s.record.source = c.files[i];
-    auto it = labels.find(s.record.name);
-    s.record.label = it != labels.end() ? it->second : c.label;
-    progress.advance();
-  });
-  progress.finish();
-  if (c.keep_going) {
-    std::vector<StoredShape> good;
-    for (std::size_t i = 0; i < shapes.size(); ++i)
-      if (!failed[i]) good.push_back(std::move(shapes[i]));
-    shapes = std::move(good);
-  }
-  if (!shapes.empty()) store->add(shapes);
+  AddOptions options;
+  options.label = c.label;
+  if (!c.labels.empty()) options.labels = read_labels(c.labels);
+  options.read = read_options_for(c.viewpoint);
+  options.show_progress = !c.quiet;
+  SkippedInputs skipped = skipped_on_stderr();
+  const std::vector<ShapeRecord> added =
+      add_to_store(*store, c.files, options, c.keep_going ? &skipped : nullptr);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!c.quiet)
-    std::fprintf(stderr, "added %zu shapes to %s in %.1f s\n", shapes.size(),
+    std::fprintf(stderr, "added %zu shapes to %s in %.1f s\n", added.size(),
                  store->location().c_str(), seconds);
   skipped.throw_if_any(c.files.size());
 }
@@ -92,10 +54,8 @@ void register_db_add_command(CLI::App& db) {
   sub->add_option("--labels", c->labels,
                   "TSV with 'file' and 'class' columns; matched by file name without extension")
       ->check(CLI::ExistingFile);
-  sub->add_option("--viewpoint", c->viewpoint,
-                  "scanner position x y z: point-cloud normals are oriented towards it")
-      ->expected(3);
-  sub->add_option("-j,--jobs", c->jobs, "worker threads (0 = all cores)")->capture_default_str();
+  add_viewpoint_option(*sub, c->viewpoint);
+  add_jobs_option(*sub, c->jobs);
   sub->add_flag("-q,--quiet", c->quiet, "no progress on stderr");
   sub->add_flag("--keep-going", c->keep_going,
                 "store every file that can be fingerprinted (in one transaction), name each other "

@@ -18,27 +18,15 @@ struct InitCommand {
   ShapeOptions shape;
 };
 
-StoreHeader header_for(const InitCommand& c) {
-  StoreHeader h;
-  h.normalization = normalization_from_string(c.normalization);
-  ParameterRequest r = c.shape.effective_request();
-  if (c.shape.rhos.size() > 1)
-    throw std::invalid_argument("a database holds single-scale fingerprints: give one --rho");
-  if (c.shape.rhos.size() == 1) r.rho = c.shape.rhos[0];
-  if (h.normalization == Normalization::None && (!r.delta || !r.rho))
-    throw std::invalid_argument(
-        "without --normalize the database keeps absolute lengths: give --delta and --rho in the "
-        "shapes' units, or choose --normalize diagonal|area for models in arbitrary units");
-  // Normalised shapes have unit diagonal (or unit sqrt(area)), so relative defaults apply to 1.
-  h.params = resolve_parameters(r, 1.0);
-  h.lsh_threshold = c.threshold;
-  h.lsh = c.bands > 0 ? LshBands{c.bands, c.rows > 0 ? c.rows : h.params.m / c.bands}
-                      : choose_lsh_bands(h.params.m, c.threshold);
-  return h;
-}
-
 void run(const InitCommand& c) {
-  const std::unique_ptr<FingerprintStore> store = create_store(c.location, header_for(c));
+  StoreRequest request;
+  request.batch = c.shape.batch_options();
+  request.normalization = normalization_from_string(c.normalization);
+  request.lsh_threshold = c.threshold;
+  request.lsh_bands = c.bands;
+  request.lsh_rows = c.rows;
+  const std::unique_ptr<FingerprintStore> store =
+      create_store(c.location, make_store_header(request));
   const StoreHeader& h = store->header();
   if (!c.shape.quiet)
     std::fprintf(stderr,

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "shapeprint/io/read_surface.h"
-#include "shapeprint/store/fingerprint_for_store.h"
+#include "shapeprint/applications/shape_store.h"
 
 namespace shapeprint::cli {
 

@@ -3,8 +3,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "shapeprint/fingerprint/resemblance.h"
-#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/applications/compare_matrix.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {
@@ -18,23 +17,17 @@ struct ExactCommand {
 
 void run(const ExactCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
-  std::vector<Surface> surfaces = read_surfaces({c.a, c.b}, c.shape);
+  std::vector<std::size_t> kept;
+  const std::vector<Surface> surfaces =
+      read_surfaces({c.a, c.b}, c.shape.read_options(), !c.shape.quiet, nullptr, kept);
   const std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
-  // Per scale; several scales combine as their mean, like compare's multi-scale estimate.
+  const ExactComparison exact =
+      compare_exactly(surfaces[0], surfaces[1], scales, c.shape.batch_options().limits);
+  const double r = exact.resemblance;
+  const std::size_t shingles_a = exact.shingles_a, shingles_b = exact.shingles_b;
   nlohmann::json per_scale = nlohmann::json::array();
-  double sum = 0;
-  std::size_t shingles_a = 0, shingles_b = 0;
-  for (const FingerprintParams& params : scales) {
-    const ShapeSignatures sa =
-        compute_signatures(surfaces[0], params, nullptr, {}, c.shape.limits());
-    const ShapeSignatures sb =
-        compute_signatures(surfaces[1], params, nullptr, {}, c.shape.limits());
-    const double r = exact_resemblance(sa.signatures, sb.signatures);
-    sum += r;
-    shingles_a = sa.signatures.size(), shingles_b = sb.signatures.size();
-    per_scale.push_back({{"rho", params.shingles.rho}, {"resemblance", r}});
-  }
-  const double r = sum / static_cast<double>(scales.size());
+  for (std::size_t s = 0; s < scales.size(); ++s)
+    per_scale.push_back({{"rho", scales[s].shingles.rho}, {"resemblance", exact.per_scale[s]}});
   if (c.json) {
     nlohmann::json out = {{"a", c.a},
                           {"b", c.b},

@@ -4,7 +4,6 @@
 
 #include "commands.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
-#include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {
@@ -21,22 +20,18 @@ struct FingerprintCommand {
 void run(const FingerprintCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   if (!c.output_dir.empty()) std::filesystem::create_directories(c.output_dir);
-  SkippedInputs skipped;
-  std::vector<std::size_t> kept;
-  const std::vector<Surface> surfaces =
-      read_surfaces(c.inputs, c.shape, c.keep_going ? &skipped : nullptr, kept);
-  const std::vector<std::vector<Fingerprint>> fingerprints =
-      surfaces.empty() ? std::vector<std::vector<Fingerprint>>()
-                       : fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), c.shape.limits(),
-                                              !c.shape.quiet, c.keep_going ? &skipped : nullptr);
+  SkippedInputs skipped = skipped_on_stderr();
+  const std::vector<BatchInput> made =
+      fingerprint_shapes(c.inputs, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,
+                         c.keep_going ? &skipped : nullptr,
+                         [&](const BatchParameters& p) { c.shape.report(p); });
   nlohmann::json written = nlohmann::json::array();
-  for (std::size_t k = 0; k < fingerprints.size(); ++k) {
-    if (fingerprints[k].empty()) continue;  // skipped
-    const std::size_t i = kept[k];
+  for (std::size_t i = 0; i < made.size(); ++i) {
+    const std::vector<Fingerprint>& scales = made[i].scales;
+    if (scales.empty()) continue;  // skipped
     std::filesystem::path dir = c.output_dir.empty()
                                     ? std::filesystem::path(c.inputs[i]).parent_path()
                                     : std::filesystem::path(c.output_dir);
-    const std::vector<Fingerprint>& scales = fingerprints[k];
     const std::string path = (dir / (scales[0].name + ".fp")).string();
     write_fingerprint(scales, path);
     nlohmann::json summary = to_json(scales, false);

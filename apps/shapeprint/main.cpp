@@ -3,7 +3,32 @@
 #include <exception>
 
 #include "commands.h"
+#include "shapeprint/util/error.h"
 #include "shapeprint/version.h"
+
+namespace {
+
+/// The exit status of an error (README, "Exit status"): 1 for anything else, such as inputs left
+/// out by --keep-going or a failed fit.
+int exit_status(shapeprint::ErrorKind kind) {
+  switch (kind) {
+    case shapeprint::ErrorKind::Parameter: return 2;
+    case shapeprint::ErrorKind::MissingFile: return 3;
+    case shapeprint::ErrorKind::UnreadableFile: return 4;
+    case shapeprint::ErrorKind::MalformedInput: return 5;
+    case shapeprint::ErrorKind::Resource: return 6;
+    case shapeprint::ErrorKind::Incompatible: return 7;
+    case shapeprint::ErrorKind::Store: return 8;
+  }
+  return 1;
+}
+
+int report(const std::exception& e, int status) {
+  std::fprintf(stderr, "shapeprint: error: %s\n", e.what());
+  return status;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"shapeprint: probabilistic fingerprints of 3D shapes, and their resemblance"};
@@ -25,9 +50,12 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const shapeprint::Error& e) {
+    return report(e, exit_status(e.kind()));
+  } catch (const std::invalid_argument& e) {
+    return report(e, exit_status(shapeprint::ErrorKind::Parameter));
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "shapeprint: error: %s\n", e.what());
-    return 1;
+    return report(e, 1);
   }
   return 0;
 }

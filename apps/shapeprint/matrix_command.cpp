@@ -1,17 +1,12 @@
 // shapeprint matrix FILES...: pairwise resemblance matrix (Figure 5) as a table, CSV and heat map.
-#include <tbb/parallel_for.h>
-
 #include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 
 #include "commands.h"
-#include "shapeprint/alignment/verify_overlap.h"
-#include "shapeprint/fingerprint/fingerprint_file.h"
-#include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/applications/compare_matrix.h"
 #include "shapeprint/plot/heatmap.h"
-#include "shapeprint/retrieval/packed_fingerprints.h"
 #include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 #include "shared_options.h"
@@ -42,52 +37,6 @@ void append_number(std::string& out, double v, int width = 0, int precision = -1
   out.append(digits, end);
 }
 
-/// Reads .fp files as they are; fingerprints every other file with parameters shared by all.
-/// With --keep-going, what cannot be read goes into `skipped` and is left out.
-std::vector<std::vector<Fingerprint>> load_fingerprints(const MatrixCommand& c,
-                                                        SkippedInputs& skipped) {
-  std::vector<std::vector<Fingerprint>> out(c.files.size());
-  std::vector<std::string> shape_paths;
-  std::vector<std::size_t> shape_slots;
-  for (std::size_t i = 0; i < c.files.size(); ++i) {
-    if (is_fingerprint_file(c.files[i])) {
-      try {
-        out[i] = read_fingerprint_scales(c.files[i]);
-      } catch (const InputError& e) {
-        if (!c.keep_going) throw;
-        skipped.add(c.files[i], e.what());
-      }
-    } else {
-      shape_paths.push_back(c.files[i]);
-      shape_slots.push_back(i);
-    }
-  }
-  if (!shape_paths.empty()) {
-    std::vector<std::size_t> kept;
-    const std::vector<Surface> surfaces =
-        read_surfaces(shape_paths, c.shape, c.keep_going ? &skipped : nullptr, kept);
-    if (!surfaces.empty()) {
-      auto made = fingerprint_surfaces(surfaces, c.shape.resolve(surfaces), c.shape.limits(),
-                                       !c.shape.quiet, c.keep_going ? &skipped : nullptr);
-      for (std::size_t k = 0; k < made.size(); ++k) out[shape_slots[kept[k]]] = std::move(made[k]);
-    }
-  }
-  std::erase_if(out, [](const std::vector<Fingerprint>& scales) { return scales.empty(); });
-  return out;
-}
-
-/// verify_overlap of every pair (each once; 1 on the diagonal).
-std::vector<std::vector<double>> verified_matrix(const std::vector<std::vector<Fingerprint>>& fps) {
-  const std::size_t n = fps.size();
-  std::vector<std::vector<double>> v(n, std::vector<double>(n, 1.0));
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-    for (std::size_t j = i + 1; j < n; ++j) v[i][j] = verify_overlap(fps[i][0], fps[j][0]).verified;
-  });
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < i; ++j) v[i][j] = v[j][i];
-  return v;
-}
-
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string quoted = "\"";
@@ -97,31 +46,20 @@ std::string csv_field(const std::string& s) {
 
 void run(const MatrixCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
-  SkippedInputs skipped;
-  const std::vector<std::vector<Fingerprint>> fps = load_fingerprints(c, skipped);
+  SkippedInputs skipped = skipped_on_stderr();
+  std::vector<std::vector<Fingerprint>> fps;
+  for (BatchInput& input :
+       fingerprint_inputs(c.files, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,
+                          c.keep_going ? &skipped : nullptr,
+                          [&](const BatchParameters& p) { c.shape.report(p); }))
+    if (!input.scales.empty()) fps.push_back(std::move(input.scales));
   if (fps.empty()) throw std::runtime_error("no input could be read");
   const std::size_t n = fps.size();
   std::vector<std::string> names;
   for (const auto& fp : fps) names.push_back(fp[0].name);
-  // Comparable with the first means comparable with each other; estimate_resemblance throws
-  // IncompatibleError naming the pair and the differing parameters.
-  for (std::size_t i = 1; i < n; ++i) estimate_resemblance(fps[0], fps[i]);
-  // All scales' keys side by side: matches over all of them / (scales x m) is the combined
-  // multi-scale estimate.
-  PackedFingerprints packed(n == 0 ? 0 : static_cast<int>(fps[0].size()) * fps[0][0].params.m);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<std::uint64_t> keys;
-    for (const Fingerprint& scale : fps[i]) {
-      const std::vector<std::uint64_t> k = min_hash_keys(scale);
-      keys.insert(keys.end(), k.begin(), k.end());
-    }
-    packed.add(static_cast<std::int64_t>(i), keys);
-  }
-  const bool verified = c.score == "verified";
-  if (verified && fps.front().size() != 1)
-    throw std::invalid_argument("--score verified needs single-scale fingerprints: one --rho");
-  const std::vector<std::vector<double>> r =
-      verified ? verified_matrix(fps) : resemblance_matrix(packed);
+  const MatrixScore score = matrix_score_from_string(c.score);
+  const bool verified = score == MatrixScore::Verified;
+  const std::vector<std::vector<double>> r = compare_matrix(fps, score);
 
   if (!c.csv.empty()) {
     write_atomically(c.csv, [&](const std::string& temporary) {

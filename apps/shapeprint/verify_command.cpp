@@ -22,9 +22,7 @@ void run(const VerifyCommand& c) {
   const Fingerprint original = read_fingerprint(c.original);
   const Surface suspect = read_surface(c.suspect);
   const Authentication a = authenticate(original, suspect);
-  std::size_t counts[3] = {0, 0, 0};
-  for (RegionStatus s : a.vertex_status) ++counts[static_cast<int>(s)];
-  const double n = static_cast<double>(a.vertex_status.size());
+  const RegionShares shares = region_shares(a.vertex_status);
   if (!c.regions.empty()) {
     // Green: unchanged; red: changed; grey: not covered by any winning shingle.
     std::vector<Eigen::Vector3d> colours;
@@ -34,7 +32,7 @@ void run(const VerifyCommand& c) {
                                                      : Eigen::Vector3d(0.6, 0.6, 0.6));
     write_surface(suspect, c.regions, colours);
   }
-  const double unchanged = counts[1] / n, changed = counts[2] / n, unknown = counts[0] / n;
+  const double unchanged = shares.unchanged, changed = shares.changed, unknown = shares.unknown;
   if (c.json) {
     nlohmann::json out = {{"original", c.original},
                           {"suspect", c.suspect},
@@ -71,7 +69,7 @@ void register_verify_command(CLI::App& app) {
   sub->add_flag("--json", c->json,
                 "print {resemblance, matches, m, unchanged_vertices, changed_vertices, "
                 "unknown_vertices} as JSON");
-  sub->add_option("-j,--jobs", c->jobs, "worker threads (0 = all cores)")->capture_default_str();
+  add_jobs_option(*sub, c->jobs);
   sub->callback([c] { run(*c); });
 }
 

@@ -29,10 +29,6 @@ def _limit_threads(threads):
     _shapeprint.set_max_threads(threads)
 
 
-def _is_server(location):
-    return location.startswith(("postgresql://", "postgres://")) or "=" in location
-
-
 def _fingerprint_file(location, path, write):
     """On a worker: (path, fingerprint or None, error or None); stored there when `write`."""
     try:
@@ -72,7 +68,7 @@ def add(location, files, scheduler=None, workers=2, batch=200, client=None, prog
         names.add(name)
         todo.append(f)
     already = len(files) - len(todo) - len(skipped)
-    write_on_workers = _is_server(location)
+    write_on_workers = _shapeprint.is_server_location(location)
 
     cluster = None
     if client is None:

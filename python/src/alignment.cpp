@@ -1,78 +1,123 @@
-// Overlap, alignment and authentication: what the `overlap`, `align` and `verify` commands
-// compute, with the rigid motions as 4 x 4 numpy arrays.
+// Overlap, alignment, fragments and authentication: the workflows of `overlap`, `align`,
+// `fragments` and `verify` (include/shapeprint/applications/), with their options as classes
+// whose fields can be read and set, and the rigid motions as 4 x 4 numpy arrays.
 #include <pybind11/stl.h>
 
 #include "arrays.h"
 #include "bindings.h"
-#include "shapeprint/alignment/align_scans.h"
-#include "shapeprint/alignment/overlap_hints.h"
-#include "shapeprint/alignment/verify_overlap.h"
+#include "shapeprint/applications/align_scan_set.h"
 #include "shapeprint/applications/authenticate.h"
-#include "shapeprint/io/read_surface.h"
+#include "shapeprint/applications/check_overlap.h"
+#include "shapeprint/applications/fit_fragments.h"
 
 namespace py = pybind11;
 
 namespace shapeprint::python {
 namespace {
 
+/// Shows an options object's fields, as its class would be constructed.
+template <typename T>
+std::string fields_repr(const char* name, const py::object& self,
+                        const std::vector<std::string>& fields) {
+  std::string out = std::string("shapeprint.") + name + "(";
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    out += (i ? ", " : "") + fields[i] + "=" +
+           py::repr(self.attr(fields[i].c_str())).template cast<std::string>();
+  return out + ")";
+}
+
 py::dict overlap(const py::object& a, const py::object& b, int m) {
   std::vector<Fingerprint> fps;
+  std::vector<Surface> surfaces;
   if (py::isinstance<Fingerprint>(a) && py::isinstance<Fingerprint>(b)) {
     fps = {a.cast<Fingerprint>(), b.cast<Fingerprint>()};
   } else {
+    surfaces = surfaces_of(py::make_tuple(a, b));
     FingerprintRequest r;
     r.m = m;
-    fps = fingerprints_of(py::make_tuple(a, b), r);
+    fps = fingerprints_of(surfaces, r);
   }
-  VerifiedOverlap verified;
+  OverlapCheck check;
   {
     const py::gil_scoped_release release;
-    VerifyOptions options;
-    options.tolerance = 2 * fps[0].params.sampling.delta;
-    verified = verify_matches(overlap_hints(fps[0], fps[1]), options);
+    check = check_overlap(fps[0], fps[1], surfaces.empty() ? nullptr : &surfaces[0],
+                          surfaces.empty() ? nullptr : &surfaces[1]);
   }
   py::dict out;  // the summary fields of `overlap --json`
-  out["resemblance"] = verified.resemblance.resemblance;
-  out["matches"] = verified.resemblance.matches;
-  out["verified"] = verified.verified;
-  out["inliers"] = verified.inliers;
-  out["a_to_b"] = matrix_of(verified.a_to_b);
+  out["resemblance"] = check.hints.resemblance.resemblance;
+  out["matches"] = check.hints.resemblance.matches;
+  out["verified"] = check.verified.verified;
+  out["inliers"] = check.verified.inliers;
+  out["a_to_b"] = matrix_of(check.verified.a_to_b);
+  if (check.checked) {
+    out["checked"] = checked_fitness(check);
+    out["checked_a_to_b"] = matrix_of(check.checked->source_to_target);
+  }
   return out;
 }
 
-py::dict align(const py::iterable& scans, int m, int max_registrations, int refinement_rounds,
-               double min_stability) {
+py::dict align(const py::iterable& scans, int m, const std::optional<AlignmentOptions>& given,
+               std::optional<int> max_registrations, std::optional<int> refinement_rounds,
+               std::optional<double> min_stability) {
   const std::vector<Surface> surfaces = surfaces_of(scans);
-  if (surfaces.size() < 2) throw std::invalid_argument("align needs at least two scans");
-  ParameterRequest preset;
-  make_alignment_preset(preset);
-  FingerprintRequest r;
-  r.m = m;
-  r.preset = "shape";  // the alignment preset, not the scan one
-  const std::vector<Fingerprint> fps = fingerprints_of(surfaces, r, preset);
-  AlignmentOptions options;
-  options.max_registrations = max_registrations;
-  options.refinement.rounds = refinement_rounds;
-  options.registration.min_stability = min_stability;
-  options.registration.voxel_size = default_voxel_size(surfaces);
-  ScanAlignment alignment;
+  ScanSetOptions options;
+  options.batch.request.base.m = m;
+  options.require_unique_names = false;  // results are by position, not by name
+  if (given) options.alignment = *given;
+  if (max_registrations) options.alignment.max_registrations = *max_registrations;
+  if (refinement_rounds) options.alignment.refinement.rounds = *refinement_rounds;
+  if (min_stability) options.alignment.registration.min_stability = *min_stability;
+  ScanSetAlignment set;
   {
     const py::gil_scoped_release release;
-    alignment = align_scans(surfaces, fps, options);
+    set = align_scan_set(surfaces, options);
   }
+  const ScanAlignment& alignment = set.alignment;
   py::list transforms;
   for (const Eigen::Matrix4d& t : alignment.to_common) transforms.append(matrix_of(t));
   py::dict out;
   out["transforms"] = transforms;
   out["components"] = alignment.components;
   out["registrations"] = alignment.attempts.size();
+  out["accepted"] = set.accepted;
   out["refined_poses"] = alignment.refined_poses;
+  out["voxel"] = set.voxel_size;
   const std::vector<std::vector<double>>& shares = alignment.overlaps;
   const auto n = static_cast<py::ssize_t>(shares.size());
   py::array_t<double> overlaps({n, n});
   for (std::size_t i = 0; i < shares.size(); ++i)
     for (std::size_t j = 0; j < shares.size(); ++j) overlaps.mutable_at(i, j) = shares[i][j];
   out["overlaps"] = overlaps;
+  return out;
+}
+
+py::dict fragments(const py::object& a, const py::object& b, int m,
+                   const std::optional<RegistrationOptions>& registration) {
+  const std::vector<Surface> surfaces = surfaces_of(py::make_tuple(a, b));
+  FingerprintRequest r;
+  r.m = m;
+  const BatchParameters parameters =
+      resolve_batch(surfaces, batch_options_of(r, fragment_batch_defaults().request));
+  if (parameters.scales.size() != 1)
+    throw std::invalid_argument("fragments uses one scale: give one rho");
+  FragmentOptions options;
+  if (registration) options.registration = *registration;
+  FragmentFit fit;
+  {
+    const py::gil_scoped_release release;
+    fit = fit_fragments(surfaces[0], surfaces[1], parameters.scales[0], options);
+  }
+  py::dict out;  // the fields of `fragments --json`
+  out["complement_resemblance"] = fit.hints.resemblance.resemblance;
+  out["plain_resemblance"] = fit.plain_resemblance;
+  out["matched_pairs"] = fit.hints.matches.size();
+  out["consistent_pairs"] = fit.consistent.size();
+  out["transform"] = matrix_of(fit.registration.source_to_target);
+  out["fitness"] = fit.registration.fitness;
+  out["rmse"] = fit.registration.rmse;
+  out["normal_agreement"] = fit.registration.normal_agreement;
+  out["stability"] = fit.registration.stability;
+  out["fitted"] = fit.registration.accepted;
   return out;
 }
 
@@ -83,38 +128,106 @@ py::dict verify(const Fingerprint& original, const py::object& suspect) {
     const py::gil_scoped_release release;
     a = authenticate(original, surfaces[0]);
   }
-  std::size_t counts[3] = {0, 0, 0};
-  for (RegionStatus s : a.vertex_status) ++counts[static_cast<int>(s)];
-  const double n = static_cast<double>(a.vertex_status.size());
-  py::dict out;  // the fields of `verify --json`
+  const RegionShares shares = region_shares(a.vertex_status);
+  py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(a.vertex_status.size()));
+  for (std::size_t i = 0; i < a.vertex_status.size(); ++i)
+    status.mutable_at(i) = static_cast<std::uint8_t>(a.vertex_status[i]);
+  py::dict out;  // the fields of `verify --json`, and the status of every vertex
   out["resemblance"] = a.resemblance.resemblance;
   out["matches"] = a.resemblance.matches;
   out["m"] = a.resemblance.m;
-  out["unchanged_vertices"] = counts[1] / n;
-  out["changed_vertices"] = counts[2] / n;
-  out["unknown_vertices"] = counts[0] / n;
+  out["unchanged_vertices"] = shares.unchanged;
+  out["changed_vertices"] = shares.changed;
+  out["unknown_vertices"] = shares.unknown;
+  out["vertex_status"] = status;
   return out;
+}
+
+void bind_options(py::module_& m) {
+  py::class_<RegistrationOptions>(m, "RegistrationOptions",
+                                  "How a pair of scans is registered and when a pose is accepted "
+                                  "(lengths in voxels); alignment/register_pair.h documents each.")
+      .def(py::init<>())
+      .def_readwrite("voxel_size", &RegistrationOptions::voxel_size)
+      .def_readwrite("feature_radius", &RegistrationOptions::feature_radius)
+      .def_readwrite("normal_radius", &RegistrationOptions::normal_radius)
+      .def_readwrite("ransac_distance", &RegistrationOptions::ransac_distance)
+      .def_readwrite("ransac_iterations", &RegistrationOptions::ransac_iterations)
+      .def_readwrite("ransac_confidence", &RegistrationOptions::ransac_confidence)
+      .def_readwrite("icp_distance", &RegistrationOptions::icp_distance)
+      .def_readwrite("polish_width", &RegistrationOptions::polish_width)
+      .def_readwrite("min_fitness", &RegistrationOptions::min_fitness)
+      .def_readwrite("max_rmse", &RegistrationOptions::max_rmse)
+      .def_readwrite("min_normal_agreement", &RegistrationOptions::min_normal_agreement)
+      .def_readwrite("min_stability", &RegistrationOptions::min_stability)
+      .def_readwrite("max_free_space_violation", &RegistrationOptions::max_free_space_violation)
+      .def_readwrite("free_space_tolerance", &RegistrationOptions::free_space_tolerance)
+      .def_readwrite("confident_fitness", &RegistrationOptions::confident_fitness)
+      .def_readwrite("min_hint_points", &RegistrationOptions::min_hint_points)
+      .def_readwrite("seed", &RegistrationOptions::seed)
+      .def("__repr__", [](const py::object& self) {
+        return fields_repr<RegistrationOptions>(
+            "RegistrationOptions", self,
+            {"voxel_size", "min_fitness", "max_rmse", "min_normal_agreement", "min_stability",
+             "max_free_space_violation"});
+      });
+  py::class_<RefinementOptions>(m, "RefinementOptions",
+                                "The joint refinement at the end of an alignment.")
+      .def(py::init<>())
+      .def_readwrite("rounds", &RefinementOptions::rounds)
+      .def_readwrite("voxel_scale", &RefinementOptions::voxel_scale)
+      .def("__repr__", [](const py::object& self) {
+        return fields_repr<RefinementOptions>("RefinementOptions", self,
+                                              {"rounds", "voxel_scale"});
+      });
+  py::class_<AlignmentOptions>(m, "AlignmentOptions",
+                               "The fingerprint-guided alignment; alignment/align_scans.h "
+                               "documents each field.")
+      .def(py::init<>())
+      .def_readwrite("registration", &AlignmentOptions::registration)
+      .def_readwrite("hint_radius", &AlignmentOptions::hint_radius)
+      .def_readwrite("min_resemblance", &AlignmentOptions::min_resemblance)
+      .def_readwrite("max_registrations", &AlignmentOptions::max_registrations)
+      .def_readwrite("start_from_verified", &AlignmentOptions::start_from_verified)
+      .def_readwrite("check_guesses", &AlignmentOptions::check_guesses)
+      .def_readwrite("refinement", &AlignmentOptions::refinement)
+      .def("__repr__", [](const py::object& self) {
+        return fields_repr<AlignmentOptions>(
+            "AlignmentOptions", self,
+            {"registration", "hint_radius", "min_resemblance", "max_registrations",
+             "start_from_verified", "check_guesses", "refinement"});
+      });
 }
 
 }  // namespace
 
 void bind_alignment(py::module_& m) {
+  bind_options(m);
   m.def("overlap", &overlap, py::arg("a"), py::arg("b"), py::arg("m") = 1000,
         "How much two shapes overlap: resemblance, and the share of agreeing min-hashes whose "
         "shingles one rigid motion (a_to_b, 4 x 4) carries onto each other. Fingerprints, or "
-        "Surfaces / files fingerprinted with shared parameters.");
-  m.def("align", &align, py::arg("scans"), py::arg("m") = 1000, py::arg("max_registrations") = 0,
-        py::arg("refinement_rounds") = RefinementOptions{}.rounds,
-        py::arg("min_stability") = RegistrationOptions{}.min_stability,
+        "Surfaces / files fingerprinted with shared parameters; for shapes also `checked`, the "
+        "fitness after ICP from that motion when it passes align's test (else 0), and its pose "
+        "`checked_a_to_b`.");
+  m.def("align", &align, py::arg("scans"), py::arg("m") = 1000, py::arg("options") = py::none(),
+        py::arg("max_registrations") = py::none(), py::arg("refinement_rounds") = py::none(),
+        py::arg("min_stability") = py::none(),
         "Aligns range scans (Surfaces or files) as `shapeprint align` does: per scan the 4 x 4 "
         "motion into the frame of its component's first scan, the components, and overlaps[i][j], "
-        "the share of scan i on scan j in those poses; "
-        "refinement_rounds times at the end every scan is registered again onto all the others "
-        "of its component (0: not); pairs whose overlap holds the pose less firmly than "
-        "min_stability (scans that can slide on each other) are not joined (0: they are).");
+        "the share of scan i on scan j in those poses. `options` (AlignmentOptions) sets every "
+        "field; max_registrations, refinement_rounds (0: no joint refinement at the end) and "
+        "min_stability (0: scans that can slide on each other are joined too) override its "
+        "fields of those names.");
+  m.def("fragments", &fragments, py::arg("a"), py::arg("b"), py::arg("m") = 1000,
+        py::arg("registration") = py::none(),
+        "Fits fragment b onto fragment a (Surfaces or files) as `shapeprint fragments` does: b's "
+        "complement fingerprint finds where it mates with a, a registration fits it. The fields "
+        "of `fragments --json`, transform (b into a) as a 4 x 4 array; `registration` "
+        "(RegistrationOptions) defaults to min_fitness 0.1.");
   m.def("verify", &verify, py::arg("original"), py::arg("suspect"),
         "Authenticates a suspect mesh (Surface or file) against an original's (fragile) "
-        "fingerprint: resemblance and the shares of unchanged, changed and uncovered vertices.");
+        "fingerprint: resemblance, the shares of unchanged, changed and uncovered vertices, and "
+        "vertex_status per vertex of the suspect (0 not covered, 1 unchanged, 2 changed).");
 }
 
 }  // namespace shapeprint::python

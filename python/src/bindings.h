@@ -9,16 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "shapeprint/fingerprint/fingerprint.h"
-#include "shapeprint/geometry/surface.h"
-#include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/applications/fingerprint_batch.h"
 
 namespace shapeprint::python {
 
 void bind_geometry(pybind11::module_& m);     // Surface, read
 void bind_fingerprint(pybind11::module_& m);  // Fingerprint, fingerprint, load
 void bind_store(pybind11::module_& m);        // Store
-void bind_alignment(pybind11::module_& m);    // overlap, align, verify
+void bind_alignment(pybind11::module_& m);    // options, overlap, align, fragments, verify
 
 /// The options of shapeprint.fingerprint().
 struct FingerprintRequest {
@@ -29,8 +27,12 @@ struct FingerprintRequest {
   bool allow_large = false;
 };
 
+/// The batch options of `r`, starting from `request` (a command's preset); std::invalid_argument
+/// for an unknown preset name.
+BatchOptions batch_options_of(const FingerprintRequest& r, ParameterRequest request = {});
+
 /// Fingerprints of surfaces with parameters shared by all of them, resolved as the CLI resolves
-/// several inputs, starting from `request` (a preset's).
+/// several inputs (resolve_batch), starting from `request` (a command's preset).
 std::vector<Fingerprint> fingerprints_of(const std::vector<Surface>& surfaces,
                                          const FingerprintRequest& r,
                                          ParameterRequest request = {});

@@ -7,11 +7,12 @@
 
 #include "arrays.h"
 #include "bindings.h"
+#include "shapeprint/applications/compare_matrix.h"
+#include "shapeprint/applications/fingerprint_batch.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
-#include "shapeprint/pipeline/fingerprint_shape.h"
-#include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/util/error.h"
 
 namespace py = pybind11;
 
@@ -38,28 +39,35 @@ std::vector<Surface> surfaces_of(const py::handle& items) {
   return out;
 }
 
-std::vector<Fingerprint> fingerprints_of(const std::vector<Surface>& surfaces,
-                                         const FingerprintRequest& r, ParameterRequest request) {
-  request.delta = r.delta;
-  request.rho = r.rho;
-  request.base.m = r.m;
-  request.base.seed = r.seed;
-  const bool all_scans =
-      std::all_of(surfaces.begin(), surfaces.end(), [](const Surface& s) { return s.single_view; });
+BatchOptions batch_options_of(const FingerprintRequest& r, ParameterRequest request) {
+  BatchOptions b;
+  b.request = std::move(request);
+  b.request.delta = r.delta;
+  b.request.rho = r.rho;
+  b.request.base.m = r.m;
+  b.request.base.seed = r.seed;
   if (r.preset == "fragile")
-    make_fragile(request);
-  else if (r.preset == "scan" || (r.preset == "auto" && all_scans && !r.delta && !r.rho))
-    make_scan_preset(request);
-  else if (r.preset != "auto" && r.preset != "shape")
+    b.fragile = true;
+  else if (r.preset == "scan")
+    b.scans = true;
+  else if (r.preset == "shape")
+    b.auto_scan_preset = false;
+  else if (r.preset != "auto")
     throw std::invalid_argument("preset must be 'auto', 'shape', 'scan' or 'fragile', not '" +
                                 r.preset + "'");
+  b.limits = r.allow_large ? ResourceLimits::unlimited() : ResourceLimits{};
+  return b;
+}
+
+std::vector<Fingerprint> fingerprints_of(const std::vector<Surface>& surfaces,
+                                         const FingerprintRequest& r, ParameterRequest request) {
+  const BatchOptions options = batch_options_of(r, std::move(request));
   // Shared absolute lengths, from the largest shape, as the CLI resolves several inputs.
-  const FingerprintParams params = resolve_parameters(request, reference_diagonal(surfaces));
-  const ResourceLimits limits = r.allow_large ? ResourceLimits::unlimited() : ResourceLimits{};
+  const BatchParameters parameters = resolve_batch(surfaces, options);
   const py::gil_scoped_release release;
   std::vector<Fingerprint> out;
-  for (const Surface& s : surfaces)
-    out.push_back(fingerprint_surface(s, params, nullptr, {}, limits));
+  for (auto& scales : fingerprint_surfaces(surfaces, parameters.scales, options.limits, false))
+    out.push_back(std::move(scales[0]));
   return out;
 }
 
@@ -113,7 +121,19 @@ void bind_fingerprint(py::module_& m) {
       .def(
           "resemblance",
           [](const Fingerprint& a, const Fingerprint& b) {
-            return estimate_resemblance(a, b).resemblance;
+            try {
+              return estimate_resemblance(a, b).resemblance;
+            } catch (const IncompatibleError& e) {
+              const auto lengths = parameter_differences(a.params, b.params);
+              const bool relative = std::any_of(lengths.begin(), lengths.end(), [](auto& d) {
+                return d.starts_with("delta ") || d.starts_with("rho ");
+              });
+              if (!relative) throw;
+              throw IncompatibleError(
+                  std::string(e.what()) +
+                  " default lengths are relative to each call's largest shape: fingerprint the "
+                  "shapes in one call, fingerprint([a, b]), or give delta and rho");
+            }
           },
           py::arg("other"),
           "Estimated resemblance in [0, 1]; ValueError when the parameters differ.")
@@ -149,6 +169,42 @@ void bind_fingerprint(py::module_& m) {
       "the largest, as the CLI does), with the CLI's defaults: delta 1 % and rho 25 % of the "
       "bounding-box diagonal ('shape'), 1.1 % and 7.5 % for single-view scans ('scan', chosen "
       "by 'auto' when delta and rho are not given), or the 'fragile' preset.");
+  m.def(
+      "matrix",
+      [](const py::iterable& items, const std::string& score, int m) {
+        const MatrixScore how = matrix_score_from_string(score);
+        std::vector<std::vector<Fingerprint>> fps;
+        std::vector<py::handle> shapes;
+        for (const py::handle item : items) {
+          if (py::isinstance<Fingerprint>(item))
+            fps.push_back({item.cast<Fingerprint>()});
+          else
+            shapes.push_back(item);
+        }
+        if (!shapes.empty() && !fps.empty())
+          throw std::invalid_argument(
+              "matrix takes Fingerprints, or Surfaces and files to fingerprint, not both");
+        if (!shapes.empty()) {
+          FingerprintRequest r;
+          r.m = m;
+          for (Fingerprint& fp : fingerprints_of(py::cast(shapes), r)) fps.push_back({fp});
+        }
+        std::vector<std::vector<double>> scores;
+        {
+          const py::gil_scoped_release release;
+          scores = compare_matrix(fps, how);
+        }
+        const auto n = static_cast<py::ssize_t>(scores.size());
+        py::array_t<double> out({n, n});
+        for (py::ssize_t i = 0; i < n; ++i)
+          for (py::ssize_t j = 0; j < n; ++j) out.mutable_at(i, j) = scores[i][j];
+        return out;
+      },
+      py::arg("shapes"), py::arg("score") = "resemblance", py::arg("m") = 1000,
+      "The pairwise score matrix (n x n numpy array) of Fingerprints, or of Surfaces / files "
+      "fingerprinted with shared parameters, as `shapeprint matrix` computes it: score "
+      "'resemblance' (estimated) or 'verified' (the share of min-hashes one rigid motion "
+      "explains).");
   m.def(
       "load", [](const std::filesystem::path& path) { return read_fingerprint(path.string()); },
       py::arg("path"), "Reads a single-scale `.fp` file.");

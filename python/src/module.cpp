@@ -1,5 +1,6 @@
 // shapeprint._shapeprint: the C++ library's errors become Python exceptions with the same
-// one-line messages (bad input: ValueError; a file that cannot be opened: OSError).
+// one-line messages, by their kind: a missing file FileNotFoundError, one that cannot be opened
+// OSError, everything else ValueError.
 #include <pybind11/pybind11.h>
 #include <tbb/global_control.h>
 
@@ -19,15 +20,15 @@ PYBIND11_MODULE(_shapeprint, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const shapeprint::InputError& e) {
-      const std::string message = e.what();
+    } catch (const shapeprint::Error& e) {
       // A missing or unreadable file is an OSError, as Python's own open() raises.
-      if (message.ends_with(": no such file") || message.ends_with(": cannot open the file"))
-        PyErr_SetString(PyExc_OSError, e.what());
-      else
-        PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const shapeprint::IncompatibleError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      switch (e.kind()) {
+        case shapeprint::ErrorKind::MissingFile:
+          PyErr_SetString(PyExc_FileNotFoundError, e.what());
+          break;
+        case shapeprint::ErrorKind::UnreadableFile: PyErr_SetString(PyExc_OSError, e.what()); break;
+        default: PyErr_SetString(PyExc_ValueError, e.what());
+      }
     }
   });
   m.def(

@@ -5,8 +5,7 @@
 #include <map>
 
 #include "bindings.h"
-#include "shapeprint/store/fingerprint_for_store.h"
-#include "shapeprint/store/query_store.h"
+#include "shapeprint/applications/shape_store.h"
 
 namespace py = pybind11;
 
@@ -32,11 +31,12 @@ Fingerprint fingerprint_of(const py::handle& item, const FingerprintStore& store
   return fingerprint_for_store(source, store);
 }
 
-QueryMethod query_method(const std::string& name) {
-  if (name == "index") return QueryMethod::Index;
-  if (name == "exhaustive") return QueryMethod::Exhaustive;
-  if (name == "auto") return QueryMethod::Auto;
-  throw std::invalid_argument("method must be 'auto', 'index' or 'exhaustive', not '" + name + "'");
+py::dict record_dict(const ShapeRecord& r) {
+  py::dict d;
+  d["name"] = r.name;
+  d["label"] = r.label;
+  d["source"] = r.source;
+  return d;
 }
 
 class Store {
@@ -47,44 +47,47 @@ class Store {
     store_ = open_store(where);
   }
 
-  void add(const py::iterable& items, const std::string& label,
-           const std::map<std::string, std::string>& labels) {
-    std::vector<StoredShape> shapes;
+  py::list add(const py::iterable& items, const std::string& label,
+               const std::map<std::string, std::string>& labels) {
+    if (py::isinstance<py::str>(items))
+      throw std::invalid_argument("Store.add takes a list of items; for one path: add([path])");
+    std::vector<Fingerprint> fingerprints;
+    std::vector<std::string> sources;
     for (const py::handle item : items) {
-      StoredShape s;
-      s.fingerprint = fingerprint_of(item, *store_, s.record.source);
-      s.record.name = s.fingerprint.name;
-      const auto it = labels.find(s.record.name);
-      s.record.label = it != labels.end() ? it->second : label;
-      shapes.push_back(std::move(s));
+      sources.emplace_back();
+      fingerprints.push_back(fingerprint_of(item, *store_, sources.back()));
     }
-    const py::gil_scoped_release release;
-    store_->add(shapes);
+    AddOptions options;
+    options.label = label;
+    options.labels = labels;
+    std::vector<ShapeRecord> added;
+    {
+      const py::gil_scoped_release release;
+      added = add_to_store(*store_, fingerprints, sources, options);
+    }
+    py::list out;
+    for (const ShapeRecord& r : added) out.append(record_dict(r));
+    return out;
   }
 
   py::list query(const py::handle& item, std::size_t top, double min_resemblance,
                  const std::string& method) {
-    const QueryMethod how = query_method(method);
+    const SearchOptions options{top, min_resemblance, query_method_from_string(method)};
     std::string source;
     const Fingerprint query = fingerprint_of(item, *store_, source);
-    StoreQueryResult result;
-    std::map<std::int64_t, ShapeRecord> records;
+    StoreSearch result;
     {
       const py::gil_scoped_release release;
-      result = query_store(*store_, min_hash_keys(query), top, min_resemblance, how);
-      std::vector<std::int64_t> ids;
-      for (const Match& m : result.matches) ids.push_back(m.id);
-      for (StoredShape& s : store_->load(ids)) records[s.record.id] = std::move(s.record);
+      result = search_store(*store_, query, options);
     }
     py::list out;  // the fields of `db query --json`
-    for (const Match& m : result.matches) {
-      const ShapeRecord& r = records.at(m.id);
+    for (const SearchHit& hit : result.hits) {
       py::dict d;
-      d["name"] = r.name;
-      d["resemblance"] = m.resemblance;
-      d["matches"] = m.matches;
-      d["label"] = r.label;
-      d["source"] = r.source;
+      d["name"] = hit.record.name;
+      d["resemblance"] = hit.resemblance;
+      d["matches"] = hit.matches;
+      d["label"] = hit.record.label;
+      d["source"] = hit.record.source;
       out.append(d);
     }
     return out;
@@ -107,6 +110,7 @@ class Store {
   }
 
   const std::string& location() const { return store_->location(); }
+  const StoreHeader& header() const { return store_->header(); }
 
  private:
   std::unique_ptr<FingerprintStore> store_;
@@ -121,7 +125,8 @@ void bind_store(py::module_& m) {
       .def("add", &Store::add, py::arg("items"), py::arg("label") = "",
            py::arg("labels") = std::map<std::string, std::string>{},
            "Stores Fingerprints, Surfaces or files in one transaction (all or none); a shape's "
-           "label is labels[name], else `label`.")
+           "label is labels[name], else `label`. Returns what it stored: a dict {name, label, "
+           "source} per shape, in order.")
       .def("query", &Store::query, py::arg("query"), py::arg("top") = 10,
            py::arg("min_resemblance") = 0.0, py::arg("method") = "auto",
            "The stored shapes most resembling a Fingerprint, Surface or file, best first, as "
@@ -134,7 +139,16 @@ void bind_store(py::module_& m) {
            "Removes the named shapes in one transaction (ValueError, nothing removed, when one "
            "is not stored).")
       .def("__len__", [](Store& s) { return s.names().size(); })
-      .def_property_readonly("location", &Store::location);
+      .def_property_readonly("location", &Store::location)
+      .def("__repr__", [](Store& s) {
+        const StoreHeader& h = s.header();
+        return "<shapeprint.Store '" + s.location() + "': " + std::to_string(s.names().size()) +
+               " shapes, m " + std::to_string(h.params.m) + ", normalisation " +
+               to_string(h.normalization) + ">";
+      });
+  m.def("is_server_location", &is_server_location, py::arg("location"),
+        "True when `location` names a PostgreSQL store (a postgresql:// or postgres:// URI, or a "
+        "key=value DSN with dbname= or host=), False for an SQLite file.");
 }
 
 }  // namespace shapeprint::python

@@ -51,9 +51,7 @@ struct MatchedMotion {
 MatchedMotion matched_motion(const Fingerprint& from, const Fingerprint& to) {
   MatchedMotion m;
   m.hints = overlap_hints(from, to);
-  VerifyOptions verify;
-  verify.tolerance = 2 * from.params.sampling.delta;
-  m.verified = verify_matches(m.hints, verify);
+  m.verified = verify_matches(m.hints, VerifyOptions{});
   return m;
 }
 

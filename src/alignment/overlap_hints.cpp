@@ -11,6 +11,7 @@ namespace shapeprint {
 OverlapHints overlap_hints(const Fingerprint& a, const Fingerprint& b) {
   OverlapHints out;
   out.resemblance = estimate_resemblance(a, b);
+  out.sample_spacing = a.params.sampling.delta;
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> seen;  // pair -> match index
   for (std::size_t j = 0; j < a.entries.size(); ++j) {
     const MinHashEntry& x = a.entries[j];

@@ -83,7 +83,9 @@ Consensus best_consensus(const std::vector<Match>& m, const VerifyOptions& o, do
 
 }  // namespace
 
-VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& o) {
+VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& options) {
+  VerifyOptions o = options;
+  if (!(o.tolerance > 0)) o.tolerance = 2 * hints.sample_spacing;
   if (!(o.tolerance > 0)) throw std::invalid_argument("verification needs a positive tolerance");
   VerifiedOverlap out;
   out.resemblance = hints.resemblance;
@@ -136,9 +138,7 @@ VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& o
 
 VerifiedOverlap verify_overlap(const Fingerprint& a, const Fingerprint& b,
                                const VerifyOptions& options) {
-  VerifyOptions o = options;
-  if (!(o.tolerance > 0)) o.tolerance = 2 * a.params.sampling.delta;
-  return verify_matches(overlap_hints(a, b), o);
+  return verify_matches(overlap_hints(a, b), options);
 }
 
 }  // namespace shapeprint

@@ -37,4 +37,14 @@ Authentication authenticate(const Fingerprint& original, const Surface& suspect)
   return out;
 }
 
+RegionShares region_shares(const std::vector<RegionStatus>& vertex_status) {
+  std::size_t counts[3] = {0, 0, 0};
+  for (RegionStatus s : vertex_status) ++counts[static_cast<int>(s)];
+  const double n = static_cast<double>(vertex_status.size());
+  if (vertex_status.empty()) return {};
+  return {counts[static_cast<int>(RegionStatus::Unchanged)] / n,
+          counts[static_cast<int>(RegionStatus::Changed)] / n,
+          counts[static_cast<int>(RegionStatus::Unknown)] / n};
+}
+
 }  // namespace shapeprint

@@ -153,9 +153,9 @@ std::string readable_versions() {
 
 std::string read_whole_file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file", ErrorKind::MissingFile);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open the file");
+  if (!in) throw InputError(path, "cannot open the file", ErrorKind::UnreadableFile);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
@@ -283,11 +283,15 @@ std::vector<Fingerprint> decode_fingerprint(const std::string& data, const std::
   return scales;
 }
 
-Fingerprint read_fingerprint(const std::string& path) {
-  std::vector<Fingerprint> scales = read_fingerprint_scales(path);
+void require_single_scale(const std::vector<Fingerprint>& scales, const std::string& path) {
   if (scales.size() != 1)
     throw InputError(path, "holds a multi-scale fingerprint (" + std::to_string(scales.size()) +
                                " scales) where one scale is expected");
+}
+
+Fingerprint read_fingerprint(const std::string& path) {
+  std::vector<Fingerprint> scales = read_fingerprint_scales(path);
+  require_single_scale(scales, path);
   return std::move(scales[0]);
 }
 

@@ -260,7 +260,7 @@ Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vect
 Surface read_surface(const std::string& path, const ReadOptions& options) {
   quiet_open3d();
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, "no such file");
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file", ErrorKind::MissingFile);
   if (fs::is_directory(path, ec)) throw InputError(path, "is a directory, not a mesh file");
   if (fs::file_size(path, ec) == 0) throw InputError(path, "file is empty");
   const std::string ext = lower_extension(path);

@@ -9,7 +9,7 @@ bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' |
 
 TextLines::TextLines(const std::string& path, char comment)
     : path_(path), comment_(comment), in_(path, std::ios::binary) {
-  if (!in_) throw InputError(path, "cannot open the file");
+  if (!in_) throw InputError(path, "cannot open the file", ErrorKind::UnreadableFile);
 }
 
 bool TextLines::next(std::vector<std::string_view>& tokens) {

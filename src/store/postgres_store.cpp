@@ -75,7 +75,7 @@ class Connection {
   Connection(const std::string& location, const StoreOptions& options)
       : shown_(displayed(location)), pg_(PQconnectdb(location.c_str()), &PQfinish) {
     if (PQstatus(pg_.get()) != CONNECTION_OK) {
-      throw InputError(shown_, "cannot connect to the PostgreSQL server: " +
+      throw StoreError(shown_, "cannot connect to the PostgreSQL server: " +
                                    one_line(PQerrorMessage(pg_.get())));
     }
     // The server's notices (such as "terminating connection" before a shutdown) would reach
@@ -117,8 +117,8 @@ class Connection {
     if (status == PGRES_COMMAND_OK || status == PGRES_TUPLES_OK) return;
     const char* state = PQresultErrorField(r.get(), PG_DIAG_SQLSTATE);
     if (state && std::string(state) == "55P03")  // lock_not_available
-      throw InputError(shown_, "database is locked by another process (" + doing + ")");
-    throw InputError(shown_, doing + ": " + one_line(PQresultErrorMessage(r.get())));
+      throw StoreError(shown_, "database is locked by another process (" + doing + ")");
+    throw StoreError(shown_, doing + ": " + one_line(PQresultErrorMessage(r.get())));
   }
 
   std::string shown_;
@@ -190,7 +190,7 @@ class PostgresStore final : public FingerprintStore {
       Result found = c_->exec("SELECT 1 FROM shapes WHERE name = $1", {text(s.record.name)},
                               "cannot read the database");
       if (PQntuples(found.get()) > 0)
-        throw InputError(location_, "shape '" + s.record.name +
+        throw StoreError(location_, "shape '" + s.record.name +
                                         "' is already stored (remove it first, or rename the "
                                         "file); nothing was added");
       const std::vector<std::uint64_t> keys = min_hash_keys(s.fingerprint);
@@ -219,7 +219,7 @@ class PostgresStore final : public FingerprintStore {
     for (const std::string& name : names) {
       Result found = c_->exec("SELECT id FROM shapes WHERE name = $1", {text(name)}, "cannot read");
       if (PQntuples(found.get()) == 0)
-        throw InputError(location_, "no shape named '" + name + "' is stored; nothing was removed");
+        throw StoreError(location_, "no shape named '" + name + "' is stored; nothing was removed");
       const std::string id = cell(found, 0, 0);
       c_->exec("DELETE FROM lsh_buckets WHERE shape = $1", {text(id)}, "cannot remove " + name);
       c_->exec("DELETE FROM shapes WHERE id = $1", {text(id)}, "cannot remove " + name);
@@ -300,13 +300,13 @@ class PostgresStore final : public FingerprintStore {
 
 StoreHeader read_header(Connection& c) {
   if (!c.has_store())
-    throw InputError(c.shown(), "not a shapeprint database (no shapeprint_header table)");
+    throw StoreError(c.shown(), "not a shapeprint database (no shapeprint_header table)");
   Result r = c.exec(
       "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold FROM "
       "shapeprint_header",
       {}, "cannot read the database header");
   if (PQntuples(r.get()) != 1)
-    throw InputError(
+    throw StoreError(
         c.shown(), "database has " + std::to_string(PQntuples(r.get())) + " header rows (corrupt)");
   return decode_header(std::stoll(cell(r, 0, 0)), bytea_cell(r, 0, 1), cell(r, 0, 2),
                        std::stoll(cell(r, 0, 3)), std::stoll(cell(r, 0, 4)),
@@ -324,7 +324,7 @@ std::unique_ptr<FingerprintStore> create_postgres_store(const std::string& locat
     // Two creators racing on one database: the second waits here, then sees the first's tables.
     c->run("SELECT pg_advisory_xact_lock(7308626151397725556)", "cannot lock the database");
     if (c->has_store())
-      throw InputError(c->shown(), "already holds a shapeprint database; refusing to replace it");
+      throw StoreError(c->shown(), "already holds a shapeprint database; refusing to replace it");
     c->run(kSchema, "cannot create the tables");
     char threshold[40];
     std::snprintf(threshold, sizeof threshold, "%.17g", header.lsh_threshold);

@@ -1,6 +1,15 @@
 #include "shapeprint/store/query_store.h"
 
+#include <stdexcept>
+
 namespace shapeprint {
+
+QueryMethod query_method_from_string(const std::string& name) {
+  if (name == "index") return QueryMethod::Index;
+  if (name == "exhaustive") return QueryMethod::Exhaustive;
+  if (name == "auto") return QueryMethod::Auto;
+  throw std::invalid_argument("method must be 'auto', 'index' or 'exhaustive', not '" + name + "'");
+}
 
 StoreQueryResult query_store(FingerprintStore& store, const std::vector<std::uint64_t>& keys,
                              std::size_t top, double min_resemblance, QueryMethod method) {

@@ -47,7 +47,7 @@ class Connection {
     if (sqlite3_open_v2(location.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
       const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
       sqlite3_close(db_);
-      throw InputError(path_, "cannot open the database: " + message);
+      throw StoreError(path_, "cannot open the database: " + message);
     }
     sqlite3_extended_result_codes(db_, 1);
     sqlite3_busy_timeout(db_, static_cast<int>(1000 * options.lock_timeout_seconds));
@@ -63,16 +63,16 @@ class Connection {
     const int primary = code & 0xff;
     std::string what = sqlite3_errmsg(db_);
     if (primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT)
-      throw InputError(path_, "not a shapeprint database, or corrupt (" + what + ")");
+      throw StoreError(path_, "not a shapeprint database, or corrupt (" + what + ")");
     if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
-      throw InputError(path_, "database is locked by another process (" + what + ")");
+      throw StoreError(path_, "database is locked by another process (" + what + ")");
     // The operating system's reason says more than "disk I/O error" (a full disk, a file size
     // limit, a read-only file system).
     if (primary == SQLITE_IOERR || primary == SQLITE_FULL || primary == SQLITE_CANTOPEN ||
         primary == SQLITE_READONLY)
       if (const int error = sqlite3_system_errno(db_); error != 0)
         what += std::string(" (") + std::strerror(error) + ")";
-    throw InputError(path_, doing + ": " + what);
+    throw StoreError(path_, doing + ": " + what);
   }
 
   void exec(const std::string& sql, const std::string& doing) const {
@@ -92,7 +92,7 @@ class Statement {
     if (code != SQLITE_OK) {
       const std::string what = sqlite3_errmsg(c.get());
       if (what.find("no such table") != std::string::npos)
-        throw InputError(c.path(), "not a shapeprint database (" + what + ")");
+        throw StoreError(c.path(), "not a shapeprint database (" + what + ")");
       c.fail(code, "cannot read the database");
     }
   }
@@ -157,11 +157,11 @@ StoreHeader read_header(const Connection& c) {
               "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold "
               "FROM shapeprint_header");
   if (!s.step("cannot read the database header"))
-    throw InputError(c.path(), "database header is missing (not a shapeprint database)");
+    throw StoreError(c.path(), "database header is missing (not a shapeprint database)");
   StoreHeader h = decode_header(s.integer(0), s.text(1), s.text(2), s.integer(3), s.integer(4),
                                 s.real(5), c.path());
   if (s.step("cannot read the database header"))
-    throw InputError(c.path(), "database has several headers (corrupt)");
+    throw StoreError(c.path(), "database has several headers (corrupt)");
   return h;
 }
 
@@ -172,7 +172,7 @@ class SqliteStore final : public FingerprintStore {
 
   void require_writable() const override {
     if (sqlite3_db_readonly(c_->get(), "main") == 1)
-      throw InputError(location(),
+      throw StoreError(location(),
                        "is read-only for this user (the file or its folder cannot be written); "
                        "nothing was changed");
   }
@@ -191,7 +191,7 @@ class SqliteStore final : public FingerprintStore {
       exists.reset();
       exists.bind(1, s.record.name);
       if (exists.step("cannot read the database"))
-        throw InputError(location_, "shape '" + s.record.name +
+        throw StoreError(location_, "shape '" + s.record.name +
                                         "' is already stored (remove it first, or rename the "
                                         "file); nothing was added");
       const std::vector<std::uint64_t> keys = min_hash_keys(s.fingerprint);
@@ -225,7 +225,7 @@ class SqliteStore final : public FingerprintStore {
       find.reset();
       find.bind(1, name);
       if (!find.step("cannot read the database"))
-        throw InputError(location_, "no shape named '" + name + "' is stored; nothing was removed");
+        throw StoreError(location_, "no shape named '" + name + "' is stored; nothing was removed");
       const long long id = find.integer(0);
       drop_buckets.reset();
       drop_buckets.bind(1, id).step("cannot remove '" + name + "'");
@@ -347,7 +347,7 @@ std::unique_ptr<FingerprintStore> create_sqlite_store(const std::string& path,
                                                       const StoreOptions& options) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec))
-    throw InputError(path, "already exists; refusing to replace it (remove it yourself first)");
+    throw StoreError(path, "already exists; refusing to replace it (remove it yourself first)");
   try {
     auto c =
         std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, options);
@@ -379,7 +379,7 @@ std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path,
                                                     const StoreOptions& options) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
-    throw InputError(path, "no such database (create one with: shapeprint db init " + path + ")");
+    throw StoreError(path, "no such database (create one with: shapeprint db init " + path + ")");
   std::unique_ptr<Connection> c;
   if (!writable(path)) {
     c = std::make_unique<Connection>(read_only_uri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,

@@ -15,7 +15,7 @@ std::string pack_keys(const std::vector<std::uint64_t>& keys) {
 
 std::vector<std::uint64_t> unpack_keys(const std::string& bytes, int m, const std::string& origin) {
   if (bytes.size() != static_cast<std::size_t>(m) * 8)
-    throw InputError(origin, "stored min-hash keys have " + std::to_string(bytes.size()) +
+    throw StoreError(origin, "stored min-hash keys have " + std::to_string(bytes.size()) +
                                  " bytes, expected " + std::to_string(m * 8) +
                                  " (database is corrupt)");
   std::vector<std::uint64_t> keys(m, 0);
@@ -29,7 +29,7 @@ StoreHeader decode_header(long long schema_version, const std::string& params,
                           const std::string& normalization, long long bands, long long rows,
                           double threshold, const std::string& location) {
   if (schema_version != kStoreSchemaVersion)
-    throw InputError(location, "database schema version " + std::to_string(schema_version) +
+    throw StoreError(location, "database schema version " + std::to_string(schema_version) +
                                    " is not supported (this build reads version " +
                                    std::to_string(kStoreSchemaVersion) + ")");
   StoreHeader h;
@@ -38,12 +38,12 @@ StoreHeader decode_header(long long schema_version, const std::string& params,
   try {
     h.normalization = normalization_from_string(normalization);
   } catch (const std::invalid_argument& e) {
-    throw InputError(location, std::string("database header: ") + e.what());
+    throw StoreError(location, std::string("database header: ") + e.what());
   }
   h.lsh = {static_cast<int>(bands), static_cast<int>(rows)};
   h.lsh_threshold = threshold;
   if (bands < 1 || rows < 1 || bands * rows > h.params.m || !(threshold > 0 && threshold < 1))
-    throw InputError(location, "database header holds an invalid LSH banding (corrupt)");
+    throw StoreError(location, "database header holds an invalid LSH banding (corrupt)");
   return h;
 }
 
@@ -51,7 +51,7 @@ Fingerprint decode_stored_fingerprint(const std::string& blob, const std::string
                                       const std::string& name) {
   const std::string origin = location + ": shape '" + name + "'";
   std::vector<Fingerprint> scales = decode_fingerprint(blob, origin);
-  if (scales.size() != 1) throw InputError(origin, "stored fingerprint has several scales");
+  if (scales.size() != 1) throw StoreError(origin, "stored fingerprint has several scales");
   return std::move(scales[0]);
 }
 

@@ -21,6 +21,7 @@ struct MatchedShingle {
 struct OverlapHints {
   ResemblanceEstimate resemblance;
   std::vector<MatchedShingle> matches;  ///< one per distinct pair of winning shingles
+  double sample_spacing = 0.0;          ///< delta of the fingerprints compared
 };
 
 /// Throws IncompatibleError when the fingerprints cannot be compared.

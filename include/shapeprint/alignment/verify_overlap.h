@@ -48,7 +48,7 @@ struct VerifiedOverlap {
 VerifiedOverlap verify_overlap(const Fingerprint& a, const Fingerprint& b,
                                const VerifyOptions& options = {});
 
-/// The same on matches already found (lengths absolute; `tolerance` must be set).
+/// The same on matches already found (tolerance <= 0: 2 hints.sample_spacing).
 VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& options);
 
 }  // namespace shapeprint

@@ -23,6 +23,12 @@ struct Authentication {
   std::vector<RegionStatus> vertex_status;  ///< one per suspect vertex
 };
 
+/// The shares of the suspect's vertices in each status (0 for an empty list).
+struct RegionShares {
+  double unchanged = 0.0, changed = 0.0, unknown = 0.0;
+};
+RegionShares region_shares(const std::vector<RegionStatus>& vertex_status);
+
 /// Fingerprints `suspect` with exactly `original.params` and compares. A vertex is Unchanged when
 /// it lies within rho of the centre of a winning suspect shingle whose min-hash agrees (the
 /// union of the matching shingles, approximated by their balls); Changed when it lies only in

@@ -26,6 +26,9 @@ std::vector<Fingerprint> read_fingerprint_scales(const std::string& path);
 /// Whether `path` names a fingerprint file (by its ".fp" extension), not a mesh or scan.
 bool is_fingerprint_file(const std::string& path);
 
+/// Throws InputError naming `path` unless `scales` is a single-scale fingerprint.
+void require_single_scale(const std::vector<Fingerprint>& scales, const std::string& path);
+
 /// A single-scale fingerprint; throws InputError when the file holds several scales.
 Fingerprint read_fingerprint(const std::string& path);
 

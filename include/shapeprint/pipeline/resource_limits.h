@@ -35,7 +35,8 @@ struct ResourceLimits {
 /// change, and in which direction>".
 class ResourceError : public InputError {
  public:
-  using InputError::InputError;
+  ResourceError(const std::string& file, const std::string& problem)
+      : InputError(file, problem, ErrorKind::Resource) {}
 };
 
 /// Before the measure is built: a mesh's quadrature points from its triangles' sizes (within a

@@ -13,6 +13,7 @@
 #include "shapeprint/geometry/normalize.h"
 #include "shapeprint/retrieval/lsh_bands.h"
 #include "shapeprint/retrieval/packed_fingerprints.h"
+#include "shapeprint/util/error.h"
 
 namespace shapeprint {
 
@@ -40,6 +41,14 @@ struct ShapeRecord {
 struct StoredShape {
   ShapeRecord record;
   Fingerprint fingerprint;  ///< with the shingle locations of the min-hash winners
+};
+
+/// The database failed: it cannot be opened or read, is locked, is not a shapeprint store, or
+/// refuses a change (a name already stored, a name not stored). "<location>: <problem>".
+class StoreError : public InputError {
+ public:
+  StoreError(const std::string& location, const std::string& problem)
+      : InputError(location, problem, ErrorKind::Store) {}
 };
 
 class FingerprintStore {

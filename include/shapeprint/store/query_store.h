@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "shapeprint/store/fingerprint_store.h"
@@ -12,6 +13,9 @@ namespace shapeprint {
 /// Auto: the index when the query asks for no less than the store's LSH threshold (which the
 /// index finds with high probability), else the exhaustive pass, which alone is sure below it.
 enum class QueryMethod { Index, Exhaustive, Auto };
+
+/// "index", "exhaustive" or "auto"; std::invalid_argument for another name.
+QueryMethod query_method_from_string(const std::string& name);
 
 struct StoreQueryResult {
   std::vector<Match> matches;  ///< best first (ids are the store's shape ids)

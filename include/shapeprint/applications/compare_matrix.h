@@ -1,0 +1,40 @@
+// Comparing shapes: the pairwise score matrix of many fingerprints (paper, Figure 5; what
+// `matrix` prints) and the exact resemblance of two shapes (what `exact` prints).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shapeprint/fingerprint/fingerprint.h"
+#include "shapeprint/geometry/surface.h"
+#include "shapeprint/pipeline/resource_limits.h"
+
+namespace shapeprint {
+
+enum class MatrixScore {
+  Resemblance,  ///< the estimated resemblance; several scales: matches over all of them / (scales m)
+  Verified,     ///< verify_overlap's share of min-hashes one rigid motion explains (single scale)
+};
+
+/// "resemblance" or "verified"; std::invalid_argument for another name.
+MatrixScore matrix_score_from_string(const std::string& name);
+const char* to_string(MatrixScore score);
+
+/// scores[i][j] for every two of `fingerprints` (each a shape's scales; 1 on the diagonal).
+/// Throws IncompatibleError naming the first pair that cannot be compared, and
+/// std::invalid_argument for the verified score of multi-scale fingerprints.
+std::vector<std::vector<double>> compare_matrix(
+    const std::vector<std::vector<Fingerprint>>& fingerprints, MatrixScore score);
+
+/// The exact resemblance of two shapes' whole signature multisets, per scale and their mean (as
+/// compare combines several scales).
+struct ExactComparison {
+  std::vector<double> per_scale;  ///< one per entry of `scales`
+  double resemblance = 0.0;       ///< their mean
+  std::size_t shingles_a = 0, shingles_b = 0;  ///< at the last scale
+};
+ExactComparison compare_exactly(const Surface& a, const Surface& b,
+                                const std::vector<FingerprintParams>& scales,
+                                const ResourceLimits& limits = {});
+
+}  // namespace shapeprint

@@ -1,0 +1,73 @@
+// Making, filling and searching a shape store (what `db init`, `db add` and `db query` do):
+// inputs fingerprinted under the store's parameters, results with their stored records.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "shapeprint/applications/fingerprint_batch.h"
+#include "shapeprint/store/fingerprint_for_store.h"
+#include "shapeprint/store/query_store.h"
+
+namespace shapeprint {
+
+/// What a new store is asked to hold.
+struct StoreRequest {
+  BatchOptions batch;  ///< lengths, presets, one rho at most
+  Normalization normalization = Normalization::None;
+  double lsh_threshold = 0.3;  ///< the resemblance the LSH banding is chosen for
+  int lsh_bands = 0, lsh_rows = 0;  ///< an explicit banding (0: chosen for the threshold)
+};
+
+/// The header of a new store. Without normalisation lengths must be given (the store keeps
+/// absolute ones); normalised shapes have unit diagonal (or unit sqrt(area)), so relative
+/// defaults refer to 1. Throws std::invalid_argument otherwise.
+StoreHeader make_store_header(const StoreRequest& request);
+
+struct SearchOptions {
+  std::size_t top = 10;          ///< at most this many results
+  double min_resemblance = 0.0;  ///< only results at least this resembling
+  QueryMethod method = QueryMethod::Auto;
+};
+
+struct SearchHit {
+  ShapeRecord record;
+  double resemblance = 0.0;
+  int matches = 0;  ///< agreeing min-hashes
+};
+
+struct StoreSearch {
+  std::vector<SearchHit> hits;  ///< best first
+  std::size_t compared = 0;     ///< fingerprints compared: LSH candidates, or all stored
+  bool used_index = false;
+};
+
+/// The stored shapes most resembling `query` (a fingerprint under the store's parameters, e.g.
+/// from fingerprint_for_store).
+StoreSearch search_store(FingerprintStore& store, const Fingerprint& query,
+                         const SearchOptions& options = {});
+
+/// How shapes are added: labels by name (a labels file read with read_labels), else `label`.
+struct AddOptions {
+  std::string label;
+  std::map<std::string, std::string> labels;
+  ReadOptions read;             ///< for point clouds
+  bool show_progress = false;   ///< a bar on stderr over the files
+};
+
+/// Fingerprints `paths` (meshes, scans or .fp files) in parallel under the store's parameters and
+/// adds them in one transaction; returns the records stored, in the order of `paths`. Without
+/// `skipped`, one bad file stores nothing; with it, every other file is stored. Checks first
+/// that the store is writable, before any work.
+std::vector<ShapeRecord> add_to_store(FingerprintStore& store, const std::vector<std::string>& paths,
+                                      const AddOptions& options, SkippedInputs* skipped = nullptr);
+
+/// Adds fingerprints already made (each checked against the store) with their sources (may be
+/// empty strings) in one transaction; returns the records stored.
+std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
+                                      const std::vector<Fingerprint>& fingerprints,
+                                      const std::vector<std::string>& sources,
+                                      const AddOptions& options);
+
+}  // namespace shapeprint

@@ -1,0 +1,105 @@
+#include "shapeprint/applications/shape_store.h"
+
+#include <tbb/parallel_for.h>
+
+#include "shapeprint/util/progress.h"
+
+namespace shapeprint {
+namespace {
+
+ShapeRecord record_for(const Fingerprint& fp, const std::string& source,
+                       const AddOptions& options) {
+  ShapeRecord r;
+  r.name = fp.name;
+  r.source = source;
+  const auto it = options.labels.find(r.name);
+  r.label = it != options.labels.end() ? it->second : options.label;
+  r.shingles = fp.num_shingles;
+  r.area = fp.area;
+  return r;
+}
+
+}  // namespace
+
+StoreHeader make_store_header(const StoreRequest& request) {
+  StoreHeader h;
+  h.normalization = request.normalization;
+  ParameterRequest r = effective_request(request.batch);
+  const std::vector<double>& rhos = request.batch.rhos;
+  if (rhos.size() > 1)
+    throw std::invalid_argument("a database holds single-scale fingerprints: give one --rho");
+  if (rhos.size() == 1) r.rho = rhos[0];
+  if (h.normalization == Normalization::None && (!r.delta || !r.rho))
+    throw std::invalid_argument(
+        "without --normalize the database keeps absolute lengths: give --delta and --rho in the "
+        "shapes' units, or choose --normalize diagonal|area for models in arbitrary units");
+  h.params = resolve_parameters(r, 1.0);
+  h.lsh_threshold = request.lsh_threshold;
+  h.lsh = request.lsh_bands > 0
+              ? LshBands{request.lsh_bands,
+                         request.lsh_rows > 0 ? request.lsh_rows : h.params.m / request.lsh_bands}
+              : choose_lsh_bands(h.params.m, request.lsh_threshold);
+  return h;
+}
+
+StoreSearch search_store(FingerprintStore& store, const Fingerprint& query,
+                         const SearchOptions& options) {
+  const StoreQueryResult result = query_store(store, min_hash_keys(query), options.top,
+                                              options.min_resemblance, options.method);
+  std::vector<std::int64_t> ids;
+  for (const Match& m : result.matches) ids.push_back(m.id);
+  std::map<std::int64_t, ShapeRecord> records;
+  for (StoredShape& s : store.load(ids)) records[s.record.id] = std::move(s.record);
+  StoreSearch out;
+  out.compared = result.compared;
+  out.used_index = result.used_index;
+  for (const Match& m : result.matches)
+    out.hits.push_back({records.at(m.id), m.resemblance, m.matches});
+  return out;
+}
+
+std::vector<ShapeRecord> add_to_store(FingerprintStore& store, const std::vector<std::string>& paths,
+                                      const AddOptions& options, SkippedInputs* skipped) {
+  store.require_writable();  // before fingerprinting what could not be stored
+  std::vector<StoredShape> shapes(paths.size());
+  std::vector<bool> failed(paths.size(), false);
+  ProgressBar progress("fingerprinting", paths.size(), options.show_progress && paths.size() > 1);
+  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t i) {
+    try {
+      shapes[i].fingerprint = fingerprint_for_store(paths[i], store, options.read);
+    } catch (const Error& e) {  // bad input, or parameters the store does not hold
+      if (!skipped) throw;
+      skipped->add(paths[i], e);
+      failed[i] = true;
+    }
+    if (!failed[i]) shapes[i].record = record_for(shapes[i].fingerprint, paths[i], options);
+    progress.advance();
+  });
+  progress.finish();
+  std::vector<StoredShape> good;
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    if (!failed[i]) good.push_back(std::move(shapes[i]));
+  if (!good.empty()) store.add(good);
+  std::vector<ShapeRecord> out;
+  for (const StoredShape& s : good) out.push_back(s.record);
+  return out;
+}
+
+std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
+                                      const std::vector<Fingerprint>& fingerprints,
+                                      const std::vector<std::string>& sources,
+                                      const AddOptions& options) {
+  std::vector<StoredShape> shapes;
+  for (std::size_t i = 0; i < fingerprints.size(); ++i) {
+    store.require_compatible(fingerprints[i]);
+    shapes.push_back(
+        {record_for(fingerprints[i], i < sources.size() ? sources[i] : "", options),
+         fingerprints[i]});
+  }
+  if (!shapes.empty()) store.add(shapes);
+  std::vector<ShapeRecord> out;
+  for (const StoredShape& s : shapes) out.push_back(s.record);
+  return out;
+}
+
+}  // namespace shapeprint

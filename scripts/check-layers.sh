@@ -32,13 +32,15 @@ for dir in include/shapeprint/* src/*; do
   fi
   while IFS= read -r line; do
     file=${line%%:*}
-    used=$(sed -n 's|.*#include "shapeprint/\([a-z_]*\)/.*|\1|p' <<<"$line")
+    # "shapeprint/LAYER/..." or a relative "../LAYER/..." (internal headers beside the sources).
+    used=$(sed -n -e 's|.*#include "shapeprint/\([a-z_]*\)/.*|\1|p' \
+                  -e 's|.*#include "\.\./\([a-z_]*\)/.*|\1|p' <<<"$line")
     [[ $used == "$layer" ]] && continue
     if [[ " ${allowed[$layer]} " != *" $used "* ]]; then
       echo "$file: layer '$layer' includes '$used' (allowed: ${allowed[$layer]:-none})"
       status=1
     fi
-  done < <(grep -H '#include "shapeprint/' "$dir"/* 2>/dev/null || true)
+  done < <(grep -HE '#include "(shapeprint|\.\.)/' "$dir"/* 2>/dev/null || true)
 done
 ((status == 0)) && echo "layers: every include goes to a lower layer"
 exit $status

@@ -2,9 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # shapeprint_test(NAME [LABEL [postgres]]): one GoogleTest binary, each test its own ctest entry.
-# Labels: unit (default), data (reads the shared data), store (starts PostgreSQL), cli (runs the
+# Labels: unit (default), data (reads the shared data), server (starts PostgreSQL), cli (runs the
 # command line, which uses both cores: such tests reserve two processors so that `ctest -j2`
-# does not oversubscribe). `ctest -L unit` runs the quick ones. `postgres`: the tests use the one
+# does not oversubscribe), python (pytest). `ctest -L unit` runs the quick ones. `postgres`: the tests use the one
 # server the postgres fixture below starts for the whole run.
 set(SHAPEPRINT_TEST_POSTGRES_DIR ${CMAKE_BINARY_DIR}/test-postgres)
 function(shapeprint_test name)
@@ -32,9 +32,19 @@ target_link_libraries(postgres_fixture PRIVATE shapeprint_test_support)
 add_test(NAME PostgresServer.Start
          COMMAND postgres_fixture start ${SHAPEPRINT_TEST_POSTGRES_DIR})
 add_test(NAME PostgresServer.Stop COMMAND postgres_fixture stop ${SHAPEPRINT_TEST_POSTGRES_DIR})
-set_tests_properties(PostgresServer.Start PROPERTIES FIXTURES_SETUP postgres LABELS store)
-set_tests_properties(PostgresServer.Stop PROPERTIES FIXTURES_CLEANUP postgres LABELS store)
+set_tests_properties(PostgresServer.Start PROPERTIES FIXTURES_SETUP postgres LABELS server)
+set_tests_properties(PostgresServer.Stop PROPERTIES FIXTURES_CLEANUP postgres LABELS server)
 
+shapeprint_test(test_error)
+target_link_libraries(test_error PRIVATE shapeprint_store)
+shapeprint_test(test_fingerprint_batch data)
+target_link_libraries(test_fingerprint_batch PRIVATE shapeprint_applications)
+shapeprint_test(test_compare_matrix data)
+target_link_libraries(test_compare_matrix PRIVATE shapeprint_applications)
+shapeprint_test(test_check_overlap data)
+target_link_libraries(test_check_overlap PRIVATE shapeprint_applications)
+shapeprint_test(test_shape_store data)
+target_link_libraries(test_shape_store PRIVATE shapeprint_applications)
 shapeprint_test(test_rabin_hash)
 shapeprint_test(test_minhash)
 shapeprint_test(test_point_grid)
@@ -57,7 +67,7 @@ shapeprint_test(test_resemblance_real data)
 shapeprint_test(test_cli cli)
 target_compile_definitions(test_cli PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")
 add_dependencies(test_cli shapeprint_cli)
-shapeprint_test(test_store store postgres)
+shapeprint_test(test_store server postgres)
 shapeprint_test(test_retrieval)
 shapeprint_test(test_resource_limits data)
 target_link_libraries(test_store PRIVATE shapeprint_store SQLite::SQLite3 PostgreSQL::PostgreSQL)
@@ -91,7 +101,7 @@ endif()
 if(SHAPEPRINT_BUILD_PYTHON)
   add_test(NAME Python.Tests
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties(Python.Tests PROPERTIES LABELS cli PROCESSORS 2 TIMEOUT 600
+  set_tests_properties(Python.Tests PROPERTIES LABELS python PROCESSORS 2 TIMEOUT 600
     FIXTURES_REQUIRED postgres
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHAPEPRINT_CLI=$<TARGET_FILE:shapeprint_cli>;SHAPEPRINT_DEFAULT_DATA=${SHAPEPRINT_DATA_DIR};SHAPEPRINT_TEST_POSTGRES_DIR=${SHAPEPRINT_TEST_POSTGRES_DIR}")
 endif()

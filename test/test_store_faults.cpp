@@ -146,9 +146,10 @@ int add_to_the_end(const std::string& where, const std::vector<std::string>& fil
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/// The add exited with status 1 and wrote one line naming the store on stderr; returns it.
+/// The add exited with the store's status (8, README "Exit status") and wrote one line naming the
+/// store on stderr; returns it.
 std::string expect_one_line_error(int status, const fs::path& err, const std::string& where) {
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << "status " << status;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 8) << "status " << status;
   const std::string message = read_text(err);
   std::printf("%s", message.c_str());
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << testing::PrintToString(message);

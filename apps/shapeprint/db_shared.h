@@ -4,18 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "shapeprint/io/read_surface.h"
 #include "shapeprint/applications/shape_store.h"
+#include "shapeprint/io/read_surface.h"
 
 namespace shapeprint::cli {
 
-/// Every stored shape and the estimated resemblance of every pair; labels from `labels_path` (a
-/// labels TSV, when not empty) replace the stored ones for the shapes it names.
-struct Collection {
-  std::vector<ShapeRecord> shapes;
-  std::vector<std::vector<double>> resemblance;
-  int m = 0;
-};
+/// load_collection of the store at `location`, with the labels of the TSV `labels_path` (if any).
 Collection load_collection(const std::string& location, const std::string& labels_path);
 
 /// Adds the positional DB argument (an SQLite file, or a PostgreSQL URI or DSN).

@@ -21,10 +21,9 @@ void run(const FingerprintCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   if (!c.output_dir.empty()) std::filesystem::create_directories(c.output_dir);
   SkippedInputs skipped = skipped_on_stderr();
-  const std::vector<BatchInput> made =
-      fingerprint_shapes(c.inputs, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,
-                         c.keep_going ? &skipped : nullptr,
-                         [&](const BatchParameters& p) { c.shape.report(p); });
+  const std::vector<BatchInput> made = fingerprint_shapes(
+      c.inputs, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,
+      c.keep_going ? &skipped : nullptr, [&](const BatchParameters& p) { c.shape.report(p); });
   nlohmann::json written = nlohmann::json::array();
   for (std::size_t i = 0; i < made.size(); ++i) {
     const std::vector<Fingerprint>& scales = made[i].scales;

@@ -47,8 +47,9 @@ void run(const FragmentsCommand& c) {
     write_surface(merged, path, colours);
     files.push_back(path);
     const std::string png = (std::filesystem::path(c.out) / "fitted.png").string();
-    write_point_render_png(png, "fragments fitted together", merged.vertices, colours,
-                           {{surfaces[0].name, colours.front()}, {surfaces[1].name, colours.back()}});
+    write_point_render_png(
+        png, "fragments fitted together", merged.vertices, colours,
+        {{surfaces[0].name, colours.front()}, {surfaces[1].name, colours.back()}});
     files.push_back(png);
   }
   if (c.json) {

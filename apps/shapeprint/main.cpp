@@ -12,13 +12,20 @@ namespace {
 /// out by --keep-going or a failed fit.
 int exit_status(shapeprint::ErrorKind kind) {
   switch (kind) {
-    case shapeprint::ErrorKind::Parameter: return 2;
-    case shapeprint::ErrorKind::MissingFile: return 3;
-    case shapeprint::ErrorKind::UnreadableFile: return 4;
-    case shapeprint::ErrorKind::MalformedInput: return 5;
-    case shapeprint::ErrorKind::Resource: return 6;
-    case shapeprint::ErrorKind::Incompatible: return 7;
-    case shapeprint::ErrorKind::Store: return 8;
+    case shapeprint::ErrorKind::Parameter:
+      return 2;
+    case shapeprint::ErrorKind::MissingFile:
+      return 3;
+    case shapeprint::ErrorKind::UnreadableFile:
+      return 4;
+    case shapeprint::ErrorKind::MalformedInput:
+      return 5;
+    case shapeprint::ErrorKind::Resource:
+      return 6;
+    case shapeprint::ErrorKind::Incompatible:
+      return 7;
+    case shapeprint::ErrorKind::Store:
+      return 8;
   }
   return 1;
 }

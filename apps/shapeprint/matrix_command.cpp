@@ -48,10 +48,9 @@ void run(const MatrixCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   SkippedInputs skipped = skipped_on_stderr();
   std::vector<std::vector<Fingerprint>> fps;
-  for (BatchInput& input :
-       fingerprint_inputs(c.files, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,
-                          c.keep_going ? &skipped : nullptr,
-                          [&](const BatchParameters& p) { c.shape.report(p); }))
+  for (BatchInput& input : fingerprint_inputs(
+           c.files, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,
+           c.keep_going ? &skipped : nullptr, [&](const BatchParameters& p) { c.shape.report(p); }))
     if (!input.scales.empty()) fps.push_back(std::move(input.scales));
   if (fps.empty()) throw std::runtime_error("no input could be read");
   const std::size_t n = fps.size();

@@ -59,10 +59,9 @@ nlohmann::json pair_list(const std::vector<MatchedShingle>& matches) {
 void run(const OverlapCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   // .fp files are taken as they are; shapes are fingerprinted with parameters shared by both.
-  std::vector<BatchInput> inputs =
-      fingerprint_inputs({c.a, c.b}, c.shape.batch_options(), c.shape.read_options(),
-                         !c.shape.quiet, nullptr,
-                         [&](const BatchParameters& p) { c.shape.report(p); });
+  std::vector<BatchInput> inputs = fingerprint_inputs(
+      {c.a, c.b}, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet, nullptr,
+      [&](const BatchParameters& p) { c.shape.report(p); });
   for (const BatchInput& input : inputs)
     if (input.scales.size() != 1) {
       if (input.surface)
@@ -83,7 +82,8 @@ void run(const OverlapCommand& c) {
     std::filesystem::create_directories(c.out);
     std::vector<Eigen::Vector3d> centres_a, centres_b;
     for (const MatchedShingle& m : check.consistent)
-      centres_a.push_back(m.centre_a.cast<double>()), centres_b.push_back(m.centre_b.cast<double>());
+      centres_a.push_back(m.centre_a.cast<double>()),
+          centres_b.push_back(m.centre_b.cast<double>());
     write_side(c.out, fa.name, sa, check.region_a, centres_a, written);
     write_side(c.out, fb.name, sb, check.region_b, centres_b, written);
   }

@@ -177,8 +177,7 @@ void bind_options(py::module_& m) {
       .def_readwrite("rounds", &RefinementOptions::rounds)
       .def_readwrite("voxel_scale", &RefinementOptions::voxel_scale)
       .def("__repr__", [](const py::object& self) {
-        return fields_repr<RefinementOptions>("RefinementOptions", self,
-                                              {"rounds", "voxel_scale"});
+        return fields_repr<RefinementOptions>("RefinementOptions", self, {"rounds", "voxel_scale"});
       });
   py::class_<AlignmentOptions>(m, "AlignmentOptions",
                                "The fingerprint-guided alignment; alignment/align_scans.h "

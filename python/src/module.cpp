@@ -26,8 +26,11 @@ PYBIND11_MODULE(_shapeprint, m) {
         case shapeprint::ErrorKind::MissingFile:
           PyErr_SetString(PyExc_FileNotFoundError, e.what());
           break;
-        case shapeprint::ErrorKind::UnreadableFile: PyErr_SetString(PyExc_OSError, e.what()); break;
-        default: PyErr_SetString(PyExc_ValueError, e.what());
+        case shapeprint::ErrorKind::UnreadableFile:
+          PyErr_SetString(PyExc_OSError, e.what());
+          break;
+        default:
+          PyErr_SetString(PyExc_ValueError, e.what());
       }
     }
   });

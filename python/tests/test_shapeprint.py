@@ -12,8 +12,8 @@ import pytest
 import shapeprint
 
 
-def run(cli, *args):
-    done = subprocess.run([cli, *map(str, args)], capture_output=True, text=True, check=True)
+def run(cli, *args, check=True):
+    done = subprocess.run([cli, *map(str, args)], capture_output=True, text=True, check=check)
     return done.stdout
 
 
@@ -166,3 +166,55 @@ def test_a_long_fingerprint_lets_other_python_threads_run(data):
     counter.join()
     # Holding the GIL for the whole call would leave the counter a few switch intervals at most.
     assert during > 1000
+
+
+def test_the_workflows_reach_python_through_the_same_library_functions(cli, data, tmp_path):
+    folder = data / "bunny/reconstruction"
+    meshes = [folder / "bun_zipper_res3.ply", folder / "bun_zipper_res4.ply"]
+    mine = shapeprint.matrix(meshes, m=300)
+    theirs = json.loads(run(cli, "matrix", *meshes, "--m", 300, "--json", "-q"))
+    assert np.array_equal(mine, np.array(theirs["resemblance"]))
+    fps = shapeprint.fingerprint(meshes, m=300)
+    verified = shapeprint.matrix(fps, score="verified")
+    assert verified[0, 0] == 1.0 and verified[0, 1] == verified[1, 0] <= mine[0, 1]
+    with pytest.raises(ValueError, match="score must be"):
+        shapeprint.matrix(fps, score="best")
+
+    db = tmp_path / "shapes.db"
+    run(cli, "db", "init", db, "--normalize", "diagonal", "--m", 200, "-q")
+    store = shapeprint.Store(db)
+    added = store.add(meshes, label="bunny")
+    assert added == [{"name": "bun_zipper_res3", "label": "bunny", "source": str(meshes[0])},
+                     {"name": "bun_zipper_res4", "label": "bunny", "source": str(meshes[1])}]
+    assert "2 shapes" in repr(store) and "normalisation diagonal" in repr(store)
+    with pytest.raises(ValueError, match="for one path: add"):
+        store.add(str(meshes[0]))
+
+    options = shapeprint.AlignmentOptions()
+    options.registration.min_fitness = 0.99
+    assert options.registration.min_fitness == 0.99 and options.refinement.rounds == 2
+    assert "min_fitness=0.99" in repr(options)
+    scans = data / "bunny/scans"
+    apart = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply"], options=options)
+    assert apart["components"] == [[0], [1]] and apart["accepted"] == 0
+    fit = shapeprint.fragments(scans / "bun000.ply", scans / "bun045.ply")
+    theirs = json.loads(run(cli, "fragments", scans / "bun000.ply", scans / "bun045.ply", "--json",
+                            check=False))
+    assert fit["fitness"] == theirs["fitness"] and fit["fitted"] == theirs["fitted"]
+    assert shapeprint.is_server_location("postgresql://localhost/x")
+    assert shapeprint.is_server_location("host=localhost dbname=x")
+    assert not shapeprint.is_server_location(str(db))
+
+
+def test_errors_are_raised_by_their_kind(data, tmp_path):
+    with pytest.raises(FileNotFoundError, match="missing.off: no such file"):
+        shapeprint.fingerprint(tmp_path / "missing.off")
+    cup = data / "retrieval/shrec07_watertight/cup_033.off"
+    bunny = data / "bunny/reconstruction/bun_zipper_res4.ply"
+    with pytest.raises(ValueError, match=r"fingerprint\(\[a, b\]\), or give delta and rho"):
+        shapeprint.fingerprint(cup).resemblance(shapeprint.fingerprint(bunny))
+    with pytest.raises(ValueError, match="at least one shape"):
+        shapeprint.fingerprint([])
+    original = shapeprint.fingerprint(cup, preset="fragile")
+    status = shapeprint.verify(original, cup)["vertex_status"]
+    assert status.shape == (len(shapeprint.read(cup).vertices),) and set(status) <= {0, 1, 2}

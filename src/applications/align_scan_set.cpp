@@ -15,11 +15,10 @@ BatchOptions alignment_batch_defaults() {
   return b;
 }
 
-ScanSetAlignment align_scan_set(
-    const std::vector<Surface>& scans, const ScanSetOptions& options, bool show_progress,
-    const std::vector<std::string>& sources,
-    const std::function<void(const BatchParameters&)>& on_parameters,
-    const std::function<void(const RegistrationAttempt&)>& on_attempt) {
+ScanSetAlignment align_scan_set(const std::vector<Surface>& scans, const ScanSetOptions& options,
+                                bool show_progress, const std::vector<std::string>& sources,
+                                const std::function<void(const BatchParameters&)>& on_parameters,
+                                const std::function<void(const RegistrationAttempt&)>& on_attempt) {
   if (scans.size() < 2) throw std::invalid_argument("align needs at least two scans");
   std::set<std::string> names;
   for (const Surface& s : scans)
@@ -37,8 +36,8 @@ ScanSetAlignment align_scan_set(
   if (on_parameters) on_parameters(parameters);
   ScanSetAlignment out;
   out.params = parameters.scales[0];
-  for (auto& made : fingerprint_surfaces(scans, parameters.scales, options.batch.limits,
-                                         show_progress))
+  for (auto& made :
+       fingerprint_surfaces(scans, parameters.scales, options.batch.limits, show_progress))
     out.fingerprints.push_back(std::move(made[0]));
   AlignmentOptions alignment = options.alignment;
   if (!(alignment.registration.voxel_size > 0))

@@ -34,14 +34,15 @@ OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Sur
     RegistrationOptions registration = options.registration;
     if (!(registration.voxel_size > 0))
       registration.voxel_size = default_voxel_size(std::vector<Surface>{*surface_a, *surface_b});
-    out.checked = check_guess(as_oriented_cloud(*surface_a), as_oriented_cloud(*surface_b),
-                              registration, out.verified.a_to_b, own_view(*surface_a),
-                              own_view(*surface_b));
+    out.checked =
+        check_guess(as_oriented_cloud(*surface_a), as_oriented_cloud(*surface_b), registration,
+                    out.verified.a_to_b, own_view(*surface_a), own_view(*surface_b));
   }
   const double rho = a.params.shingles.rho;
   out.consistent = consistent_matches(out.hints.matches, rho / 2);
   if (options.regions) {
-    if (surface_a) out.region_a = region_of(*surface_a, out.hints.matches, out.consistent, true, rho);
+    if (surface_a)
+      out.region_a = region_of(*surface_a, out.hints.matches, out.consistent, true, rho);
     if (surface_b)
       out.region_b = region_of(*surface_b, out.hints.matches, out.consistent, false, rho);
   }

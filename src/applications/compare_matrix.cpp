@@ -27,8 +27,7 @@ std::vector<std::vector<double>> verified_matrix(const std::vector<std::vector<F
 /// multi-scale estimate.
 std::vector<std::vector<double>> combined_resemblance(
     const std::vector<std::vector<Fingerprint>>& fps) {
-  PackedFingerprints packed(fps.empty() ? 0
-                                        : static_cast<int>(fps[0].size()) * fps[0][0].params.m);
+  PackedFingerprints packed(fps.empty() ? 0 : static_cast<int>(fps[0].size()) * fps[0][0].params.m);
   for (std::size_t i = 0; i < fps.size(); ++i) {
     std::vector<std::uint64_t> keys;
     for (const Fingerprint& scale : fps[i]) {

@@ -43,9 +43,9 @@ FragmentFit fit_fragments(const Surface& a, const Surface& b, const FingerprintP
   if (!(registration.voxel_size > 0))
     registration.voxel_size = default_voxel_size(std::vector<Surface>{a, b});
   out.voxel_size = registration.voxel_size;
-  out.registration = register_pair(out.points_b, out.points_a,
-                                   points_near(out.points_b.vertices, centres_b, rho),
-                                   points_near(out.points_a.vertices, centres_a, rho), registration);
+  out.registration =
+      register_pair(out.points_b, out.points_a, points_near(out.points_b.vertices, centres_b, rho),
+                    points_near(out.points_a.vertices, centres_a, rho), registration);
   return out;
 }
 

@@ -58,7 +58,8 @@ StoreSearch search_store(FingerprintStore& store, const Fingerprint& query,
   return out;
 }
 
-std::vector<ShapeRecord> add_to_store(FingerprintStore& store, const std::vector<std::string>& paths,
+std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
+                                      const std::vector<std::string>& paths,
                                       const AddOptions& options, SkippedInputs* skipped) {
   store.require_writable();  // before fingerprinting what could not be stored
   std::vector<StoredShape> shapes(paths.size());
@@ -92,14 +93,28 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
   std::vector<StoredShape> shapes;
   for (std::size_t i = 0; i < fingerprints.size(); ++i) {
     store.require_compatible(fingerprints[i]);
-    shapes.push_back(
-        {record_for(fingerprints[i], i < sources.size() ? sources[i] : "", options),
-         fingerprints[i]});
+    shapes.push_back({record_for(fingerprints[i], i < sources.size() ? sources[i] : "", options),
+                      fingerprints[i]});
   }
   if (!shapes.empty()) store.add(shapes);
   std::vector<ShapeRecord> out;
   for (const StoredShape& s : shapes) out.push_back(s.record);
   return out;
+}
+
+Collection load_collection(FingerprintStore& store,
+                           const std::map<std::string, std::string>& labels) {
+  Collection c;
+  c.m = store.header().params.m;
+  PackedFingerprints packed(c.m);
+  for (StoredShape& s : store.load({})) {
+    packed.add(s.record.id, min_hash_keys(s.fingerprint));
+    c.shapes.push_back(std::move(s.record));
+  }
+  for (ShapeRecord& r : c.shapes)
+    if (auto it = labels.find(r.name); it != labels.end()) r.label = it->second;
+  c.resemblance = resemblance_matrix(packed);
+  return c;
 }
 
 }  // namespace shapeprint

@@ -153,7 +153,8 @@ std::string readable_versions() {
 
 std::string read_whole_file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file", ErrorKind::MissingFile);
+  if (!std::filesystem::exists(path, ec))
+    throw InputError(path, "no such file", ErrorKind::MissingFile);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open the file", ErrorKind::UnreadableFile);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

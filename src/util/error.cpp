@@ -4,13 +4,20 @@ namespace shapeprint {
 
 const char* to_string(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::MissingFile: return "missing file";
-    case ErrorKind::UnreadableFile: return "unreadable file";
-    case ErrorKind::MalformedInput: return "malformed input";
-    case ErrorKind::Parameter: return "parameter";
-    case ErrorKind::Resource: return "resource";
-    case ErrorKind::Incompatible: return "incompatible fingerprints";
-    case ErrorKind::Store: return "store";
+    case ErrorKind::MissingFile:
+      return "missing file";
+    case ErrorKind::UnreadableFile:
+      return "unreadable file";
+    case ErrorKind::MalformedInput:
+      return "malformed input";
+    case ErrorKind::Parameter:
+      return "parameter";
+    case ErrorKind::Resource:
+      return "resource";
+    case ErrorKind::Incompatible:
+      return "incompatible fingerprints";
+    case ErrorKind::Store:
+      return "store";
   }
   return "error";
 }

@@ -12,7 +12,8 @@
 namespace shapeprint {
 
 enum class MatrixScore {
-  Resemblance,  ///< the estimated resemblance; several scales: matches over all of them / (scales m)
+  Resemblance,  ///< the estimated resemblance; several scales: matches over all of them / (scales
+                ///< m)
   Verified,     ///< verify_overlap's share of min-hashes one rigid motion explains (single scale)
 };
 
@@ -29,8 +30,8 @@ std::vector<std::vector<double>> compare_matrix(
 /// The exact resemblance of two shapes' whole signature multisets, per scale and their mean (as
 /// compare combines several scales).
 struct ExactComparison {
-  std::vector<double> per_scale;  ///< one per entry of `scales`
-  double resemblance = 0.0;       ///< their mean
+  std::vector<double> per_scale;               ///< one per entry of `scales`
+  double resemblance = 0.0;                    ///< their mean
   std::size_t shingles_a = 0, shingles_b = 0;  ///< at the last scale
 };
 ExactComparison compare_exactly(const Surface& a, const Surface& b,

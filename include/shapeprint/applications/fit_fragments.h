@@ -28,12 +28,12 @@ struct FragmentOptions {
 };
 
 struct FragmentFit {
-  OverlapHints hints;  ///< A's fingerprint against B's complement
+  OverlapHints hints;                      ///< A's fingerprint against B's complement
   std::vector<MatchedShingle> consistent;  ///< of those, matches consistent within rho / 2
-  double plain_resemblance = 0.0;  ///< A against B's ordinary fingerprint, for comparison
-  PairRegistration registration;   ///< B (normals flipped) onto A; `accepted` says it fits
-  double voxel_size = 0.0;         ///< of the registration
-  Surface points_a, points_b;      ///< as oriented clouds, B's normals flipped, each in its frame
+  double plain_resemblance = 0.0;          ///< A against B's ordinary fingerprint, for comparison
+  PairRegistration registration;           ///< B (normals flipped) onto A; `accepted` says it fits
+  double voxel_size = 0.0;                 ///< of the registration
+  Surface points_a, points_b;  ///< as oriented clouds, B's normals flipped, each in its frame
 };
 
 /// `params` (one scale) fingerprints both fragments, B's with flipped normals.

@@ -16,7 +16,7 @@ namespace shapeprint {
 struct StoreRequest {
   BatchOptions batch;  ///< lengths, presets, one rho at most
   Normalization normalization = Normalization::None;
-  double lsh_threshold = 0.3;  ///< the resemblance the LSH banding is chosen for
+  double lsh_threshold = 0.3;       ///< the resemblance the LSH banding is chosen for
   int lsh_bands = 0, lsh_rows = 0;  ///< an explicit banding (0: chosen for the threshold)
 };
 
@@ -52,15 +52,16 @@ StoreSearch search_store(FingerprintStore& store, const Fingerprint& query,
 struct AddOptions {
   std::string label;
   std::map<std::string, std::string> labels;
-  ReadOptions read;             ///< for point clouds
-  bool show_progress = false;   ///< a bar on stderr over the files
+  ReadOptions read;            ///< for point clouds
+  bool show_progress = false;  ///< a bar on stderr over the files
 };
 
 /// Fingerprints `paths` (meshes, scans or .fp files) in parallel under the store's parameters and
 /// adds them in one transaction; returns the records stored, in the order of `paths`. Without
 /// `skipped`, one bad file stores nothing; with it, every other file is stored. Checks first
 /// that the store is writable, before any work.
-std::vector<ShapeRecord> add_to_store(FingerprintStore& store, const std::vector<std::string>& paths,
+std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
+                                      const std::vector<std::string>& paths,
                                       const AddOptions& options, SkippedInputs* skipped = nullptr);
 
 /// Adds fingerprints already made (each checked against the store) with their sources (may be
@@ -69,5 +70,16 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
                                       const std::vector<Fingerprint>& fingerprints,
                                       const std::vector<std::string>& sources,
                                       const AddOptions& options);
+
+/// Every stored shape and the estimated resemblance of every pair (what `embed` and `evaluate`
+/// work on); `labels` (e.g. read_labels of a labels file) replace the stored labels of the shapes
+/// they name.
+struct Collection {
+  std::vector<ShapeRecord> shapes;
+  std::vector<std::vector<double>> resemblance;
+  int m = 0;
+};
+Collection load_collection(FingerprintStore& store,
+                           const std::map<std::string, std::string>& labels = {});
 
 }  // namespace shapeprint

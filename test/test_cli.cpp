@@ -259,7 +259,7 @@ TEST(Cli, AbsurdRequestsAreRefusedAtOnceNamingTheParameterToChange) {
   const std::string out = " -o " + dir.string();
   // 1.8e12 shingles: refused before any progress is drawn or memory taken, one line.
   CliRun fine = run("fingerprint " + mesh + " --delta 1e-7" + out);
-  EXPECT_EQ(fine.status, 1);
+  EXPECT_EQ(fine.status, 6);  // the resource limits (README, "Exit status")
   EXPECT_NE(fine.err.find(mesh + ": needs about 1.8"), std::string::npos) << fine.err;
   EXPECT_NE(fine.err.find("shingles (limit 1e+07) at delta = 1e-07; choose a larger --delta"),
             std::string::npos)
@@ -268,14 +268,14 @@ TEST(Cli, AbsurdRequestsAreRefusedAtOnceNamingTheParameterToChange) {
   EXPECT_EQ(std::count(fine.err.begin(), fine.err.end(), '\n'), 2) << fine.err;  // + parameters
   // A tiny rho asks for 3.6e11 quadrature points.
   CliRun narrow = run("fingerprint " + mesh + " -q --rho 1e-5 --delta 1e-6" + out);
-  EXPECT_EQ(narrow.status, 1);
+  EXPECT_EQ(narrow.status, 6);
   EXPECT_NE(narrow.err.find("quadrature points (limit 2e+08) at spacing 4e-07; choose a larger "
                             "--rho or --quadrature-spacing"),
             std::string::npos)
       << narrow.err;
   // m beyond what a .fp file holds is a parameter error, not std::bad_alloc.
   CliRun huge = run("fingerprint " + mesh + " -q --m 100000000" + out);
-  EXPECT_EQ(huge.status, 1);
+  EXPECT_EQ(huge.status, 2);  // a parameter
   EXPECT_NE(huge.err.find("m (100000000) must lie in 1..1000000"), std::string::npos) << huge.err;
   // In a batch with --keep-going an oversized shape is skipped like an unreadable one: at
   // delta 1e-5 the bunny needs 1.8e8 shingles, a millimetre tetrahedron 5000.
@@ -464,4 +464,22 @@ TEST(Cli, RangeScansGetTheScanPresetMeshesTheWholeShapeDefaults) {
   EXPECT_EQ(mesh_err.find("range scans"), std::string::npos);
   EXPECT_NEAR(mesh_params["rho"].get<double>(), 0.25 * mesh_diagonal, 0.001 * mesh_diagonal);
   fs::remove_all(dir);
+}
+
+TEST(Cli, TheExitStatusTellsTheKindOfError) {
+  const fs::path dir = scratch();
+  EXPECT_EQ(run("info " + (dir / "missing.fp").string()).status, 3);
+  const std::string garbage = (dir / "garbage.off").string();
+  std::ofstream(garbage) << "this is not a mesh\n";
+  EXPECT_EQ(run("fingerprint " + garbage).status, 5);
+  EXPECT_EQ(run("db info " + (dir / "none.db").string()).status, 8);
+  const std::string mesh = (dir / "tet.off").string();
+  std::ofstream(mesh) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                         "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  ASSERT_EQ(run("fingerprint " + mesh + " -q --m 10 -o " + (dir / "a").string()).status, 0);
+  ASSERT_EQ(run("fingerprint " + mesh + " -q --m 20 -o " + (dir / "b").string()).status, 0);
+  EXPECT_EQ(run("compare " + (dir / "a/tet.fp").string() + " " + (dir / "b/tet.fp").string())
+                .status,
+            7);
+  EXPECT_EQ(run("fingerprint " + mesh + " -q --rho 0.001 --delta 0.01").status, 2);
 }

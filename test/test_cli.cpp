@@ -478,8 +478,7 @@ TEST(Cli, TheExitStatusTellsTheKindOfError) {
                          "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
   ASSERT_EQ(run("fingerprint " + mesh + " -q --m 10 -o " + (dir / "a").string()).status, 0);
   ASSERT_EQ(run("fingerprint " + mesh + " -q --m 20 -o " + (dir / "b").string()).status, 0);
-  EXPECT_EQ(run("compare " + (dir / "a/tet.fp").string() + " " + (dir / "b/tet.fp").string())
-                .status,
-            7);
+  EXPECT_EQ(
+      run("compare " + (dir / "a/tet.fp").string() + " " + (dir / "b/tet.fp").string()).status, 7);
   EXPECT_EQ(run("fingerprint " + mesh + " -q --rho 0.001 --delta 0.01").status, 2);
 }

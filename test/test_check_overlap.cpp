@@ -27,8 +27,11 @@ TEST(CheckOverlap, TwoNeighbouringScansVerifyAMotionThatIcpAccepts) {
   EXPECT_EQ(with.region_a->consistent.size(), in[0].surface->vertices.size());
   EXPECT_GT(with.region_a->share, 0.0);
   EXPECT_LT(with.region_a->share, 1.0);
-  for (std::size_t i = 0; i < with.region_b->consistent.size(); ++i)
-    if (with.region_b->consistent[i]) ASSERT_TRUE(with.region_b->matched[i]);
+  for (std::size_t i = 0; i < with.region_b->consistent.size(); ++i) {
+    if (with.region_b->consistent[i]) {
+      ASSERT_TRUE(with.region_b->matched[i]);
+    }
+  }
   EXPECT_LE(with.consistent.size(), with.hints.matches.size());
 
   const OverlapCheck without = check_overlap(fa, fb, nullptr, nullptr);

@@ -38,9 +38,8 @@ void run(const AlignCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   std::vector<std::string> names;
   for (const std::string& p : c.scans) names.push_back(shape_name(p));
-  std::vector<std::size_t> kept;
   const std::vector<Surface> surfaces =
-      read_surfaces(c.scans, c.shape.read_options(), !c.shape.quiet, nullptr, kept);
+      read_surfaces(c.scans, c.shape.read_options(), !c.shape.quiet);
   ScanSetOptions options = c.options;
   options.batch = c.shape.batch_options();
   std::ofstream log;

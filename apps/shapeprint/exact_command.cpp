@@ -17,9 +17,8 @@ struct ExactCommand {
 
 void run(const ExactCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
-  std::vector<std::size_t> kept;
   const std::vector<Surface> surfaces =
-      read_surfaces({c.a, c.b}, c.shape.read_options(), !c.shape.quiet, nullptr, kept);
+      read_surfaces({c.a, c.b}, c.shape.read_options(), !c.shape.quiet);
   const std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
   const ExactComparison exact =
       compare_exactly(surfaces[0], surfaces[1], scales, c.shape.batch_options().limits);

@@ -23,9 +23,8 @@ struct FragmentsCommand {
 
 void run(const FragmentsCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
-  std::vector<std::size_t> kept;
   const std::vector<Surface> surfaces =
-      read_surfaces({c.a, c.b}, c.shape.read_options(), !c.shape.quiet, nullptr, kept);
+      read_surfaces({c.a, c.b}, c.shape.read_options(), !c.shape.quiet);
   std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
   if (scales.size() != 1) throw std::invalid_argument("fragments uses one scale: give one --rho");
   FragmentOptions options = c.options;

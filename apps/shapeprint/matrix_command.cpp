@@ -83,7 +83,7 @@ void run(const MatrixCommand& c) {
                                     : ")"),
         names, r);
   if (c.json) {
-    print_json({{"names", names}, {c.score, r}});
+    print_json({{"names", names}, {to_string(score), r}});
   } else {
     std::printf("%-16s", "");
     for (const auto& name : names) std::printf(" %8.8s", name.c_str());

@@ -15,15 +15,15 @@ namespace py = pybind11;
 namespace shapeprint::python {
 namespace {
 
-/// Shows an options object's fields, as its class would be constructed.
-template <typename T>
-std::string fields_repr(const char* name, const py::object& self,
-                        const std::vector<std::string>& fields) {
-  std::string out = std::string("shapeprint.") + name + "(";
-  for (std::size_t i = 0; i < fields.size(); ++i)
-    out += (i ? ", " : "") + fields[i] + "=" +
-           py::repr(self.attr(fields[i].c_str())).template cast<std::string>();
-  return out + ")";
+/// An options class's __repr__: its name and `fields`, as it would be constructed.
+auto fields_repr(std::string name, std::vector<std::string> fields) {
+  return [name = std::move(name), fields = std::move(fields)](const py::object& self) {
+    std::string out = "shapeprint." + name + "(";
+    for (std::size_t i = 0; i < fields.size(); ++i)
+      out += (i ? ", " : "") + fields[i] + "=" +
+             py::repr(self.attr(fields[i].c_str())).cast<std::string>();
+    return out + ")";
+  };
 }
 
 py::dict overlap(const py::object& a, const py::object& b, int m) {
@@ -165,20 +165,15 @@ void bind_options(py::module_& m) {
       .def_readwrite("confident_fitness", &RegistrationOptions::confident_fitness)
       .def_readwrite("min_hint_points", &RegistrationOptions::min_hint_points)
       .def_readwrite("seed", &RegistrationOptions::seed)
-      .def("__repr__", [](const py::object& self) {
-        return fields_repr<RegistrationOptions>(
-            "RegistrationOptions", self,
-            {"voxel_size", "min_fitness", "max_rmse", "min_normal_agreement", "min_stability",
-             "max_free_space_violation"});
-      });
+      .def("__repr__", fields_repr("RegistrationOptions",
+                                   {"voxel_size", "min_fitness", "max_rmse", "min_normal_agreement",
+                                    "min_stability", "max_free_space_violation"}));
   py::class_<RefinementOptions>(m, "RefinementOptions",
                                 "The joint refinement at the end of an alignment.")
       .def(py::init<>())
       .def_readwrite("rounds", &RefinementOptions::rounds)
       .def_readwrite("voxel_scale", &RefinementOptions::voxel_scale)
-      .def("__repr__", [](const py::object& self) {
-        return fields_repr<RefinementOptions>("RefinementOptions", self, {"rounds", "voxel_scale"});
-      });
+      .def("__repr__", fields_repr("RefinementOptions", {"rounds", "voxel_scale"}));
   py::class_<AlignmentOptions>(m, "AlignmentOptions",
                                "The fingerprint-guided alignment; alignment/align_scans.h "
                                "documents each field.")
@@ -190,12 +185,10 @@ void bind_options(py::module_& m) {
       .def_readwrite("start_from_verified", &AlignmentOptions::start_from_verified)
       .def_readwrite("check_guesses", &AlignmentOptions::check_guesses)
       .def_readwrite("refinement", &AlignmentOptions::refinement)
-      .def("__repr__", [](const py::object& self) {
-        return fields_repr<AlignmentOptions>(
-            "AlignmentOptions", self,
-            {"registration", "hint_radius", "min_resemblance", "max_registrations",
-             "start_from_verified", "check_guesses", "refinement"});
-      });
+      .def("__repr__",
+           fields_repr("AlignmentOptions",
+                       {"registration", "hint_radius", "min_resemblance", "max_registrations",
+                        "start_from_verified", "check_guesses", "refinement"}));
 }
 
 }  // namespace

@@ -86,6 +86,12 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths, const 
   return out;
 }
 
+std::vector<Surface> read_surfaces(const std::vector<std::string>& paths, const ReadOptions& read,
+                                   bool show_progress) {
+  std::vector<std::size_t> kept;
+  return read_surfaces(paths, read, show_progress, nullptr, kept);
+}
+
 std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
     const std::vector<Surface>& surfaces, const std::vector<FingerprintParams>& scales,
     const ResourceLimits& limits, bool show_progress, SkippedInputs* skipped) {

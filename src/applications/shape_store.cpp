@@ -19,6 +19,15 @@ ShapeRecord record_for(const Fingerprint& fp, const std::string& source,
   return r;
 }
 
+/// Adds `shapes` in one transaction (none: nothing to do) and returns their records.
+std::vector<ShapeRecord> store_all(FingerprintStore& store,
+                                   const std::vector<StoredShape>& shapes) {
+  if (!shapes.empty()) store.add(shapes);
+  std::vector<ShapeRecord> out;
+  for (const StoredShape& s : shapes) out.push_back(s.record);
+  return out;
+}
+
 }  // namespace
 
 StoreHeader make_store_header(const StoreRequest& request) {
@@ -63,7 +72,7 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
                                       const AddOptions& options, SkippedInputs* skipped) {
   store.require_writable();  // before fingerprinting what could not be stored
   std::vector<StoredShape> shapes(paths.size());
-  std::vector<bool> failed(paths.size(), false);
+  std::vector<char> failed(paths.size(), 0);  // not vector<bool>: written by several threads
   ProgressBar progress("fingerprinting", paths.size(), options.show_progress && paths.size() > 1);
   tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t i) {
     try {
@@ -71,7 +80,7 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
     } catch (const Error& e) {  // bad input, or parameters the store does not hold
       if (!skipped) throw;
       skipped->add(paths[i], e);
-      failed[i] = true;
+      failed[i] = 1;
     }
     if (!failed[i]) shapes[i].record = record_for(shapes[i].fingerprint, paths[i], options);
     progress.advance();
@@ -80,10 +89,7 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
   std::vector<StoredShape> good;
   for (std::size_t i = 0; i < shapes.size(); ++i)
     if (!failed[i]) good.push_back(std::move(shapes[i]));
-  if (!good.empty()) store.add(good);
-  std::vector<ShapeRecord> out;
-  for (const StoredShape& s : good) out.push_back(s.record);
-  return out;
+  return store_all(store, good);
 }
 
 std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
@@ -91,15 +97,10 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
                                       const std::vector<std::string>& sources,
                                       const AddOptions& options) {
   std::vector<StoredShape> shapes;
-  for (std::size_t i = 0; i < fingerprints.size(); ++i) {
-    store.require_compatible(fingerprints[i]);
+  for (std::size_t i = 0; i < fingerprints.size(); ++i)
     shapes.push_back({record_for(fingerprints[i], i < sources.size() ? sources[i] : "", options),
                       fingerprints[i]});
-  }
-  if (!shapes.empty()) store.add(shapes);
-  std::vector<ShapeRecord> out;
-  for (const StoredShape& s : shapes) out.push_back(s.record);
-  return out;
+  return store_all(store, shapes);  // the store checks each fingerprint against its parameters
 }
 
 Collection load_collection(FingerprintStore& store,

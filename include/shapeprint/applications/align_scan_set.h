@@ -37,9 +37,9 @@ struct ScanSetAlignment {
 
 /// `scans` with their `sources` (file paths naming them in errors; empty: their names). Throws
 /// std::invalid_argument for fewer than two scans, two with one name (see require_unique_names)
-/// or several scales, and
-/// InputError for a scan with fewer than kMinAlignmentPoints points. `on_parameters` sees the
-/// parameters before fingerprinting; `on_attempt` each registration as it ends.
+/// or several scales, and InputError for a scan with fewer than kMinAlignmentPoints points.
+/// `on_parameters` sees the parameters before fingerprinting; `on_attempt` each registration as it
+/// ends.
 ScanSetAlignment align_scan_set(
     const std::vector<Surface>& scans, const ScanSetOptions& options, bool show_progress = false,
     const std::vector<std::string>& sources = {},

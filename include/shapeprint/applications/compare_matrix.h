@@ -12,9 +12,9 @@
 namespace shapeprint {
 
 enum class MatrixScore {
-  Resemblance,  ///< the estimated resemblance; several scales: matches over all of them / (scales
-                ///< m)
-  Verified,     ///< verify_overlap's share of min-hashes one rigid motion explains (single scale)
+  /// The estimated resemblance; of several scales, matches over all of them / (scales x m).
+  Resemblance,
+  Verified,  ///< verify_overlap's share of min-hashes one rigid motion explains (single scale)
 };
 
 /// "resemblance" or "verified"; std::invalid_argument for another name.

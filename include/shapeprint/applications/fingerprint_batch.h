@@ -78,6 +78,9 @@ class SkippedInputs {
 std::vector<Surface> read_surfaces(const std::vector<std::string>& paths, const ReadOptions& read,
                                    bool show_progress, SkippedInputs* skipped,
                                    std::vector<std::size_t>& kept);
+/// The same where any unreadable file stops the batch: one surface per path.
+std::vector<Surface> read_surfaces(const std::vector<std::string>& paths, const ReadOptions& read,
+                                   bool show_progress);
 
 /// Fingerprints `surfaces` in parallel at every scale of `scales` within `limits`: one vector of
 /// scales per surface. With `skipped`, a surface that cannot be fingerprinted is recorded there

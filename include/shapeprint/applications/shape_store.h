@@ -64,8 +64,8 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
                                       const std::vector<std::string>& paths,
                                       const AddOptions& options, SkippedInputs* skipped = nullptr);
 
-/// Adds fingerprints already made (each checked against the store) with their sources (may be
-/// empty strings) in one transaction; returns the records stored.
+/// Adds fingerprints already made with their sources (may be empty strings) in one transaction
+/// (IncompatibleError, nothing stored, for one the store cannot hold); returns the records stored.
 std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
                                       const std::vector<Fingerprint>& fingerprints,
                                       const std::vector<std::string>& sources,

@@ -35,6 +35,7 @@ add_test(NAME PostgresServer.Stop COMMAND postgres_fixture stop ${SHAPEPRINT_TES
 set_tests_properties(PostgresServer.Start PROPERTIES FIXTURES_SETUP postgres LABELS server)
 set_tests_properties(PostgresServer.Stop PROPERTIES FIXTURES_CLEANUP postgres LABELS server)
 
+shapeprint_test(test_parallel)
 shapeprint_test(test_error)
 target_link_libraries(test_error PRIVATE shapeprint_store)
 shapeprint_test(test_fingerprint_batch data)

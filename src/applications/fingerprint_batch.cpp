@@ -1,11 +1,10 @@
 #include "shapeprint/applications/fingerprint_batch.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/util/parallel.h"
 #include "shapeprint/util/progress.h"
 
 namespace shapeprint {
@@ -69,7 +68,7 @@ std::vector<Surface> read_surfaces(const std::vector<std::string>& paths, const 
                                    std::vector<std::size_t>& kept) {
   std::vector<std::optional<Surface>> surfaces(paths.size());
   ProgressBar progress("reading", paths.size(), show_progress && paths.size() > 1);
-  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t i) {
+  parallel_for_first_error(paths.size(), [&](std::size_t i) {
     try {
       surfaces[i] = read_surface(paths[i], read);
     } catch (const InputError& e) {
@@ -110,7 +109,7 @@ std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
     return out;
   }
   ProgressBar progress("fingerprinting", surfaces.size(), show_progress);
-  tbb::parallel_for(std::size_t{0}, surfaces.size(), [&](std::size_t i) {
+  parallel_for_first_error(surfaces.size(), [&](std::size_t i) {
     try {
       for (std::size_t s = 0; s < scales.size(); ++s)
         out[i][s] = fingerprint_surface(surfaces[i], scales[s], nullptr, {}, limits);

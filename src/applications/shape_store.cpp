@@ -1,7 +1,6 @@
 #include "shapeprint/applications/shape_store.h"
 
-#include <tbb/parallel_for.h>
-
+#include "shapeprint/util/parallel.h"
 #include "shapeprint/util/progress.h"
 
 namespace shapeprint {
@@ -74,7 +73,7 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
   std::vector<StoredShape> shapes(paths.size());
   std::vector<char> failed(paths.size(), 0);  // not vector<bool>: written by several threads
   ProgressBar progress("fingerprinting", paths.size(), options.show_progress && paths.size() > 1);
-  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t i) {
+  parallel_for_first_error(paths.size(), [&](std::size_t i) {
     try {
       shapes[i].fingerprint = fingerprint_for_store(paths[i], store, options.read);
     } catch (const Error& e) {  // bad input, or parameters the store does not hold

@@ -114,6 +114,8 @@ add_library(shapeprint_applications
   src/applications/align_scan_set.cpp
   src/applications/shape_store.cpp
   src/applications/motion_json.cpp
+  src/applications/shape_space.cpp
+  src/applications/evaluate_collection.cpp
 )
 target_link_libraries(shapeprint_applications PUBLIC shapeprint shapeprint_store)
 

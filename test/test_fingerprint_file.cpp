@@ -14,6 +14,7 @@
 #include "shapeprint/pipeline/parameters.h"
 #include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
+#include "shapeprint/util/format.h"
 
 using namespace shapeprint;
 namespace fs = std::filesystem;
@@ -362,8 +363,13 @@ TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
   a.params.sampling.delta = 0.0227;
   b.params.shingles.rho = 2 * a.params.shingles.rho;
   b.params.sampling.delta = std::nextafter(0.0227, 1.0);  // differs in the last bit only
-  // Each value in its shortest exact form: plain when it is plain, all digits when it must.
+  // Values that differ in the first six digits print as %g does; values that would print alike
+  // print in their shortest exact form, all digits where they differ.
   expect_incompatible(a, b, {"rho 0.25 vs 0.5", "delta 0.0227 vs 0.022700000000000005"});
+  a.params.sampling.delta = 0.0672 + 1e-17;  // a relative delta times a diagonal, say
+  ASSERT_NE(shortest(a.params.sampling.delta), "0.0672");
+  b.params.sampling.delta = 0.0704;
+  expect_incompatible(a, b, {"rho 0.25 vs 0.5", "delta 0.0672 vs 0.0704"});
 }
 
 TEST(FingerprintFile, JsonHasHeaderAndEntries) {

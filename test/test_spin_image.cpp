@@ -10,16 +10,12 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/shingles/shingle.h"
 #include "shapeprint/signatures/spin_image.h"
+#include "spin_image_patch.h"
 #include "test_support.h"
 
 using namespace shapeprint;
 
 namespace {
-
-struct Patch {
-  std::vector<double> image;
-  Signature signature;
-};
 
 SurfaceMeasure measure_of(const Surface& s, double spacing) {
   SurfaceMeasureOptions o;
@@ -27,26 +23,11 @@ SurfaceMeasure measure_of(const Surface& s, double spacing) {
   return build_surface_measure(s, o);
 }
 
-/// The spin image of the shingle of radius rho centred at `where` projected onto the surface.
-Patch patch_at(const SurfaceMeasure& measure, const Eigen::Vector3d& where, double rho,
-               const SpinImageOptions& options) {
-  ShingleExtractor extractor(measure);
-  SurfacePoint c = project_to_surface(measure, where);
-  const Shingle& shingle = extractor.extract(c, rho);
-  Eigen::Vector3d n = shingle_normal(measure, shingle, rho / 4, c.normal);
-  Patch p;
-  p.image = spin_image(measure, shingle, n, options);
-  p.signature = quantise_spin_image(p.image, options);
-  return p;
-}
-
-double l1(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) d += std::abs(a[i] - b[i]);
-  return d;
-}
-
 }  // namespace
+
+using fixtures::l1;
+using fixtures::Patch;
+using fixtures::patch_at;
 
 TEST(SpinImage, FlatDiscPutsAllMassAtBetaZeroGrowingWithAlpha) {
   Surface plane;
@@ -272,37 +253,6 @@ TEST(SpinImage, IndependentOfTriangulation) {
   }
   EXPECT_LT(same, 0.15);
   EXPECT_GT(different, 3 * same);
-}
-
-TEST(SurfaceMeasure, FinerTessellationOfTheSameSurfaceGivesTheSameQuadrature) {
-  // Two rounds of midpoint subdivision (16x the triangles, the same surface): at the default
-  // spacing the measure keeps about the same points, area and spin images, so the later stages
-  // cost the same (measured: 10356 and 11923 points; a finer mesh splits a few more cells into
-  // separate pieces).
-  SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper.ply");
-  const Surface bunny = read_surface(path);
-  open3d::geometry::TriangleMesh mesh;
-  mesh.vertices_ = bunny.vertices;
-  mesh.triangles_ = bunny.triangles;
-  const auto subdivided = mesh.SubdivideMidpoint(2);
-  Surface fine;
-  fine.vertices = subdivided->vertices_;
-  fine.triangles = subdivided->triangles_;
-  ASSERT_EQ(fine.triangles.size(), 16 * bunny.triangles.size());
-  const double diag = bounding_box_diagonal(bunny), rho = 0.25 * diag;
-  SurfaceMeasureOptions o;
-  o.spacing = rho / 25;
-  const SurfaceMeasure a = build_surface_measure(bunny, o), b = build_surface_measure(fine, o);
-  EXPECT_NEAR(b.area, a.area, 1e-9 * a.area);
-  EXPECT_NEAR(static_cast<double>(b.num_points()), a.num_points(), 0.2 * a.num_points());
-  SpinImageOptions spin;
-  double difference = 0;
-  const int trials = 4;
-  for (int k = 0; k < trials; ++k) {
-    const Eigen::Vector3d p = bunny.vertices[(k * 2903) % bunny.vertices.size()];
-    difference += l1(patch_at(a, p, rho, spin).image, patch_at(b, p, rho, spin).image) / trials;
-  }
-  EXPECT_LT(difference, 0.05);
 }
 
 TEST(SpinImage, QuantisationPacksBitsPerBin) {

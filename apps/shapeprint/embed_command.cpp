@@ -1,14 +1,13 @@
 // shapeprint embed DB --png F [--csv F]: the shape space of a database (Figure 10): distances
 // 1 - r between all pairs, classical MDS to 2-D, drawn with class colours.
-#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 
 #include "commands.h"
 #include "db_shared.h"
+#include "shapeprint/applications/shape_space.h"
 #include "shapeprint/plot/scatter_plot.h"
-#include "shapeprint/retrieval/classical_mds.h"
 #include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 
@@ -22,33 +21,18 @@ struct EmbedCommand {
 };
 
 void run(const EmbedCommand& c) {
-  Collection all = load_collection(c.location, c.labels);
-  // Drop excluded classes: one dominant cluster squeezes the rest of the map into a corner.
-  Collection col;
-  col.m = all.m;
-  std::vector<std::size_t> kept;
-  for (std::size_t i = 0; i < all.shapes.size(); ++i)
-    if (std::find(c.excluded.begin(), c.excluded.end(), all.shapes[i].label) == c.excluded.end())
-      kept.push_back(i), col.shapes.push_back(all.shapes[i]);
-  for (std::size_t i : kept) {
-    col.resemblance.emplace_back();
-    for (std::size_t j : kept) col.resemblance.back().push_back(all.resemblance[i][j]);
-  }
-  const Eigen::Index n = static_cast<Eigen::Index>(col.shapes.size());
-  if (n < 3) throw InputError(c.location, "an embedding needs at least 3 stored shapes");
-  Eigen::MatrixXd d(n, n);
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) d(i, j) = i == j ? 0.0 : 1.0 - col.resemblance[i][j];
-  const Eigen::MatrixXd xy = classical_mds(d, 2);
-
+  const ShapeSpace space =
+      embed_collection(load_collection(c.location, c.labels), c.excluded, c.location);
+  const Eigen::Index n = space.xy.rows();
+  const Eigen::MatrixXd& xy = space.xy;
+  const std::vector<ShapeRecord>& shapes = space.shapes;
   if (!c.png.empty()) {
     std::vector<ScatterPoint> points;
     for (Eigen::Index i = 0; i < n; ++i)
-      points.push_back(
-          {xy(i, 0), xy(i, 1), c.names ? col.shapes[i].name : "", col.shapes[i].label});
+      points.push_back({xy(i, 0), xy(i, 1), c.names ? shapes[i].name : "", shapes[i].label});
     write_scatter_plot_png(c.png,
                            "shape space: classical MDS of 1 - resemblance (" + std::to_string(n) +
-                               " shapes, m = " + std::to_string(col.m) + ")",
+                               " shapes, m = " + std::to_string(space.m) + ")",
                            points);
   }
   if (!c.csv.empty()) {
@@ -56,15 +40,15 @@ void run(const EmbedCommand& c) {
       std::ofstream out(temporary);
       out << "name,label,x,y\n";
       for (Eigen::Index i = 0; i < n; ++i)
-        out << col.shapes[i].name << "," << col.shapes[i].label << "," << xy(i, 0) << ","
-            << xy(i, 1) << "\n";
+        out << shapes[i].name << "," << shapes[i].label << "," << xy(i, 0) << "," << xy(i, 1)
+            << "\n";
       if (!out) throw InputError(c.csv, "cannot write the CSV file");
     });
   }
   if (c.png.empty() && c.csv.empty())
     for (Eigen::Index i = 0; i < n; ++i)
-      std::printf("%s\t%s\t%.6f\t%.6f\n", col.shapes[i].name.c_str(), col.shapes[i].label.c_str(),
-                  xy(i, 0), xy(i, 1));
+      std::printf("%s\t%s\t%.6f\t%.6f\n", shapes[i].name.c_str(), shapes[i].label.c_str(), xy(i, 0),
+                  xy(i, 1));
 }
 
 }  // namespace

@@ -5,8 +5,7 @@
 
 #include "commands.h"
 #include "db_shared.h"
-#include "shapeprint/retrieval/retrieval_scores.h"
-#include "shapeprint/util/error.h"
+#include "shapeprint/applications/evaluate_collection.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {
@@ -27,14 +26,8 @@ nlohmann::json to_json(const RetrievalScores& s) {
 }
 
 void run(const EvaluateCommand& c) {
-  const Collection col = load_collection(c.location, c.labels);
-  std::vector<std::string> labels;
-  for (const ShapeRecord& r : col.shapes) labels.push_back(r.label);
-  const RetrievalEvaluation e = evaluate_retrieval(col.resemblance, labels);
-  if (e.overall.queries == 0)
-    throw InputError(c.location,
-                     "no class has two labelled shapes; give labels (db add "
-                     "--labels, or --labels here)");
+  const RetrievalEvaluation e =
+      evaluate_collection(load_collection(c.location, c.labels), c.location);
   if (c.json) {
     nlohmann::json out = to_json(e.overall);
     nlohmann::json per_class = nlohmann::json::object();

@@ -59,6 +59,7 @@ py::dict overlap(const py::object& a, const py::object& b, int m) {
 py::dict align(const py::iterable& scans, int m, const std::optional<AlignmentOptions>& given,
                std::optional<int> max_registrations, std::optional<int> refinement_rounds,
                std::optional<double> min_stability) {
+  require_list(scans, "align");
   const std::vector<Surface> surfaces = surfaces_of(scans);
   ScanSetOptions options;
   options.batch.request.base.m = m;

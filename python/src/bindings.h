@@ -41,5 +41,8 @@ std::vector<Fingerprint> fingerprints_of(const pybind11::handle& items, const Fi
                                          const ParameterRequest& request = {});
 /// Surfaces of an iterable of Surfaces or paths (files read without the GIL).
 std::vector<Surface> surfaces_of(const pybind11::handle& items);
+/// Refuses (ValueError) one path where `call` takes a list: a str is iterable, and its
+/// characters would be read as file names.
+void require_list(const pybind11::handle& items, const std::string& call);
 
 }  // namespace shapeprint::python

@@ -25,6 +25,12 @@ py::object from_json(const nlohmann::json& j) {
 
 }  // namespace
 
+void require_list(const py::handle& items, const std::string& call) {
+  if (py::isinstance<py::str>(items))
+    throw std::invalid_argument(call + " takes a list of items; for one path: " + call +
+                                "([path])");
+}
+
 std::vector<Surface> surfaces_of(const py::handle& items) {
   std::vector<Surface> out;
   for (const py::handle item : items) {
@@ -172,6 +178,7 @@ void bind_fingerprint(py::module_& m) {
   m.def(
       "matrix",
       [](const py::iterable& items, const std::string& score, int m) {
+        require_list(items, "matrix");
         const MatrixScore how = matrix_score_from_string(score);
         std::vector<std::vector<Fingerprint>> fps;
         std::vector<py::handle> shapes;

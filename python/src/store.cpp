@@ -1,10 +1,13 @@
 // Stores: a shape database made by `shapeprint db init` (an SQLite file or a PostgreSQL URI),
 // with add, query, names and remove as the `db` commands do them.
+#include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include <map>
 
 #include "bindings.h"
+#include "shapeprint/applications/evaluate_collection.h"
+#include "shapeprint/applications/shape_space.h"
 #include "shapeprint/applications/shape_store.h"
 
 namespace py = pybind11;
@@ -31,6 +34,17 @@ Fingerprint fingerprint_of(const py::handle& item, const FingerprintStore& store
   return fingerprint_for_store(source, store);
 }
 
+py::dict scores_dict(const RetrievalScores& s) {
+  py::dict d;  // the fields of `evaluate --json`
+  d["nn"] = s.nn;
+  d["first_tier"] = s.first_tier;
+  d["second_tier"] = s.second_tier;
+  d["e_measure"] = s.e_measure;
+  d["dcg"] = s.dcg;
+  d["queries"] = s.queries;
+  return d;
+}
+
 py::dict record_dict(const ShapeRecord& r) {
   py::dict d;
   d["name"] = r.name;
@@ -49,8 +63,7 @@ class Store {
 
   py::list add(const py::iterable& items, const std::string& label,
                const std::map<std::string, std::string>& labels) {
-    if (py::isinstance<py::str>(items))
-      throw std::invalid_argument("Store.add takes a list of items; for one path: add([path])");
+    require_list(items, "Store.add");
     std::vector<Fingerprint> fingerprints;
     std::vector<std::string> sources;
     for (const py::handle item : items) {
@@ -109,6 +122,36 @@ class Store {
     store_->remove(names);
   }
 
+  py::dict embed(const std::vector<std::string>& excluded_labels,
+                 const std::map<std::string, std::string>& labels) {
+    ShapeSpace space;
+    {
+      const py::gil_scoped_release release;
+      space =
+          embed_collection(load_collection(*store_, labels), excluded_labels, store_->location());
+    }
+    py::list names, shape_labels;
+    for (const ShapeRecord& r : space.shapes) names.append(r.name), shape_labels.append(r.label);
+    py::dict d;
+    d["names"] = names;
+    d["labels"] = shape_labels;
+    d["xy"] = space.xy;
+    return d;
+  }
+
+  py::dict evaluate(const std::map<std::string, std::string>& labels) {
+    RetrievalEvaluation e;
+    {
+      const py::gil_scoped_release release;
+      e = evaluate_collection(load_collection(*store_, labels), store_->location());
+    }
+    py::dict out = scores_dict(e.overall);
+    py::dict per_class;
+    for (const auto& [name, s] : e.per_class) per_class[py::str(name)] = scores_dict(s);
+    out["per_class"] = per_class;
+    return out;
+  }
+
   const std::string& location() const { return store_->location(); }
   const StoreHeader& header() const { return store_->header(); }
 
@@ -138,6 +181,12 @@ void bind_store(py::module_& m) {
       .def("remove", &Store::remove, py::arg("names"),
            "Removes the named shapes in one transaction (ValueError, nothing removed, when one "
            "is not stored).")
+      .def("embed", &Store::embed, py::arg("exclude_labels") = std::vector<std::string>{},
+           py::arg("labels") = std::map<std::string, std::string>{},
+           "The shape space as `shapeprint embed` draws it: classical MDS of 1 - resemblance. "
+           "Returns {names, labels, xy (n x 2)}; `labels` override stored labels by name.")
+      .def("evaluate", &Store::evaluate, py::arg("labels") = std::map<std::string, std::string>{},
+           "Leave-one-out retrieval scores as `shapeprint evaluate --json` prints them.")
       .def("__len__", [](Store& s) { return s.names().size(); })
       .def_property_readonly("location", &Store::location)
       .def("__repr__", [](Store& s) {

@@ -3,6 +3,7 @@ arrays equal those from files, Python and the CLI agree on resemblances, queries
 authentication, bad input raises ValueError or OSError with the CLI's one-line messages, and
 long calls let other Python threads run."""
 import json
+import re
 import subprocess
 import threading
 
@@ -140,6 +141,15 @@ def test_bad_input_raises_with_the_clis_messages(tmp_path, data):
     cup = data / "retrieval/shrec07_watertight/cup_033.off"
     with pytest.raises(ValueError, match="different parameters"):
         shapeprint.fingerprint(cup, m=100).resemblance(shapeprint.fingerprint(cup, m=200))
+    # Separate calls scale the default lengths to different shapes: the error says how to fix it
+    # and prints the lengths as %g does.
+    teddy = data / "retrieval/shrec07_watertight/teddy_162.off"
+    with pytest.raises(ValueError, match=r"fingerprint\(\[a, b\]\), or give delta and rho") as e:
+        shapeprint.fingerprint(cup).resemblance(shapeprint.fingerprint(teddy))
+    lengths = re.search(r"delta (\S+) vs (\S+)", str(e.value))
+    assert lengths, str(e.value)
+    for text in lengths.groups():
+        assert len(text.strip(",;").replace("0.", "", 1).lstrip("0")) <= 7, str(e.value)
     with pytest.raises(ValueError, match="choose a larger --delta"):
         shapeprint.fingerprint(cup, delta=1e-7)
     with pytest.raises(ValueError, match="no such database"):
@@ -187,8 +197,28 @@ def test_the_workflows_reach_python_through_the_same_library_functions(cli, data
     assert added == [{"name": "bun_zipper_res3", "label": "bunny", "source": str(meshes[0])},
                      {"name": "bun_zipper_res4", "label": "bunny", "source": str(meshes[1])}]
     assert "2 shapes" in repr(store) and "normalisation diagonal" in repr(store)
-    with pytest.raises(ValueError, match="for one path: add"):
+    with pytest.raises(ValueError, match=r"for one path: Store.add\(\[path\]\)"):
         store.add(str(meshes[0]))
+    with pytest.raises(ValueError, match=r"for one path: align\(\[path\]\)"):
+        shapeprint.align(str(meshes[0]))
+    with pytest.raises(ValueError, match=r"for one path: matrix\(\[path\]\)"):
+        shapeprint.matrix(str(meshes[0]))
+
+    shrec = data / "retrieval/shrec07_watertight"
+    store.add([shrec / "cup_033.off", shrec / "cup_034.off"], label="cup")
+    scores = store.evaluate()
+    assert scores == json.loads(run(cli, "evaluate", db, "--json"))
+    assert scores["queries"] == 4 and set(scores["per_class"]) == {"bunny", "cup"}
+    space = store.embed()
+    assert space["names"] == store.names() and space["xy"].shape == (4, 2)
+    csv = tmp_path / "space.csv"
+    run(cli, "embed", db, "--csv", csv)
+    rows = [line.split(",") for line in csv.read_text().splitlines()[1:]]
+    assert [r[0] for r in rows] == space["names"] and [r[1] for r in rows] == space["labels"]
+    assert np.allclose(np.array([[float(r[2]), float(r[3])] for r in rows]), space["xy"],
+                       rtol=1e-5, atol=1e-6)
+    with pytest.raises(ValueError, match="at least 3 stored shapes"):
+        store.embed(exclude_labels=["cup"])
 
     options = shapeprint.AlignmentOptions()
     options.registration.min_fitness = 0.99

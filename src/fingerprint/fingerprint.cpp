@@ -14,9 +14,12 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
   auto check = [&](const char* name, auto x, auto y) {
     if (x == y) return;
     std::ostringstream s;
-    if constexpr (std::is_floating_point_v<decltype(x)>)
-      s << name << " " << shortest(x) << " vs " << shortest(y);
-    else
+    if constexpr (std::is_floating_point_v<decltype(x)>) {
+      // Six significant digits, as %g prints, unless that prints both alike.
+      const bool alike = significant(x) == significant(y);
+      s << name << " " << (alike ? shortest(x) : significant(x)) << " vs "
+        << (alike ? shortest(y) : significant(y));
+    } else
       s << name << " " << x << " vs " << y;
     out.push_back(s.str());
   };

@@ -21,6 +21,7 @@
 
 #include "shapeprint/io/read_scan_poses.h"
 #include "shapeprint/io/read_surface.h"
+#include "shapeprint/pipeline/parameters.h"
 
 #ifndef SHAPEPRINT_DEFAULT_DATA_DIR
 #define SHAPEPRINT_DEFAULT_DATA_DIR ""
@@ -214,17 +215,33 @@ double normal_agreement(const Surface& cloud, const std::vector<Eigen::Vector3d>
   return cloud.vertices.empty() ? 0.0 : static_cast<double>(agree) / cloud.vertices.size();
 }
 
+namespace {
+PosedScan posed_scan(const std::filesystem::path& folder, const ScanPose& pose) {
+  return {std::filesystem::path(pose.file).stem().string(),
+          read_surface((folder / pose.file).string()), pose.to_world};
+}
+}  // namespace
+
 std::vector<PosedScan> bunny_scans(const std::string& data_dir) {
-  const std::string folder = data_dir + "/bunny/scans/";
+  const std::filesystem::path folder = data_dir + "/bunny/scans/";
   std::vector<PosedScan> scans;
-  for (const ScanPose& pose : read_scan_poses(folder + "bun.conf")) {
-    PosedScan s;
-    s.name = std::filesystem::path(pose.file).stem().string();
-    s.scan = read_surface(folder + pose.file);
-    s.to_world = pose.to_world;
-    scans.push_back(std::move(s));
-  }
+  for (const ScanPose& pose : read_scan_poses((folder / "bun.conf").string()))
+    scans.push_back(posed_scan(folder, pose));
   return scans;
+}
+
+PosedScan bunny_scan(const std::string& conf, const std::string& name) {
+  const std::filesystem::path folder = std::filesystem::path(conf).parent_path();
+  for (const ScanPose& pose : read_scan_poses(conf))
+    if (std::filesystem::path(pose.file).stem() == name) return posed_scan(folder, pose);
+  throw std::runtime_error(conf + ": no scan " + name);
+}
+
+FingerprintParams bunny_scan_params() {
+  ParameterRequest r;
+  r.delta = 0.003;
+  r.rho = 0.02;
+  return resolve_parameters(r, 1.0);
 }
 
 std::vector<std::uint64_t> synthetic_keys(std::mt19937_64& rng, int m,

@@ -112,6 +112,10 @@ struct PosedScan {
   Eigen::Isometry3d to_world;  ///< into the frame of bun_zipper.ply
 };
 std::vector<PosedScan> bunny_scans(const std::string& data_dir);
+/// The one scan `name` (say "bun000") of the .conf file `conf`: reading all ten takes long.
+PosedScan bunny_scan(const std::string& conf, const std::string& name);
+/// Fingerprint parameters for the bunny scans: delta 0.003, rho 0.02 (absolute).
+FingerprintParams bunny_scan_params();
 
 }  // namespace shapeprint::fixtures
 

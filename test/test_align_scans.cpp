@@ -1,0 +1,212 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/io/read_surface.h"
+#include "test_support.h"
+#include "virtual_scan_set.h"
+
+using namespace shapeprint;
+using fixtures::rotation_degrees;
+using fixtures::VirtualSet;
+
+TEST(MergeFingerprints, IsTheElementwiseMinimumWithLocationsMoved) {
+  SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
+  const FingerprintParams p = fixtures::bunny_scan_params();
+  const Fingerprint a = fingerprint_surface(fixtures::bunny_scan(conf, "bun000").scan, p);
+  const Fingerprint b = fingerprint_surface(fixtures::bunny_scan(conf, "bun045").scan, p);
+  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
+  shift(0, 3) = 1.0;
+  const Fingerprint m = merge_fingerprints(a, b, shift);
+  for (std::size_t j = 0; j < m.entries.size(); ++j) {
+    const MinHashEntry& x = a.entries[j];
+    const MinHashEntry& y = b.entries[j];
+    EXPECT_EQ(m.entries[j].rank, std::min(x.rank, y.rank));
+    if (y.rank < x.rank) {
+      EXPECT_FLOAT_EQ(m.entries[j].centre.x(), y.centre.x() + 1.0f);
+    }
+  }
+  // The union resembles each part at least as much as the parts resemble each other.
+  const double ab = estimate_resemblance(a, b).resemblance;
+  EXPECT_GE(estimate_resemblance(m, a).resemblance, ab);
+  EXPECT_GE(estimate_resemblance(m, b).resemblance, ab);
+}
+
+TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_162.off");
+  const VirtualSet set(path);
+  const auto& [mesh, scans, truth, fps, base] = set;
+  AlignmentOptions options = base;
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
+  EXPECT_LE(a.attempts.size(), 14u);  // the default budget: ceil(1.5 (n - 1))
+  // Most registrations start from the fingerprints' verified motion, none needs all pairs.
+  EXPECT_GE(std::count_if(a.attempts.begin(), a.attempts.end(),
+                          [](const auto& t) { return t.result.used_guess; }),
+            5);
+  const ScanAlignment again = align_scans(scans, fps, options);
+  EXPECT_EQ(again.components, a.components);
+  ASSERT_EQ(again.attempts.size(), a.attempts.size());
+  for (std::size_t i = 0; i < scans.size(); ++i) EXPECT_EQ(again.to_common[i], a.to_common[i]);
+
+  // The budget is a hard limit.
+  options.max_registrations = 3;
+  EXPECT_EQ(align_scans(scans, fps, options).attempts.size(), 3u);
+}
+
+TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersScanners) {
+  // An ant's views: a flank laid onto the other flank turned 180 degrees fits the one scan it
+  // was registered against, but puts points where the group's other scanners saw empty space.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_081.off");
+  VirtualSet set(path);
+  // Ranked by the verified overlap alone, the groups try such a pair of single scans (with the
+  // guess checks, the wrong pose never comes up on this set).
+  set.options.check_guesses = false;
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
+  // A registration of two single scans passed every closeness test and was refused by the
+  // free-space test alone.
+  const RegistrationOptions& r = set.options.registration;
+  EXPECT_TRUE(std::any_of(a.attempts.begin(), a.attempts.end(), [&](const auto& t) {
+    return t.source_scan >= 0 && !t.result.accepted && t.result.fitness >= r.min_fitness &&
+           t.result.rmse <= r.max_rmse * r.voxel_size &&
+           t.result.normal_agreement >= r.min_normal_agreement &&
+           t.result.free_space_violation > r.max_free_space_violation;
+  }));
+}
+
+TEST(AlignScans, AThinShapeJoinsAlthoughOtherScannersSawItsFinsEdgeOn) {
+  // A fish seen from above: its fins stand edge-on to some scanners, which saw past them. Their
+  // points are in front of what those scanners recorded, yet no contradiction.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/fish_237.off");
+  const VirtualSet set(path);
+  set.expect_joined_in_true_poses(set.align());
+}
+
+TEST(AlignScans, AGuessThatFitsLittleOfTheScanLosesToAPoseThatFitsMore) {
+  // Views 8 and 9 of this ant (both from above) overlap 0.74. The fingerprints' verified motion
+  // lays one onto the other turned 180 degrees, its left side on its right, and ICP from there
+  // passes every test while fitting only 37 % of the view; RANSAC's pose fits 65 % and is right.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_092.off");
+  VirtualSet set(path);
+  set.scans = {set.scans[8], set.scans[9]};
+  set.truth = {set.truth[8], set.truth[9]};
+  set.fingerprints = {set.fingerprints[8], set.fingerprints[9]};
+  const ScanAlignment a = set.align();
+  ASSERT_EQ(a.attempts.size(), 1u);
+  EXPECT_FALSE(a.attempts[0].result.used_guess);
+  set.expect_joined_in_true_poses(a);
+
+  // Accepting any guess that passes, as before, keeps the turned pose.
+  set.options.registration.confident_fitness = 0;
+  const ScanAlignment old = set.align();
+  ASSERT_EQ(old.components.size(), 1u);
+  EXPECT_GT(rotation_degrees(old.to_common[1].topLeftCorner<3, 3>().transpose() *
+                             (set.truth[0].inverse() * set.truth[1]).rotation()),
+            90.0);
+}
+
+TEST(AlignScans, PairsWhoseVerifiedMotionFitsAfterIcpAreTriedFirst) {
+  // A human's front and back resemble each other as much as two neighbouring views do. Ranked
+  // by the verified overlap alone, most of the budget went to such pairs, which cannot register,
+  // and the ten views ended in five groups; tried first, the pairs whose verified motion passes
+  // the acceptance test after ICP join all ten in the true poses.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/human_001.off");
+  VirtualSet set(path);
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
+  EXPECT_LE(a.attempts.size(), 14u);
+  EXPECT_GT(a.guess_checks, 0u);
+
+  set.options.check_guesses = false;
+  const ScanAlignment unchecked = set.align();
+  EXPECT_GT(unchecked.components.size(), 1u);
+  EXPECT_EQ(unchecked.guess_checks, 0u);
+}
+
+TEST(AlignScans, EveryScanRegisteredAgainOntoAllTheOthersSitsInItsTruePose) {
+  // The registrations that join this ant's views form a tree, and their errors add up along
+  // it: without the polish one view ends 0.6 degrees off, which at the scanner's distance moves
+  // its position by more than 1 % of the diagonal. Registered once more onto all nine others,
+  // every view is within the limits, with the polish or without it.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_092.off");
+  VirtualSet set(path);
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
+  EXPECT_EQ(a.refinement_registrations, 20u);  // 10 scans, 2 rounds
+  EXPECT_GT(a.refined_poses, 15u);
+
+  set.options.registration.polish_width = 0;
+  set.expect_joined_in_true_poses(set.align());
+
+  set.options.refinement.rounds = 0;
+  const ScanAlignment tree = set.align();
+  ASSERT_EQ(tree.components.size(), 1u);
+  EXPECT_EQ(tree.refinement_registrations, 0u);
+  const double diagonal = bounding_box_diagonal(set.mesh);
+  double worst = 0;
+  for (std::size_t i = 1; i < set.scans.size(); ++i) {
+    const Eigen::Matrix4d want = (set.truth[0].inverse() * set.truth[i]).matrix();
+    worst = std::max(
+        worst,
+        (tree.to_common[i].topRightCorner<3, 1>() - want.topRightCorner<3, 1>()).norm() / diagonal);
+  }
+  EXPECT_GT(worst, 0.01);
+}
+
+TEST(AlignScans, ViewsOfACupThatCouldTurnAboutItsAxisAreNotJoinedInAWrongPose) {
+  // Most views of this cup see a surface of revolution, and before the stability test they all
+  // joined in one component with views turned up to 176 degrees about the axis: the turned
+  // poses fitted better than the true ones. Now such pairs are refused, and what joins is right.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/cup_036.off");
+  const VirtualSet set(path);
+  const ScanAlignment a = set.align();
+  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
+  const RegistrationOptions& o = set.options.registration;
+  const auto slid = std::count_if(a.attempts.begin(), a.attempts.end(), [&](const auto& t) {
+    const PairRegistration& r = t.result;
+    return r.fitness >= o.min_fitness && r.rmse <= o.max_rmse * o.voxel_size &&
+           r.normal_agreement >= o.min_normal_agreement && r.stability < o.min_stability;
+  });
+  EXPECT_GE(slid, 3);
+}
+
+TEST(AlignScans, AViewOfACupTurnedSlightlyAboutItsAxisIsRefusedByTheOtherScanners) {
+  // View 8 looks into this cup from above. Laid onto side views 0 and 7 turned 11 degrees about
+  // the axis, it passes every closeness test and the stability test (the handle holds the pose,
+  // if weakly), but then 6.7 % of its covered points lie where the side views' scanners saw
+  // empty space; every right pose over the 21 virtual sets put at most 0.4 % there. Refused,
+  // the view joins later, in its true pose.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/cup_033.off");
+  const VirtualSet set(path);
+  const ScanAlignment a = set.align();
+  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
+  EXPECT_TRUE(std::any_of(a.components.begin(), a.components.end(), [](const auto& c) {
+    return std::count(c.begin(), c.end(), 0) && std::count(c.begin(), c.end(), 8);
+  }));
+}
+
+TEST(AlignScans, TwoGroupsJoinedAcrossASeamOfLittleOverlapSitInTheirTruePoses) {
+  // This cat's views form two groups of four, which meet where they overlap 0.38. Registered by
+  // plain least squares, partners where one group's surface ends inside the other's pulled the
+  // second group 1 degree aside, and the joint refinement only brought it to 0.67 degrees, 1.75 %
+  // of the diagonal at the scanner. The polish gives those partners no weight.
+  SHAPEPRINT_REQUIRE_DATA(path, "articulated/tosca/cat0.off");
+  VirtualSet set(path);
+  ASSERT_GT(set.options.registration.polish_width, 0.0);
+  set.expect_needed([](AlignmentOptions& o) { o.registration.polish_width = 0; }, 0.5);
+}
+
+TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
+  // Two groups of this octopus's views failed to merge, and a pair of their single scans then
+  // passed every test with the octopus turned over, its arms on its arms, at a fitness of 0.29.
+  // Over the 21 virtual scan sets every pose that passed below 0.3 was wrong, every right one
+  // fitted 0.48 or more; on the bunny's 45 scan pairs the right ones fitted 0.354 or more.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/octopus_121.off");
+  VirtualSet set(path);
+  ASSERT_EQ(set.options.registration.min_fitness, 0.3);
+  set.expect_needed([](AlignmentOptions& o) { o.registration.min_fitness = 0.2; }, 90.0);
+}

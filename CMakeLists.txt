@@ -52,6 +52,7 @@ add_library(shapeprint
   src/io/read_labels.cpp
   src/geometry/surface.cpp
   src/geometry/point_grid.cpp
+  src/geometry/points_near.cpp
   src/geometry/surface_measure.cpp
   src/geometry/project_to_surface.cpp
   src/geometry/normalize.cpp

@@ -14,6 +14,7 @@
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/geometry/points_near.h"
 
 namespace shapeprint {
 namespace {

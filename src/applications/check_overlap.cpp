@@ -1,6 +1,7 @@
 #include "shapeprint/applications/check_overlap.h"
 
 #include "shapeprint/alignment/free_space.h"
+#include "shapeprint/geometry/points_near.h"
 #include "shapeprint/pipeline/parameters.h"
 
 namespace shapeprint {

@@ -1,6 +1,7 @@
 #include "shapeprint/applications/fit_fragments.h"
 
 #include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/geometry/points_near.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 
 namespace shapeprint {

@@ -34,9 +34,4 @@ OverlapHints overlap_hints(const Fingerprint& a, const Fingerprint& b);
 std::vector<MatchedShingle> consistent_matches(const std::vector<MatchedShingle>& matches,
                                                double tolerance);
 
-/// Flags the `points` within `radius` of any of `centres`: the union of the matched shingles
-/// (balls of radius rho around their centres) on one shape.
-std::vector<bool> points_near(const std::vector<Eigen::Vector3d>& points,
-                              const std::vector<Eigen::Vector3d>& centres, double radius);
-
 }  // namespace shapeprint

@@ -10,6 +10,10 @@ add_executable(retrieval retrieval.cpp)
 target_link_libraries(retrieval PRIVATE shapeprint shapeprint_store shapeprint_test_support CLI11::CLI11)
 add_executable(alignment alignment.cpp)
 target_link_libraries(alignment PRIVATE shapeprint shapeprint_plot shapeprint_test_support CLI11::CLI11)
+add_executable(alignment_testbed alignment_testbed.cpp)
+target_link_libraries(alignment_testbed PRIVATE shapeprint_applications shapeprint_test_support
+                      CLI11::CLI11)
+target_compile_definitions(alignment_testbed PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(scaling scaling.cpp)
 target_link_libraries(scaling PRIVATE shapeprint shapeprint_plot shapeprint_test_support CLI11::CLI11)
 

@@ -2,6 +2,7 @@
 
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/TriangleMesh.h>
+#include <open3d/t/geometry/RaycastingScene.h>
 #include <sys/wait.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -242,6 +243,40 @@ FingerprintParams bunny_scan_params() {
   r.delta = 0.003;
   r.rho = 0.02;
   return resolve_parameters(r, 1.0);
+}
+
+struct SurfaceDistance::Scene {
+  open3d::t::geometry::RaycastingScene scene;
+};
+
+SurfaceDistance::SurfaceDistance(const Surface& mesh) : scene_(std::make_unique<Scene>()) {
+  using open3d::core::Tensor;
+  std::vector<float> vertices;
+  for (const Eigen::Vector3d& v : mesh.vertices)
+    vertices.insert(vertices.end(), {float(v.x()), float(v.y()), float(v.z())});
+  std::vector<std::uint32_t> triangles;
+  for (const Eigen::Vector3i& f : mesh.triangles)
+    triangles.insert(triangles.end(),
+                     {std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
+  const auto nv = static_cast<std::int64_t>(mesh.vertices.size());
+  const auto nt = static_cast<std::int64_t>(mesh.triangles.size());
+  scene_->scene.AddTriangles(Tensor(vertices, {nv, 3}, open3d::core::Float32),
+                             Tensor(triangles, {nt, 3}, open3d::core::UInt32));
+}
+
+SurfaceDistance::~SurfaceDistance() = default;
+
+double SurfaceDistance::quantile(const std::vector<Eigen::Vector3d>& points, double q) const {
+  std::vector<float> query;
+  for (const Eigen::Vector3d& p : points)
+    query.insert(query.end(), {float(p.x()), float(p.y()), float(p.z())});
+  const auto n = static_cast<std::int64_t>(points.size());
+  const open3d::core::Tensor d =
+      scene_->scene.ComputeDistance(open3d::core::Tensor(query, {n, 3}, open3d::core::Float32), 1);
+  std::vector<float> distances = d.ToFlatVector<float>();
+  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * double(distances.size() - 1));
+  std::nth_element(distances.begin(), distances.begin() + k, distances.end());
+  return distances[k];
 }
 
 std::vector<std::uint64_t> synthetic_keys(std::mt19937_64& rng, int m,

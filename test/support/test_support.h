@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
@@ -95,6 +96,22 @@ class ScratchDir {
 
  private:
   std::filesystem::path path_;
+};
+
+/// Distances from points to a triangle mesh's surface (Open3D's RaycastingScene), e.g. to say
+/// whether an aligned scan lies on the object it was made from.
+class SurfaceDistance {
+ public:
+  explicit SurfaceDistance(const Surface& mesh);
+  ~SurfaceDistance();
+  SurfaceDistance(const SurfaceDistance&) = delete;
+  SurfaceDistance& operator=(const SurfaceDistance&) = delete;
+  /// The `q`-quantile (in [0, 1]) of the distances of `points` (not empty) to the surface.
+  double quantile(const std::vector<Eigen::Vector3d>& points, double q) const;
+
+ private:
+  struct Scene;
+  std::unique_ptr<Scene> scene_;
 };
 
 /// What a command printed and how it exited.

@@ -1,0 +1,309 @@
+// The alignment test bed (issue 29): virtual scan sets of the meshes listed in
+// bench/alignment_testbed.tsv (the shared meshes and libcgal-demo's), split once into a
+// development and a validation half, and the real bunny scans. Each set is aligned as
+// `shapeprint align` aligns it (align_scan_set); per set it prints the components, the scans
+// placed wrongly, the registrations against the budget, and the ROC AUC of
+// `matrix --score verified` (and of the plain resemblance) as a ranking of overlapping pairs
+// (>= 0.3) above disjoint ones (< 0.05). Each half ends with its totals.
+//
+// A scan counts as placed wrongly when, carried into the mesh's frame through its component,
+// the 90th percentile of its points' distances to the mesh exceeds 0.5 % of the diagonal. A
+// component is carried by the member that places most of the others right, so a pose that is
+// right up to a symmetry of the object counts as right.
+//
+//   build/bench/alignment_testbed [--half dev|val|both] [--only NAME...] [--cgal DIR]
+//                                 [--no-repeat] [--no-auc] [--no-bunny] [--verbose]
+#include <tbb/parallel_for.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "report_errors.h"
+#include "shapeprint/applications/align_scan_set.h"
+#include "shapeprint/applications/compare_matrix.h"
+#include "shapeprint/applications/fingerprint_batch.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
+#include "shapeprint/util/statistics.h"
+#include "test_support.h"
+#include "virtual_scanner.h"
+
+namespace fs = std::filesystem;
+using namespace shapeprint;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct SetEntry {
+  std::string half, scanner, source, path;
+  std::string name() const { return fs::path(path).stem().string(); }
+};
+
+std::vector<SetEntry> read_sets(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file + ": cannot read the list of sets");
+  std::vector<SetEntry> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    SetEntry e;
+    std::getline(fields, e.half, '\t');
+    std::getline(fields, e.scanner, '\t');
+    std::getline(fields, e.source, '\t');
+    std::getline(fields, e.path, '\t');
+    if (e.path.empty()) throw std::runtime_error(file + ": a line without four fields: " + line);
+    out.push_back(e);
+  }
+  return out;
+}
+
+/// The scanner settings of the test bed: the tests' scanner, the issue's finer and quieter one,
+/// and a sparse, noisy one with fewer views (60 degrees apart) from higher up.
+fixtures::VirtualScannerOptions scanner(const std::string& name) {
+  fixtures::VirtualScannerOptions o;
+  if (name == "standard") return o;
+  if (name == "fine") {
+    o.resolution = 320;
+    o.noise = 0.0002;
+    return o;
+  }
+  if (name == "sparse") {
+    o.views_around = 6;
+    o.elevation_deg = 30;
+    o.views_above = 1;
+    o.resolution = 200;
+    o.noise = 0.001;
+    return o;
+  }
+  throw std::runtime_error("unknown scanner setting '" + name + "'");
+}
+
+/// A set of scans of one object with their true poses (scanner frame -> the mesh's frame).
+struct ScanSet {
+  std::string name, half, scanner;
+  Surface mesh;
+  std::vector<Surface> scans;
+  std::vector<Eigen::Isometry3d> truth;
+};
+
+/// Every `stride`-th point, about 2000 in all.
+std::vector<Eigen::Vector3d> thinned(const std::vector<Eigen::Vector3d>& points) {
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / 2000);
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
+  return out;
+}
+
+/// Scans placed wrongly in `a` (see the file comment).
+int wrongly_placed(const ScanSet& set, const ScanAlignment& a, const fixtures::SurfaceDistance& d,
+                   double limit, std::vector<int>* wrong_scans) {
+  int wrong = 0;
+  for (const auto& c : a.components) {
+    if (c.size() < 2) continue;
+    std::vector<int> best;
+    for (int anchor : c) {
+      std::vector<int> off;
+      const Eigen::Matrix4d to_world = set.truth[anchor].matrix() * a.to_common[anchor].inverse();
+      for (int i : c) {
+        if (i == anchor) continue;
+        const auto points = transformed(thinned(set.scans[i].vertices), to_world * a.to_common[i]);
+        if (d.quantile(points, 0.9) > limit) off.push_back(i);
+      }
+      if (anchor == c.front() || off.size() < best.size()) best = off;
+    }
+    wrong += static_cast<int>(best.size());
+    if (wrong_scans) wrong_scans->insert(wrong_scans->end(), best.begin(), best.end());
+  }
+  return wrong;
+}
+
+struct Aucs {
+  double verified = NAN, resemblance = NAN;
+  std::size_t positives = 0, negatives = 0;
+};
+
+/// What `matrix --score verified` and `matrix` say of every pair, against the true overlap (the
+/// smaller share of either scan within 0.5 % of the diagonal of the other, in the true poses).
+Aucs pair_aucs(const ScanSet& set) {
+  const BatchOptions options;  // matrix's defaults: the scan preset for single-view clouds
+  const BatchParameters parameters = resolve_batch(set.scans, options);
+  std::vector<std::vector<Fingerprint>> fps =
+      fingerprint_surfaces(set.scans, parameters.scales, options.limits, false);
+  const auto verified = compare_matrix(fps, MatrixScore::Verified);
+  const auto resemblance = compare_matrix(fps, MatrixScore::Resemblance);
+  std::vector<std::vector<Eigen::Vector3d>> world;
+  for (std::size_t i = 0; i < set.scans.size(); ++i)
+    world.push_back(transformed(set.scans[i].vertices, set.truth[i].matrix()));
+  const double radius = 0.005 * bounding_box_diagonal(set.mesh);
+  std::vector<double> vp, vn, rp, rn;
+  for (std::size_t i = 0; i < world.size(); ++i)
+    for (std::size_t j = i + 1; j < world.size(); ++j) {
+      const double o = std::min(fixtures::overlap_fraction(world[i], world[j], radius),
+                                fixtures::overlap_fraction(world[j], world[i], radius));
+      if (o >= 0.3) vp.push_back(verified[i][j]), rp.push_back(resemblance[i][j]);
+      if (o < 0.05) vn.push_back(verified[i][j]), rn.push_back(resemblance[i][j]);
+    }
+  return {roc_auc(vp, vn), roc_auc(rp, rn), vp.size(), vn.size()};
+}
+
+ScanSet virtual_set(const SetEntry& e, const std::string& data, const std::string& cgal) {
+  ScanSet set;
+  set.name = e.name();
+  set.half = e.half;
+  set.scanner = e.scanner;
+  set.mesh = read_surface((e.source == "cgal" ? cgal : data) + "/" + e.path);
+  const fs::path dir =
+      fs::temp_directory_path() / ("shapeprint-testbed-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  for (const auto& v : fixtures::virtual_scans(set.mesh, scanner(e.scanner))) {
+    // Written and read back as a user's scans would be, the scanner at the origin.
+    const std::string path = (dir / (v.name + ".ply")).string();
+    write_surface(v.scan, path);
+    ReadOptions at_origin;
+    at_origin.viewpoint = Eigen::Vector3d::Zero();
+    set.scans.push_back(read_surface(path, at_origin));
+    set.truth.push_back(v.to_world);
+  }
+  fs::remove_all(dir);
+  return set;
+}
+
+ScanSet bunny_set(const std::string& data) {
+  ScanSet set;
+  set.name = "bunny (real scans)";
+  set.half = "bunny";
+  set.scanner = "Cyberware";
+  set.mesh = read_surface(data + "/bunny/reconstruction/bun_zipper.ply");
+  for (auto& s : fixtures::bunny_scans(data)) {
+    set.scans.push_back(std::move(s.scan));
+    set.truth.push_back(s.to_world);
+  }
+  return set;
+}
+
+struct Totals {
+  int sets = 0, joined = 0, wrong = 0, sets_with_wrong = 0, over_budget = 0, repeats = 0;
+  double auc_verified = 0, auc_resemblance = 0;
+  int aucs = 0;
+};
+
+struct Flags {
+  bool repeat = true, auc = true, verbose = false;
+};
+
+void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
+  const auto start = Clock::now();
+  const ScanSetOptions options;
+  const ScanSetAlignment result = align_scan_set(set.scans, options);
+  const ScanAlignment& a = result.alignment;
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  bool same = true;
+  if (flags.repeat) {
+    const ScanAlignment b = align_scan_set(set.scans, options).alignment;
+    same = a.components == b.components && a.attempts.size() == b.attempts.size() &&
+           a.to_common == b.to_common;
+  }
+  const fixtures::SurfaceDistance distance(set.mesh);
+  std::vector<int> wrong_scans;
+  const int wrong =
+      wrongly_placed(set, a, distance, 0.005 * bounding_box_diagonal(set.mesh), &wrong_scans);
+  const int n = static_cast<int>(set.scans.size());
+  const int budget = (3 * (n - 1)) / 2;  // floor(1.5 (n - 1))
+  const Aucs auc = flags.auc ? pair_aucs(set) : Aucs{};
+  std::string wrong_list;
+  for (int i : wrong_scans) wrong_list += (wrong_list.empty() ? "" : " ") + std::to_string(i);
+  std::printf("| %s | %s | %s | %d | %zu | %d%s | %zu (%d) | %.2f | %.2f | %zu/%zu | %s | %.1f |\n",
+              set.half.c_str(), set.scanner.c_str(), set.name.c_str(), n, a.components.size(),
+              wrong, wrong ? (" (" + wrong_list + ")").c_str() : "", a.attempts.size(), budget,
+              auc.verified, auc.resemblance, auc.positives, auc.negatives,
+              flags.repeat ? (same ? "yes" : "NO") : "-", seconds);
+  std::fflush(stdout);
+  ++t.sets;
+  t.joined += a.components.size() == 1;
+  t.wrong += wrong;
+  t.sets_with_wrong += wrong > 0;
+  t.over_budget += static_cast<int>(a.attempts.size()) > budget;
+  t.repeats += same;
+  if (std::isfinite(auc.verified)) {
+    t.auc_verified += auc.verified, t.auc_resemblance += auc.resemblance, ++t.aucs;
+  }
+}
+
+void print_header() {
+  std::printf(
+      "| half | scanner | set | scans | components | wrongly placed (scans) | registrations "
+      "(budget) | AUC verified | AUC resemblance | pairs >= 0.3 / < 0.05 | repeats | seconds "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+}
+
+void print_totals(const std::string& half, const Totals& t) {
+  std::printf(
+      "\n%s: %d sets; one component: %d (%.0f %%); wrongly placed scans: %d, in %d sets; over "
+      "budget: %d; repeats: %d of %d; mean AUC verified %.3f, resemblance %.3f (over %d sets)\n\n",
+      half.c_str(), t.sets, t.joined, t.sets ? 100.0 * t.joined / t.sets : 0.0, t.wrong,
+      t.sets_with_wrong, t.over_budget, t.repeats, t.sets, t.aucs ? t.auc_verified / t.aucs : NAN,
+      t.aucs ? t.auc_resemblance / t.aucs : NAN, t.aucs);
+  std::fflush(stdout);
+}
+
+int bench_main(int argc, char** argv) {
+  CLI::App app("alignment test bed: development and validation halves, and the bunny");
+  std::string half = "both",
+              list = std::string(SHAPEPRINT_SOURCE_DIR) + "/bench/alignment_testbed.tsv";
+  std::string cgal;
+  std::vector<std::string> only;
+  Flags flags;
+  bool no_bunny = false;
+  app.add_option("--half", half, "dev, val or both")->check(CLI::IsMember({"dev", "val", "both"}));
+  app.add_option("--sets", list, "the list of sets (half, scanner, source, path)");
+  app.add_option("--cgal", cgal,
+                 "libcgal-demo's data folder extracted (holding data/meshes); default "
+                 "$SHAPEPRINT_CGAL_DATA");
+  app.add_option("--only", only, "only the sets of these mesh names");
+  app.add_flag("!--no-repeat", flags.repeat, "do not align each set twice to check it repeats");
+  app.add_flag("!--no-auc", flags.auc, "skip the pairwise verified scores");
+  app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");
+  app.add_flag("--verbose", flags.verbose, "more detail");
+  CLI11_PARSE(app, argc, argv);
+  const std::string data = fixtures::data_dir();
+  if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
+  if (cgal.empty() && std::getenv("SHAPEPRINT_CGAL_DATA"))
+    cgal = std::getenv("SHAPEPRINT_CGAL_DATA");
+  const std::vector<SetEntry> sets = read_sets(list);
+  for (const std::string h : {"dev", "val"}) {
+    if (half != "both" && half != h) continue;
+    std::printf("## %s half\n\n", h == "dev" ? "Development" : "Validation");
+    print_header();
+    Totals totals;
+    for (const SetEntry& e : sets) {
+      if (e.half != h) continue;
+      if (!only.empty() && std::find(only.begin(), only.end(), e.name()) == only.end()) continue;
+      if (e.source == "cgal" && cgal.empty())
+        throw std::runtime_error("set " + e.path + " needs --cgal (libcgal-demo's data)");
+      run_set(virtual_set(e, data, cgal), flags, totals);
+    }
+    print_totals(h, totals);
+  }
+  if (!no_bunny && only.empty()) {
+    std::printf("## Real scans\n\n");
+    print_header();
+    Totals totals;
+    run_set(bunny_set(data), flags, totals);
+    print_totals("bunny", totals);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return shapeprint::bench::report_errors(argv[0], [&] { return bench_main(argc, argv); });
+}

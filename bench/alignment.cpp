@@ -226,7 +226,7 @@ int virtual_sets(const std::string& data, const std::vector<std::string>& meshes
     const std::size_t guessed = std::count_if(a.attempts.begin(), a.attempts.end(), [](auto& t) {
       return t.result.accepted && t.result.used_guess;
     });
-    const int budget = static_cast<int>(std::ceil(1.5 * (surfaces.size() - 1)));
+    const int budget = default_registration_budget(surfaces.size());
     std::printf("| %s | %zu | %zu | %zu (%d) | %.2f | %.2f | %.2f | %zu | %zu | %s | %.1f |\n",
                 fs::path(relative).stem().c_str(), surfaces.size(), a.components.size(),
                 a.attempts.size(), budget, e.rotation_degrees, e.translation_percent, displacement,

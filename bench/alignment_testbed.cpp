@@ -30,6 +30,7 @@
 #include "shapeprint/applications/fingerprint_batch.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
+#include "shapeprint/pipeline/parameters.h"
 #include "shapeprint/util/statistics.h"
 #include "test_support.h"
 #include "virtual_scanner.h"
@@ -164,6 +165,7 @@ ScanSet virtual_set(const SetEntry& e, const std::string& data, const std::strin
       fs::temp_directory_path() / ("shapeprint-testbed-" + std::to_string(getpid()));
   fs::create_directories(dir);
   for (const auto& v : fixtures::virtual_scans(set.mesh, scanner(e.scanner))) {
+    if (v.scan.vertices.size() < kMinAlignmentPoints) continue;  // a view that saw (almost) nothing
     // Written and read back as a user's scans would be, the scanner at the origin.
     const std::string path = (dir / (v.name + ".ply")).string();
     write_surface(v.scan, path);
@@ -200,9 +202,31 @@ struct Flags {
 };
 
 void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
+  const fixtures::SurfaceDistance distance(set.mesh);
+  const double limit = 0.005 * bounding_box_diagonal(set.mesh);
+  const double voxel = default_voxel_size(set.scans);  // align_scan_set's default
+  // --verbose: each registration, and whether its pose puts the source on the surface (the
+  // frame of a group is that of its first member).
+  auto on_attempt = [&](const RegistrationAttempt& t) {
+    const int s = t.source_scan >= 0 ? t.source_scan : t.source_scans[0];
+    const int g = t.source_scan >= 0 ? t.target_scan : t.target_scans[0];
+    const Eigen::Matrix4d pose = set.truth[g].matrix() * t.result.source_to_target;
+    const double p90 = distance.quantile(transformed(thinned(set.scans[s].vertices), pose), 0.9);
+    std::fprintf(stderr,
+                 "  %zu onto %zu scans (%d onto %d): fitness %.3f rmse/voxel %.3f normals %.3f "
+                 "stability %.4f free-space %.3f %s %s; p90 %.2f %% of the diagonal: %s\n",
+                 t.source_scans.size(), t.target_scans.size(), s, g, t.result.fitness,
+                 t.result.rmse / voxel, t.result.normal_agreement, t.result.stability,
+                 t.result.free_space_violation, t.result.used_guess ? "guess" : "ransac",
+                 t.result.accepted ? "ACCEPTED" : "rejected",
+                 100 * p90 / bounding_box_diagonal(set.mesh), p90 <= limit ? "right" : "WRONG");
+  };
+  if (flags.verbose) std::fprintf(stderr, "set %s (%s)\n", set.name.c_str(), set.scanner.c_str());
   const auto start = Clock::now();
   const ScanSetOptions options;
-  const ScanSetAlignment result = align_scan_set(set.scans, options);
+  const ScanSetAlignment result = align_scan_set(
+      set.scans, options, false, {}, {},
+      flags.verbose ? std::function<void(const RegistrationAttempt&)>(on_attempt) : nullptr);
   const ScanAlignment& a = result.alignment;
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   bool same = true;
@@ -211,12 +235,10 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
     same = a.components == b.components && a.attempts.size() == b.attempts.size() &&
            a.to_common == b.to_common;
   }
-  const fixtures::SurfaceDistance distance(set.mesh);
   std::vector<int> wrong_scans;
-  const int wrong =
-      wrongly_placed(set, a, distance, 0.005 * bounding_box_diagonal(set.mesh), &wrong_scans);
+  const int wrong = wrongly_placed(set, a, distance, limit, &wrong_scans);
   const int n = static_cast<int>(set.scans.size());
-  const int budget = (3 * (n - 1)) / 2;  // floor(1.5 (n - 1))
+  const int budget = default_registration_budget(set.scans.size());
   const Aucs auc = flags.auc ? pair_aucs(set) : Aucs{};
   std::string wrong_list;
   for (int i : wrong_scans) wrong_list += (wrong_list.empty() ? "" : " ") + std::to_string(i);

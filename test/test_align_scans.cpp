@@ -42,7 +42,9 @@ TEST(AlignScans, VirtualScansOfAMeshJoinInTheirTruePosesTheSameWayOnEveryRun) {
   AlignmentOptions options = base;
   const ScanAlignment a = set.align();
   set.expect_joined_in_true_poses(a);
-  EXPECT_LE(a.attempts.size(), 14u);  // the default budget: ceil(1.5 (n - 1))
+  EXPECT_LE(a.attempts.size(), 13u);  // the default budget: floor(1.5 (n - 1))
+  EXPECT_EQ(default_registration_budget(10), 13);
+  EXPECT_EQ(default_registration_budget(8), 10);
   // Most registrations start from the fingerprints' verified motion, none needs all pairs.
   EXPECT_GE(std::count_if(a.attempts.begin(), a.attempts.end(),
                           [](const auto& t) { return t.result.used_guess; }),

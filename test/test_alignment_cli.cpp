@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scratch.h"
+#include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/geometry/surface.h"
 #include "shapeprint/io/read_scan_poses.h"
 #include "shapeprint/io/read_surface.h"
@@ -88,11 +89,19 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
   std::getline(log, header);
   EXPECT_EQ(header,
             "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
-            "normal_agreement\tstability\tfree_space\taccepted");
+            "normal_agreement\tstability\tfree_space\taccepted\trefusal\tconfidence");
   std::size_t rows = 0;
   for (std::string line; std::getline(log, line); ++rows)
-    EXPECT_EQ(std::count(line.begin(), line.end(), '\t'), 13) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), '\t'), 15) << line;
   EXPECT_EQ(rows, result["registrations"].get<std::size_t>());
+  // Every scan placed by joins, each with a confidence in (0, 1]; nothing is apart.
+  for (const auto& s : all) {
+    const double c = result["confidence"][name(s)].get<double>();
+    EXPECT_GT(c, 0.0) << name(s);
+    EXPECT_LE(c, 1.0) << name(s);
+  }
+  EXPECT_TRUE(result["apart"].empty());
+  EXPECT_LE(result["registrations"].get<int>(), default_registration_budget(n));
 }
 
 TEST(AlignCli, BadInputIsReportedAndUnjoinableScansAreTheirOwnComponents) {
@@ -121,6 +130,13 @@ TEST(AlignCli, BadInputIsReportedAndUnjoinableScansAreTheirOwnComponents) {
   EXPECT_EQ(result["components"].size(), 2u);
   EXPECT_TRUE(result["transforms"].contains("bun000"));
   EXPECT_TRUE(result["transforms"].contains("cup_033"));
+  // Neither is placed, and the output says why they stayed apart.
+  EXPECT_EQ(result["confidence"]["bun000"].get<double>(), 0.0);
+  ASSERT_EQ(result["apart"].size(), 2u);
+  for (const auto& component : result["apart"]) {
+    const std::string reason = component["reason"];
+    EXPECT_TRUE(reason.starts_with("refused:") || reason.starts_with("no registration")) << reason;
+  }
 }
 
 TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {

@@ -96,3 +96,57 @@ TEST(RegisterPair, TwoPatchesThatCanSlideOnEachOtherAreRefusedAsUndetermined) {
   EXPECT_TRUE(held.accepted);
   EXPECT_LT(rotation_degrees(held.source_to_target.topLeftCorner<3, 3>()), 0.5);
 }
+
+TEST(RegisterPair, APatchThatFitsInTwoPosesAboutAsWellIsRefusedAsAmbiguous) {
+  // Bumps that repeat every 60 degrees about the axis: the patch turned by one period fits the
+  // other about as well as in its true pose (a view of a gear, a rotor), so the overlap cannot
+  // say which pose is right.
+  auto periodic = [](double t, double z) {
+    // The sin(3 z) term: no half turn that swaps the ends fits.
+    return 1.0 + 0.1 * std::sin(6 * t) * (std::sin(6 * z) + 0.5 * std::sin(3 * z));
+  };
+  const Surface a = patch_about_the_z_axis(0.0, 1.6, periodic);
+  const Surface b = patch_about_the_z_axis(0.5, 2.1, periodic);
+  RegistrationOptions o;
+  o.voxel_size = 0.02;
+  Eigen::Matrix4d one_period = Eigen::Matrix4d::Identity();
+  one_period.topLeftCorner<3, 3>() =
+      Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // Either pose alone passes every test of fit.
+  const PairRegistration shifted = check_guess(a, b, o, one_period);
+  const PairRegistration truth = check_guess(a, b, o, Eigen::Matrix4d::Identity());
+  ASSERT_TRUE(shifted.accepted) << to_string(shifted.refusal);
+  ASSERT_TRUE(truth.accepted);
+  EXPECT_GT(shifted.fitness, o.ambiguity_ratio * truth.fitness);
+  // From the shifted guess, RANSAC finds another pose that fits about as well: refused.
+  const PairRegistration r = register_pair(a, b, {}, {}, o, one_period);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.refusal, Refusal::Ambiguous);
+  EXPECT_GT(r.alternative_fitness, o.ambiguity_ratio * r.fitness);
+  EXPECT_EQ(pose_confidence(r, o), 0.0);
+  // Without the test the better-fitting pose is taken.
+  RegistrationOptions trusting = o;
+  trusting.ambiguity_ratio = 0;
+  EXPECT_TRUE(register_pair(a, b, {}, {}, trusting, one_period).accepted);
+}
+
+TEST(RegisterPair, RefusalsNameTheFirstTestThatFailed) {
+  auto cylinder = [](double, double) { return 1.0; };
+  RegistrationOptions o;
+  o.voxel_size = 0.02;
+  const Surface a = patch_about_the_z_axis(0.0, 1.6, cylinder);
+  const PairRegistration sliding =
+      check_guess(a, patch_about_the_z_axis(0.5, 2.1, cylinder), o, Eigen::Matrix4d::Identity());
+  EXPECT_EQ(sliding.refusal, Refusal::Unstable);
+  EXPECT_STREQ(to_string(sliding.refusal), "unstable");
+  Eigen::Matrix4d far = Eigen::Matrix4d::Identity();
+  far(0, 3) = 10;  // nothing of the source near the target
+  EXPECT_EQ(check_guess(a, a, o, far).refusal, Refusal::LowFitness);
+  const PairRegistration same = check_guess(a, a, o, Eigen::Matrix4d::Identity());
+  EXPECT_EQ(same.refusal, Refusal::Unstable);  // a cylinder slides even on itself
+  o.min_stability = 0;
+  const PairRegistration passed = check_guess(a, a, o, Eigen::Matrix4d::Identity());
+  EXPECT_EQ(passed.refusal, Refusal::None);
+  EXPECT_GT(pose_confidence(passed, o), 0.5);  // the same cloud: every margin is wide
+  EXPECT_LE(pose_confidence(passed, o), 1.0);
+}

@@ -49,7 +49,7 @@ void run(const AlignCommand& c) {
     std::filesystem::create_directories(c.out);
     log.open(std::filesystem::path(c.out) / "log.tsv");
     log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
-           "normal_agreement\tstability\tfree_space\taccepted\n";
+           "normal_agreement\tstability\tfree_space\taccepted\trefusal\tconfidence\n";
   };
   int attempt_number = 0;
   auto on_attempt = [&](const RegistrationAttempt& t) {
@@ -61,7 +61,8 @@ void run(const AlignCommand& c) {
         << group_text(t.target_scans, names) << '\t' << via << '\t' << t.resemblance << '\t'
         << t.verified << '\t' << t.hints << '\t' << start << '\t' << t.result.fitness << '\t'
         << t.result.rmse << '\t' << t.result.normal_agreement << '\t' << t.result.stability << '\t'
-        << t.result.free_space_violation << '\t' << (t.result.accepted ? "yes" : "no") << '\n';
+        << t.result.free_space_violation << '\t' << (t.result.accepted ? "yes" : "no") << '\t'
+        << to_string(t.result.refusal) << '\t' << t.confidence << '\n';
     if (!c.shape.quiet)
       std::fprintf(stderr,
                    "registration %d: %s onto %s (%s; verified %.3f, resemblance %.3f): fitness "
@@ -106,9 +107,17 @@ void run(const AlignCommand& c) {
     }
   }
 
-  nlohmann::json transforms = nlohmann::json::object();
-  for (std::size_t i = 0; i < names.size(); ++i)
+  nlohmann::json transforms = nlohmann::json::object(), confidence = nlohmann::json::object();
+  for (std::size_t i = 0; i < names.size(); ++i) {
     transforms[names[i]] = motion_to_json(a.to_common[i]);
+    confidence[names[i]] = a.confidence[i];
+  }
+  nlohmann::json apart = nlohmann::json::array();
+  for (std::size_t k = 0; k < components.size() && components.size() > 1; ++k) {
+    nlohmann::json list = nlohmann::json::array();
+    for (int i : components[k]) list.push_back(names[i]);
+    apart.push_back({{"scans", list}, {"reason", set.apart_reasons[k]}});
+  }
   nlohmann::json comps = nlohmann::json::array();
   for (const auto& comp : components) {
     nlohmann::json list = nlohmann::json::array();
@@ -124,6 +133,8 @@ void run(const AlignCommand& c) {
   const nlohmann::json result = {
       {"transforms", transforms},
       {"components", comps},
+      {"confidence", confidence},
+      {"apart", apart},
       {"registrations", a.attempts.size()},
       {"guess_checks", a.guess_checks},
       {"overlaps", overlaps},
@@ -150,7 +161,9 @@ void run(const AlignCommand& c) {
     std::printf("; %zu of %zu poses refined against all the other scans", a.refined_poses,
                 a.refinement_registrations);
   std::printf("\n");
-  for (const auto& comp : components) std::printf("  %s\n", group_text(comp, names).c_str());
+  for (std::size_t k = 0; k < components.size(); ++k)
+    std::printf("  %s%s%s\n", group_text(components[k], names).c_str(),
+                set.apart_reasons[k].empty() ? "" : ": ", set.apart_reasons[k].c_str());
   if (components.size() > 1)
     std::printf("scans in different components could not be joined (see %s/log.tsv)\n",
                 c.out.c_str());
@@ -197,7 +210,7 @@ void register_align_command(CLI::App& app) {
                   "pairs resembling less are never registered")
       ->capture_default_str();
   sub->add_option("--max-registrations", c->options.alignment.max_registrations,
-                  "registrations tried at most; 0: 1.5 (n - 1) for n scans")
+                  "registrations tried at most; 0: floor(1.5 (n - 1)) for n scans")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_flag("!--no-guess-checks", c->options.alignment.check_guesses,

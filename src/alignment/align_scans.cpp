@@ -104,6 +104,10 @@ double groups_free_space_violation(const Group& source, const Group& target,
 
 }  // namespace
 
+int default_registration_budget(std::size_t scans) {
+  return scans < 2 ? 0 : static_cast<int>(3 * (scans - 1) / 2);
+}
+
 Fingerprint merge_fingerprints(const Fingerprint& a, const Fingerprint& b,
                                const Eigen::Matrix4d& b_to_a) {
   require_comparable(a, b);
@@ -147,9 +151,8 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
                       true,
                       own_view(scans[i])});
   const std::size_t n = scans.size();
-  const int budget = options.max_registrations > 0
-                         ? options.max_registrations
-                         : static_cast<int>(std::ceil(1.5 * static_cast<double>(n - 1)));
+  const int budget =
+      options.max_registrations > 0 ? options.max_registrations : default_registration_budget(n);
 
   std::priority_queue<Candidate> heap;
   std::size_t checks = 0;
@@ -187,6 +190,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
   push_all(std::move(initial));
 
   ScanAlignment out;
+  out.confidence.assign(n, 1.0);
   while (!heap.empty() && static_cast<int>(out.attempts.size()) < budget) {
     const Candidate c = heap.top();
     heap.pop();
@@ -236,9 +240,13 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
             std::max(attempt.result.free_space_violation,
                      groups_free_space_violation(groups[source], groups[target], s_to_t,
                                                  r.free_space_tolerance * r.voxel_size));
-        attempt.result.accepted = attempt.result.free_space_violation <= r.max_free_space_violation;
+        if (attempt.result.free_space_violation > r.max_free_space_violation) {
+          attempt.result.accepted = false;
+          attempt.result.refusal = Refusal::FreeSpace;
+        }
       }
     }
+    attempt.confidence = pose_confidence(attempt.result, options.registration);
     out.attempts.push_back(attempt);
     if (on_attempt) on_attempt(attempt);
     if (!attempt.result.accepted) {
@@ -251,6 +259,9 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       }
       continue;
     }
+    for (const int g : {source, target})
+      for (int scan : groups[g].scans)
+        out.confidence[scan] = std::min(out.confidence[scan], attempt.confidence);
     Group merged;
     merged.scans = groups[target].scans;
     merged.to_group = groups[target].to_group;
@@ -287,6 +298,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       out.to_common[g.scans[k]] = group_to_first * g.to_group[k];
     std::vector<int> members = g.scans;
     std::sort(members.begin(), members.end());
+    if (members.size() == 1) out.confidence[members[0]] = 0.0;
     out.components.push_back(members);
   }
   std::sort(out.components.begin(), out.components.end());

@@ -1,6 +1,5 @@
 #include "shapeprint/alignment/overlap_hints.h"
 
-
 #include <algorithm>
 #include <map>
 #include <numeric>

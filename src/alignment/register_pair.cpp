@@ -144,8 +144,12 @@ PairRegistration check_pose(const Prepared& s, const Prepared& t,
                              : static_cast<double>(agreeing) / check.correspondence_set_.size();
   out.stability =
       pose_stability(*s.cloud, *t.cloud, check.correspondence_set_, out.source_to_target);
-  out.accepted = out.fitness >= o.min_fitness && out.rmse <= o.max_rmse * o.voxel_size &&
-                 out.normal_agreement >= o.min_normal_agreement && out.stability >= o.min_stability;
+  out.refusal = out.fitness < o.min_fitness                     ? Refusal::LowFitness
+                : !(out.rmse <= o.max_rmse * o.voxel_size)      ? Refusal::HighRmse
+                : out.normal_agreement < o.min_normal_agreement ? Refusal::NormalsDisagree
+                : out.stability < o.min_stability               ? Refusal::Unstable
+                                                                : Refusal::None;
+  out.accepted = out.refusal == Refusal::None;
   return out;
 }
 
@@ -169,9 +173,23 @@ PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Cl
     out.free_space_violation = worst_free_space_violation(
         s, t, clouds.source, clouds.target, clouds.source_views, clouds.target_views,
         out.source_to_target, o.free_space_tolerance * o.voxel_size);
-    out.accepted = out.free_space_violation <= o.max_free_space_violation;
+    if (out.free_space_violation > o.max_free_space_violation) {
+      out.accepted = false;
+      out.refusal = Refusal::FreeSpace;
+    }
   }
   return out;
+}
+
+/// Whether `a` and `b` differ by more than distinct_rotation_deg or move `centre` more than
+/// distinct_shift voxels apart.
+bool distinct_poses(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b,
+                    const Eigen::Vector3d& centre, const RegistrationOptions& o) {
+  const Eigen::Matrix3d d = a.topLeftCorner<3, 3>().transpose() * b.topLeftCorner<3, 3>();
+  const double degrees = std::acos(std::clamp((d.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+  const Eigen::Vector4d p = centre.homogeneous();
+  return degrees > o.distinct_rotation_deg ||
+         ((a * p) - (b * p)).norm() > o.distinct_shift * o.voxel_size;
 }
 
 /// Open3D's parallel loops merge per-thread partial sums in timing order and its RANSAC draws
@@ -187,6 +205,26 @@ class SingleThreadedOpenMP {
 
 }  // namespace
 
+const char* to_string(Refusal refusal) {
+  switch (refusal) {
+    case Refusal::None:
+      return "";
+    case Refusal::LowFitness:
+      return "fitness";
+    case Refusal::HighRmse:
+      return "rmse";
+    case Refusal::NormalsDisagree:
+      return "normals";
+    case Refusal::Unstable:
+      return "unstable";
+    case Refusal::FreeSpace:
+      return "free space";
+    case Refusal::Ambiguous:
+      return "ambiguous";
+  }
+  return "";
+}
+
 PairRegistration register_pair(const Surface& source, const Surface& target,
                                const std::vector<bool>& source_region,
                                const std::vector<bool>& target_region, const RegistrationOptions& o,
@@ -201,7 +239,8 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
   if (initial_guess) {
     guessed = refine_and_check(s, t, clouds, *initial_guess, o);
     guessed->used_guess = true;
-    if (guessed->accepted && guessed->fitness >= o.confident_fitness) return *guessed;
+    if (guessed->accepted && guessed->fitness >= o.confident_fitness && !(o.ambiguity_ratio > 0))
+      return *guessed;
   }
   const bool used_hints =
       s.hinted.size() >= o.min_hint_points && t.hinted.size() >= o.min_hint_points;
@@ -229,11 +268,35 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
   }
   PairRegistration out = refine_and_check(s, t, clouds, global.transformation_, o);
   out.used_hints = used_hints;
-  // A guess that passed with little overlap may have laid a symmetric part onto its twin: the
-  // pose that fits more of the source wins.
-  if (guessed && guessed->accepted && !(out.accepted && out.fitness > guessed->fitness))
-    return *guessed;
-  return out;
+  if (!guessed || !guessed->accepted) return out;
+  if (!out.accepted) return *guessed;
+  // Both passed. A guess may have laid a symmetric part onto its twin: the pose that fits more
+  // of the source wins, and two distinct poses that fit about as well are refused.
+  PairRegistration& better = out.fitness > guessed->fitness ? out : *guessed;
+  const PairRegistration& other = out.fitness > guessed->fitness ? *guessed : out;
+  if (distinct_poses(better.source_to_target, other.source_to_target, s.cloud->GetCenter(), o)) {
+    better.alternative_fitness = other.fitness;
+    if (o.ambiguity_ratio > 0 && other.fitness >= o.ambiguity_ratio * better.fitness) {
+      better.accepted = false;
+      better.refusal = Refusal::Ambiguous;
+    }
+  }
+  return better;
+}
+
+double pose_confidence(const PairRegistration& r, const RegistrationOptions& o) {
+  if (!r.accepted) return 0.0;
+  auto share = [](double x) { return std::clamp(x, 0.0, 1.0); };
+  double c = share((r.fitness - o.min_fitness) / (1 - o.min_fitness));
+  c = std::min(c, share(1 - r.rmse / (o.max_rmse * o.voxel_size)));
+  c = std::min(c,
+               share((r.normal_agreement - o.min_normal_agreement) / (1 - o.min_normal_agreement)));
+  if (o.min_stability > 0) c = std::min(c, share(std::log10(r.stability / o.min_stability)));
+  if (o.max_free_space_violation > 0)
+    c = std::min(c, share(1 - r.free_space_violation / o.max_free_space_violation));
+  if (r.alternative_fitness > 0 && o.ambiguity_ratio > 0)
+    c = std::min(c, share((1 - r.alternative_fitness / r.fitness) / (1 - o.ambiguity_ratio)));
+  return c;
 }
 
 PairRegistration check_guess(const Surface& source, const Surface& target,

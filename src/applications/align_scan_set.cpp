@@ -1,6 +1,7 @@
 #include "shapeprint/applications/align_scan_set.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "shapeprint/util/error.h"
@@ -14,6 +15,32 @@ BatchOptions alignment_batch_defaults() {
   b.auto_scan_preset = false;
   return b;
 }
+
+namespace {
+
+std::string apart_reason(const ScanAlignment& a, const std::vector<int>& component, int budget) {
+  auto inside = [&](const std::vector<int>& scans) {
+    return std::all_of(scans.begin(), scans.end(), [&](int s) {
+      return std::find(component.begin(), component.end(), s) != component.end();
+    });
+  };
+  std::map<std::string, int> refusals;
+  for (const RegistrationAttempt& t : a.attempts)
+    if (inside(t.source_scans) != inside(t.target_scans) && !t.result.accepted)
+      ++refusals[to_string(t.result.refusal)];
+  if (refusals.empty())
+    return static_cast<int>(a.attempts.size()) >= budget
+               ? "no registration with the others was tried before the budget of " +
+                     std::to_string(budget) + " ran out"
+               : "no registration with the others was tried: their fingerprints resemble too "
+                 "little (--min-resemblance)";
+  std::string out = "refused:";
+  for (const auto& [reason, count] : refusals)
+    out += (out.size() > 8 ? ", " : " ") + std::to_string(count) + " " + reason;
+  return out;
+}
+
+}  // namespace
 
 ScanSetAlignment align_scan_set(const std::vector<Surface>& scans, const ScanSetOptions& options,
                                 bool show_progress, const std::vector<std::string>& sources,
@@ -50,6 +77,12 @@ ScanSetAlignment align_scan_set(const std::vector<Surface>& scans, const ScanSet
   out.accepted = static_cast<std::size_t>(
       std::count_if(out.alignment.attempts.begin(), out.alignment.attempts.end(),
                     [](const RegistrationAttempt& t) { return t.result.accepted; }));
+  const int budget = alignment.max_registrations > 0 ? alignment.max_registrations
+                                                     : default_registration_budget(scans.size());
+  for (const auto& component : out.components_by_size)
+    out.apart_reasons.push_back(out.components_by_size.size() == 1
+                                    ? std::string()
+                                    : apart_reason(out.alignment, component, budget));
   return out;
 }
 

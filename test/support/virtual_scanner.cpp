@@ -92,9 +92,6 @@ std::vector<VirtualScan> virtual_scans(const Surface& mesh, const VirtualScanner
     for (std::size_t i = 0; i < sample.points.size(); ++i) {
       const Eigen::Vector3d p = to_scanner * sample.points[i];
       if (p.z() <= 0) continue;
-      // Facing the scanner, and not too obliquely.
-      const Eigen::Vector3d normal = to_scanner.linear() * sample.normals[i];
-      if (-normal.dot(p.normalized()) < cos_max) continue;
       const int px = static_cast<int>(std::floor(focal * p.x() / p.z() + n / 2.0));
       const int py = static_cast<int>(std::floor(focal * p.y() / p.z() + n / 2.0));
       if (px < 0 || py < 0 || px >= n || py >= n) continue;
@@ -108,6 +105,10 @@ std::vector<VirtualScan> virtual_scans(const Surface& mesh, const VirtualScanner
     for (int w : winner) {
       if (w < 0) continue;
       const Eigen::Vector3d p = to_scanner * sample.points[w];
+      // Every surface hides what lies behind it, but one seen too obliquely returns nothing.
+      // (Either side: meshes do not all orient their triangles alike.)
+      const Eigen::Vector3d normal = to_scanner.linear() * sample.normals[w];
+      if (std::abs(normal.dot(p.normalized())) < cos_max) continue;
       scan.scan.vertices.push_back(p + noise(rng) * p.normalized());  // error along the ray
     }
     out.push_back(std::move(scan));

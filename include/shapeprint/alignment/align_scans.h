@@ -32,7 +32,7 @@ struct AlignmentOptions {
   double hint_radius = 0.0;
   /// Pairs resembling less are never tried (they would rarely verify).
   double min_resemblance = 0.01;
-  /// Registrations tried at most; 0: ceil(1.5 (n - 1)) for n scans.
+  /// Registrations tried at most; 0: default_registration_budget(n) for n scans.
   int max_registrations = 0;
   /// Start each registration from the verified motion of the pair's matched shingles (when at
   /// least 3 agree) before falling back to FPFH + RANSAC.
@@ -56,12 +56,16 @@ struct RegistrationAttempt {
   double verified = 0.0;                        ///< their verified overlap
   std::size_t hints = 0;                        ///< matched shingle pairs
   PairRegistration result;
+  double confidence = 0.0;  ///< pose_confidence of the result (0: refused)
 };
 
 struct ScanAlignment {
   /// Per scan: the rigid motion into the frame of the first (lowest-index) scan of its component.
   std::vector<Eigen::Matrix4d> to_common;
-  std::vector<std::vector<int>> components;   ///< scan indices, each sorted; singletons included
+  std::vector<std::vector<int>> components;  ///< scan indices, each sorted; singletons included
+  /// Per scan: the smallest pose_confidence of the joins that placed it (its group's merges);
+  /// 0 for a scan alone.
+  std::vector<double> confidence;
   std::vector<RegistrationAttempt> attempts;  ///< in the order tried
   std::size_t guess_checks = 0;               ///< ICP checks of candidates' verified motions
   std::size_t refinement_registrations = 0;   ///< ICP runs of the joint refinement
@@ -77,6 +81,9 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
                           const std::vector<Fingerprint>& fingerprints,
                           const AlignmentOptions& options,
                           const std::function<void(const RegistrationAttempt&)>& on_attempt = {});
+
+/// floor(1.5 (n - 1)) for n scans: n - 1 joins, and half as many again for refusals.
+int default_registration_budget(std::size_t scans);
 
 /// The element-wise minimum of two comparable fingerprints (by permutation rank), `b`'s shingle
 /// locations moved by `b_to_a` into `a`'s frame: an estimate of the union's fingerprint.

@@ -53,9 +53,30 @@ struct RegistrationOptions {
   double free_space_tolerance = 2.0;  ///< ... by more than this (voxels)
   /// An initial guess accepted with a fitness below this is also checked against RANSAC's pose.
   double confident_fitness = 0.6;
+  /// Ambiguity: with an initial guess, RANSAC's pose is always found too. When the two passing
+  /// poses differ (by more than distinct_rotation_deg, or distinct_shift voxels at the source's
+  /// centroid), the one that fits more of the source is kept, unless the other fits at least
+  /// ambiguity_ratio of that: then the overlap cannot tell them apart and the pair is refused
+  /// (Refusal::Ambiguous). 0: no ambiguity test (and a confident guess skips RANSAC).
+  double ambiguity_ratio = 0.9;
+  double distinct_rotation_deg = 5.0;
+  double distinct_shift = 3.0;
   std::size_t min_hint_points = 100;  ///< fewer hinted points: take features from the whole cloud
   int seed = 1;                       ///< RANSAC's random seed (Open3D's global generator)
 };
+
+/// Why a pose was refused: the first acceptance test it failed (None: accepted).
+enum class Refusal {
+  None,
+  LowFitness,       ///< too little of the source lies on the target
+  HighRmse,         ///< the partners are spread over the whole distance range
+  NormalsDisagree,  ///< too few partners face the same way
+  Unstable,         ///< the overlap does not hold the pose: the scans can slide on each other
+  FreeSpace,        ///< points lie where a scanner saw empty space
+  Ambiguous,        ///< a clearly different pose fits about as well
+};
+/// "fitness", "rmse", "normals", "unstable", "free space", "ambiguous" ("" for None).
+const char* to_string(Refusal refusal);
 
 struct PairRegistration {
   Eigen::Matrix4d source_to_target = Eigen::Matrix4d::Identity();
@@ -69,8 +90,18 @@ struct PairRegistration {
   double free_space_violation = 0.0;  ///< the largest share over the scanner views (0: none known)
   bool used_hints = false;
   bool used_guess = false;  ///< accepted from the initial guess, without RANSAC
+  /// The fitness of a distinct pose that passed too (the ambiguity test), else 0.
+  double alternative_fitness = 0.0;
   bool accepted = false;
+  Refusal refusal = Refusal::LowFitness;  ///< None exactly when accepted
 };
+
+/// How far inside the acceptance region an accepted pose lies, in [0, 1]: the smallest margin
+/// over its tests, each scaled to [0, 1] (fitness from min_fitness to 1, RMSE from max_rmse to
+/// 0, normal agreement from its minimum to 1, stability from its minimum to 10 times that on a
+/// log scale, free space from its maximum to 0, an alternative pose's fitness from
+/// ambiguity_ratio of this one's to none). 0 for a refused pose.
+double pose_confidence(const PairRegistration& r, const RegistrationOptions& o);
 
 /// Registers `source` onto `target` (point clouds or meshes' vertices, with normals or not).
 /// `source_region` / `target_region` (may be empty) flag the points in the hinted overlap.

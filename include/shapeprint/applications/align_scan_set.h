@@ -33,6 +33,10 @@ struct ScanSetAlignment {
   /// alignment.components, largest first (stable among equal sizes).
   std::vector<std::vector<int>> components_by_size;
   std::size_t accepted = 0;  ///< registrations that passed
+  /// Per component of components_by_size: why it stayed apart from the others ("" when it is
+  /// the only one): the refusals of the registrations tried between its scans and the rest, by
+  /// reason ("refused: 2 ambiguous, 1 fitness"), or why none was tried.
+  std::vector<std::string> apart_reasons;
 };
 
 /// `scans` with their `sources` (file paths naming them in errors; empty: their names). Throws

@@ -199,6 +199,7 @@ struct Totals {
 
 struct Flags {
   bool repeat = true, auc = true, verbose = false;
+  AlignmentOptions alignment;  ///< `align`'s defaults unless flags change them
 };
 
 void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
@@ -212,18 +213,21 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
     const int g = t.source_scan >= 0 ? t.target_scan : t.target_scans[0];
     const Eigen::Matrix4d pose = set.truth[g].matrix() * t.result.source_to_target;
     const double p90 = distance.quantile(transformed(thinned(set.scans[s].vertices), pose), 0.9);
-    std::fprintf(stderr,
-                 "  %zu onto %zu scans (%d onto %d): fitness %.3f rmse/voxel %.3f normals %.3f "
-                 "stability %.4f free-space %.3f %s %s; p90 %.2f %% of the diagonal: %s\n",
-                 t.source_scans.size(), t.target_scans.size(), s, g, t.result.fitness,
-                 t.result.rmse / voxel, t.result.normal_agreement, t.result.stability,
-                 t.result.free_space_violation, t.result.used_guess ? "guess" : "ransac",
-                 t.result.accepted ? "ACCEPTED" : "rejected",
-                 100 * p90 / bounding_box_diagonal(set.mesh), p90 <= limit ? "right" : "WRONG");
+    std::fprintf(
+        stderr,
+        "  %zu onto %zu scans (%d onto %d): fitness %.3f rmse/voxel %.3f normals %.3f "
+        "stability %.4f free-space %.3f %s %s%s%s confidence %.3f; p90 %.2f %% of the diagonal: "
+        "%s\n",
+        t.source_scans.size(), t.target_scans.size(), s, g, t.result.fitness, t.result.rmse / voxel,
+        t.result.normal_agreement, t.result.stability, t.result.free_space_violation,
+        t.result.used_guess ? "guess" : "ransac", t.result.accepted ? "ACCEPTED" : "rejected",
+        t.result.accepted ? "" : " for ", to_string(t.result.refusal), t.confidence,
+        100 * p90 / bounding_box_diagonal(set.mesh), p90 <= limit ? "right" : "WRONG");
   };
   if (flags.verbose) std::fprintf(stderr, "set %s (%s)\n", set.name.c_str(), set.scanner.c_str());
   const auto start = Clock::now();
-  const ScanSetOptions options;
+  ScanSetOptions options;
+  options.alignment = flags.alignment;
   const ScanSetAlignment result = align_scan_set(
       set.scans, options, false, {}, {},
       flags.verbose ? std::function<void(const RegistrationAttempt&)>(on_attempt) : nullptr);
@@ -293,7 +297,9 @@ int bench_main(int argc, char** argv) {
   app.add_flag("!--no-repeat", flags.repeat, "do not align each set twice to check it repeats");
   app.add_flag("!--no-auc", flags.auc, "skip the pairwise verified scores");
   app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");
-  app.add_flag("--verbose", flags.verbose, "more detail");
+  app.add_flag("--verbose", flags.verbose, "every registration, with whether its pose is right");
+  app.add_option("--ambiguity-ratio", flags.alignment.registration.ambiguity_ratio,
+                 "RegistrationOptions::ambiguity_ratio (0: no ambiguity test)");
   CLI11_PARSE(app, argc, argv);
   const std::string data = fixtures::data_dir();
   if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;

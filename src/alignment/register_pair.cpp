@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <mutex>
 
 namespace shapeprint {
@@ -27,13 +28,28 @@ struct Prepared {
   std::vector<std::size_t> hinted;  // indices into cloud
 };
 
+/// `s` downsampled to the voxel (each scanner view's points apart, when `views` cover them all:
+/// a voxel holding both sides of a thin part would average their normals away), with normals,
+/// FPFH features (if `features`) and the hinted points.
 Prepared prepare(const Surface& s, const std::vector<bool>& region, const RegistrationOptions& o,
-                 bool features = true) {
+                 const std::vector<ScannerView>& views, bool features = true) {
   PointCloud full;
   full.points_ = s.vertices;
   if (s.normals.size() == s.vertices.size()) full.normals_ = s.normals;
   Prepared p;
-  p.cloud = full.VoxelDownSample(o.voxel_size);
+  std::size_t covered = 0;
+  for (const ScannerView& v : views) covered += v.last - v.first;
+  if (views.size() > 1 && covered == s.vertices.size() && full.HasNormals()) {
+    p.cloud = std::make_shared<PointCloud>();
+    for (const ScannerView& v : views) {
+      PointCloud part;
+      part.points_.assign(s.vertices.begin() + v.first, s.vertices.begin() + v.last);
+      part.normals_.assign(s.normals.begin() + v.first, s.normals.begin() + v.last);
+      *p.cloud += *part.VoxelDownSample(o.voxel_size);
+    }
+  } else {
+    p.cloud = full.VoxelDownSample(o.voxel_size);
+  }
   if (!p.cloud->HasNormals())
     p.cloud->EstimateNormals(
         open3d::geometry::KDTreeSearchParamHybrid(o.normal_radius * o.voxel_size, 30));
@@ -136,9 +152,26 @@ PairRegistration check_pose(const Prepared& s, const Prepared& t,
   out.fitness = check.fitness_;
   out.rmse = check.inlier_rmse_;
   const Eigen::Matrix3d rotation = out.source_to_target.topLeftCorner<3, 3>();
+  const Eigen::Vector3d shift = out.source_to_target.topRightCorner<3, 1>();
+  // A partner agrees when its normal, or that of another target point within the ICP distance,
+  // is within 45 degrees: where a group of scans holds both sides of a thin part, the nearest
+  // point may lie on the far side of it.
+  std::unique_ptr<open3d::geometry::KDTreeFlann> tree;
+  std::vector<int> near;
+  std::vector<double> d2;
   std::size_t agreeing = 0;
-  for (const Eigen::Vector2i& pair : check.correspondence_set_)
-    agreeing += (rotation * s.cloud->normals_[pair[0]]).dot(t.cloud->normals_[pair[1]]) > M_SQRT1_2;
+  for (const Eigen::Vector2i& pair : check.correspondence_set_) {
+    const Eigen::Vector3d n = rotation * s.cloud->normals_[pair[0]];
+    bool agrees = n.dot(t.cloud->normals_[pair[1]]) > M_SQRT1_2;
+    if (!agrees) {
+      if (!tree) tree = std::make_unique<open3d::geometry::KDTreeFlann>(*t.cloud);
+      tree->SearchRadius(Eigen::Vector3d(rotation * s.cloud->points_[pair[0]] + shift),
+                         icp_distance, near, d2);
+      agrees = std::any_of(near.begin(), near.end(),
+                           [&](int j) { return n.dot(t.cloud->normals_[j]) > M_SQRT1_2; });
+    }
+    agreeing += agrees;
+  }
   out.normal_agreement = check.correspondence_set_.empty()
                              ? 0.0
                              : static_cast<double>(agreeing) / check.correspondence_set_.size();
@@ -181,17 +214,6 @@ PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Cl
   return out;
 }
 
-/// Whether `a` and `b` differ by more than distinct_rotation_deg or move `centre` more than
-/// distinct_shift voxels apart.
-bool distinct_poses(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b,
-                    const Eigen::Vector3d& centre, const RegistrationOptions& o) {
-  const Eigen::Matrix3d d = a.topLeftCorner<3, 3>().transpose() * b.topLeftCorner<3, 3>();
-  const double degrees = std::acos(std::clamp((d.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
-  const Eigen::Vector4d p = centre.homogeneous();
-  return degrees > o.distinct_rotation_deg ||
-         ((a * p) - (b * p)).norm() > o.distinct_shift * o.voxel_size;
-}
-
 /// Open3D's parallel loops merge per-thread partial sums in timing order and its RANSAC draws
 /// from one generator shared by the threads: one thread makes a registration repeat exactly.
 class SingleThreadedOpenMP {
@@ -204,6 +226,15 @@ class SingleThreadedOpenMP {
 };
 
 }  // namespace
+
+bool distinct_poses(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b,
+                    const Eigen::Vector3d& centre, const RegistrationOptions& o) {
+  const Eigen::Matrix3d d = a.topLeftCorner<3, 3>().transpose() * b.topLeftCorner<3, 3>();
+  const double degrees = std::acos(std::clamp((d.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+  const Eigen::Vector4d p = centre.homogeneous();
+  return degrees > o.distinct_rotation_deg ||
+         ((a * p) - (b * p)).norm() > o.distinct_shift * o.voxel_size;
+}
 
 const char* to_string(Refusal refusal) {
   switch (refusal) {
@@ -233,8 +264,8 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
                                const std::vector<ScannerView>& target_views) {
   const Clouds clouds{source, target, source_views, target_views};
   const SingleThreadedOpenMP one_thread;
-  const Prepared s = prepare(source, source_region, o);
-  const Prepared t = prepare(target, target_region, o);
+  const Prepared s = prepare(source, source_region, o, source_views);
+  const Prepared t = prepare(target, target_region, o, target_views);
   std::optional<PairRegistration> guessed;
   if (initial_guess) {
     guessed = refine_and_check(s, t, clouds, *initial_guess, o);
@@ -305,8 +336,8 @@ PairRegistration check_guess(const Surface& source, const Surface& target,
                              const std::vector<ScannerView>& target_views) {
   const Clouds clouds{source, target, source_views, target_views};
   const SingleThreadedOpenMP one_thread;
-  const Prepared s = prepare(source, {}, o, false);
-  const Prepared t = prepare(target, {}, o, false);
+  const Prepared s = prepare(source, {}, o, source_views, false);
+  const Prepared t = prepare(target, {}, o, target_views, false);
   PairRegistration out = refine_and_check(s, t, clouds, guess, o);
   out.used_guess = true;
   return out;

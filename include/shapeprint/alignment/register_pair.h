@@ -37,7 +37,9 @@ struct RegistrationOptions {
   /// 0.58 icp_distance); a right pose leaves only scanner noise. On the bunny scan pairs
   /// (bench/alignment --baseline) every wrong pose had >= 0.567 voxel, every right one <= 0.485.
   double max_rmse = 0.52;
-  /// ... and at least this share of the inlier pairs with normals within 45 degrees.
+  /// ... and at least this share of the inlier pairs with normals within 45 degrees (the
+  /// partner's, or another target point's within icp_distance: a group's cloud may hold both
+  /// sides of a thin part).
   double min_normal_agreement = 0.8;
   /// ... and a stability (PairRegistration::stability) at least this: where the two scans can
   /// slide on each other (a cup turned about its axis) the pose is not determined, and the one
@@ -95,6 +97,11 @@ struct PairRegistration {
   bool accepted = false;
   Refusal refusal = Refusal::LowFitness;  ///< None exactly when accepted
 };
+
+/// Whether poses `a` and `b` differ by more than distinct_rotation_deg, or move `centre` more
+/// than distinct_shift voxels apart.
+bool distinct_poses(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b,
+                    const Eigen::Vector3d& centre, const RegistrationOptions& options);
 
 /// How far inside the acceptance region an accepted pose lies, in [0, 1]: the smallest margin
 /// over its tests, each scaled to [0, 1] (fitness from min_fitness to 1, RMSE from max_rmse to

@@ -206,6 +206,12 @@ void register_align_command(CLI::App& app) {
                   "where the other's scanner saw empty space at most this")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  sub->add_option("--ambiguity-ratio", r.ambiguity_ratio,
+                  "refuse a pair whose verified motion and RANSAC give two distinct passing "
+                  "poses, the worse fitting at least this share of the better (0: keep the "
+                  "better)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   sub->add_option("--min-resemblance", c->options.alignment.min_resemblance,
                   "pairs resembling less are never registered")
       ->capture_default_str();

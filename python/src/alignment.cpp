@@ -83,6 +83,16 @@ py::dict align(const py::iterable& scans, int m, const std::optional<AlignmentOp
   out["accepted"] = set.accepted;
   out["refined_poses"] = alignment.refined_poses;
   out["voxel"] = set.voxel_size;
+  out["confidence"] = alignment.confidence;
+  py::list apart;  // as alignment.json's: components by size, with why each stayed apart
+  for (std::size_t k = 0; k < set.components_by_size.size() && set.components_by_size.size() > 1;
+       ++k) {
+    py::dict component;
+    component["scans"] = set.components_by_size[k];
+    component["reason"] = set.apart_reasons[k];
+    apart.append(component);
+  }
+  out["apart"] = apart;
   const std::vector<std::vector<double>>& shares = alignment.overlaps;
   const auto n = static_cast<py::ssize_t>(shares.size());
   py::array_t<double> overlaps({n, n});
@@ -164,11 +174,15 @@ void bind_options(py::module_& m) {
       .def_readwrite("max_free_space_violation", &RegistrationOptions::max_free_space_violation)
       .def_readwrite("free_space_tolerance", &RegistrationOptions::free_space_tolerance)
       .def_readwrite("confident_fitness", &RegistrationOptions::confident_fitness)
+      .def_readwrite("ambiguity_ratio", &RegistrationOptions::ambiguity_ratio)
+      .def_readwrite("distinct_rotation_deg", &RegistrationOptions::distinct_rotation_deg)
+      .def_readwrite("distinct_shift", &RegistrationOptions::distinct_shift)
       .def_readwrite("min_hint_points", &RegistrationOptions::min_hint_points)
       .def_readwrite("seed", &RegistrationOptions::seed)
-      .def("__repr__", fields_repr("RegistrationOptions",
-                                   {"voxel_size", "min_fitness", "max_rmse", "min_normal_agreement",
-                                    "min_stability", "max_free_space_violation"}));
+      .def("__repr__",
+           fields_repr("RegistrationOptions",
+                       {"voxel_size", "min_fitness", "max_rmse", "min_normal_agreement",
+                        "min_stability", "max_free_space_violation", "ambiguity_ratio"}));
   py::class_<RefinementOptions>(m, "RefinementOptions",
                                 "The joint refinement at the end of an alignment.")
       .def(py::init<>())

@@ -227,6 +227,9 @@ def test_the_workflows_reach_python_through_the_same_library_functions(cli, data
     scans = data / "bunny/scans"
     apart = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply"], options=options)
     assert apart["components"] == [[0], [1]] and apart["accepted"] == 0
+    assert apart["confidence"] == [0.0, 0.0]
+    assert [a["scans"] for a in apart["apart"]] == [[0], [1]]
+    assert all(a["reason"].startswith("refused: ") for a in apart["apart"]), apart["apart"]
     fit = shapeprint.fragments(scans / "bun000.ply", scans / "bun045.ply")
     theirs = json.loads(run(cli, "fragments", scans / "bun000.ply", scans / "bun045.ply", "--json",
                             check=False))

@@ -28,28 +28,13 @@ struct Prepared {
   std::vector<std::size_t> hinted;  // indices into cloud
 };
 
-/// `s` downsampled to the voxel (each scanner view's points apart, when `views` cover them all:
-/// a voxel holding both sides of a thin part would average their normals away), with normals,
-/// FPFH features (if `features`) and the hinted points.
 Prepared prepare(const Surface& s, const std::vector<bool>& region, const RegistrationOptions& o,
-                 const std::vector<ScannerView>& views, bool features = true) {
+                 bool features = true) {
   PointCloud full;
   full.points_ = s.vertices;
   if (s.normals.size() == s.vertices.size()) full.normals_ = s.normals;
   Prepared p;
-  std::size_t covered = 0;
-  for (const ScannerView& v : views) covered += v.last - v.first;
-  if (views.size() > 1 && covered == s.vertices.size() && full.HasNormals()) {
-    p.cloud = std::make_shared<PointCloud>();
-    for (const ScannerView& v : views) {
-      PointCloud part;
-      part.points_.assign(s.vertices.begin() + v.first, s.vertices.begin() + v.last);
-      part.normals_.assign(s.normals.begin() + v.first, s.normals.begin() + v.last);
-      *p.cloud += *part.VoxelDownSample(o.voxel_size);
-    }
-  } else {
-    p.cloud = full.VoxelDownSample(o.voxel_size);
-  }
+  p.cloud = full.VoxelDownSample(o.voxel_size);
   if (!p.cloud->HasNormals())
     p.cloud->EstimateNormals(
         open3d::geometry::KDTreeSearchParamHybrid(o.normal_radius * o.voxel_size, 30));
@@ -152,26 +137,9 @@ PairRegistration check_pose(const Prepared& s, const Prepared& t,
   out.fitness = check.fitness_;
   out.rmse = check.inlier_rmse_;
   const Eigen::Matrix3d rotation = out.source_to_target.topLeftCorner<3, 3>();
-  const Eigen::Vector3d shift = out.source_to_target.topRightCorner<3, 1>();
-  // A partner agrees when its normal, or that of another target point within the ICP distance,
-  // is within 45 degrees: where a group of scans holds both sides of a thin part, the nearest
-  // point may lie on the far side of it.
-  std::unique_ptr<open3d::geometry::KDTreeFlann> tree;
-  std::vector<int> near;
-  std::vector<double> d2;
   std::size_t agreeing = 0;
-  for (const Eigen::Vector2i& pair : check.correspondence_set_) {
-    const Eigen::Vector3d n = rotation * s.cloud->normals_[pair[0]];
-    bool agrees = n.dot(t.cloud->normals_[pair[1]]) > M_SQRT1_2;
-    if (!agrees) {
-      if (!tree) tree = std::make_unique<open3d::geometry::KDTreeFlann>(*t.cloud);
-      tree->SearchRadius(Eigen::Vector3d(rotation * s.cloud->points_[pair[0]] + shift),
-                         icp_distance, near, d2);
-      agrees = std::any_of(near.begin(), near.end(),
-                           [&](int j) { return n.dot(t.cloud->normals_[j]) > M_SQRT1_2; });
-    }
-    agreeing += agrees;
-  }
+  for (const Eigen::Vector2i& pair : check.correspondence_set_)
+    agreeing += (rotation * s.cloud->normals_[pair[0]]).dot(t.cloud->normals_[pair[1]]) > M_SQRT1_2;
   out.normal_agreement = check.correspondence_set_.empty()
                              ? 0.0
                              : static_cast<double>(agreeing) / check.correspondence_set_.size();
@@ -264,8 +232,8 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
                                const std::vector<ScannerView>& target_views) {
   const Clouds clouds{source, target, source_views, target_views};
   const SingleThreadedOpenMP one_thread;
-  const Prepared s = prepare(source, source_region, o, source_views);
-  const Prepared t = prepare(target, target_region, o, target_views);
+  const Prepared s = prepare(source, source_region, o);
+  const Prepared t = prepare(target, target_region, o);
   std::optional<PairRegistration> guessed;
   if (initial_guess) {
     guessed = refine_and_check(s, t, clouds, *initial_guess, o);
@@ -301,18 +269,21 @@ PairRegistration register_pair(const Surface& source, const Surface& target,
   out.used_hints = used_hints;
   if (!guessed || !guessed->accepted) return out;
   if (!out.accepted) return *guessed;
-  // Both passed. A guess may have laid a symmetric part onto its twin: the pose that fits more
-  // of the source wins, and two distinct poses that fit about as well are refused.
-  PairRegistration& better = out.fitness > guessed->fitness ? out : *guessed;
-  const PairRegistration& other = out.fitness > guessed->fitness ? *guessed : out;
-  if (distinct_poses(better.source_to_target, other.source_to_target, s.cloud->GetCenter(), o)) {
-    better.alternative_fitness = other.fitness;
-    if (o.ambiguity_ratio > 0 && other.fitness >= o.ambiguity_ratio * better.fitness) {
-      better.accepted = false;
-      better.refusal = Refusal::Ambiguous;
+  // Both passed. A confident guess is kept; one that passed with little overlap may have laid a
+  // symmetric part onto its twin, and the pose that fits more of the source wins. Either way, a
+  // distinct pose that fits about as well as the one kept makes the pair ambiguous.
+  const bool keep_guess =
+      guessed->fitness >= o.confident_fitness || !(out.fitness > guessed->fitness);
+  PairRegistration& kept = keep_guess ? *guessed : out;
+  const PairRegistration& other = keep_guess ? out : *guessed;
+  if (distinct_poses(kept.source_to_target, other.source_to_target, s.cloud->GetCenter(), o)) {
+    kept.alternative_fitness = other.fitness;
+    if (o.ambiguity_ratio > 0 && other.fitness >= o.ambiguity_ratio * kept.fitness) {
+      kept.accepted = false;
+      kept.refusal = Refusal::Ambiguous;
     }
   }
-  return better;
+  return kept;
 }
 
 double pose_confidence(const PairRegistration& r, const RegistrationOptions& o) {
@@ -336,8 +307,8 @@ PairRegistration check_guess(const Surface& source, const Surface& target,
                              const std::vector<ScannerView>& target_views) {
   const Clouds clouds{source, target, source_views, target_views};
   const SingleThreadedOpenMP one_thread;
-  const Prepared s = prepare(source, {}, o, source_views, false);
-  const Prepared t = prepare(target, {}, o, target_views, false);
+  const Prepared s = prepare(source, {}, o, false);
+  const Prepared t = prepare(target, {}, o, false);
   PairRegistration out = refine_and_check(s, t, clouds, guess, o);
   out.used_guess = true;
   return out;

@@ -37,9 +37,7 @@ struct RegistrationOptions {
   /// 0.58 icp_distance); a right pose leaves only scanner noise. On the bunny scan pairs
   /// (bench/alignment --baseline) every wrong pose had >= 0.567 voxel, every right one <= 0.485.
   double max_rmse = 0.52;
-  /// ... and at least this share of the inlier pairs with normals within 45 degrees (the
-  /// partner's, or another target point's within icp_distance: a group's cloud may hold both
-  /// sides of a thin part).
+  /// ... and at least this share of the inlier pairs with normals within 45 degrees.
   double min_normal_agreement = 0.8;
   /// ... and a stability (PairRegistration::stability) at least this: where the two scans can
   /// slide on each other (a cup turned about its axis) the pose is not determined, and the one
@@ -55,11 +53,12 @@ struct RegistrationOptions {
   double free_space_tolerance = 2.0;  ///< ... by more than this (voxels)
   /// An initial guess accepted with a fitness below this is also checked against RANSAC's pose.
   double confident_fitness = 0.6;
-  /// Ambiguity: with an initial guess, RANSAC's pose is always found too. When the two passing
-  /// poses differ (by more than distinct_rotation_deg, or distinct_shift voxels at the source's
-  /// centroid), the one that fits more of the source is kept, unless the other fits at least
-  /// ambiguity_ratio of that: then the overlap cannot tell them apart and the pair is refused
-  /// (Refusal::Ambiguous). 0: no ambiguity test (and a confident guess skips RANSAC).
+  /// Ambiguity: with an initial guess, RANSAC's pose is always found too. When both pass and
+  /// they differ (by more than distinct_rotation_deg, or distinct_shift voxels at the source's
+  /// centroid), the pose kept (a confident guess, else the one fitting more of the source) is
+  /// refused as ambiguous when the other fits at least ambiguity_ratio of its fitness: the
+  /// overlap cannot tell them apart (Refusal::Ambiguous). 0: no ambiguity test (and a confident
+  /// guess skips RANSAC).
   double ambiguity_ratio = 0.9;
   double distinct_rotation_deg = 5.0;
   double distinct_shift = 3.0;

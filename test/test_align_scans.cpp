@@ -68,9 +68,9 @@ TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersS
   // guess checks, the wrong pose never comes up on this set).
   set.options.check_guesses = false;
   const ScanAlignment a = set.align();
-  set.expect_joined_in_true_poses(a);
-  // A registration of two single scans passed every closeness test and was refused by the
-  // free-space test alone.
+  // Every pose is right (without the guess checks not every view joins), and a registration of
+  // two single scans passed every closeness test and was refused by the free-space test alone.
+  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
   const RegistrationOptions& r = set.options.registration;
   EXPECT_TRUE(std::any_of(a.attempts.begin(), a.attempts.end(), [&](const auto& t) {
     return t.source_scan >= 0 && !t.result.accepted && t.result.fitness >= r.min_fitness &&
@@ -80,35 +80,21 @@ TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersS
   }));
 }
 
-TEST(AlignScans, AThinShapeJoinsAlthoughOtherScannersSawItsFinsEdgeOn) {
-  // A fish seen from above: its fins stand edge-on to some scanners, which saw past them. Their
-  // points are in front of what those scanners recorded, yet no contradiction.
+TEST(AlignScans, AViewThatSharesTooLittleStaysApartAndSaysWhy) {
+  // A fish's views: view 0 looks at its head, whose fingerprint resembles no other view's
+  // enough to try a registration. The other nine join in their true poses; view 0 is kept apart
+  // rather than guessed, and the reason is that nothing was tried.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/fish_237.off");
   const VirtualSet set(path);
-  set.expect_joined_in_true_poses(set.align());
-}
-
-TEST(AlignScans, AGuessThatFitsLittleOfTheScanLosesToAPoseThatFitsMore) {
-  // Views 8 and 9 of this ant (both from above) overlap 0.74. The fingerprints' verified motion
-  // lays one onto the other turned 180 degrees, its left side on its right, and ICP from there
-  // passes every test while fitting only 37 % of the view; RANSAC's pose fits 65 % and is right.
-  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_092.off");
-  VirtualSet set(path);
-  set.scans = {set.scans[8], set.scans[9]};
-  set.truth = {set.truth[8], set.truth[9]};
-  set.fingerprints = {set.fingerprints[8], set.fingerprints[9]};
   const ScanAlignment a = set.align();
-  ASSERT_EQ(a.attempts.size(), 1u);
-  EXPECT_FALSE(a.attempts[0].result.used_guess);
-  set.expect_joined_in_true_poses(a);
-
-  // Accepting any guess that passes, as before, keeps the turned pose.
-  set.options.registration.confident_fitness = 0;
-  const ScanAlignment old = set.align();
-  ASSERT_EQ(old.components.size(), 1u);
-  EXPECT_GT(rotation_degrees(old.to_common[1].topLeftCorner<3, 3>().transpose() *
-                             (set.truth[0].inverse() * set.truth[1]).rotation()),
-            90.0);
+  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
+  ASSERT_EQ(a.components.size(), 2u);
+  EXPECT_EQ(a.components[0], std::vector<int>{0});
+  EXPECT_EQ(a.confidence[0], 0.0);
+  for (int i = 1; i < 10; ++i) EXPECT_GT(a.confidence[i], 0.0) << i;
+  EXPECT_TRUE(std::none_of(a.attempts.begin(), a.attempts.end(), [](const auto& t) {
+    return t.source_scans == std::vector<int>{0} || t.target_scans == std::vector<int>{0};
+  }));
 }
 
 TEST(AlignScans, PairsWhoseVerifiedMotionFitsAfterIcpAreTriedFirst) {

@@ -150,3 +150,35 @@ TEST(RegisterPair, RefusalsNameTheFirstTestThatFailed) {
   EXPECT_GT(pose_confidence(passed, o), 0.5);  // the same cloud: every margin is wide
   EXPECT_LE(pose_confidence(passed, o), 1.0);
 }
+
+TEST(RegisterPair, AGuessThatFitsLittleLosesToAPoseThatFitsMore) {
+  // The periodic patch again, the other one nearer: turned by one period the guess still passes
+  // every test but fits only about half the source, below confident_fitness; RANSAC's pose, the
+  // true one, fits about 80 %, clearly more, so it is kept (and the pair is not ambiguous).
+  auto periodic = [](double t, double z) {
+    return 1.0 + 0.1 * std::sin(6 * t) * (std::sin(6 * z) + 0.5 * std::sin(3 * z));
+  };
+  const Surface a = patch_about_the_z_axis(0.0, 1.6, periodic);
+  const Surface b = patch_about_the_z_axis(0.3, 1.9, periodic);
+  RegistrationOptions o;
+  o.voxel_size = 0.02;
+  Eigen::Matrix4d one_period = Eigen::Matrix4d::Identity();
+  one_period.topLeftCorner<3, 3>() =
+      Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const PairRegistration guess = check_guess(a, b, o, one_period);
+  ASSERT_TRUE(guess.accepted) << to_string(guess.refusal);
+  ASSERT_LT(guess.fitness, o.confident_fitness);
+  const PairRegistration r = register_pair(a, b, {}, {}, o, one_period);
+  ASSERT_TRUE(r.accepted) << to_string(r.refusal);
+  EXPECT_FALSE(r.used_guess);
+  EXPECT_LT(rotation_degrees(r.source_to_target.topLeftCorner<3, 3>()), 1.0);
+  EXPECT_GT(r.fitness, guess.fitness / o.ambiguity_ratio);
+  EXPECT_NEAR(r.alternative_fitness, guess.fitness, 1e-9);
+  // Accepting any guess that passes keeps the turned pose.
+  RegistrationOptions any_guess = o;
+  any_guess.confident_fitness = 0;
+  any_guess.ambiguity_ratio = 0;
+  const PairRegistration old = register_pair(a, b, {}, {}, any_guess, one_period);
+  EXPECT_TRUE(old.used_guess);
+  EXPECT_GT(rotation_degrees(old.source_to_target.topLeftCorner<3, 3>()), 50.0);
+}

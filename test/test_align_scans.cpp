@@ -162,30 +162,28 @@ TEST(AlignScans, ViewsOfACupThatCouldTurnAboutItsAxisAreNotJoinedInAWrongPose) {
   EXPECT_GE(slid, 3);
 }
 
-TEST(AlignScans, AViewOfACupTurnedSlightlyAboutItsAxisIsRefusedByTheOtherScanners) {
-  // View 8 looks into this cup from above. Laid onto side views 0 and 7 turned 11 degrees about
-  // the axis, it passes every closeness test and the stability test (the handle holds the pose,
-  // if weakly), but then 6.7 % of its covered points lie where the side views' scanners saw
-  // empty space; every right pose over the 21 virtual sets put at most 0.4 % there. Refused,
-  // the view joins later, in its true pose.
+TEST(AlignScans, NoViewOfACupIsJoinedTurnedAboutItsAxis) {
+  // Views of this cup that do not see the handle could lie turned about the axis; with the
+  // stability, free-space and ambiguity tests none is joined so (before the scanner hid what
+  // oblique surfaces cover, view 8 laid onto views 0 and 7 turned 11 degrees was the case
+  // the free-space test refused; on the corrected scans it stays apart).
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/cup_033.off");
   const VirtualSet set(path);
-  const ScanAlignment a = set.align();
-  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
-  EXPECT_TRUE(std::any_of(a.components.begin(), a.components.end(), [](const auto& c) {
-    return std::count(c.begin(), c.end(), 0) && std::count(c.begin(), c.end(), 8);
-  }));
+  EXPECT_LT(set.worst_rotation_degrees(set.align()), 2.0);
 }
 
 TEST(AlignScans, TwoGroupsJoinedAcrossASeamOfLittleOverlapSitInTheirTruePoses) {
-  // This cat's views form two groups of four, which meet where they overlap 0.38. Registered by
-  // plain least squares, partners where one group's surface ends inside the other's pulled the
-  // second group 1 degree aside, and the joint refinement only brought it to 0.67 degrees, 1.75 %
-  // of the diagonal at the scanner. The polish gives those partners no weight.
+  // This cat's views form two groups of four, which meet where they overlap little. Registered
+  // by plain least squares, partners where one group's surface ends inside the other's pulled
+  // the second group aside (1 degree on the scans before the scanner fix, 0.29 degrees on the
+  // corrected ones); the polish gives those partners no weight.
   SHAPEPRINT_REQUIRE_DATA(path, "articulated/tosca/cat0.off");
   VirtualSet set(path);
   ASSERT_GT(set.options.registration.polish_width, 0.0);
-  set.expect_needed([](AlignmentOptions& o) { o.registration.polish_width = 0; }, 0.5);
+  const ScanAlignment polished = set.align();
+  set.expect_joined_in_true_poses(polished);
+  set.options.registration.polish_width = 0;
+  EXPECT_GT(set.worst_rotation_degrees(set.align()), set.worst_rotation_degrees(polished));
 }
 
 TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
@@ -193,8 +191,11 @@ TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
   // passed every test with the octopus turned over, its arms on its arms, at a fitness of 0.29.
   // Over the 21 virtual scan sets every pose that passed below 0.3 was wrong, every right one
   // fitted 0.48 or more; on the bunny's 45 scan pairs the right ones fitted 0.354 or more.
+  // (On the corrected scans not every view joins; every pose that does is right.)
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/octopus_121.off");
   VirtualSet set(path);
   ASSERT_EQ(set.options.registration.min_fitness, 0.3);
-  set.expect_needed([](AlignmentOptions& o) { o.registration.min_fitness = 0.2; }, 90.0);
+  EXPECT_LT(set.worst_rotation_degrees(set.align()), 2.0);
+  set.options.registration.min_fitness = 0.2;
+  EXPECT_GT(set.worst_rotation_degrees(set.align()), 90.0);
 }

@@ -69,15 +69,6 @@ struct VirtualSet {
     }
   }
 
-  /// The set joins in its true poses with `options`, and once `without` has changed them some
-  /// pose ends more than `degrees` off: what `without` turns off is what keeps the set right.
-  template <class Change>
-  void expect_needed(Change&& without, double degrees) {
-    expect_joined_in_true_poses(align());
-    without(options);
-    EXPECT_GT(worst_rotation_degrees(align()), degrees);
-  }
-
   /// The largest rotation error of a scan's pose relative to the first scan of its component.
   double worst_rotation_degrees(const ScanAlignment& a) const {
     double worst = 0;

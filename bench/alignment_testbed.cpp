@@ -193,6 +193,7 @@ ScanSet bunny_set(const std::string& data) {
 
 struct Totals {
   int sets = 0, joined = 0, wrong = 0, sets_with_wrong = 0, over_budget = 0, repeats = 0;
+  bool repeat_checked = false;
   double auc_verified = 0, auc_resemblance = 0;
   int aucs = 0;
 };
@@ -257,7 +258,8 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   t.wrong += wrong;
   t.sets_with_wrong += wrong > 0;
   t.over_budget += static_cast<int>(a.attempts.size()) > budget;
-  t.repeats += same;
+  t.repeats += flags.repeat && same;
+  t.repeat_checked = flags.repeat;
   if (std::isfinite(auc.verified)) {
     t.auc_verified += auc.verified, t.auc_resemblance += auc.resemblance, ++t.aucs;
   }
@@ -273,10 +275,12 @@ void print_header() {
 void print_totals(const std::string& half, const Totals& t) {
   std::printf(
       "\n%s: %d sets; one component: %d (%.0f %%); wrongly placed scans: %d, in %d sets; over "
-      "budget: %d; repeats: %d of %d; mean AUC verified %.3f, resemblance %.3f (over %d sets)\n\n",
+      "budget: %d; repeats: %s; mean AUC verified %.3f, resemblance %.3f (over %d sets)\n\n",
       half.c_str(), t.sets, t.joined, t.sets ? 100.0 * t.joined / t.sets : 0.0, t.wrong,
-      t.sets_with_wrong, t.over_budget, t.repeats, t.sets, t.aucs ? t.auc_verified / t.aucs : NAN,
-      t.aucs ? t.auc_resemblance / t.aucs : NAN, t.aucs);
+      t.sets_with_wrong, t.over_budget,
+      t.repeat_checked ? (std::to_string(t.repeats) + " of " + std::to_string(t.sets)).c_str()
+                       : "not checked",
+      t.aucs ? t.auc_verified / t.aucs : NAN, t.aucs ? t.auc_resemblance / t.aucs : NAN, t.aucs);
   std::fflush(stdout);
 }
 

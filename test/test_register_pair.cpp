@@ -70,6 +70,18 @@ Surface patch_about_the_z_axis(double first, double last, Radius radius) {
   return cloud;
 }
 
+/// Bumps repeating every 60 degrees about the axis; the sin(3 z) term lets no half turn that
+/// swaps the ends fit.
+double periodic_bumps(double t, double z) {
+  return 1.0 + 0.1 * std::sin(6 * t) * (std::sin(6 * z) + 0.5 * std::sin(3 * z));
+}
+
+Eigen::Matrix4d turned_about_the_z_axis(double radians) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.topLeftCorner<3, 3>() = Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return m;
+}
+
 }  // namespace
 
 TEST(RegisterPair, TwoPatchesThatCanSlideOnEachOtherAreRefusedAsUndetermined) {
@@ -101,17 +113,11 @@ TEST(RegisterPair, APatchThatFitsInTwoPosesAboutAsWellIsRefusedAsAmbiguous) {
   // Bumps that repeat every 60 degrees about the axis: the patch turned by one period fits the
   // other about as well as in its true pose (a view of a gear, a rotor), so the overlap cannot
   // say which pose is right.
-  auto periodic = [](double t, double z) {
-    // The sin(3 z) term: no half turn that swaps the ends fits.
-    return 1.0 + 0.1 * std::sin(6 * t) * (std::sin(6 * z) + 0.5 * std::sin(3 * z));
-  };
-  const Surface a = patch_about_the_z_axis(0.0, 1.6, periodic);
-  const Surface b = patch_about_the_z_axis(0.5, 2.1, periodic);
+  const Surface a = patch_about_the_z_axis(0.0, 1.6, periodic_bumps);
+  const Surface b = patch_about_the_z_axis(0.5, 2.1, periodic_bumps);
   RegistrationOptions o;
   o.voxel_size = 0.02;
-  Eigen::Matrix4d one_period = Eigen::Matrix4d::Identity();
-  one_period.topLeftCorner<3, 3>() =
-      Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix4d one_period = turned_about_the_z_axis(M_PI / 3);
   // Either pose alone passes every test of fit.
   const PairRegistration shifted = check_guess(a, b, o, one_period);
   const PairRegistration truth = check_guess(a, b, o, Eigen::Matrix4d::Identity());
@@ -155,16 +161,11 @@ TEST(RegisterPair, AGuessThatFitsLittleLosesToAPoseThatFitsMore) {
   // The periodic patch again, the other one nearer: turned by one period the guess still passes
   // every test but fits only about half the source, below confident_fitness; RANSAC's pose, the
   // true one, fits about 80 %, clearly more, so it is kept (and the pair is not ambiguous).
-  auto periodic = [](double t, double z) {
-    return 1.0 + 0.1 * std::sin(6 * t) * (std::sin(6 * z) + 0.5 * std::sin(3 * z));
-  };
-  const Surface a = patch_about_the_z_axis(0.0, 1.6, periodic);
-  const Surface b = patch_about_the_z_axis(0.3, 1.9, periodic);
+  const Surface a = patch_about_the_z_axis(0.0, 1.6, periodic_bumps);
+  const Surface b = patch_about_the_z_axis(0.3, 1.9, periodic_bumps);
   RegistrationOptions o;
   o.voxel_size = 0.02;
-  Eigen::Matrix4d one_period = Eigen::Matrix4d::Identity();
-  one_period.topLeftCorner<3, 3>() =
-      Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix4d one_period = turned_about_the_z_axis(M_PI / 3);
   const PairRegistration guess = check_guess(a, b, o, one_period);
   ASSERT_TRUE(guess.accepted) << to_string(guess.refusal);
   ASSERT_LT(guess.fitness, o.confident_fitness);

@@ -182,6 +182,17 @@ PairRegistration refine_and_check(const Prepared& s, const Prepared& t, const Cl
   return out;
 }
 
+/// Whether poses `a` and `b` differ by more than distinct_rotation_deg, or move `centre` more
+/// than distinct_shift voxels apart.
+bool distinct_poses(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b,
+                    const Eigen::Vector3d& centre, const RegistrationOptions& o) {
+  const Eigen::Matrix3d d = a.topLeftCorner<3, 3>().transpose() * b.topLeftCorner<3, 3>();
+  const double degrees = std::acos(std::clamp((d.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+  const Eigen::Vector4d p = centre.homogeneous();
+  return degrees > o.distinct_rotation_deg ||
+         ((a * p) - (b * p)).norm() > o.distinct_shift * o.voxel_size;
+}
+
 /// Open3D's parallel loops merge per-thread partial sums in timing order and its RANSAC draws
 /// from one generator shared by the threads: one thread makes a registration repeat exactly.
 class SingleThreadedOpenMP {
@@ -194,15 +205,6 @@ class SingleThreadedOpenMP {
 };
 
 }  // namespace
-
-bool distinct_poses(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b,
-                    const Eigen::Vector3d& centre, const RegistrationOptions& o) {
-  const Eigen::Matrix3d d = a.topLeftCorner<3, 3>().transpose() * b.topLeftCorner<3, 3>();
-  const double degrees = std::acos(std::clamp((d.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
-  const Eigen::Vector4d p = centre.homogeneous();
-  return degrees > o.distinct_rotation_deg ||
-         ((a * p) - (b * p)).norm() > o.distinct_shift * o.voxel_size;
-}
 
 const char* to_string(Refusal refusal) {
   switch (refusal) {

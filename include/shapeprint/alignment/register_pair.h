@@ -97,11 +97,6 @@ struct PairRegistration {
   Refusal refusal = Refusal::LowFitness;  ///< None exactly when accepted
 };
 
-/// Whether poses `a` and `b` differ by more than distinct_rotation_deg, or move `centre` more
-/// than distinct_shift voxels apart.
-bool distinct_poses(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b,
-                    const Eigen::Vector3d& centre, const RegistrationOptions& options);
-
 /// How far inside the acceptance region an accepted pose lies, in [0, 1]: the smallest margin
 /// over its tests, each scaled to [0, 1] (fitness from min_fitness to 1, RMSE from max_rmse to
 /// 0, normal agreement from its minimum to 1, stability from its minimum to 10 times that on a

@@ -14,6 +14,9 @@ add_executable(alignment_testbed alignment_testbed.cpp)
 target_link_libraries(alignment_testbed PRIVATE shapeprint_applications shapeprint_test_support
                       CLI11::CLI11)
 target_compile_definitions(alignment_testbed PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(invariance invariance.cpp)
+target_link_libraries(invariance PRIVATE shapeprint_applications shapeprint_test_support CLI11::CLI11)
+target_compile_definitions(invariance PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(scaling scaling.cpp)
 target_link_libraries(scaling PRIVATE shapeprint shapeprint_plot shapeprint_test_support CLI11::CLI11)
 

@@ -21,8 +21,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "report_errors.h"
 #include "shapeprint/applications/align_scan_set.h"
@@ -33,38 +31,17 @@
 #include "shapeprint/pipeline/parameters.h"
 #include "shapeprint/util/statistics.h"
 #include "test_support.h"
+#include "testbed_meshes.h"
 #include "virtual_scanner.h"
 
 namespace fs = std::filesystem;
 using namespace shapeprint;
+using shapeprint::bench::read_sets;
+using shapeprint::bench::SetEntry;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-struct SetEntry {
-  std::string half, scanner, source, path;
-  std::string name() const { return fs::path(path).stem().string(); }
-};
-
-std::vector<SetEntry> read_sets(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file + ": cannot read the list of sets");
-  std::vector<SetEntry> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    SetEntry e;
-    std::getline(fields, e.half, '\t');
-    std::getline(fields, e.scanner, '\t');
-    std::getline(fields, e.source, '\t');
-    std::getline(fields, e.path, '\t');
-    if (e.path.empty()) throw std::runtime_error(file + ": a line without four fields: " + line);
-    out.push_back(e);
-  }
-  return out;
-}
 
 /// The scanner settings of the test bed: the tests' scanner, the finer and quieter one,
 /// and a sparse, noisy one with fewer views (60 degrees apart) from higher up.
@@ -160,7 +137,7 @@ ScanSet virtual_set(const SetEntry& e, const std::string& data, const std::strin
   set.name = e.name();
   set.half = e.half;
   set.scanner = e.scanner;
-  set.mesh = read_surface((e.source == "cgal" ? cgal : data) + "/" + e.path);
+  set.mesh = read_surface(e.file(data, cgal));
   const fs::path dir =
       fs::temp_directory_path() / ("shapeprint-testbed-" + std::to_string(getpid()));
   fs::create_directories(dir);

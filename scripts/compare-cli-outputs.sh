@@ -13,7 +13,7 @@ run() { n=$((n+1)); { echo "## $*"; "$S" "$@" >out.$n 2>err.$n; echo "status $?"
 run fingerprint $R/bun_zipper_res3.ply $R/bun_zipper_res4.ply $R/bun_zipper_res2.ply -o fp --json
 run fingerprint $T/wolf0.off $T/wolf1.off $T/wolf2.off -o fp --json --keep-going
 run fingerprint $T/wolf0.off $H/horse_ref.obj -o fpx
-run fingerprint $R/bun_zipper_res3.ply -o ms --rho 0.02 0.04 --json
+run fingerprint $R/bun_zipper_res3.ply -o ms --rho 0.02,0.04 --json
 run compare fp/bun_zipper_res3.fp fp/bun_zipper_res4.fp --json
 run compare fp/bun_zipper_res3.fp fp/bun_zipper_res4.fp
 run compare ms/bun_zipper_res3.fp ms/bun_zipper_res3.fp --json
@@ -58,7 +58,7 @@ run fingerprint $R/bun_zipper_res4.ply --delta 0.5
 run compare fp/wolf0.fp frag/bun_zipper_res3.fp
 run compare fp/wolf0.fp fp/wolf1.fp
 run overlap ms/bun_zipper_res3.fp fp/bun_zipper_res3.fp
-run exact $T/wolf0.off $T/wolf1.off --rho 10 20
+run exact $T/wolf0.off $T/wolf1.off --rho 10,20
 run db init db2.sqlite
 run db init db2.sqlite --delta 0.01 --rho 0.1 --threshold 0.5
 run db add db2.sqlite fp/wolf0.fp

@@ -258,4 +258,27 @@ TEST(FragmentsCli, FitsTwoPiecesOfABrokenMeshBackTogether) {
   RecordProperty("plain_resemblance", std::to_string(result["plain_resemblance"].get<double>()));
   EXPECT_TRUE(fs::exists(dir / "fitted.ply"));
   EXPECT_TRUE(fs::exists(dir / "fitted.png"));
+
+  // The other order fits too, with the inverse motion: the roles are tried both ways.
+  const CliRun swapped = run("fragments " + b + " " + a + " --json -q");
+  ASSERT_EQ(swapped.status, 0) << swapped.err << swapped.out;
+  Eigen::Matrix4d back;
+  const auto other = nlohmann::json::parse(swapped.out);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) back(i, j) = other["transform"][i][j];
+  EXPECT_LE(rotation_degrees(truth.topLeftCorner<3, 3>() * back.topLeftCorner<3, 3>()), 2.0);
+}
+
+TEST(FragmentsCli, PiecesThatDoNotFitSayWhichTestFailedAndWriteNoPicture) {
+  SHAPEPRINT_REQUIRE_DATA(a, "retrieval/shrec07_watertight/teddy_172.off");
+  SHAPEPRINT_REQUIRE_DATA(b, "retrieval/shrec07_watertight/cup_033.off");
+  const fs::path dir = fixtures::scratch_dir();
+  const CliRun r = run("fragments " + a + " " + b + " -q -o " + dir.string());
+  EXPECT_EQ(r.status, 1) << r.err << r.out;
+  EXPECT_NE(r.err.find("the fragments do not fit: B's complement onto A was refused on "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(", A's onto B on "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "fitted.png"));
+  EXPECT_FALSE(fs::exists(dir / "fitted.ply"));
 }

@@ -6,6 +6,7 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/util/error.h"
 #include "test_support.h"
 
 using namespace shapeprint;
@@ -29,6 +30,37 @@ TEST(Authenticate, RigidMotionAndReorderingKeepFragileResemblance) {
   const Authentication a = authenticate(original, copy);
   RecordProperty("resemblance", std::to_string(a.resemblance.resemblance));
   EXPECT_GE(a.resemblance.resemblance, 0.95);
+}
+
+TEST(Authenticate, AMovedCopySavedAtFilePrecisionKeepsFragileResemblance) {
+  // A copy moved by a motion as large as the shape and written as text with 7 significant
+  // digits or as float32: every coordinate is rounded a little differently. With repulsion,
+  // which spreads each changed sample over its neighbours, a 7-digit copy of this mesh kept 0.48
+  // of the fragile fingerprint (docs/accuracy.md).
+  SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper_res2.ply");
+  const Surface mesh = read_surface(path);
+  const Fingerprint original = fingerprint_surface(mesh, fragile_for(mesh));
+  const Surface moved = fixtures::shuffled(
+      transformed(mesh, fixtures::random_rigid_motion(23, bounding_box_diagonal(mesh)).matrix()),
+      24);
+  for (fixtures::SavedPrecision p :
+       {fixtures::SavedPrecision::Digits7, fixtures::SavedPrecision::Float32}) {
+    const Authentication a = authenticate(original, fixtures::resaved(moved, p));
+    RecordProperty("resemblance_" + fixtures::to_string(p),
+                   std::to_string(a.resemblance.resemblance));
+    EXPECT_GE(a.resemblance.resemblance, 0.9) << fixtures::to_string(p);
+    EXPECT_LT(region_shares(a.vertex_status).changed, 0.05) << fixtures::to_string(p);
+  }
+}
+
+TEST(Authenticate, AnOriginalNotMadeForAuthenticationIsRefused) {
+  SHAPEPRINT_REQUIRE_DATA(path, "bunny/reconstruction/bun_zipper_res3.ply");
+  const Surface mesh = read_surface(path);
+  const Fingerprint whole_shape =
+      fingerprint_surface(mesh, resolve_parameters({}, bounding_box_diagonal(mesh)));
+  EXPECT_THROW(authenticate(whole_shape, mesh), IncompatibleError);
+  EXPECT_FALSE(made_for_authentication(whole_shape.params));
+  EXPECT_TRUE(made_for_authentication(fragile_for(mesh)));
 }
 
 TEST(Authenticate, OnePercentNoiseDestroysFragileResemblance) {
@@ -64,8 +96,8 @@ TEST(Authenticate, LocalEditIsLocalised) {
                  std::to_string(static_cast<double>(moved_flagged) / moved_count));
   RecordProperty("untouched_vertices_unchanged",
                  std::to_string(static_cast<double>(kept_unchanged) / kept_count));
-  // Measured 0.69 and 0.97; a detector that flags everything (or nothing) fails one of them.
-  EXPECT_GT(static_cast<double>(moved_flagged) / moved_count, 0.65);
+  // Measured 0.83 and 0.96; a detector that flags everything (or nothing) fails one of them.
+  EXPECT_GT(static_cast<double>(moved_flagged) / moved_count, 0.7);
   EXPECT_GT(static_cast<double>(kept_unchanged) / kept_count, 0.9);
   EXPECT_LT(a.resemblance.resemblance, 0.95);
 }

@@ -11,6 +11,7 @@
 #include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/util/format.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -253,6 +255,126 @@ TEST(Cli, ErrorsAreOneLineAndNonZero) {
   EXPECT_NE(junk.err.find("bad magic"), std::string::npos) << junk.err;
 }
 
+TEST(Cli, EveryDoorChecksItsInputWithOneLine) {
+  SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper_res4.ply");
+  const fs::path dir = scratch();
+  auto expect_refused = [](const CliRun& r, const std::string& part, int status) {
+    EXPECT_EQ(r.status, status) << r.err;
+    EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("shapeprint: error: ", 0), 0u) << r.err;
+  };
+  expect_refused(run("fingerprint --m 0 " + mesh), "--m: must be > 0, not 0", 105);
+  expect_refused(run("fingerprint --jobs -1 " + mesh), "--jobs: must be >= 0, not -1", 105);
+  // --rho takes one value per flag, so the inputs after it stay inputs; a file in its place is
+  // named.
+  EXPECT_EQ(run("fingerprint -q --rho 0.05 " + mesh + " " + mesh + " -o " + dir.string()).status,
+            0);
+  expect_refused(run("fingerprint --rho " + mesh + " " + mesh),
+                 "--rho: took '" + mesh + "', which is not a number but a file", 105);
+  expect_refused(run("db query " + (dir / "x.db").string() + " " + mesh + " --top -1"),
+                 "--top: must be > 0", 105);
+  fs::create_directories(dir / "folder.fp");
+  expect_refused(run("info " + (dir / "folder.fp").string()), "is a directory", 4);
+  std::ofstream(dir / "plain") << "x";
+  expect_refused(run("fingerprint -q " + mesh + " -o " + (dir / "plain" / "out").string()),
+                 "cannot create the output folder", 4);
+  expect_refused(run("align -q " + mesh + " " + mesh + " -o " + (dir / "plain" / "out").string()),
+                 "cannot create the output folder", 4);
+  // A single triangle is a surface like any other (its box is flat, and Qhull stays quiet).
+  std::ofstream(dir / "triangle.off") << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const CliRun triangle = run("fingerprint -q " + (dir / "triangle.off").string());
+  EXPECT_EQ(triangle.status, 0) << triangle.err;
+  EXPECT_EQ(triangle.err, "");
+
+  // File names up to the file system's 255 bytes, in UTF-8, work, and the text table cuts them
+  // at character boundaries, every row as wide as the others.
+  std::string long_stem;
+  for (int i = 0; i < 120; ++i) long_stem += "\u00e9";  // 240 bytes
+  fs::copy_file(mesh, dir / (long_stem + ".ply"));
+  fs::copy_file(mesh, dir / "\u540d\u524d.ply");
+  const CliRun long_name = run("fingerprint -q '" + (dir / (long_stem + ".ply")).string() + "' '" +
+                               (dir / "\u540d\u524d.ply").string() + "'");
+  ASSERT_EQ(long_name.status, 0) << long_name.err;
+  EXPECT_TRUE(fs::exists(dir / (long_stem + ".fp")));
+  const CliRun table = run("matrix '" + (dir / (long_stem + ".fp")).string() + "' '" +
+                           (dir / "\u540d\u524d.fp").string() + "'");
+  ASSERT_EQ(table.status, 0) << table.err;
+  std::istringstream lines(table.out);
+  std::string line;
+  std::getline(lines, line);  // the header
+  std::getline(lines, line);
+  // 16 columns of two-byte characters, then the first value.
+  EXPECT_EQ(line.rfind(long_stem.substr(0, 32) + "    1.000", 0), 0u) << line;
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("\u540d\u524d            " + std::string("    "), 0), 0u) << line;
+}
+
+TEST(Cli, AShapeComparedWithAFingerprintGetsItsParameters) {
+  SHAPEPRINT_REQUIRE_DATA(a, "bunny/reconstruction/bun_zipper_res3.ply");
+  SHAPEPRINT_REQUIRE_DATA(b, "bunny/reconstruction/bun_zipper_res2.ply");
+  const fs::path dir = scratch();
+  // The .fp's rho is not what b's own size would resolve to.
+  ASSERT_EQ(run("fingerprint -q --rho 0.03 " + a + " -o " + dir.string()).status, 0);
+  const std::string fp = (dir / "bun_zipper_res3.fp").string();
+  for (const std::string command : {"compare", "overlap", "matrix"}) {
+    const CliRun r = run(command + " " + fp + " " + b + " --json");
+    EXPECT_EQ(r.status, 0) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("parameters of " + fp), std::string::npos) << r.err;
+  }
+  // The same figure as fingerprinting b with those parameters by hand.
+  ASSERT_EQ(run("fingerprint -q --rho 0.03 --delta " +
+                shapeprint::significant(shapeprint::read_fingerprint(fp).params.sampling.delta) +
+                " " + b + " -o " + dir.string())
+                .status,
+            0);
+  const auto by_hand = nlohmann::json::parse(
+      run("compare " + fp + " " + (dir / "bun_zipper_res2.fp").string() + " --json").out);
+  const auto mixed = nlohmann::json::parse(run("compare -q " + fp + " " + b + " --json").out);
+  EXPECT_EQ(mixed["matches"], by_hand["matches"]);
+}
+
+TEST(Cli, VerifyRefusesAnOriginalNotMadeForAuthentication) {
+  SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper_res3.ply");
+  const fs::path dir = scratch();
+  ASSERT_EQ(run("fingerprint -q " + mesh + " -o " + dir.string()).status, 0);
+  const CliRun r = run("verify " + (dir / "bun_zipper_res3.fp").string() + " " + mesh);
+  EXPECT_EQ(r.status, 7) << r.err;
+  EXPECT_NE(r.err.find("--fragile"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(Cli, VerifyReportsEveryVertexInTheInputsNumbering) {
+  using namespace shapeprint;
+  SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper_res3.ply");
+  const fs::path dir = scratch();
+  ASSERT_EQ(run("fingerprint -q --fragile " + mesh + " -o " + dir.string()).status, 0);
+  // The same mesh with an unreferenced vertex first: cleaning drops it, so every index moves.
+  const MeshArrays original = read_mesh_arrays(mesh);
+  MeshArrays padded;
+  padded.vertices.push_back(original.vertices[0] + Eigen::Vector3d(1, 1, 1));
+  padded.vertices.insert(padded.vertices.end(), original.vertices.begin(), original.vertices.end());
+  for (const Eigen::Vector3i& t : original.triangles)
+    padded.triangles.push_back(t + Eigen::Vector3i::Ones());
+  Surface suspect;
+  suspect.vertices = padded.vertices;
+  suspect.triangles = padded.triangles;
+  const std::string path = (dir / "padded.ply").string();
+  write_surface(suspect, path);
+  const std::string regions = (dir / "regions.ply").string();
+  const CliRun r = run("verify " + (dir / "bun_zipper_res3.fp").string() + " " + path +
+                       " --json --vertices -o " + regions);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto status = nlohmann::json::parse(r.out)["vertex_status"];
+  ASSERT_EQ(status.size(), padded.vertices.size());
+  EXPECT_EQ(status[0], 0);  // dropped: not covered
+  std::size_t unchanged = 0;
+  for (std::size_t i = 1; i < status.size(); ++i) unchanged += status[i] == 1;
+  EXPECT_GT(unchanged, 0.95 * original.vertices.size());
+  EXPECT_EQ(read_mesh_arrays(regions).vertices.size(), padded.vertices.size());
+  EXPECT_EQ(read_mesh_arrays(regions).triangles, padded.triangles);
+}
+
 TEST(Cli, AbsurdRequestsAreRefusedAtOnceNamingTheParameterToChange) {
   SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper.ply");
   const fs::path dir = scratch();
@@ -276,7 +398,7 @@ TEST(Cli, AbsurdRequestsAreRefusedAtOnceNamingTheParameterToChange) {
   // m beyond what a .fp file holds is a parameter error, not std::bad_alloc.
   CliRun huge = run("fingerprint " + mesh + " -q --m 100000000" + out);
   EXPECT_EQ(huge.status, 2);  // a parameter
-  EXPECT_NE(huge.err.find("m (100000000) must lie in 1..1000000"), std::string::npos) << huge.err;
+  EXPECT_NE(huge.err.find("m (100000000) must be at most 1000000"), std::string::npos) << huge.err;
   // In a batch with --keep-going an oversized shape is skipped like an unreadable one: at
   // delta 1e-5 the bunny needs 1.8e8 shingles, a millimetre tetrahedron 5000.
   const std::string small = (dir / "small.off").string();

@@ -14,8 +14,10 @@
 
 #include "postgres_server.h"
 #include "scratch.h"
+#include "shapeprint/geometry/normalize.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
+#include "shapeprint/util/format.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -169,6 +171,64 @@ TEST(DbCli, FailuresAreOneLineErrorsAndLoseNothing) {
   expect_error("db query " + (dir / "missing.db").string() + " " + mesh, "no such database");
   expect_error("db init " + (dir / "absolute.db").string(), "give --delta and --rho");
   EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 3u);
+}
+
+TEST(DbCli, AFingerprintMadeWithoutTheStoresNormalisationIsRefusedNamingIt) {
+  SHAPEPRINT_REQUIRE_DATA(labels, "labels.tsv");
+  const std::string data = fs::path(labels).parent_path().string();
+  const fs::path dir = scratch();
+  const std::string db = (dir / "shapes.db").string();
+  fill(db, data);
+  const std::string mesh = data + "/retrieval/shrec07_watertight/fourleg_398.off";
+  // The store's own delta and rho, but the mesh in its file units (diagonal ~1.9e2).
+  const auto header = nlohmann::json::parse(run("db info " + db + " --json").out)["parameters"];
+  const std::string same_parameters =
+      " --m 300 --delta " + shapeprint::significant(header["delta"].get<double>()) + " --rho " +
+      shapeprint::significant(header["rho"].get<double>());
+  ASSERT_EQ(run("fingerprint -q " + mesh + same_parameters + " -o " + dir.string()).status, 0);
+  const std::string fp = (dir / "fourleg_398.fp").string();
+  for (const std::string command : {"db query ", "db add "}) {
+    const CliRun r = run(command + db + " " + fp);
+    EXPECT_EQ(r.status, 7) << command << r.err;
+    EXPECT_NE(r.err.find("was not made with the diagonal normalisation"), std::string::npos)
+        << r.err;
+  }
+  EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 3u);
+
+  // A .fp made from the normalised mesh is stored under its file's name.
+  const std::string normalised = (dir / "unit.off").string();
+  const shapeprint::Surface surface = shapeprint::read_surface(mesh);
+  shapeprint::write_surface(shapeprint::normalized(surface, shapeprint::Normalization::Diagonal),
+                            normalised);
+  ASSERT_EQ(run("fingerprint -q " + normalised + same_parameters + " -o " + dir.string()).status,
+            0);
+  fs::copy_file(dir / "unit.fp", dir / "renamed.fp");
+  const CliRun add = run("db add -q " + db + " " + (dir / "renamed.fp").string());
+  ASSERT_EQ(add.status, 0) << add.err;
+  const std::string names = run("db list " + db).out;
+  EXPECT_NE(names.find("renamed"), std::string::npos) << names;
+}
+
+TEST(DbCli, LabelsThatNameNothingAreRefusedNotIgnored) {
+  SHAPEPRINT_REQUIRE_DATA(labels, "labels.tsv");
+  const std::string data = fs::path(labels).parent_path().string();
+  const fs::path dir = scratch();
+  const std::string db = (dir / "shapes.db").string();
+  fill(db, data);
+  // A labels file made for other files.
+  std::ofstream(dir / "wrong.tsv") << "file\tlabel\nnot_here.off\tteddy\n";
+  const std::string teddy = data + "/retrieval/shrec07_watertight/teddy_162.off";
+  const CliRun add =
+      run("db add -q " + db + " " + teddy + " --labels " + (dir / "wrong.tsv").string());
+  EXPECT_EQ(add.status, 2) << add.err;
+  EXPECT_NE(add.err.find("the labels name none of the 1 inputs"), std::string::npos) << add.err;
+  EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 3u);
+  const CliRun evaluate = run("evaluate " + db + " --labels " + (dir / "wrong.tsv").string());
+  EXPECT_EQ(evaluate.status, 2) << evaluate.err;
+  const CliRun embed = run("embed " + db + " --exclude-label nosuch");
+  EXPECT_NE(embed.status, 0);
+  EXPECT_NE(embed.err.find("no stored shape has the label 'nosuch'"), std::string::npos)
+      << embed.err;
 }
 
 TEST(DbCli, KeepGoingStoresTheGoodFilesAndNamesTheBadOnes) {

@@ -36,6 +36,7 @@ std::string group_text(const std::vector<int>& scans, const std::vector<std::str
 
 void run(const AlignCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
+  prepare_output_folder(c.out);
   std::vector<std::string> names;
   for (const std::string& p : c.scans) names.push_back(shape_name(p));
   const std::vector<Surface> surfaces =
@@ -46,7 +47,6 @@ void run(const AlignCommand& c) {
   // Once the scans have passed align_scan_set's checks, before the work.
   auto begin_output = [&](const BatchParameters& p) {
     c.shape.report(p);
-    std::filesystem::create_directories(c.out);
     log.open(std::filesystem::path(c.out) / "log.tsv");
     log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
            "normal_agreement\tstability\tfree_space\taccepted\trefusal\tconfidence\n";
@@ -188,7 +188,7 @@ void register_align_command(CLI::App& app) {
                 "print {transforms: {scan: 4x4 rows}, components, registrations, ...}");
   sub->add_option("--voxel", c->options.alignment.registration.voxel_size,
                   "registration voxel (length); default 1% of the largest scan's diagonal")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   RegistrationOptions& r = c->options.alignment.registration;
   sub->add_option("--min-fitness", r.min_fitness, "accept: share of the smaller cloud matched")
       ->capture_default_str();
@@ -204,20 +204,21 @@ void register_align_command(CLI::App& app) {
   sub->add_option("--max-free-space", r.max_free_space_violation,
                   "accept, for scans with a --viewpoint: share of either scan's points that lie "
                   "where the other's scanner saw empty space at most this")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(within(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--ambiguity-ratio", r.ambiguity_ratio,
                   "refuse a pair whose verified motion and RANSAC give two distinct passing "
                   "poses, the worse fitting at least this share of the better (0: keep the "
                   "better)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(within(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--min-resemblance", c->options.alignment.min_resemblance,
                   "pairs resembling less are never registered")
+      ->check(within(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--max-registrations", c->options.alignment.max_registrations,
                   "registrations tried at most; 0: floor(1.5 (n - 1)) for n scans")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative())
       ->capture_default_str();
   sub->add_flag("!--no-guess-checks", c->options.alignment.check_guesses,
                 "rank candidate pairs by the verified overlap alone, without an ICP check of "
@@ -225,7 +226,7 @@ void register_align_command(CLI::App& app) {
   sub->add_option("--refinement-rounds", c->options.alignment.refinement.rounds,
                   "at the end, register every scan again onto all the others of its component, "
                   "this many times (0: keep the poses of the registrations)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative())
       ->capture_default_str();
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });

@@ -1,9 +1,10 @@
-// shapeprint compare A.fp B.fp: the estimated resemblance of two fingerprints.
+// shapeprint compare A B: the estimated resemblance of two fingerprints (.fp files, or shapes
+// fingerprinted with the other's parameters).
 #include <cstdio>
 #include <memory>
 
 #include "commands.h"
-#include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/applications/fingerprint_batch.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shared_options.h"
 
@@ -13,11 +14,16 @@ namespace {
 struct CompareCommand {
   std::string a, b;
   bool json = false;
+  ShapeOptions shape;
 };
 
 void run(const CompareCommand& c) {
-  const std::vector<Fingerprint> a = read_fingerprint_scales(c.a);
-  const std::vector<Fingerprint> b = read_fingerprint_scales(c.b);
+  auto threads = limit_threads(c.shape.jobs);
+  std::vector<BatchInput> inputs = fingerprint_inputs(
+      {c.a, c.b}, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet, nullptr,
+      [&](const BatchParameters& p) { c.shape.report(p); });
+  const std::vector<Fingerprint>& a = inputs[0].scales;
+  const std::vector<Fingerprint>& b = inputs[1].scales;
   const MultiScaleEstimate r = estimate_resemblance(a, b);
   if (c.json) {
     nlohmann::json out = {
@@ -46,9 +52,13 @@ void run(const CompareCommand& c) {
 void register_compare_command(CLI::App& app) {
   auto c = std::make_shared<CompareCommand>();
   CLI::App* sub = app.add_subcommand("compare", "estimate the resemblance of two fingerprints");
-  sub->add_option("a", c->a, "first .fp file")->required();
-  sub->add_option("b", c->b, "second .fp file")->required();
+  sub->add_option("a", c->a,
+                  "first .fp file, or a shape (fingerprinted with the parameters of the other "
+                  ".fp file, else with the flags below)")
+      ->required();
+  sub->add_option("b", c->b, "second .fp file or shape")->required();
   sub->add_flag("--json", c->json, "print {resemblance, matches, m[, scales]} as JSON");
+  add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }
 

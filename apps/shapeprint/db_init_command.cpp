@@ -51,11 +51,9 @@ void register_db_init_command(CLI::App& db) {
   sub->add_option("--threshold", c->threshold,
                   "resemblance the LSH index is tuned to find (chooses bands and rows)")
       ->capture_default_str()
-      ->check(CLI::Range(0.01, 0.99));
-  sub->add_option("--bands", c->bands, "LSH bands (overrides --threshold)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--rows", c->rows, "LSH rows per band (default m / bands)")
-      ->check(CLI::PositiveNumber);
+      ->check(within(0.01, 0.99));
+  sub->add_option("--bands", c->bands, "LSH bands (overrides --threshold)")->check(positive());
+  sub->add_option("--rows", c->rows, "LSH rows per band (default m / bands)")->check(positive());
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

@@ -51,10 +51,12 @@ void register_db_query_command(CLI::App& db) {
   CLI::App* sub = db.add_subcommand("query", "the stored shapes most resembling a query shape");
   add_db_argument(*sub, c->location);
   sub->add_option("query", c->query, "mesh, scan or .fp file")->required();
-  sub->add_option("--top", c->search.top, "at most this many results")->capture_default_str();
+  sub->add_option("--top", c->search.top, "at most this many results")
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--min", c->search.min_resemblance, "only results at least this resembling")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(within(0.0, 1.0));
   sub->add_option("--method", c->method,
                   "index (LSH candidates, re-ranked), exhaustive, or auto (index when --min is at "
                   "least the database's LSH threshold)")

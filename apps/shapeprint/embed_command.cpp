@@ -62,8 +62,11 @@ void register_embed_command(CLI::App& app) {
   sub->add_option("--csv", c->csv, "coordinates as CSV: name,label,x,y");
   sub->add_option("--labels", c->labels, "labels TSV overriding the stored labels")
       ->check(CLI::ExistingFile);
-  sub->add_option("--exclude-label", c->excluded, "leave out the shapes of this class")
-      ->expected(1, -1);
+  sub->add_option("--exclude-label", c->excluded,
+                  "leave out the shapes of this class (repeat for several)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_flag("!--no-names", c->names, "do not write shape names next to the points");
   sub->callback([c] { run(*c); });
 }

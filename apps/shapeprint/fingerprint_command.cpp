@@ -19,7 +19,7 @@ struct FingerprintCommand {
 
 void run(const FingerprintCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
-  if (!c.output_dir.empty()) std::filesystem::create_directories(c.output_dir);
+  if (!c.output_dir.empty()) prepare_output_folder(c.output_dir);
   SkippedInputs skipped = skipped_on_stderr();
   const std::vector<BatchInput> made = fingerprint_shapes(
       c.inputs, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,

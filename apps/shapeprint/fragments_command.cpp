@@ -23,6 +23,7 @@ struct FragmentsCommand {
 
 void run(const FragmentsCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
+  if (!c.out.empty()) prepare_output_folder(c.out);
   const std::vector<Surface> surfaces =
       read_surfaces({c.a, c.b}, c.shape.read_options(), !c.shape.quiet);
   std::vector<FingerprintParams> scales = c.shape.resolve(surfaces);
@@ -33,8 +34,7 @@ void run(const FragmentsCommand& c) {
   const PairRegistration& r = fit.registration;
 
   nlohmann::json files = nlohmann::json::array();
-  if (!c.out.empty()) {
-    std::filesystem::create_directories(c.out);
+  if (!c.out.empty() && r.accepted) {
     // Both fragments in A's frame, A blue and B orange.
     Surface merged;
     std::vector<Eigen::Vector3d> colours;
@@ -64,6 +64,9 @@ void run(const FragmentsCommand& c) {
                 {"normal_agreement", r.normal_agreement},
                 {"stability", r.stability},
                 {"fitted", r.accepted},
+                {"roles_swapped", fit.roles_swapped},
+                {"refusal", to_string(r.refusal)},
+                {"swapped_refusal", to_string(fit.swapped_refusal)},
                 {"files", files}});
   } else {
     std::printf(
@@ -71,14 +74,19 @@ void run(const FragmentsCommand& c) {
         fit.hints.resemblance.resemblance, fit.hints.matches.size(), fit.consistent.size(),
         fit.plain_resemblance);
     std::printf("%s: fitness %.3f, rmse %.3g, normal agreement %.3f, stability %.4f\n",
-                r.accepted ? "fitted" : "no fit found", r.fitness, r.rmse, r.normal_agreement,
-                r.stability);
+                r.accepted ? (fit.roles_swapped ? "fitted (A's complement onto B)" : "fitted")
+                           : "no fit found",
+                r.fitness, r.rmse, r.normal_agreement, r.stability);
     std::printf("B into A's frame:\n");
     for (int i = 0; i < 4; ++i)
       std::printf("  %10.6f %10.6f %10.6f %10.6f\n", r.source_to_target(i, 0),
                   r.source_to_target(i, 1), r.source_to_target(i, 2), r.source_to_target(i, 3));
   }
-  if (!r.accepted) throw std::runtime_error("the fragments do not fit (no verified registration)");
+  if (!r.accepted)
+    throw std::runtime_error(std::string("the fragments do not fit: B's complement onto A was "
+                                         "refused on ") +
+                             to_string(r.refusal) + ", A's onto B on " +
+                             to_string(fit.swapped_refusal) + " (nothing written)");
 }
 
 }  // namespace
@@ -98,13 +106,14 @@ void register_fragments_command(CLI::App& app) {
                 "fitted, ...}");
   sub->add_option("--voxel", c->options.registration.voxel_size,
                   "registration voxel; default 1% of the larger diagonal")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--min-fitness", c->options.registration.min_fitness,
                   "accept: share of the smaller fragment matched")
       ->capture_default_str();
   sub->add_option("--min-stability", c->options.registration.min_stability,
                   "accept: how firmly the fracture faces hold the fit (0: faces that can slide "
-                  "on each other, such as flat cuts, are accepted too)")
+                  "on each other, such as flat cuts, pass this test; the fitness, RMSE and normal "
+                  "tests still apply)")
       ->capture_default_str();
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   CLI::App app{"shapeprint: probabilistic fingerprints of 3D shapes, and their resemblance"};
   app.set_version_flag("--version", shapeprint::version_line(), "print the version and exit");
   app.require_subcommand(1);
+  // One line, in the form of every other error (CLI11 adds a second line by default).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "shapeprint: error: " + std::string(e.what()) + " (see --help)\n";
+  });
   shapeprint::cli::register_fingerprint_command(app);
   shapeprint::cli::register_compare_command(app);
   shapeprint::cli::register_exact_command(app);

@@ -9,6 +9,7 @@
 #include "shapeprint/plot/heatmap.h"
 #include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
+#include "shapeprint/util/format.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {
@@ -86,13 +87,13 @@ void run(const MatrixCommand& c) {
     print_json({{"names", names}, {to_string(score), r}});
   } else {
     std::printf("%-16s", "");
-    for (const auto& name : names) std::printf(" %8.8s", name.c_str());
+    for (const auto& name : names) std::printf(" %s", fit_columns(name, 8, true).c_str());
     std::printf("\n");
     std::string row;
     for (std::size_t i = 0; i < n; ++i) {
       row.clear();
       for (std::size_t j = 0; j < n; ++j) row += ' ', append_number(row, r[i][j], 8, 3);
-      std::printf("%-16.16s%s\n", names[i].c_str(), row.c_str());
+      std::printf("%s%s\n", fit_columns(names[i], 16).c_str(), row.c_str());
     }
   }
   skipped.throw_if_any(c.files.size());

@@ -58,6 +58,7 @@ nlohmann::json pair_list(const std::vector<MatchedShingle>& matches) {
 
 void run(const OverlapCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
+  if (!c.out.empty()) prepare_output_folder(c.out);
   // .fp files are taken as they are; shapes are fingerprinted with parameters shared by both.
   std::vector<BatchInput> inputs = fingerprint_inputs(
       {c.a, c.b}, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet, nullptr,
@@ -79,7 +80,6 @@ void run(const OverlapCommand& c) {
   const VerifiedOverlap& verified = check.verified;
   std::vector<std::string> written;
   if (!c.out.empty()) {
-    std::filesystem::create_directories(c.out);
     std::vector<Eigen::Vector3d> centres_a, centres_b;
     for (const MatchedShingle& m : check.consistent)
       centres_a.push_back(m.centre_a.cast<double>()),

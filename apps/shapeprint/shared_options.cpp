@@ -1,10 +1,18 @@
 #include "shared_options.h"
 
 #include <tbb/global_control.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 #include <iostream>
 
+#include "shapeprint/util/error.h"
 #include "shapeprint/util/format.h"
 
 namespace shapeprint::cli {
@@ -16,7 +24,35 @@ std::string percent(double fraction) {
   return buffer;
 }
 
+/// Checks that `text` is a finite number and that `accept` holds; else the message.
+CLI::Validator number_check(std::function<bool(double)> accept, const std::string& bound,
+                            const std::string& name) {
+  return CLI::Validator(
+      [accept, bound](std::string& text) -> std::string {
+        double x = 0;
+        if (!CLI::detail::lexical_cast(text, x) || !std::isfinite(x))
+          return "took '" + text + "', which is not a number" +
+                 (std::filesystem::exists(text) ? " but a file" : "");
+        if (!accept(x)) return "must be " + bound + ", not " + text;
+        return {};
+      },
+      bound, name);
+}
+
 }  // namespace
+
+CLI::Validator positive() {
+  return number_check([](double x) { return x > 0; }, "> 0", "POSITIVE");
+}
+
+CLI::Validator non_negative() {
+  return number_check([](double x) { return x >= 0; }, ">= 0", "NON-NEGATIVE");
+}
+
+CLI::Validator within(double low, double high) {
+  const std::string bound = "in [" + significant(low) + ", " + significant(high) + "]";
+  return number_check([=](double x) { return x >= low && x <= high; }, bound, "RANGE");
+}
 
 void add_shape_options(CLI::App& c, ShapeOptions& o) {
   ParameterRequest& request = o.batch.request;
@@ -24,16 +60,21 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--delta", request.delta,
                "sample spacing (length, file units); default " + percent(request.delta_fraction) +
                    " of the bounding-box diagonal")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
+  // One value per flag (repeat it or separate by commas), so that the inputs after it stay
+  // inputs.
   c.add_option("--rho", o.batch.rhos,
                "shingle radius (length, file units); default " + percent(request.rho_fraction) +
-                   " of the bounding-box diagonal. "
-                   "Several values make a multi-scale fingerprint (one scale per radius)")
-      ->expected(1, 16)
-      ->check(CLI::PositiveNumber);
+                   " of the bounding-box diagonal. Several (--rho 0.01,0.02 or --rho 0.01 "
+                   "--rho 0.02) make a multi-scale fingerprint (one scale per radius)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->delimiter(',')
+      ->check(positive());
   c.add_option("--m", b.m, "fingerprint length (permutations)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c.add_option("--seed", b.seed, "random seed for sampling and permutations")
       ->capture_default_str();
   c.add_option("--sampler", o.sampler,
@@ -43,23 +84,23 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--repulsion-iterations", b.sampling.repulsion_iterations,
                "particle repulsion steps")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   c.add_option("--quadrature-spacing", request.quadrature_spacing,
                "spacing of the points spin images integrate over; default rho/25")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c.add_option("--normal-radius", request.normal_radius,
                "radius of the smoothed sample normal; default rho/4")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   CLI::Option* alpha = c.add_option("--alpha-bins", b.spin.alpha_bins, "spin-image bins over alpha")
                            ->capture_default_str()
-                           ->check(CLI::Range(1, 64));
+                           ->check(within(1, 64));
   CLI::Option* beta = c.add_option("--beta-bins", b.spin.beta_bins, "spin-image bins over beta")
                           ->capture_default_str()
-                          ->check(CLI::Range(1, 64));
+                          ->check(within(1, 64));
   CLI::Option* bits =
       c.add_option("--bits-per-bin", b.spin.bits_per_bin, "quantised bits per spin-image bin")
           ->capture_default_str()
-          ->check(CLI::Range(1, 16));
+          ->check(within(1, 16));
   c.add_option("--spin-beta", o.spin_beta,
                "spin-image beta: angle (the paper's <n, y/|y|>) or height (Johnson's <n, y>/rho)")
       ->check(CLI::IsMember({"angle", "height"}))
@@ -67,7 +108,7 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   CLI::Option* step =
       c.add_option("--bin-step", b.spin.bin_step, "quantisation step in units of the mean bin mass")
           ->capture_default_str()
-          ->check(CLI::PositiveNumber);
+          ->check(positive());
   c.add_option("--signature", o.signature_code,
                "signature code: quantised (bins quantised, exact) or sign-projections (LSH)")
       ->capture_default_str()
@@ -75,10 +116,10 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--projection-bits", b.signature.projection_bits,
                "bits per sign-projections signature")
       ->capture_default_str()
-      ->check(CLI::Range(1, 64));
+      ->check(within(1, 64));
   c.add_option("--rabin-bits", b.rabin.bits, "k, bits of each Rabin hash")
       ->capture_default_str()
-      ->check(CLI::Range(8, 64));
+      ->check(within(8, 64));
   c.add_flag("--fragile", o.batch.fragile,
              "authentication preset: 8 x 12 bins, 3 bits per bin, step 0.5, default rho 5% of the "
              "diagonal (see verify)")
@@ -100,7 +141,9 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
 }
 
 void add_jobs_option(CLI::App& c, int& jobs) {
-  c.add_option("-j,--jobs", jobs, "worker threads (0 = all cores)")->capture_default_str();
+  c.add_option("-j,--jobs", jobs, "worker threads (0 = all cores)")
+      ->capture_default_str()
+      ->check(non_negative());
 }
 
 void add_viewpoint_option(CLI::App& c, std::vector<double>& viewpoint) {
@@ -129,6 +172,12 @@ ReadOptions ShapeOptions::read_options() const { return read_options_for(viewpoi
 
 void ShapeOptions::report(const BatchParameters& p) const {
   if (quiet) return;
+  if (!p.taken_from.empty()) {
+    std::fprintf(stderr, "parameters of %s: delta %.6g, rho %.6g, m %d (the shapes get them)\n",
+                 p.taken_from.c_str(), p.scales[0].sampling.delta, p.scales[0].shingles.rho,
+                 p.scales[0].m);
+    return;
+  }
   if (p.chose_scan_preset)
     std::fprintf(stderr,
                  "the inputs are range scans: defaults delta %g %%, rho %g %% of the reference "
@@ -163,6 +212,20 @@ SkippedInputs skipped_on_stderr() {
     std::fprintf(stderr, "skipped %s%s%s\n", path.c_str(), path.empty() ? "" : ": ",
                  reason.c_str());
   });
+}
+
+void prepare_output_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw InputError(dir, "cannot create the output folder: " + ec.message(),
+                     ErrorKind::UnreadableFile);
+  const std::filesystem::path probe =
+      std::filesystem::path(dir) / (".shapeprint-write-test-" + std::to_string(getpid()));
+  if (!std::ofstream(probe))
+    throw InputError(dir, std::string("cannot write in the output folder: ") + std::strerror(errno),
+                     ErrorKind::UnreadableFile);
+  std::filesystem::remove(probe, ec);
 }
 
 void print_json(const nlohmann::json& document) { std::cout << document.dump(2) << std::endl; }

@@ -32,6 +32,13 @@ struct ShapeOptions {
   std::vector<FingerprintParams> resolve(const std::vector<Surface>& surfaces) const;
 };
 
+/// Option checks with one-line messages: a value that is not a number says what it took (a
+/// file name swallowed by a multi-value option), an out-of-range one says the bound.
+CLI::Validator positive();      ///< a finite number > 0
+CLI::Validator non_negative();  ///< a finite number >= 0
+/// A finite number within [low, high].
+CLI::Validator within(double low, double high);
+
 /// Adds --delta, --rho, --m, --seed, --sampler, spin-image, Rabin, --viewpoint, --jobs, --quiet.
 void add_shape_options(CLI::App& command, ShapeOptions& options);
 
@@ -47,6 +54,10 @@ std::shared_ptr<void> limit_threads(int jobs);
 
 /// A record of skipped inputs that names each on stderr as "skipped FILE: reason".
 SkippedInputs skipped_on_stderr();
+
+/// Creates the output folder `dir` and checks that files can be written in it, before any work:
+/// throws InputError naming it otherwise.
+void prepare_output_folder(const std::string& dir);
 
 /// Prints a JSON document on stdout.
 void print_json(const nlohmann::json& document);

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "shapeprint/applications/authenticate.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
 #include "shared_options.h"
 
@@ -14,6 +15,7 @@ namespace {
 struct VerifyCommand {
   std::string original, suspect, regions;
   bool json = false;
+  bool vertices = false;
   int jobs = 0;
 };
 
@@ -23,14 +25,22 @@ void run(const VerifyCommand& c) {
   const Surface suspect = read_surface(c.suspect);
   const Authentication a = authenticate(original, suspect);
   const RegionShares shares = region_shares(a.vertex_status);
+  // Per-vertex output keeps the file's numbering, vertices that cleaning dropped included.
+  const std::vector<RegionStatus> per_input_vertex = input_vertex_status(a.vertex_status, suspect);
   if (!c.regions.empty()) {
     // Green: unchanged; red: changed; grey: not covered by any winning shingle.
+    Surface as_read = suspect;
+    if (!suspect.is_point_cloud()) {
+      MeshArrays arrays = read_mesh_arrays(c.suspect);
+      as_read.vertices = std::move(arrays.vertices);
+      as_read.triangles = std::move(arrays.triangles);
+    }
     std::vector<Eigen::Vector3d> colours;
-    for (RegionStatus s : a.vertex_status)
+    for (RegionStatus s : per_input_vertex)
       colours.push_back(s == RegionStatus::Unchanged ? Eigen::Vector3d(0.1, 0.75, 0.2)
                         : s == RegionStatus::Changed ? Eigen::Vector3d(0.85, 0.1, 0.1)
                                                      : Eigen::Vector3d(0.6, 0.6, 0.6));
-    write_surface(suspect, c.regions, colours);
+    write_surface(as_read, c.regions, colours);
   }
   const double unchanged = shares.unchanged, changed = shares.changed, unknown = shares.unknown;
   if (c.json) {
@@ -43,6 +53,11 @@ void run(const VerifyCommand& c) {
                           {"changed_vertices", changed},
                           {"unknown_vertices", unknown}};
     if (!c.regions.empty()) out["regions"] = c.regions;
+    if (c.vertices) {
+      std::vector<int> status;
+      for (RegionStatus s : per_input_vertex) status.push_back(static_cast<int>(s));
+      out["vertex_status"] = status;
+    }
     print_json(out);
     return;
   }
@@ -69,6 +84,9 @@ void register_verify_command(CLI::App& app) {
   sub->add_flag("--json", c->json,
                 "print {resemblance, matches, m, unchanged_vertices, changed_vertices, "
                 "unknown_vertices} as JSON");
+  sub->add_flag("--vertices", c->vertices,
+                "with --json: vertex_status, one per vertex of the suspect file in its order (0 "
+                "not covered, 1 unchanged, 2 changed)");
   add_jobs_option(*sub, c->jobs);
   sub->callback([c] { run(*c); });
 }

@@ -9,6 +9,7 @@
 #include "shapeprint/applications/authenticate.h"
 #include "shapeprint/applications/check_overlap.h"
 #include "shapeprint/applications/fit_fragments.h"
+#include "shapeprint/fingerprint/fingerprint_file.h"
 
 namespace py = pybind11;
 
@@ -132,7 +133,10 @@ py::dict fragments(const py::object& a, const py::object& b, int m,
   return out;
 }
 
-py::dict verify(const Fingerprint& original, const py::object& suspect) {
+py::dict verify(const py::object& original_item, const py::object& suspect) {
+  const Fingerprint original = py::isinstance<Fingerprint>(original_item)
+                                   ? original_item.cast<Fingerprint>()
+                                   : read_fingerprint(path_of(original_item));
   const std::vector<Surface> surfaces = surfaces_of(py::make_tuple(suspect));
   Authentication a;
   {
@@ -140,9 +144,11 @@ py::dict verify(const Fingerprint& original, const py::object& suspect) {
     a = authenticate(original, surfaces[0]);
   }
   const RegionShares shares = region_shares(a.vertex_status);
-  py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(a.vertex_status.size()));
-  for (std::size_t i = 0; i < a.vertex_status.size(); ++i)
-    status.mutable_at(i) = static_cast<std::uint8_t>(a.vertex_status[i]);
+  const std::vector<RegionStatus> per_input_vertex =
+      input_vertex_status(a.vertex_status, surfaces[0]);
+  py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(per_input_vertex.size()));
+  for (std::size_t i = 0; i < per_input_vertex.size(); ++i)
+    status.mutable_at(i) = static_cast<std::uint8_t>(per_input_vertex[i]);
   py::dict out;  // the fields of `verify --json`, and the status of every vertex
   out["resemblance"] = a.resemblance.resemblance;
   out["matches"] = a.resemblance.matches;
@@ -232,9 +238,11 @@ void bind_alignment(py::module_& m) {
         "of `fragments --json`, transform (b into a) as a 4 x 4 array; `registration` "
         "(RegistrationOptions) defaults to min_fitness 0.1.");
   m.def("verify", &verify, py::arg("original"), py::arg("suspect"),
-        "Authenticates a suspect mesh (Surface or file) against an original's (fragile) "
-        "fingerprint: resemblance, the shares of unchanged, changed and uncovered vertices, and "
-        "vertex_status per vertex of the suspect (0 not covered, 1 unchanged, 2 changed).");
+        "Authenticates a suspect mesh (Surface or file) against an original's fingerprint made "
+        "with preset='fragile' (a Fingerprint or a .fp file; any other is refused): resemblance, "
+        "the shares of unchanged, changed and uncovered vertices, and "
+        "vertex_status per vertex of the suspect as given (its file's or arrays' numbering, "
+        "vertices that cleaning dropped 0; 0 not covered, 1 unchanged, 2 changed).");
 }
 
 }  // namespace shapeprint::python

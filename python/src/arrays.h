@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +26,31 @@ std::vector<Eigen::Matrix<Scalar, 3, 1>> rows_of(const pybind11::handle& object,
   for (std::size_t i = 0; i < rows.size(); ++i)
     rows[i] = Eigen::Matrix<Scalar, 3, 1>(data[3 * i], data[3 * i + 1], data[3 * i + 2]);
   return rows;
+}
+
+/// An N x 3 array of vertex indices (any integer dtype) as triangles; TypeError for another
+/// dtype (floats are not truncated), ValueError naming the face for an index outside
+/// [0, vertex_count) (before narrowing, so 2**32 + 2 does not become 2).
+inline std::vector<Eigen::Vector3i> faces_of(const pybind11::handle& object,
+                                             std::int64_t vertex_count) {
+  const pybind11::array raw = pybind11::array::ensure(object);
+  if (!raw) throw pybind11::type_error("faces must be an N x 3 array of integers");
+  const char kind = raw.dtype().kind();
+  if (raw.size() > 0 && kind != 'i' && kind != 'u')
+    throw pybind11::type_error("faces must be integers, not " +
+                               std::string(pybind11::str(raw.dtype())));
+  const std::vector<Eigen::Matrix<std::int64_t, 3, 1>> wide = rows_of<std::int64_t>(raw, "faces");
+  std::vector<Eigen::Vector3i> faces(wide.size());
+  for (std::size_t f = 0; f < wide.size(); ++f) {
+    const std::int64_t low = wide[f].minCoeff(), high = wide[f].maxCoeff();
+    if (low < 0 || high >= vertex_count)
+      throw std::invalid_argument("face " + std::to_string(f) +
+                                  " refers to a vertex out of range (index " +
+                                  std::to_string(low < 0 ? low : high) + ", " +
+                                  std::to_string(vertex_count) + " vertices)");
+    faces[f] = wide[f].cast<int>();
+  }
+  return faces;
 }
 
 /// N vectors as an N x 3 array of `Scalar`.

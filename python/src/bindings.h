@@ -39,6 +39,9 @@ std::vector<Fingerprint> fingerprints_of(const std::vector<Surface>& surfaces,
 /// The same for an iterable of Surfaces or paths.
 std::vector<Fingerprint> fingerprints_of(const pybind11::handle& items, const FingerprintRequest& r,
                                          const ParameterRequest& request = {});
+/// A str or os.PathLike as a path; TypeError naming the type of anything else (a numpy array
+/// would otherwise become a file name).
+std::string path_of(const pybind11::handle& item);
 /// Surfaces of an iterable of Surfaces or paths (files read without the GIL).
 std::vector<Surface> surfaces_of(const pybind11::handle& items);
 /// Refuses (ValueError) one path where `call` takes a list: a str is iterable, and its

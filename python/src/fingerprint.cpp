@@ -31,6 +31,14 @@ void require_list(const py::handle& items, const std::string& call) {
                                 "([path])");
 }
 
+std::string path_of(const py::handle& item) {
+  if (py::isinstance<py::str>(item) ||
+      py::isinstance(item, py::module_::import("os").attr("PathLike")))
+    return py::str(py::module_::import("os").attr("fspath")(item));
+  throw py::type_error("expected a path (str or os.PathLike) or a shapeprint object, not " +
+                       std::string(py::str(py::type::of(item).attr("__name__"))));
+}
+
 std::vector<Surface> surfaces_of(const py::handle& items) {
   std::vector<Surface> out;
   for (const py::handle item : items) {
@@ -38,7 +46,7 @@ std::vector<Surface> surfaces_of(const py::handle& items) {
       out.push_back(item.cast<const Surface&>());
       continue;
     }
-    const std::string path = py::str(item);  // a str or a pathlib.Path
+    const std::string path = path_of(item);
     const py::gil_scoped_release release;
     out.push_back(read_surface(path));
   }

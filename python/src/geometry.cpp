@@ -18,6 +18,8 @@ ReadOptions read_options(const std::optional<py::object>& viewpoint) {
     const auto v = py::array_t<double, py::array::forcecast>::ensure(*viewpoint);
     if (!v || v.size() != 3) throw std::invalid_argument("viewpoint must be 3 numbers");
     options.viewpoint = Eigen::Vector3d(v.at(0), v.at(1), v.at(2));
+    if (!options.viewpoint->allFinite())
+      throw std::invalid_argument("viewpoint must be 3 finite numbers");
   }
   return options;
 }
@@ -26,7 +28,8 @@ Surface from_arrays(const py::object& vertices, const py::object& faces, const p
                     const std::string& name, const std::optional<py::object>& viewpoint) {
   std::vector<Eigen::Vector3d> points = rows_of<double>(vertices, "vertices");
   if (!faces.is_none()) {
-    std::vector<Eigen::Vector3i> triangles = rows_of<int>(faces, "faces");
+    std::vector<Eigen::Vector3i> triangles =
+        faces_of(faces, static_cast<std::int64_t>(points.size()));
     const py::gil_scoped_release release;
     return make_mesh(std::move(points), std::move(triangles), name);
   }

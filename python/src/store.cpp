@@ -21,7 +21,7 @@ Fingerprint fingerprint_of(const py::handle& item, const FingerprintStore& store
                            std::string& source) {
   if (py::isinstance<Fingerprint>(item)) {
     const Fingerprint& fp = item.cast<const Fingerprint&>();
-    store.require_compatible(fp);
+    require_storable(fp, store);
     return fp;
   }
   if (py::isinstance<Surface>(item)) {
@@ -29,7 +29,7 @@ Fingerprint fingerprint_of(const py::handle& item, const FingerprintStore& store
     const py::gil_scoped_release release;
     return fingerprint_for_store(surface, store);
   }
-  source = py::str(item);
+  source = path_of(item);
   const py::gil_scoped_release release;
   return fingerprint_for_store(source, store);
 }

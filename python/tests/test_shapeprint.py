@@ -251,3 +251,30 @@ def test_errors_are_raised_by_their_kind(data, tmp_path):
     original = shapeprint.fingerprint(cup, preset="fragile")
     status = shapeprint.verify(original, cup)["vertex_status"]
     assert status.shape == (len(shapeprint.read(cup).vertices),) and set(status) <= {0, 1, 2}
+
+
+def test_every_door_checks_its_input(data, tmp_path):
+    """Values that numpy or a cast would silently change, and objects that are not what the
+    argument names, raise an error of the right type instead."""
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+    with pytest.raises(ValueError, match=r"face 0 refers to a vertex out of range \(index 4294967298"):
+        shapeprint.Surface(vertices, np.array([[0, 1, 2**32 + 2]]))
+    with pytest.raises(ValueError, match=r"out of range \(index -4294967293"):
+        shapeprint.Surface(vertices, np.array([[0, 1, -2**32 + 3]]))
+    with pytest.raises(TypeError, match="faces must be integers, not float64"):
+        shapeprint.Surface(vertices, np.array([[0.9, 1, 2]]))
+    cloud = np.random.default_rng(1).normal(size=(50, 3))
+    with pytest.raises(ValueError, match="viewpoint must be 3 finite numbers"):
+        shapeprint.Surface(cloud, viewpoint=[np.nan, 0, 0])
+    with pytest.raises(TypeError, match="expected a path .* not ndarray"):
+        shapeprint.fingerprint([vertices])
+    with pytest.raises(ValueError, match="m must be a positive number of permutations, not 0"):
+        shapeprint.fingerprint(data / "bunny/reconstruction/bun_zipper_res4.ply", m=0)
+    cup = data / "retrieval/shrec07_watertight/cup_033.off"
+    whole_shape = shapeprint.fingerprint(cup)
+    with pytest.raises(ValueError, match="not made for authentication"):
+        shapeprint.verify(whole_shape, cup)
+    # verify takes a .fp file as well as a Fingerprint.
+    fragile = shapeprint.fingerprint(cup, preset="fragile")
+    fragile.save(tmp_path / "cup.fp")
+    assert shapeprint.verify(tmp_path / "cup.fp", cup)["resemblance"] == 1.0

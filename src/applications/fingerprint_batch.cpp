@@ -166,9 +166,29 @@ std::vector<BatchInput> fingerprint_inputs(
     }
   }
   if (shape_paths.empty()) return out;
-  std::vector<BatchInput> shapes =
-      fingerprint_shapes(shape_paths, options, read, show_progress, skipped, on_parameters);
-  for (std::size_t k = 0; k < shapes.size(); ++k) out[shape_slots[k]] = std::move(shapes[k]);
+  const auto first_fp = std::find_if(out.begin(), out.end(),
+                                     [](const BatchInput& input) { return !input.scales.empty(); });
+  if (first_fp == out.end()) {
+    std::vector<BatchInput> shapes =
+        fingerprint_shapes(shape_paths, options, read, show_progress, skipped, on_parameters);
+    for (std::size_t k = 0; k < shapes.size(); ++k) out[shape_slots[k]] = std::move(shapes[k]);
+    return out;
+  }
+  // Parameters resolved from the shapes would differ from the .fp file's (its shape's size set
+  // them), and the comparison would then refuse: the shapes take the file's.
+  BatchParameters parameters;
+  parameters.taken_from = first_fp->path;
+  for (const Fingerprint& scale : first_fp->scales) parameters.scales.push_back(scale.params);
+  if (on_parameters) on_parameters(parameters);
+  std::vector<std::size_t> kept;
+  std::vector<Surface> surfaces = read_surfaces(shape_paths, read, show_progress, skipped, kept);
+  std::vector<std::vector<Fingerprint>> made =
+      fingerprint_surfaces(surfaces, parameters.scales, options.limits, show_progress, skipped);
+  for (std::size_t k = 0; k < made.size(); ++k) {
+    BatchInput& input = out[shape_slots[kept[k]]];
+    input.scales = std::move(made[k]);
+    input.surface = std::move(surfaces[k]);
+  }
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "shapeprint/applications/fit_fragments.h"
 
+#include <Eigen/LU>
+
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/geometry/points_near.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -18,8 +20,11 @@ BatchOptions fragment_batch_defaults() {
   return b;
 }
 
-FragmentFit fit_fragments(const Surface& a, const Surface& b, const FingerprintParams& params,
-                          const FragmentOptions& options) {
+namespace {
+
+/// B's complement fingerprint against A's, and B (normals flipped) registered onto A.
+FragmentFit fit_b_onto_a(const Surface& a, const Surface& b, const FingerprintParams& params,
+                         const FragmentOptions& options) {
   FragmentFit out;
   FingerprintParams complement = params;
   complement.shingles.flip_normals = true;
@@ -48,6 +53,26 @@ FragmentFit fit_fragments(const Surface& a, const Surface& b, const FingerprintP
       register_pair(out.points_b, out.points_a, points_near(out.points_b.vertices, centres_b, rho),
                     points_near(out.points_a.vertices, centres_a, rho), registration);
   return out;
+}
+
+}  // namespace
+
+FragmentFit fit_fragments(const Surface& a, const Surface& b, const FingerprintParams& params,
+                          const FragmentOptions& options) {
+  FragmentFit forward = fit_b_onto_a(a, b, params, options);
+  if (forward.registration.accepted) return forward;
+  FragmentFit swapped = fit_b_onto_a(b, a, params, options);
+  if (!swapped.registration.accepted) {
+    forward.swapped_refusal = swapped.registration.refusal;
+    return forward;
+  }
+  // A's complement onto B is B's complement onto A inverted; the clouds go back to their roles.
+  swapped.roles_swapped = true;
+  swapped.registration.source_to_target = swapped.registration.source_to_target.inverse().eval();
+  std::swap(swapped.points_a, swapped.points_b);
+  for (Eigen::Vector3d& n : swapped.points_a.normals) n = -n;
+  for (Eigen::Vector3d& n : swapped.points_b.normals) n = -n;
+  return swapped;
 }
 
 }  // namespace shapeprint

@@ -10,6 +10,10 @@ namespace shapeprint {
 ShapeSpace embed_collection(const Collection& collection,
                             const std::vector<std::string>& excluded_labels,
                             const std::string& where) {
+  for (const std::string& label : excluded_labels)
+    if (std::none_of(collection.shapes.begin(), collection.shapes.end(),
+                     [&](const ShapeRecord& r) { return r.label == label; }))
+      throw InputError(where, "no stored shape has the label '" + label + "' to leave out");
   ShapeSpace space;
   space.m = collection.m;
   std::vector<std::size_t> kept;

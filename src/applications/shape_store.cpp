@@ -1,5 +1,7 @@
 #include "shapeprint/applications/shape_store.h"
 
+#include <stdexcept>
+
 #include "shapeprint/util/parallel.h"
 #include "shapeprint/util/progress.h"
 
@@ -16,6 +18,18 @@ ShapeRecord record_for(const Fingerprint& fp, const std::string& source,
   r.shingles = fp.num_shingles;
   r.area = fp.area;
   return r;
+}
+
+/// Refuses labels that name none of `names`: a labels file for other files (or with the
+/// extensions left on) would otherwise label nothing, silently.
+void require_labels_name_some(const std::map<std::string, std::string>& labels,
+                              const std::vector<std::string>& names, const std::string& what) {
+  if (labels.empty() || names.empty()) return;
+  for (const std::string& name : names)
+    if (labels.count(name)) return;
+  throw std::invalid_argument("the labels name none of the " + std::to_string(names.size()) + " " +
+                              what + " (they are matched by file name without extension, " +
+                              "such as '" + names.front() + "')");
 }
 
 /// Adds `shapes` in one transaction (none: nothing to do) and returns their records.
@@ -86,8 +100,10 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
   });
   progress.finish();
   std::vector<StoredShape> good;
+  std::vector<std::string> names;
   for (std::size_t i = 0; i < shapes.size(); ++i)
-    if (!failed[i]) good.push_back(std::move(shapes[i]));
+    if (!failed[i]) names.push_back(shapes[i].record.name), good.push_back(std::move(shapes[i]));
+  require_labels_name_some(options.labels, names, "inputs");
   return store_all(store, good);
 }
 
@@ -95,6 +111,9 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
                                       const std::vector<Fingerprint>& fingerprints,
                                       const std::vector<std::string>& sources,
                                       const AddOptions& options) {
+  std::vector<std::string> names;
+  for (const Fingerprint& fp : fingerprints) names.push_back(fp.name);
+  require_labels_name_some(options.labels, names, "inputs");
   std::vector<StoredShape> shapes;
   for (std::size_t i = 0; i < fingerprints.size(); ++i)
     shapes.push_back({record_for(fingerprints[i], i < sources.size() ? sources[i] : "", options),
@@ -111,6 +130,9 @@ Collection load_collection(FingerprintStore& store,
     packed.add(s.record.id, min_hash_keys(s.fingerprint));
     c.shapes.push_back(std::move(s.record));
   }
+  std::vector<std::string> names;
+  for (const ShapeRecord& r : c.shapes) names.push_back(r.name);
+  require_labels_name_some(labels, names, "stored shapes");
   for (ShapeRecord& r : c.shapes)
     if (auto it = labels.find(r.name); it != labels.end()) r.label = it->second;
   c.resemblance = resemblance_matrix(packed);

@@ -155,6 +155,8 @@ std::string read_whole_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw InputError(path, "no such file", ErrorKind::MissingFile);
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "is a directory, not a .fp file", ErrorKind::UnreadableFile);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open the file", ErrorKind::UnreadableFile);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

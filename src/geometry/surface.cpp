@@ -2,22 +2,51 @@
 
 #include <open3d/geometry/BoundingVolume.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace shapeprint {
 
-double bounding_box_diagonal(const Surface& surface) {
-  using open3d::geometry::AxisAlignedBoundingBox, open3d::geometry::OrientedBoundingBox;
-  if (surface.vertices.size() < 4) return 0.0;
-  if (!(AxisAlignedBoundingBox::CreateFromPoints(surface.vertices).GetExtent().norm() > 0))
-    return 0.0;  // one point, repeated
-  try {
-    return OrientedBoundingBox::CreateFromPoints(surface.vertices).extent_.norm();
-  } catch (const std::exception&) {
-    // Qhull refuses points that span fewer than three dimensions (a flat sheet, a line); its
-    // joggled mode accepts them (the joggle is far below the box's size, and seeded).
-    return OrientedBoundingBox::CreateFromPoints(surface.vertices, /*robust=*/true).extent_.norm();
+namespace {
+
+/// Extents of the points along their principal axes (largest first): a box that turns with them.
+Eigen::Vector3d principal_extents(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) covariance += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(INFINITY), high = -low;
+  for (const auto& p : points) {
+    const Eigen::Vector3d q = solver.eigenvectors().transpose() * (p - mean);
+    low = low.cwiseMin(q), high = high.cwiseMax(q);
   }
+  const Eigen::Vector3d extents = high - low;
+  return extents.reverse();  // the solver sorts eigenvalues increasing
+}
+
+}  // namespace
+
+double bounding_box_diagonal(const Surface& surface) {
+  using open3d::geometry::OrientedBoundingBox;
+  if (surface.vertices.empty()) return 0.0;
+  const Eigen::Vector3d extents = principal_extents(surface.vertices);
+  // Qhull needs four points spanning three dimensions: fewer (a single triangle) get their
+  // principal box, which turns with them as the hull's box does.
+  if (surface.vertices.size() < 4 || !(extents[0] > 0)) return extents.norm();
+  // Qhull refuses points that span fewer than three dimensions (a flat sheet, a line), printing
+  // its reasons on stderr first; those go straight to its joggled mode (the joggle is far below
+  // the box's size, and seeded).
+  const bool flat = extents[2] < 1e-9 * extents[0];
+  if (!flat) {
+    try {
+      return OrientedBoundingBox::CreateFromPoints(surface.vertices).extent_.norm();
+    } catch (const std::exception&) {
+    }
+  }
+  return OrientedBoundingBox::CreateFromPoints(surface.vertices, /*robust=*/true).extent_.norm();
 }
 
 double mesh_area(const Surface& surface) {

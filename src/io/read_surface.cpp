@@ -8,6 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <queue>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
 
 #include "open3d_quiet.h"
 #include "read_obj.h"
@@ -231,6 +233,28 @@ Surface make_cloud(std::vector<Eigen::Vector3d> points, const std::string& name,
   return surface;
 }
 
+namespace {
+
+/// A file that exists, is not a folder and is not empty, else InputError.
+void require_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file", ErrorKind::MissingFile);
+  if (fs::is_directory(path, ec)) throw InputError(path, "is a directory, not a mesh file");
+  if (fs::file_size(path, ec) == 0) throw InputError(path, "file is empty");
+}
+
+std::array<double, 3> coordinates(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+struct CoordinateHash {
+  std::size_t operator()(const std::array<double, 3>& c) const {
+    std::size_t h = 0;
+    for (double x : c) h = h * 1000003u ^ std::hash<double>{}(x);
+    return h;
+  }
+};
+
+}  // namespace
+
 Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vector3i> triangles,
                   const std::string& name) {
   if (vertices.empty()) throw InputError(name, "contains no vertices");
@@ -241,7 +265,7 @@ Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vect
     if (triangles[f].minCoeff() < 0 || triangles[f].maxCoeff() >= nv)
       throw InputError(name, "face " + std::to_string(f) + " refers to a vertex out of range");
   open3d::geometry::TriangleMesh mesh;
-  mesh.vertices_ = std::move(vertices);
+  mesh.vertices_ = vertices;
   mesh.triangles_ = std::move(triangles);
   mesh.RemoveDuplicatedVertices();
   mesh.RemoveDegenerateTriangles();
@@ -251,6 +275,15 @@ Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vect
   surface.name = name;
   surface.vertices = std::move(mesh.vertices_);
   surface.triangles = std::move(mesh.triangles_);
+  // Cleaning keeps coordinates as they are, so each input vertex finds its kept one by value.
+  std::unordered_map<std::array<double, 3>, int, CoordinateHash> kept;
+  for (std::size_t i = 0; i < surface.vertices.size(); ++i)
+    kept.emplace(coordinates(surface.vertices[i]), static_cast<int>(i));
+  surface.input_index.resize(vertices.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const auto it = kept.find(coordinates(vertices[i]));
+    surface.input_index[i] = it == kept.end() ? -1 : it->second;
+  }
   if (surface.triangles.empty() || !(mesh_area(surface) > 0.0)) {
     throw InputError(name, "mesh is degenerate (zero surface area)");
   }
@@ -259,10 +292,7 @@ Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vect
 
 Surface read_surface(const std::string& path, const ReadOptions& options) {
   quiet_open3d();
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, "no such file", ErrorKind::MissingFile);
-  if (fs::is_directory(path, ec)) throw InputError(path, "is a directory, not a mesh file");
-  if (fs::file_size(path, ec) == 0) throw InputError(path, "file is empty");
+  require_file(path);
   const std::string ext = lower_extension(path);
   if (!is_mesh_format(ext) && !is_cloud_format(ext)) {
     throw InputError(path, "unsupported format '" + ext +
@@ -276,20 +306,29 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
     return make_cloud(std::move(points), path, cloud_options);
   }
 
+  MeshArrays arrays = read_mesh_arrays(path);
+  if (arrays.triangles.empty() && ext == ".ply")
+    return make_cloud(std::move(arrays.vertices), path, options);
+  return make_mesh(std::move(arrays.vertices), std::move(arrays.triangles), path);
+}
+
+MeshArrays read_mesh_arrays(const std::string& path) {
+  require_file(path);
+  const std::string ext = lower_extension(path);
+  if (!is_mesh_format(ext))
+    throw InputError(path, "unsupported mesh format '" + ext + "' (ply obj off stl)");
   // Open3D's readers crash or leak on malformed meshes (docs/reliability.md), and Debian's sends
   // OBJ to assimp, several times slower (docs/performance.md): shapeprint reads meshes itself.
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> triangles;
+  MeshArrays out;
   if (ext == ".off")
-    read_off(path, vertices, triangles);
+    read_off(path, out.vertices, out.triangles);
   else if (ext == ".ply")
-    read_ply(path, vertices, triangles);
+    read_ply(path, out.vertices, out.triangles);
   else if (ext == ".obj")
-    read_obj(path, vertices, triangles);
+    read_obj(path, out.vertices, out.triangles);
   else
-    read_stl(path, vertices, triangles);
-  if (triangles.empty() && ext == ".ply") return make_cloud(std::move(vertices), path, options);
-  return make_mesh(std::move(vertices), std::move(triangles), path);
+    read_stl(path, out.vertices, out.triangles);
+  return out;
 }
 
 }  // namespace shapeprint

@@ -28,6 +28,15 @@ void make_fragile(ParameterRequest& request) {
   request.base.spin.bits_per_bin = 3;
   request.base.spin.bin_step = 0.5;
   request.rho_fraction = 0.05;
+  request.base.sampling.repulsion_iterations = 0;
+}
+
+bool made_for_authentication(const FingerprintParams& params) {
+  ParameterRequest fragile;
+  make_fragile(fragile);
+  const SpinImageOptions& want = fragile.base.spin;
+  return params.spin.alpha_bins == want.alpha_bins && params.spin.beta_bins == want.beta_bins &&
+         params.spin.bits_per_bin == want.bits_per_bin && params.spin.bin_step == want.bin_step;
 }
 
 void make_scan_preset(ParameterRequest& request) {
@@ -59,8 +68,11 @@ FingerprintParams resolve_parameters(const ParameterRequest& request, double ref
                                 significant(p.sampling.delta) + ")");
   if (!(p.measure.spacing > 0) || !(p.shingles.normal_radius > 0))
     throw std::invalid_argument("quadrature spacing and normal radius must be positive");
-  if (p.m <= 0 || p.m > kMaxFingerprintLength)
-    throw std::invalid_argument("m (" + std::to_string(p.m) + ") must lie in 1.." +
+  if (p.m <= 0)
+    throw std::invalid_argument("m must be a positive number of permutations, not " +
+                                std::to_string(p.m));
+  if (p.m > kMaxFingerprintLength)
+    throw std::invalid_argument("m (" + std::to_string(p.m) + ") must be at most " +
                                 std::to_string(kMaxFingerprintLength) +
                                 " (the .fp format's limit); choose a smaller m");
   if (p.spin.alpha_bins <= 0 || p.spin.beta_bins <= 0 || p.spin.bits_per_bin <= 0 ||

@@ -107,6 +107,31 @@ Surface with_noise(const Surface& surface, double sigma, std::uint64_t seed) {
   return out;
 }
 
+std::string to_string(SavedPrecision precision) {
+  switch (precision) {
+    case SavedPrecision::Digits6:
+      return "6 digits";
+    case SavedPrecision::Digits7:
+      return "7 digits";
+    case SavedPrecision::Float32:
+      return "float32";
+  }
+  return "?";
+}
+
+Surface resaved(const Surface& surface, SavedPrecision precision) {
+  auto round = [precision](double x) {
+    if (precision == SavedPrecision::Float32) return static_cast<double>(static_cast<float>(x));
+    char text[32];
+    std::snprintf(text, sizeof text, precision == SavedPrecision::Digits6 ? "%.6g" : "%.7g", x);
+    return std::strtod(text, nullptr);
+  };
+  Surface out = surface;
+  for (auto& v : out.vertices) v = v.unaryExpr(round);
+  for (auto& n : out.normals) n = n.unaryExpr(round).normalized();
+  return out;
+}
+
 Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vector3d& direction) {
   const Eigen::Vector3d axis = direction.normalized();
   std::vector<std::pair<double, int>> order;  // (height of the centroid, triangle)
@@ -309,7 +334,9 @@ Fingerprint synthetic_fingerprint(const FingerprintParams& params, const std::st
     fp.entries[j].hash = keys[j];
     fp.entries[j].multiplicity = 1;
     fp.entries[j].shingle = static_cast<std::uint32_t>(j);
-    fp.entries[j].centre = Eigen::Vector3f(0.1f * j, 0.2f, 0.3f);
+    // Distinct points on a unit-diagonal segment, as a shape normalised to it would give.
+    fp.entries[j].centre =
+        Eigen::Vector3f(0.9f * static_cast<float>(j) / static_cast<float>(keys.size()), 0.2f, 0.3f);
     fp.entries[j].normal = Eigen::Vector3f(0, 0, 1);
   }
   return fp;

@@ -35,6 +35,13 @@ Surface decimated(const Surface& surface, double fraction);
 /// Vertices displaced along a random direction by N(0, sigma^2) per coordinate.
 Surface with_noise(const Surface& surface, double sigma, std::uint64_t seed);
 
+/// How a file writer stores coordinates: as text with this many significant digits (printf's
+/// %.Ng) or as float32 binary.
+enum class SavedPrecision { Digits6, Digits7, Float32 };
+std::string to_string(SavedPrecision precision);
+/// The surface as it reads back after being saved at `precision` (each coordinate rounded).
+Surface resaved(const Surface& surface, SavedPrecision precision);
+
 /// The part of a mesh on one side of a plane (normal `direction`), placed so that it keeps about
 /// `area_fraction` of the area (whole triangles, chosen by their centroids).
 Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vector3d& direction);
@@ -76,7 +83,8 @@ std::vector<std::uint64_t> synthetic_keys(std::mt19937_64& rng, int m,
                                           double background = 0);
 
 /// A fingerprint under `params` whose min-hash keys are `keys` (first occurrences), with made-up
-/// but distinct shingle locations: what the stores and indexes see of a real one.
+/// but distinct shingle locations within a unit diagonal: what the stores and indexes see of a
+/// real one, normalised.
 Fingerprint synthetic_fingerprint(const FingerprintParams& params, const std::string& name,
                                   const std::vector<std::uint64_t>& keys);
 

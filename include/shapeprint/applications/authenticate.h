@@ -13,8 +13,8 @@ namespace shapeprint {
 
 enum class RegionStatus : std::uint8_t {
   Unknown = 0,    ///< in no shingle that won a min-hash of the suspect
-  Unchanged = 1,  ///< in a winning shingle whose min-hash agrees with the original's
-  Changed = 2,    ///< only in winning shingles whose min-hashes disagree
+  Unchanged = 1,  ///< nearest to a winning shingle whose min-hash agrees with the original's
+  Changed = 2,    ///< nearest to a winning shingle that the original cannot contain
 };
 
 struct Authentication {
@@ -23,16 +23,28 @@ struct Authentication {
   std::vector<RegionStatus> vertex_status;  ///< one per suspect vertex
 };
 
+/// `vertex_status` (one per vertex of `suspect`) in the numbering of the suspect's input
+/// (Surface::input_index): Unknown for the vertices cleaning dropped. Clouds keep theirs.
+std::vector<RegionStatus> input_vertex_status(const std::vector<RegionStatus>& vertex_status,
+                                              const Surface& suspect);
+
 /// The shares of the suspect's vertices in each status (0 for an empty list).
 struct RegionShares {
   double unchanged = 0.0, changed = 0.0, unknown = 0.0;
 };
 RegionShares region_shares(const std::vector<RegionStatus>& vertex_status);
 
-/// Fingerprints `suspect` with exactly `original.params` and compares. A vertex is Unchanged when
-/// it lies within rho of the centre of a winning suspect shingle whose min-hash agrees (the
-/// union of the matching shingles, approximated by their balls); Changed when it lies only in
-/// disagreeing ones. Throws InputError for a suspect that gets no samples.
+/// The status of each vertex of `suspect`, whose fingerprint `suspect_fingerprint` was made with
+/// `original.params`, from the nearest evidence within rho: a winning suspect shingle that agrees
+/// with the original's winner (Unchanged), or one that ranks below it, and so cannot be in the
+/// original (Changed); Unknown with neither near.
+std::vector<RegionStatus> vertex_status(const Fingerprint& original,
+                                        const Fingerprint& suspect_fingerprint,
+                                        const Surface& suspect);
+
+/// Fingerprints `suspect` with exactly `original.params`, compares, and gives each vertex its
+/// status (vertex_status). Throws IncompatibleError for an original not made with the fragile
+/// preset (made_for_authentication), InputError for a suspect that gets no samples.
 Authentication authenticate(const Fingerprint& original, const Surface& suspect);
 
 }  // namespace shapeprint

@@ -44,6 +44,9 @@ struct BatchParameters {
   /// Largest over smallest bounding-box diagonal: shared absolute lengths fit shapes whose sizes
   /// differ by 10x or more badly, which usually means the files use different units.
   double size_ratio = 1.0;
+  /// The .fp file whose parameters the shapes were given instead (empty: resolved from the
+  /// request).
+  std::string taken_from;
 };
 
 /// Applies the presets of `options` to its request (no preset chosen from the inputs yet).
@@ -106,10 +109,11 @@ std::vector<BatchInput> fingerprint_shapes(
     bool show_progress, SkippedInputs* skipped = nullptr,
     const std::function<void(const BatchParameters&)>& on_parameters = {});
 
-/// Reads .fp files as they are and fingerprints every other input with parameters resolved by
-/// `options` over all the shapes among them; `on_parameters` (if set) sees those parameters
-/// before the fingerprinting starts. Inputs skipped (with `skipped`) keep their slot with no
-/// scales.
+/// Reads .fp files as they are and fingerprints every other input so that it compares with them:
+/// with the first .fp file's parameters when there is one (the parameter flags of `options`
+/// then play no part; the resource limits do), else with parameters resolved by `options` over
+/// all the shapes. `on_parameters` (if set) sees those parameters before the fingerprinting
+/// starts. Inputs skipped (with `skipped`) keep their slot with no scales.
 std::vector<BatchInput> fingerprint_inputs(
     const std::vector<std::string>& paths, const BatchOptions& options, const ReadOptions& read,
     bool show_progress, SkippedInputs* skipped = nullptr,

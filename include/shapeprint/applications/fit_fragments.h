@@ -34,9 +34,17 @@ struct FragmentFit {
   PairRegistration registration;           ///< B (normals flipped) onto A; `accepted` says it fits
   double voxel_size = 0.0;                 ///< of the registration
   Surface points_a, points_b;  ///< as oriented clouds, B's normals flipped, each in its frame
+  /// B's complement did not fit onto A and A's complement fitted onto B instead (`hints` and
+  /// `consistent` are then that attempt's; `registration` still takes B into A's frame).
+  bool roles_swapped = false;
+  /// When neither way fitted: why A's complement onto B was refused (`registration.refusal` says
+  /// why B's onto A was).
+  Refusal swapped_refusal = Refusal::None;
 };
 
-/// `params` (one scale) fingerprints both fragments, B's with flipped normals.
+/// `params` (one scale) fingerprints both fragments, B's with flipped normals, and registers B
+/// onto A; when that is refused, the roles are swapped, so the order of the fragments does not
+/// decide whether they fit.
 FragmentFit fit_fragments(const Surface& a, const Surface& b, const FingerprintParams& params,
                           const FragmentOptions& options = {});
 

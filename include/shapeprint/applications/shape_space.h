@@ -17,7 +17,8 @@ struct ShapeSpace {
 };
 
 /// Embeds the shapes of `collection` whose label is not in `excluded_labels` (one dominant class
-/// squeezes the rest of the map into a corner). Throws InputError(`where`) when fewer than 3
+/// squeezes the rest of the map into a corner). Throws InputError(`where`) for an excluded
+/// label no shape has (a misspelt one would otherwise exclude nothing) and when fewer than 3
 /// shapes remain.
 ShapeSpace embed_collection(const Collection& collection,
                             const std::vector<std::string>& excluded_labels,

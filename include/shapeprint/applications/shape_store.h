@@ -59,7 +59,8 @@ struct AddOptions {
 /// Fingerprints `paths` (meshes, scans or .fp files) in parallel under the store's parameters and
 /// adds them in one transaction; returns the records stored, in the order of `paths`. Without
 /// `skipped`, one bad file stores nothing; with it, every other file is stored. Checks first
-/// that the store is writable, before any work.
+/// that the store is writable, before any work; `options.labels` (if any) must name at least one
+/// of the inputs fingerprinted (std::invalid_argument, nothing stored, otherwise).
 std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
                                       const std::vector<std::string>& paths,
                                       const AddOptions& options, SkippedInputs* skipped = nullptr);
@@ -73,7 +74,7 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
 
 /// Every stored shape and the estimated resemblance of every pair (what `embed` and `evaluate`
 /// work on); `labels` (e.g. read_labels of a labels file) replace the stored labels of the shapes
-/// they name.
+/// they name (std::invalid_argument when they name none).
 struct Collection {
   std::vector<ShapeRecord> shapes;
   std::vector<std::vector<double>> resemblance;

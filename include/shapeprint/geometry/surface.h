@@ -14,6 +14,10 @@ struct Surface {
   std::vector<Eigen::Vector3d> vertices;   ///< mesh vertices or cloud points, file units
   std::vector<Eigen::Vector3i> triangles;  ///< empty for a point cloud
   std::vector<Eigen::Vector3d> normals;    ///< per-point unit normals (clouds only)
+  /// Meshes: for each vertex of the input (the file's or the arrays'), its index in `vertices`,
+  /// or -1 when cleaning dropped it (unreferenced, or only in degenerate triangles); duplicates
+  /// map to their merged vertex. So per-vertex results can be given in the input's numbering.
+  std::vector<int> input_index;
   /// A range scan: a cloud whose normals face one scanner (a viewpoint was known, or the reader
   /// recognised a single view). Commands then default to the scan parameters (make_scan_preset).
   bool single_view = false;

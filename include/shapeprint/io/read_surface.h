@@ -25,8 +25,17 @@ struct ReadOptions {
 /// Degenerate (zero-area) triangles and unreferenced vertices are dropped.
 Surface read_surface(const std::string& path, const ReadOptions& options = {});
 
+/// A mesh file's vertices and triangles exactly as the file has them (no cleaning), for output
+/// that must keep the input's numbering; the same errors as read_surface.
+struct MeshArrays {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+};
+MeshArrays read_mesh_arrays(const std::string& path);
+
 /// A mesh from arrays (as the Python bindings get them), validated and cleaned as read_surface
-/// cleans a file's; `name` stands for the file in messages and names the fingerprint.
+/// cleans a file's (Surface::input_index numbers the arrays' vertices); `name` stands for the
+/// file in messages and names the fingerprint.
 Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vector3i> triangles,
                   const std::string& name);
 

@@ -25,7 +25,13 @@ struct ParameterRequest {
 /// The fragile preset for mesh authentication (paper, Section 5): finer spin images (8 x 12 bins,
 /// 3 bits per bin, step 0.5) and a default rho of 5 % of the diagonal, so that noise changes
 /// most signatures while an edit changes only the shingles that touch it.
+/// Sampling has no repulsion steps: they spread the change of one sample (a coordinate rounded
+/// differently when a moved copy is re-saved) over its neighbours (docs/accuracy.md).
 void make_fragile(ParameterRequest& request);
+
+/// Whether `params` have the fragile preset's spin images, which authentication needs: at the
+/// whole-shape defaults an edit changes too few signatures to be seen.
+bool made_for_authentication(const FingerprintParams& params);
 
 /// The range-scan preset: default delta 1.1 % and rho 7.5 % of the diagonal, so that shingles fit
 /// inside partial overlaps (docs/parameters.md: at the whole-shape defaults virtual scans of one

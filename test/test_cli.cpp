@@ -286,6 +286,10 @@ TEST(Cli, EveryDoorChecksItsInputWithOneLine) {
   const CliRun triangle = run("fingerprint -q " + (dir / "triangle.off").string());
   EXPECT_EQ(triangle.status, 0) << triangle.err;
   EXPECT_EQ(triangle.err, "");
+  std::ofstream(dir / "square.off") << "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
+  const CliRun square = run("fingerprint -q " + (dir / "square.off").string());
+  EXPECT_EQ(square.status, 0) << square.err;
+  EXPECT_EQ(square.err, "");  // Qhull, which refuses flat inputs, prints nothing under -q
 
   // File names up to the file system's 255 bytes, in UTF-8, work, and the text table cuts them
   // at character boundaries, every row as wide as the others.

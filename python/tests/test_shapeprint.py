@@ -278,3 +278,68 @@ def test_every_door_checks_its_input(data, tmp_path):
     fragile = shapeprint.fingerprint(cup, preset="fragile")
     fragile.save(tmp_path / "cup.fp")
     assert shapeprint.verify(tmp_path / "cup.fp", cup)["resemblance"] == 1.0
+
+
+def test_any_constructor_arguments_give_a_result_or_a_typed_error(tmp_path):
+    """Property: whatever the arguments, Surface, fingerprint and Store either work or raise
+    ValueError, TypeError or OSError with a one-line message; never another exception or a
+    crash. The arguments are drawn, seeded, from arrays of every shape and dtype (NaN, huge and
+    negative values included), numbers out of range, words and paths."""
+    import random
+
+    rng = random.Random(20261222)
+    nprng = np.random.default_rng(20261222)
+    tetrahedron = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+
+    def array():
+        kind = rng.choice(["points", "faces", "flat", "empty", "nan", "huge", "int", "str", "list"])
+        n = rng.choice([0, 1, 3, 4, 12])
+        if kind == "points":
+            return nprng.normal(size=(n, 3))
+        if kind == "faces":
+            return nprng.integers(-3, 20, size=(n, 3))
+        if kind == "flat":
+            return nprng.normal(size=(n, rng.choice([1, 2, 4])))
+        if kind == "empty":
+            return np.zeros((0, 3))
+        if kind == "nan":
+            a = nprng.normal(size=(max(n, 1), 3))
+            a[0, 0] = np.nan
+            return a
+        if kind == "huge":
+            return np.full((max(n, 1), 3), 1e308)
+        if kind == "int":
+            return nprng.integers(0, 4, size=(n, 3)).astype(np.uint64) + np.uint64(2**40)
+        if kind == "str":
+            return "not an array"
+        return [[0, 1, 2]]
+
+    def number():
+        return rng.choice([0, -1, 1, 0.5, 1e-9, 1e9, float("nan"), float("inf"), 2**40, "x", None])
+
+    tried = 0
+    for _ in range(150):
+        call = rng.choice(["surface", "fingerprint", "store"])
+        try:
+            if call == "surface":
+                faces = rng.choice([None, array(), np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])])
+                normals = rng.choice([None, None, array()])
+                viewpoint = rng.choice([None, [0, 0, 5], [number(), 0, 0], "up"])
+                shapeprint.Surface(rng.choice([array(), tetrahedron]), faces, normals,
+                                   viewpoint=viewpoint)
+            elif call == "fingerprint":
+                item = rng.choice([tetrahedron, "missing.ply", tmp_path, 3,
+                                   shapeprint.Surface(tetrahedron,
+                                                      np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]))])
+                kwargs = {k: number() for k in rng.sample(["m", "delta", "rho", "seed"], rng.randint(0, 3))}
+                if rng.random() < 0.3:
+                    kwargs["preset"] = rng.choice(["fragile", "scan", "shape", "auto", "nope", 7])
+                shapeprint.fingerprint(rng.choice([item, [item], []]), **kwargs)
+            else:
+                shapeprint.Store(rng.choice([str(tmp_path / "none.db"), str(tmp_path), "", 5,
+                                             "postgresql://nobody@127.0.0.1:1/none"]))
+        except (ValueError, TypeError, OSError) as e:
+            message = str(e)
+            assert message and "\n" not in message.strip(), (call, message)
+            tried += 1
+    assert tried > 50  # most draws are wrong on purpose

@@ -33,20 +33,18 @@ double bounding_box_diagonal(const Surface& surface) {
   using open3d::geometry::OrientedBoundingBox;
   if (surface.vertices.empty()) return 0.0;
   const Eigen::Vector3d extents = principal_extents(surface.vertices);
-  // Qhull needs four points spanning three dimensions: fewer (a single triangle) get their
-  // principal box, which turns with them as the hull's box does.
-  if (surface.vertices.size() < 4 || !(extents[0] > 0)) return extents.norm();
-  // Qhull refuses points that span fewer than three dimensions (a flat sheet, a line), printing
-  // its reasons on stderr first; those go straight to its joggled mode (the joggle is far below
-  // the box's size, and seeded).
+  // Qhull needs four points spanning three dimensions, and on fewer (a triangle, a flat sheet, a
+  // line) it prints warnings on stderr even in its joggled mode: those get their principal box,
+  // which turns with them as the hull's does.
   const bool flat = extents[2] < 1e-9 * extents[0];
-  if (!flat) {
-    try {
-      return OrientedBoundingBox::CreateFromPoints(surface.vertices).extent_.norm();
-    } catch (const std::exception&) {
-    }
+  if (surface.vertices.size() < 4 || !(extents[0] > 0) || flat) return extents.norm();
+  try {
+    return OrientedBoundingBox::CreateFromPoints(surface.vertices).extent_.norm();
+  } catch (const std::exception&) {
+    // Refused as degenerate although not flat by the test above: the joggled mode accepts it
+    // (the joggle is far below the box's size, and seeded).
+    return OrientedBoundingBox::CreateFromPoints(surface.vertices, /*robust=*/true).extent_.norm();
   }
-  return OrientedBoundingBox::CreateFromPoints(surface.vertices, /*robust=*/true).extent_.norm();
 }
 
 double mesh_area(const Surface& surface) {

@@ -118,7 +118,12 @@ class Connection {
     const char* state = PQresultErrorField(r.get(), PG_DIAG_SQLSTATE);
     if (state && std::string(state) == "55P03")  // lock_not_available
       throw StoreError(shown_, "database is locked by another process (" + doing + ")");
-    throw StoreError(shown_, doing + ": " + one_line(PQresultErrorMessage(r.get())));
+    // insufficient_privilege: say which grants a store needs, PostgreSQL only names the object.
+    const std::string hint = state && std::string(state) == "42501"
+                                 ? " (the grants a store's roles need: docs/database.md, "
+                                   "\"PostgreSQL from nothing\")"
+                                 : "";
+    throw StoreError(shown_, doing + ": " + one_line(PQresultErrorMessage(r.get())) + hint);
   }
 
   std::string shown_;
@@ -300,7 +305,9 @@ class PostgresStore final : public FingerprintStore {
 
 StoreHeader read_header(Connection& c) {
   if (!c.has_store())
-    throw StoreError(c.shown(), "not a shapeprint database (no shapeprint_header table)");
+    throw StoreError(c.shown(),
+                     "not a shapeprint database (no shapeprint_header table on the search path; "
+                     "a role without USAGE on the store's schema does not see it either)");
   Result r = c.exec(
       "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold FROM "
       "shapeprint_header",

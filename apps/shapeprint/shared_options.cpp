@@ -81,10 +81,10 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
                "repulsion (Turk 1992) or poisson-disk (Open3D, meshes only)")
       ->capture_default_str()
       ->check(CLI::IsMember({"repulsion", "poisson-disk"}));
-  c.add_option("--repulsion-iterations", b.sampling.repulsion_iterations,
-               "particle repulsion steps")
-      ->capture_default_str()
-      ->check(non_negative());
+  CLI::Option* repulsion = c.add_option("--repulsion-iterations", b.sampling.repulsion_iterations,
+                                        "particle repulsion steps")
+                               ->capture_default_str()
+                               ->check(non_negative());
   c.add_option("--quadrature-spacing", request.quadrature_spacing,
                "spacing of the points spin images integrate over; default rho/25")
       ->check(positive());
@@ -121,8 +121,9 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
       ->capture_default_str()
       ->check(within(8, 64));
   c.add_flag("--fragile", o.batch.fragile,
-             "authentication preset: 8 x 12 bins, 3 bits per bin, step 0.5, default rho 5% of the "
-             "diagonal (see verify)")
+             "authentication preset: 8 x 12 bins, 3 bits per bin, step 0.5, no repulsion steps, "
+             "default rho 5% of the diagonal (see verify)")
+      ->excludes(repulsion)
       ->excludes(alpha)
       ->excludes(beta)
       ->excludes(bits)

@@ -7,7 +7,7 @@
 // covered) and of the untouched ones reported unchanged.
 //
 //   build/bench/invariance [--half dev|val|both] [--only NAME...] [--motions N] [--cgal DIR]
-//                          [--whole-repulsion N] [--fragile-repulsion N]
+//                          [--whole-repulsion N] [--fragile-repulsion N] [--sampler NAME]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -19,6 +19,7 @@
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/sampling/sample_surface.h"
 #include "test_support.h"
 #include "testbed_meshes.h"
 
@@ -42,9 +43,10 @@ struct MeshResult {
   double bump = 0, flagged = 0, kept = 0;
 };
 
-/// Repulsion steps instead of each preset's own (-1: the preset's).
+/// Repulsion steps instead of each preset's own (-1: the preset's), and the sampler.
 struct RepulsionOverride {
   int whole = -1, fragile = -1;
+  Sampler sampler = SamplingOptions{}.method;
 };
 
 MeshResult measure(const Surface& mesh, int motions, const RepulsionOverride& repulsion) {
@@ -53,6 +55,7 @@ MeshResult measure(const Surface& mesh, int motions, const RepulsionOverride& re
   FingerprintParams whole_params = params_for(mesh, false), fragile_params = params_for(mesh, true);
   if (repulsion.whole >= 0) whole_params.sampling.repulsion_iterations = repulsion.whole;
   if (repulsion.fragile >= 0) fragile_params.sampling.repulsion_iterations = repulsion.fragile;
+  whole_params.sampling.method = fragile_params.sampling.method = repulsion.sampler;
   const Fingerprint whole = fingerprint_surface(mesh, whole_params),
                     fragile = fingerprint_surface(mesh, fragile_params);
   for (SavedPrecision p : kPrecisions) r.whole[p] = r.fragile[p] = 1.0;
@@ -141,7 +144,10 @@ int bench_main(int argc, char** argv) {
   RepulsionOverride repulsion;
   app.add_option("--whole-repulsion", repulsion.whole, "repulsion steps of the whole-shape preset");
   app.add_option("--fragile-repulsion", repulsion.fragile, "repulsion steps of the fragile preset");
+  std::string sampler = to_string(repulsion.sampler);
+  app.add_option("--sampler", sampler, "sampler of both presets (repulsion, hard-core)");
   CLI11_PARSE(app, argc, argv);
+  repulsion.sampler = sampler_from_string(sampler);
   const std::string data = fixtures::data_dir();
   if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
   if (cgal.empty() && std::getenv("SHAPEPRINT_CGAL_DATA"))

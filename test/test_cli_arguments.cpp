@@ -61,9 +61,10 @@ TEST(CliArguments, AnyArgumentListEndsCleanlyOrWithOneLineError) {
   for (int trial = 0; trial < 120; ++trial) {
     std::string args = pick(commands);
     const int tokens = std::uniform_int_distribution<int>(0, 6)(rng);
-    for (int t = 0; t < tokens; ++t)
-      args +=
-          " " + (std::uniform_int_distribution<int>(0, 2)(rng) == 0 ? pick(options) : pick(values));
+    for (int t = 0; t < tokens; ++t) {
+      args += ' ';
+      args += std::uniform_int_distribution<int>(0, 2)(rng) == 0 ? pick(options) : pick(values);
+    }
     // Run in the scratch folder (relative names resolve there), killed after 120 s: a hang
     // shows as status 137.
     const shapeprint::fixtures::CliRun r = shapeprint::fixtures::run_cli(

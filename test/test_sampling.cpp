@@ -124,6 +124,43 @@ TEST_F(Bunny, PoissonDiskAlternativeAlsoSpreadsSamples) {
   for (const auto& p : samples) ASSERT_GE(p.node, 0);
 }
 
+TEST_F(Bunny, HardCoreSamplesKeepTheirDistanceAndSurviveResaving) {
+  SamplingOptions o;
+  o.delta = delta;
+  o.method = Sampler::HardCore;
+  const std::vector<SurfacePoint> samples = sample_surface(mesh, measure, o);
+  // The count is sample_count() in expectation (within a few percent of it).
+  const double n = static_cast<double>(sample_count(measure.area, delta));
+  EXPECT_NEAR(static_cast<double>(samples.size()), n, 0.05 * n);
+  // Hard core: no two samples closer than its radius (0.97 delta at oversampling 3); random
+  // placement alone leaves near-coincident pairs.
+  const SpacingStats s = spacing_stats(samples, measure);
+  EXPECT_GT(s.min_nn, 0.95 * delta);
+  EXPECT_LT(s.coverage_99, 2.0 * delta);
+
+  // A moved copy saved with 7 significant digits: most samples are the same points (with 20
+  // repulsion steps, 1536 of 2462 on bun_zipper_res2 kept their place within 1e-5 of the
+  // diagonal at the fragile delta; docs/accuracy.md).
+  const Eigen::Isometry3d motion = fixtures::random_rigid_motion(5, bounding_box_diagonal(mesh));
+  const Surface copy =
+      fixtures::resaved(transformed(mesh, motion.matrix()), fixtures::SavedPrecision::Digits7);
+  SurfaceMeasureOptions mo;
+  mo.spacing = delta / 4;
+  const std::vector<SurfacePoint> moved = sample_surface(copy, build_surface_measure(copy, mo), o);
+  Eigen::MatrixXd pts(3, moved.size());
+  for (std::size_t i = 0; i < moved.size(); ++i) pts.col(i) = moved[i].position;
+  const open3d::geometry::KDTreeFlann tree(pts);
+  std::vector<int> idx;
+  std::vector<double> d2;
+  std::size_t same = 0;
+  for (const SurfacePoint& p : samples) {
+    tree.SearchKNN(motion * p.position, 1, idx, d2);
+    same += std::sqrt(d2[0]) < 1e-3 * delta;
+  }
+  RecordProperty("same_after_resaving", std::to_string(static_cast<double>(same) / n));
+  EXPECT_GT(static_cast<double>(same) / samples.size(), 0.95);  // measured 0.975
+}
+
 TEST(Sampling, RangeScanSamplesLieOnTheCloud) {
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/scans/bun045.ply");
   Surface scan = read_surface(path);

@@ -24,8 +24,10 @@ void print_scale(const Fingerprint& fp) {
               static_cast<unsigned long long>(fp.num_shingles),
               static_cast<unsigned long long>(fp.num_distinct));
   std::printf("delta, rho      %.6g, %.6g\n", p.sampling.delta, p.shingles.rho);
-  std::printf("sampler         %s (%d repulsion steps)\n", to_string(p.sampling.method).c_str(),
-              p.sampling.repulsion_iterations);
+  if (p.sampling.method == Sampler::Repulsion)
+    std::printf("sampler         repulsion (%d steps)\n", p.sampling.repulsion_iterations);
+  else
+    std::printf("sampler         %s\n", to_string(p.sampling.method).c_str());
   std::printf("measure         spacing %.6g, patches %.6g, cloud links x%.6g\n", p.measure.spacing,
               p.measure.patch_size, p.measure.cloud_link_factor);
   std::printf("shingle normal  radius %.6g\n", p.shingles.normal_radius);

@@ -78,9 +78,10 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--seed", b.seed, "random seed for sampling and permutations")
       ->capture_default_str();
   c.add_option("--sampler", o.sampler,
-               "repulsion (Turk 1992) or poisson-disk (Open3D, meshes only)")
+               "repulsion (Turk 1992), poisson-disk (Open3D, meshes only) or hard-core (thinned "
+               "random placement: a re-saved moved copy keeps more of its samples)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"repulsion", "poisson-disk"}));
+      ->check(CLI::IsMember({"repulsion", "poisson-disk", "hard-core"}));
   CLI::Option* repulsion = c.add_option("--repulsion-iterations", b.sampling.repulsion_iterations,
                                         "particle repulsion steps")
                                ->capture_default_str()

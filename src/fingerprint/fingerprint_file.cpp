@@ -113,7 +113,8 @@ FingerprintParams read_params(ByteReader& r, std::uint32_t format_version,
   std::uint8_t flip = r.u8();
   std::uint8_t kind = r.u8();
   p.signature.projection_bits = r.u8();
-  if (sampler > 1) throw InputError(path, "unknown sampler code " + std::to_string(sampler));
+  if (sampler > static_cast<std::uint8_t>(Sampler::HardCore))
+    throw InputError(path, "unknown sampler code " + std::to_string(sampler));
   if (kind > 1) throw InputError(path, "unknown signature code " + std::to_string(kind));
   p.signature.code = static_cast<SignatureCode>(kind);
   p.sampling.method = static_cast<Sampler>(sampler);

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <tuple>
 
@@ -31,11 +32,19 @@ Eigen::Vector3d tangent_direction(const SurfaceMeasure& measure, int i) {
   return n.unitOrthogonal();
 }
 
+constexpr double kHardCoreOversampling = 3.0;
+
+/// Random placement of `oversampling` times sample_count() points; with `priorities`, each
+/// sample also gets a rank in [0, 1) from its point's generator, for hard_core().
 std::vector<SurfacePoint> random_placement(const SurfaceMeasure& measure,
-                                           const SamplingOptions& options, std::uint64_t seed) {
-  const double expected = static_cast<double>(sample_count(measure.area, options.delta));
+                                           const SamplingOptions& options, std::uint64_t seed,
+                                           double oversampling = 1.0,
+                                           std::vector<double>* priorities = nullptr) {
+  const double expected =
+      oversampling * static_cast<double>(sample_count(measure.area, options.delta));
   const int points = measure.num_points();
   std::vector<std::vector<SurfacePoint>> per_point(points);
+  std::vector<std::vector<double>> per_point_priority(priorities ? points : 0);
   tbb::parallel_for(0, points, [&](int i) {
     ElementRng rng = element_rng(seed, measure.keys[i], kPlacementPurpose);
     // Stochastic rounding of the expected count; the phase shifts the uniform draw so points
@@ -58,6 +67,9 @@ std::vector<SurfacePoint> random_placement(const SurfaceMeasure& measure,
       const double angle = 2 * M_PI * std::fmod(uniform01(rng) + 0.6180339887498949 * phase, 1.0);
       per_point[i].push_back(project_to_surface(
           measure, measure.points[i] + r * (std::cos(angle) * t + std::sin(angle) * b)));
+      if (priorities)
+        per_point_priority[i].push_back(
+            std::fmod(uniform01(rng) + std::numbers::sqrt2 * phase, 1.0));
     }
   });
   // Order by key, not by file order, so every later step sees the same sequence. Two anchors
@@ -69,8 +81,41 @@ std::vector<SurfacePoint> random_placement(const SurfaceMeasure& measure,
            std::tie(measure.keys[b], measure.phases[b], measure.weights[b]);
   });
   std::vector<SurfacePoint> samples;
-  for (int i : order) samples.insert(samples.end(), per_point[i].begin(), per_point[i].end());
+  for (int i : order) {
+    samples.insert(samples.end(), per_point[i].begin(), per_point[i].end());
+    if (priorities)
+      priorities->insert(priorities->end(), per_point_priority[i].begin(),
+                         per_point_priority[i].end());
+  }
   return samples;
+}
+
+/// Matern type II thinning: a candidate stays when none within `radius` ranks higher. Each
+/// choice depends only on the candidates near it, so a changed candidate changes only those.
+std::vector<SurfacePoint> hard_core(const std::vector<SurfacePoint>& candidates,
+                                    const std::vector<double>& priority, double radius) {
+  std::vector<Eigen::Vector3d> positions(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i) positions[i] = candidates[i].position;
+  const PointGrid grid(positions, radius);
+  std::vector<char> keep(candidates.size(), 1);  // not vector<bool>: written by several threads
+  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
+    grid.visit_ball(positions[i], radius, [&](int j, double) {
+      if (static_cast<std::size_t>(j) != i && priority[j] > priority[i]) keep[i] = 0;
+    });
+  });
+  std::vector<SurfacePoint> kept;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (keep[i]) kept.push_back(candidates[i]);
+  return kept;
+}
+
+/// The hard-core radius that keeps sample_count() in expectation: with k = oversampling, a
+/// candidate survives with probability (1 - e^-x) / x, x = k * (r / delta)^2, so x solves
+/// (1 - e^-x) / x = 1 / k (2.82 for k = 3, r = 0.97 delta).
+double hard_core_radius(double delta, double oversampling) {
+  double x = oversampling;
+  for (int it = 0; it < 60; ++it) x = oversampling * (1 - std::exp(-x));
+  return delta * std::sqrt(x / oversampling);
 }
 
 /// One Jacobi step of Turk's repulsion: every sample is pushed by neighbours closer than 2 delta
@@ -119,13 +164,23 @@ std::vector<SurfacePoint> poisson_disk(const Surface& surface, const SurfaceMeas
 }  // namespace
 
 std::string to_string(Sampler sampler) {
-  return sampler == Sampler::Repulsion ? "repulsion" : "poisson-disk";
+  switch (sampler) {
+    case Sampler::Repulsion:
+      return "repulsion";
+    case Sampler::PoissonDisk:
+      return "poisson-disk";
+    case Sampler::HardCore:
+      return "hard-core";
+  }
+  return "?";
 }
 
 Sampler sampler_from_string(const std::string& name) {
   if (name == "repulsion") return Sampler::Repulsion;
   if (name == "poisson-disk") return Sampler::PoissonDisk;
-  throw std::invalid_argument("unknown sampler '" + name + "' (repulsion, poisson-disk)");
+  if (name == "hard-core") return Sampler::HardCore;
+  throw std::invalid_argument("unknown sampler '" + name +
+                              "' (repulsion, poisson-disk, hard-core)");
 }
 
 std::size_t sample_count(double area, double delta) {
@@ -136,6 +191,12 @@ std::vector<SurfacePoint> sample_surface(const Surface& surface, const SurfaceMe
                                          const SamplingOptions& options, std::uint64_t seed) {
   if (!(options.delta > 0)) throw std::invalid_argument("sample spacing delta must be positive");
   if (options.method == Sampler::PoissonDisk) return poisson_disk(surface, measure, options, seed);
+  if (options.method == Sampler::HardCore) {
+    std::vector<double> priority;
+    const std::vector<SurfacePoint> candidates =
+        random_placement(measure, options, seed, kHardCoreOversampling, &priority);
+    return hard_core(candidates, priority, hard_core_radius(options.delta, kHardCoreOversampling));
+  }
   std::vector<SurfacePoint> samples = random_placement(measure, options, seed);
   for (int it = 0; it < options.repulsion_iterations; ++it)
     repulse(measure, options.delta, samples);

@@ -14,6 +14,10 @@ namespace shapeprint {
 enum class Sampler : std::uint8_t {
   Repulsion = 0,    ///< random area-weighted placement spread by particle repulsion (Turk 1992)
   PoissonDisk = 1,  ///< Open3D's sample elimination (Yuksel 2015); meshes only
+  /// The same random placement at 3 times the count, thinned to points that outrank every other
+  /// within a hard-core radius of about delta (Matern type II): spread without repulsion, so a
+  /// sample that a re-saved copy places differently changes only its neighbours' choices.
+  HardCore = 2,
 };
 
 std::string to_string(Sampler sampler);
@@ -22,7 +26,7 @@ Sampler sampler_from_string(const std::string& name);  ///< throws std::invalid_
 struct SamplingOptions {
   double delta = 0.0;  ///< sample spacing (absolute length, > 0)
   Sampler method = Sampler::Repulsion;
-  int repulsion_iterations = 20;  ///< relaxation steps; 0 keeps the random placement
+  int repulsion_iterations = 20;  ///< relaxation steps (repulsion only); 0 keeps the placement
   bool operator==(const SamplingOptions&) const = default;
 };
 
@@ -33,6 +37,7 @@ std::size_t sample_count(double area, double delta);
 /// and of rigid motion: every triangle (cloud point) draws its samples from a generator keyed by
 /// its own shape, and the samples are ordered by those keys. The count equals sample_count() in
 /// expectation (each element rounds its expected share stochastically). `seed` keys every draw.
+/// HardCore keeps the same invariances; its count is sample_count() in expectation too.
 std::vector<SurfacePoint> sample_surface(const Surface& surface, const SurfaceMeasure& measure,
                                          const SamplingOptions& options, std::uint64_t seed = 1);
 

@@ -4,6 +4,7 @@
 #include "shapeprint/util/format.h"
 
 using shapeprint::fit_columns;
+using shapeprint::pad_columns;
 
 TEST(FitColumns, PadsAndCutsAsciiToExactlyTheWidth) {
   EXPECT_EQ(fit_columns("bunny", 8), "bunny   ");
@@ -20,4 +21,10 @@ TEST(FitColumns, NeverCutsACharacterAndCountsWideOnesTwice) {
   EXPECT_EQ(fit_columns("e\u0301tude", 5), "e\u0301tude");
   // A truncated sequence at the end is dropped, not half printed.
   EXPECT_EQ(fit_columns(std::string("ab\xC3"), 4), "ab  ");
+}
+
+TEST(PadColumns, PadsByDisplayColumnsAndNeverCuts) {
+  EXPECT_EQ(pad_columns("cup", 6), "cup   ");
+  EXPECT_EQ(pad_columns("\u540d\u524d", 6), "\u540d\u524d  ");  // two wide characters, four columns
+  EXPECT_EQ(pad_columns("airplane_longer", 6), "airplane_longer");
 }

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "db_shared.h"
 #include "shapeprint/applications/evaluate_collection.h"
+#include "shapeprint/util/format.h"
 #include "shared_options.h"
 
 namespace shapeprint::cli {
@@ -38,8 +39,8 @@ void run(const EvaluateCommand& c) {
   }
   std::printf("%-14s %7s %6s %6s %6s %6s %6s\n", "class", "queries", "NN", "FT", "ST", "E", "DCG");
   auto row = [](const std::string& name, const RetrievalScores& s) {
-    std::printf("%-14s %7zu %6.3f %6.3f %6.3f %6.3f %6.3f\n", name.c_str(), s.queries, s.nn,
-                s.first_tier, s.second_tier, s.e_measure, s.dcg);
+    std::printf("%s %7zu %6.3f %6.3f %6.3f %6.3f %6.3f\n", pad_columns(name, 14).c_str(), s.queries,
+                s.nn, s.first_tier, s.second_tier, s.e_measure, s.dcg);
   };
   for (const auto& [name, s] : e.per_class) row(name, s);
   row("overall", e.overall);

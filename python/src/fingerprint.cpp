@@ -172,6 +172,8 @@ void bind_fingerprint(py::module_& m) {
          std::uint64_t seed, const std::string& preset, bool allow_large) -> py::object {
         const FingerprintRequest r{delta, rho, m, seed, preset, allow_large};
         const bool several = py::isinstance<py::list>(what) || py::isinstance<py::tuple>(what);
+        if (several && py::len(what) == 0)
+          throw std::invalid_argument("fingerprint takes at least one shape; the list is empty");
         const std::vector<Fingerprint> fps =
             fingerprints_of(several ? py::handle(what) : py::handle(py::make_tuple(what)), r);
         return several ? py::cast(fps) : py::cast(fps[0]);

@@ -1,7 +1,9 @@
 #include "shapeprint/util/format.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <string_view>
 
 namespace shapeprint {
 
@@ -34,27 +36,42 @@ int display_width(char32_t c) {
   return 1;
 }
 
+/// Calls `visit(bytes, width)` for each UTF-8 character of `text` until it returns false; a
+/// truncated sequence at the end is dropped.
+template <typename Visit>
+void for_each_character(const std::string& text, Visit&& visit) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    // The sequence length from the lead byte; a stray continuation byte counts as one.
+    const std::size_t length = lead < 0xC0 ? 1 : lead < 0xE0 ? 2 : lead < 0xF0 ? 3 : 4;
+    if (i + length > text.size()) return;
+    char32_t c = length == 1 ? lead : lead & (0x7F >> length);
+    for (std::size_t k = 1; k < length; ++k)
+      c = (c << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
+    if (!visit(std::string_view(text).substr(i, length), display_width(c))) return;
+    i += length;
+  }
+}
+
 }  // namespace
 
 std::string fit_columns(const std::string& text, int columns, bool right_aligned) {
   std::string kept;
   int used = 0;
-  for (std::size_t i = 0; i < text.size();) {
-    const auto lead = static_cast<unsigned char>(text[i]);
-    // The sequence length from the lead byte; a stray continuation byte counts as one.
-    const std::size_t length = lead < 0xC0 ? 1 : lead < 0xE0 ? 2 : lead < 0xF0 ? 3 : 4;
-    if (i + length > text.size()) break;
-    char32_t c = length == 1 ? lead : lead & (0x7F >> length);
-    for (std::size_t k = 1; k < length; ++k)
-      c = (c << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
-    const int width = display_width(c);
-    if (used + width > columns) break;
-    kept.append(text, i, length);
+  for_each_character(text, [&](std::string_view bytes, int width) {
+    if (used + width > columns) return false;
+    kept += bytes;
     used += width;
-    i += length;
-  }
+    return true;
+  });
   const std::string padding(static_cast<std::size_t>(columns - used), ' ');
   return right_aligned ? padding + kept : kept + padding;
+}
+
+std::string pad_columns(const std::string& text, int columns) {
+  int used = 0;
+  for_each_character(text, [&](std::string_view, int width) { return used += width, true; });
+  return text + std::string(static_cast<std::size_t>(std::max(0, columns - used)), ' ');
 }
 
 }  // namespace shapeprint

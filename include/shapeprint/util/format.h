@@ -19,4 +19,7 @@ std::string shortest(double value);
 /// (on the right, or on the left when `right_aligned`): for names in text tables.
 std::string fit_columns(const std::string& text, int columns, bool right_aligned = false);
 
+/// `text` padded with spaces on the right to at least `columns` terminal columns, never cut.
+std::string pad_columns(const std::string& text, int columns);
+
 }  // namespace shapeprint

@@ -44,18 +44,18 @@ struct MeshResult {
 };
 
 /// Repulsion steps instead of each preset's own (-1: the preset's), and the sampler.
-struct RepulsionOverride {
+struct PresetOverride {
   int whole = -1, fragile = -1;
   Sampler sampler = SamplingOptions{}.method;
 };
 
-MeshResult measure(const Surface& mesh, int motions, const RepulsionOverride& repulsion) {
+MeshResult measure(const Surface& mesh, int motions, const PresetOverride& overrides) {
   MeshResult r;
   const double diagonal = bounding_box_diagonal(mesh);
   FingerprintParams whole_params = params_for(mesh, false), fragile_params = params_for(mesh, true);
-  if (repulsion.whole >= 0) whole_params.sampling.repulsion_iterations = repulsion.whole;
-  if (repulsion.fragile >= 0) fragile_params.sampling.repulsion_iterations = repulsion.fragile;
-  whole_params.sampling.method = fragile_params.sampling.method = repulsion.sampler;
+  if (overrides.whole >= 0) whole_params.sampling.repulsion_iterations = overrides.whole;
+  if (overrides.fragile >= 0) fragile_params.sampling.repulsion_iterations = overrides.fragile;
+  whole_params.sampling.method = fragile_params.sampling.method = overrides.sampler;
   const Fingerprint whole = fingerprint_surface(mesh, whole_params),
                     fragile = fingerprint_surface(mesh, fragile_params);
   for (SavedPrecision p : kPrecisions) r.whole[p] = r.fragile[p] = 1.0;
@@ -141,13 +141,13 @@ int bench_main(int argc, char** argv) {
   app.add_option("--cgal", cgal, "libcgal-demo's data folder; default $SHAPEPRINT_CGAL_DATA");
   app.add_option("--only", only, "only these mesh names");
   app.add_option("--motions", motions, "seeded rigid motions per mesh")->check(CLI::Range(1, 100));
-  RepulsionOverride repulsion;
-  app.add_option("--whole-repulsion", repulsion.whole, "repulsion steps of the whole-shape preset");
-  app.add_option("--fragile-repulsion", repulsion.fragile, "repulsion steps of the fragile preset");
-  std::string sampler = to_string(repulsion.sampler);
+  PresetOverride overrides;
+  app.add_option("--whole-repulsion", overrides.whole, "repulsion steps of the whole-shape preset");
+  app.add_option("--fragile-repulsion", overrides.fragile, "repulsion steps of the fragile preset");
+  std::string sampler = to_string(overrides.sampler);
   app.add_option("--sampler", sampler, "sampler of both presets (repulsion, hard-core)");
   CLI11_PARSE(app, argc, argv);
-  repulsion.sampler = sampler_from_string(sampler);
+  overrides.sampler = sampler_from_string(sampler);
   const std::string data = fixtures::data_dir();
   if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
   if (cgal.empty() && std::getenv("SHAPEPRINT_CGAL_DATA"))
@@ -165,7 +165,7 @@ int bench_main(int argc, char** argv) {
       if (!only.empty() && std::find(only.begin(), only.end(), e.name()) == only.end()) continue;
       if (e.source == "cgal" && cgal.empty())
         throw std::runtime_error(e.path + " needs --cgal (libcgal-demo's data)");
-      const MeshResult r = measure(read_surface(e.file(data, cgal)), motions, repulsion);
+      const MeshResult r = measure(read_surface(e.file(data, cgal)), motions, overrides);
       std::printf("| %s | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f | %.2f / %.2f |\n",
                   e.name().c_str(), r.whole.at(kPrecisions[0]), r.whole.at(kPrecisions[1]),
                   r.whole.at(kPrecisions[2]), r.fragile.at(kPrecisions[0]),

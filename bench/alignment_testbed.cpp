@@ -13,6 +13,7 @@
 //
 //   build/bench/alignment_testbed [--half dev|val|both] [--only NAME...] [--cgal DIR]
 //                                 [--no-repeat] [--no-auc] [--no-bunny] [--verbose]
+//                                 [--sampler NAME]
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
@@ -29,6 +30,7 @@
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/parameters.h"
+#include "shapeprint/sampling/sample_surface.h"
 #include "shapeprint/util/statistics.h"
 #include "test_support.h"
 #include "testbed_meshes.h"
@@ -110,8 +112,9 @@ struct Aucs {
 
 /// What `matrix --score verified` and `matrix` say of every pair, against the true overlap (the
 /// smaller share of either scan within 0.5 % of the diagonal of the other, in the true poses).
-Aucs pair_aucs(const ScanSet& set) {
-  const BatchOptions options;  // matrix's defaults: the scan preset for single-view clouds
+Aucs pair_aucs(const ScanSet& set, Sampler sampler) {
+  BatchOptions options;  // matrix's defaults: the scan preset for single-view clouds
+  options.request.base.sampling.method = sampler;
   const BatchParameters parameters = resolve_batch(set.scans, options);
   std::vector<std::vector<Fingerprint>> fps =
       fingerprint_surfaces(set.scans, parameters.scales, options.limits, false);
@@ -177,7 +180,8 @@ struct Totals {
 
 struct Flags {
   bool repeat = true, auc = true, verbose = false;
-  AlignmentOptions alignment;  ///< `align`'s defaults unless flags change them
+  AlignmentOptions alignment;                  ///< `align`'s defaults unless flags change them
+  Sampler sampler = SamplingOptions{}.method;  ///< of the fingerprints (--sampler)
 };
 
 void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
@@ -206,6 +210,7 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   const auto start = Clock::now();
   ScanSetOptions options;
   options.alignment = flags.alignment;
+  options.batch.request.base.sampling.method = flags.sampler;
   const ScanSetAlignment result = align_scan_set(
       set.scans, options, false, {}, {},
       flags.verbose ? std::function<void(const RegistrationAttempt&)>(on_attempt) : nullptr);
@@ -221,7 +226,7 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   const int wrong = wrongly_placed(set, a, distance, limit, &wrong_scans);
   const int n = static_cast<int>(set.scans.size());
   const int budget = default_registration_budget(set.scans.size());
-  const Aucs auc = flags.auc ? pair_aucs(set) : Aucs{};
+  const Aucs auc = flags.auc ? pair_aucs(set, flags.sampler) : Aucs{};
   std::string wrong_list;
   for (int i : wrong_scans) wrong_list += (wrong_list.empty() ? "" : " ") + std::to_string(i);
   std::printf("| %s | %s | %s | %d | %zu | %d%s | %zu (%d) | %.2f | %.2f | %zu/%zu | %s | %.1f |\n",
@@ -279,9 +284,12 @@ int bench_main(int argc, char** argv) {
   app.add_flag("!--no-auc", flags.auc, "skip the pairwise verified scores");
   app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");
   app.add_flag("--verbose", flags.verbose, "every registration, with whether its pose is right");
+  std::string sampler = to_string(flags.sampler);
+  app.add_option("--sampler", sampler, "sampler of the fingerprints (repulsion, hard-core)");
   app.add_option("--ambiguity-ratio", flags.alignment.registration.ambiguity_ratio,
                  "RegistrationOptions::ambiguity_ratio (0: no ambiguity test)");
   CLI11_PARSE(app, argc, argv);
+  flags.sampler = sampler_from_string(sampler);
   const std::string data = fixtures::data_dir();
   if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
   if (cgal.empty() && std::getenv("SHAPEPRINT_CGAL_DATA"))

@@ -29,8 +29,10 @@ void run(const VerifyCommand& c) {
   const std::vector<RegionStatus> per_input_vertex = input_vertex_status(a.vertex_status, suspect);
   if (!c.regions.empty()) {
     // Green: unchanged; red: changed; grey: not covered by any winning shingle.
-    Surface as_read = suspect;
-    if (!suspect.is_point_cloud()) {
+    Surface as_read;  // a mesh as its file has it, so that indices match the input's
+    if (suspect.is_point_cloud()) {
+      as_read = suspect;
+    } else {
       MeshArrays arrays = read_mesh_arrays(c.suspect);
       as_read.vertices = std::move(arrays.vertices);
       as_read.triangles = std::move(arrays.triangles);

@@ -124,24 +124,41 @@ std::vector<std::vector<Fingerprint>> fingerprint_surfaces(
   return out;
 }
 
-std::vector<BatchInput> fingerprint_shapes(
-    const std::vector<std::string>& paths, const BatchOptions& options, const ReadOptions& read,
+namespace {
+
+/// Reads `paths` and fingerprints the surfaces read with the parameters `parameters_for` gives
+/// them, which `on_parameters` (if set) sees first. Skipped inputs keep their slot, empty.
+std::vector<BatchInput> read_and_fingerprint(
+    const std::vector<std::string>& paths, const ReadOptions& read, const ResourceLimits& limits,
     bool show_progress, SkippedInputs* skipped,
+    const std::function<BatchParameters(const std::vector<Surface>&)>& parameters_for,
     const std::function<void(const BatchParameters&)>& on_parameters) {
   std::vector<BatchInput> out(paths.size());
   for (std::size_t i = 0; i < paths.size(); ++i) out[i].path = paths[i];
   std::vector<std::size_t> kept;
   std::vector<Surface> surfaces = read_surfaces(paths, read, show_progress, skipped, kept);
   if (surfaces.empty()) return out;
-  const BatchParameters parameters = resolve_batch(surfaces, options);
+  const BatchParameters parameters = parameters_for(surfaces);
   if (on_parameters) on_parameters(parameters);
   std::vector<std::vector<Fingerprint>> made =
-      fingerprint_surfaces(surfaces, parameters.scales, options.limits, show_progress, skipped);
+      fingerprint_surfaces(surfaces, parameters.scales, limits, show_progress, skipped);
   for (std::size_t k = 0; k < made.size(); ++k) {
     out[kept[k]].scales = std::move(made[k]);
     out[kept[k]].surface = std::move(surfaces[k]);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<BatchInput> fingerprint_shapes(
+    const std::vector<std::string>& paths, const BatchOptions& options, const ReadOptions& read,
+    bool show_progress, SkippedInputs* skipped,
+    const std::function<void(const BatchParameters&)>& on_parameters) {
+  return read_and_fingerprint(
+      paths, read, options.limits, show_progress, skipped,
+      [&](const std::vector<Surface>& surfaces) { return resolve_batch(surfaces, options); },
+      on_parameters);
 }
 
 std::vector<BatchInput> fingerprint_inputs(
@@ -168,27 +185,18 @@ std::vector<BatchInput> fingerprint_inputs(
   if (shape_paths.empty()) return out;
   const auto first_fp = std::find_if(out.begin(), out.end(),
                                      [](const BatchInput& input) { return !input.scales.empty(); });
-  if (first_fp == out.end()) {
-    std::vector<BatchInput> shapes =
-        fingerprint_shapes(shape_paths, options, read, show_progress, skipped, on_parameters);
-    for (std::size_t k = 0; k < shapes.size(); ++k) out[shape_slots[k]] = std::move(shapes[k]);
-    return out;
-  }
-  // Parameters resolved from the shapes would differ from the .fp file's (its shape's size set
-  // them), and the comparison would then refuse: the shapes take the file's.
-  BatchParameters parameters;
-  parameters.taken_from = first_fp->path;
-  for (const Fingerprint& scale : first_fp->scales) parameters.scales.push_back(scale.params);
-  if (on_parameters) on_parameters(parameters);
-  std::vector<std::size_t> kept;
-  std::vector<Surface> surfaces = read_surfaces(shape_paths, read, show_progress, skipped, kept);
-  std::vector<std::vector<Fingerprint>> made =
-      fingerprint_surfaces(surfaces, parameters.scales, options.limits, show_progress, skipped);
-  for (std::size_t k = 0; k < made.size(); ++k) {
-    BatchInput& input = out[shape_slots[kept[k]]];
-    input.scales = std::move(made[k]);
-    input.surface = std::move(surfaces[k]);
-  }
+  // With a .fp file among the inputs, parameters resolved from the shapes would differ from its
+  // (its shape's size set them), and the comparison would then refuse: the shapes take its.
+  auto parameters_for = [&](const std::vector<Surface>& surfaces) {
+    if (first_fp == out.end()) return resolve_batch(surfaces, options);
+    BatchParameters fixed;
+    fixed.taken_from = first_fp->path;
+    for (const Fingerprint& scale : first_fp->scales) fixed.scales.push_back(scale.params);
+    return fixed;
+  };
+  std::vector<BatchInput> shapes = read_and_fingerprint(
+      shape_paths, read, options.limits, show_progress, skipped, parameters_for, on_parameters);
+  for (std::size_t k = 0; k < shapes.size(); ++k) out[shape_slots[k]] = std::move(shapes[k]);
   return out;
 }
 

@@ -207,6 +207,24 @@ std::vector<Eigen::Vector3d> read_cloud_points(const std::string& path, const st
   return std::move(cloud.points_);
 }
 
+/// A file that exists, is not a folder and is not empty, else InputError.
+void require_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file", ErrorKind::MissingFile);
+  if (fs::is_directory(path, ec)) throw InputError(path, "is a directory, not a mesh file");
+  if (fs::file_size(path, ec) == 0) throw InputError(path, "file is empty");
+}
+
+std::array<double, 3> coordinates(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+struct CoordinateHash {
+  std::size_t operator()(const std::array<double, 3>& c) const {
+    std::size_t h = 0;
+    for (double x : c) h = h * 1000003u ^ std::hash<double>{}(x);
+    return h;
+  }
+};
+
 }  // namespace
 
 Surface make_cloud(std::vector<Eigen::Vector3d> points, const std::string& name,
@@ -232,28 +250,6 @@ Surface make_cloud(std::vector<Eigen::Vector3d> points, const std::string& name,
   surface.normals = std::move(cloud.normals_);
   return surface;
 }
-
-namespace {
-
-/// A file that exists, is not a folder and is not empty, else InputError.
-void require_file(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, "no such file", ErrorKind::MissingFile);
-  if (fs::is_directory(path, ec)) throw InputError(path, "is a directory, not a mesh file");
-  if (fs::file_size(path, ec) == 0) throw InputError(path, "file is empty");
-}
-
-std::array<double, 3> coordinates(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-struct CoordinateHash {
-  std::size_t operator()(const std::array<double, 3>& c) const {
-    std::size_t h = 0;
-    for (double x : c) h = h * 1000003u ^ std::hash<double>{}(x);
-    return h;
-  }
-};
-
-}  // namespace
 
 Surface make_mesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vector3i> triangles,
                   const std::string& name) {

@@ -25,6 +25,7 @@
 
 #include "report_errors.h"
 #include "shapeprint/applications/align_scan_set.h"
+#include "shapeprint/applications/check_overlap.h"
 #include "shapeprint/applications/compare_matrix.h"
 #include "shapeprint/applications/fingerprint_batch.h"
 #include "shapeprint/io/read_surface.h"
@@ -106,13 +107,16 @@ int wrongly_placed(const ScanSet& set, const ScanAlignment& a, const fixtures::S
 }
 
 struct Aucs {
-  double verified = NAN, resemblance = NAN;
+  double verified = NAN, resemblance = NAN, aligned = NAN, combined = NAN, registered = NAN;
   std::size_t positives = 0, negatives = 0;
 };
 
-/// What `matrix --score verified` and `matrix` say of every pair, against the true overlap (the
-/// smaller share of either scan within 0.5 % of the diagonal of the other, in the true poses).
-Aucs pair_aucs(const ScanSet& set, Sampler sampler) {
+/// What `matrix --score verified`, `matrix` and the alignment (`overlaps` of alignment.json, the
+/// smaller of the two shares) say of every pair, against the true overlap (the smaller share of
+/// either scan within 0.5 % of the diagonal of the other, in the true poses).
+/// With `registered`, also every pair registered as `overlap` registers two shapes.
+Aucs pair_aucs(const ScanSet& set, Sampler sampler, const ScanAlignment& alignment,
+               bool registered) {
   BatchOptions options;  // matrix's defaults: the scan preset for single-view clouds
   options.request.base.sampling.method = sampler;
   const BatchParameters parameters = resolve_batch(set.scans, options);
@@ -124,15 +128,37 @@ Aucs pair_aucs(const ScanSet& set, Sampler sampler) {
   for (std::size_t i = 0; i < set.scans.size(); ++i)
     world.push_back(transformed(set.scans[i].vertices, set.truth[i].matrix()));
   const double radius = 0.005 * bounding_box_diagonal(set.mesh);
-  std::vector<double> vp, vn, rp, rn;
+  const std::size_t n = set.scans.size();
+  std::vector<std::vector<double>> registration(n, std::vector<double>(n, NAN));
+  if (registered) {
+    std::vector<Fingerprint> single;
+    for (const auto& f : fps) single.push_back(f[0]);
+    registration = registered_matrix(single, set.scans);  // matrix --score registered
+  }
+  std::vector<int> component(world.size(), -1);
+  for (std::size_t c = 0; c < alignment.components.size(); ++c)
+    for (int i : alignment.components[c]) component[i] = static_cast<int>(c);
+  std::vector<double> vp, vn, rp, rn, ap, an, cp, cn, gp, gn;
   for (std::size_t i = 0; i < world.size(); ++i)
     for (std::size_t j = i + 1; j < world.size(); ++j) {
       const double o = std::min(fixtures::overlap_fraction(world[i], world[j], radius),
                                 fixtures::overlap_fraction(world[j], world[i], radius));
-      if (o >= 0.3) vp.push_back(verified[i][j]), rp.push_back(resemblance[i][j]);
-      if (o < 0.05) vn.push_back(verified[i][j]), rn.push_back(resemblance[i][j]);
+      const double aligned = std::min(alignment.overlaps[i][j], alignment.overlaps[j][i]);
+      const double combined = component[i] == component[j] ? aligned : verified[i][j];
+      if (o >= 0.3)
+        vp.push_back(verified[i][j]), rp.push_back(resemblance[i][j]), ap.push_back(aligned),
+            cp.push_back(combined), gp.push_back(registration[i][j]);
+      if (o < 0.05)
+        vn.push_back(verified[i][j]), rn.push_back(resemblance[i][j]), an.push_back(aligned),
+            cn.push_back(combined), gn.push_back(registration[i][j]);
     }
-  return {roc_auc(vp, vn), roc_auc(rp, rn), vp.size(), vn.size()};
+  return {roc_auc(vp, vn),
+          roc_auc(rp, rn),
+          roc_auc(ap, an),
+          roc_auc(cp, cn),
+          registered ? roc_auc(gp, gn) : NAN,
+          vp.size(),
+          vn.size()};
 }
 
 ScanSet virtual_set(const SetEntry& e, const std::string& data, const std::string& cgal) {
@@ -174,12 +200,13 @@ ScanSet bunny_set(const std::string& data) {
 struct Totals {
   int sets = 0, joined = 0, wrong = 0, sets_with_wrong = 0, over_budget = 0, repeats = 0;
   bool repeat_checked = false;
-  double auc_verified = 0, auc_resemblance = 0;
+  double auc_verified = 0, auc_resemblance = 0, auc_aligned = 0, auc_combined = 0,
+         auc_registered = 0;
   int aucs = 0;
 };
 
 struct Flags {
-  bool repeat = true, auc = true, verbose = false;
+  bool repeat = true, auc = true, verbose = false, registered = false;
   AlignmentOptions alignment;                  ///< `align`'s defaults unless flags change them
   Sampler sampler = SamplingOptions{}.method;  ///< of the fingerprints (--sampler)
 };
@@ -226,14 +253,16 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   const int wrong = wrongly_placed(set, a, distance, limit, &wrong_scans);
   const int n = static_cast<int>(set.scans.size());
   const int budget = default_registration_budget(set.scans.size());
-  const Aucs auc = flags.auc ? pair_aucs(set, flags.sampler) : Aucs{};
+  const Aucs auc = flags.auc ? pair_aucs(set, flags.sampler, a, flags.registered) : Aucs{};
   std::string wrong_list;
   for (int i : wrong_scans) wrong_list += (wrong_list.empty() ? "" : " ") + std::to_string(i);
-  std::printf("| %s | %s | %s | %d | %zu | %d%s | %zu (%d) | %.2f | %.2f | %zu/%zu | %s | %.1f |\n",
-              set.half.c_str(), set.scanner.c_str(), set.name.c_str(), n, a.components.size(),
-              wrong, wrong ? (" (" + wrong_list + ")").c_str() : "", a.attempts.size(), budget,
-              auc.verified, auc.resemblance, auc.positives, auc.negatives,
-              flags.repeat ? (same ? "yes" : "NO") : "-", seconds);
+  std::printf(
+      "| %s | %s | %s | %d | %zu | %d%s | %zu (%d) | %.2f | %.2f | %.2f | %.2f | %.2f | %zu/%zu | "
+      "%s | %.1f |\n",
+      set.half.c_str(), set.scanner.c_str(), set.name.c_str(), n, a.components.size(), wrong,
+      wrong ? (" (" + wrong_list + ")").c_str() : "", a.attempts.size(), budget, auc.verified,
+      auc.resemblance, auc.aligned, auc.combined, auc.registered, auc.positives, auc.negatives,
+      flags.repeat ? (same ? "yes" : "NO") : "-", seconds);
   std::fflush(stdout);
   ++t.sets;
   t.joined += a.components.size() == 1;
@@ -243,26 +272,32 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   t.repeats += flags.repeat && same;
   t.repeat_checked = flags.repeat;
   if (std::isfinite(auc.verified)) {
-    t.auc_verified += auc.verified, t.auc_resemblance += auc.resemblance, ++t.aucs;
+    t.auc_verified += auc.verified, t.auc_resemblance += auc.resemblance,
+        t.auc_aligned += auc.aligned, t.auc_combined += auc.combined,
+        t.auc_registered += auc.registered, ++t.aucs;
   }
 }
 
 void print_header() {
   std::printf(
       "| half | scanner | set | scans | components | wrongly placed (scans) | registrations "
-      "(budget) | AUC verified | AUC resemblance | pairs >= 0.3 / < 0.05 | repeats | seconds "
-      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "(budget) | AUC verified | AUC resemblance | AUC after align | AUC after align, "
+      "else verified | AUC registered | pairs >= 0.3 / < 0.05 | repeats | seconds "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
 void print_totals(const std::string& half, const Totals& t) {
   std::printf(
       "\n%s: %d sets; one component: %d (%.0f %%); wrongly placed scans: %d, in %d sets; over "
-      "budget: %d; repeats: %s; mean AUC verified %.3f, resemblance %.3f (over %d sets)\n\n",
+      "budget: %d; repeats: %s; mean AUC verified %.3f, resemblance %.3f, after align %.3f, after "
+      "align else verified %.3f, registered %.3f (over %d sets)\n\n",
       half.c_str(), t.sets, t.joined, t.sets ? 100.0 * t.joined / t.sets : 0.0, t.wrong,
       t.sets_with_wrong, t.over_budget,
       t.repeat_checked ? (std::to_string(t.repeats) + " of " + std::to_string(t.sets)).c_str()
                        : "not checked",
-      t.aucs ? t.auc_verified / t.aucs : NAN, t.aucs ? t.auc_resemblance / t.aucs : NAN, t.aucs);
+      t.aucs ? t.auc_verified / t.aucs : NAN, t.aucs ? t.auc_resemblance / t.aucs : NAN,
+      t.aucs ? t.auc_aligned / t.aucs : NAN, t.aucs ? t.auc_combined / t.aucs : NAN,
+      t.aucs ? t.auc_registered / t.aucs : NAN, t.aucs);
   std::fflush(stdout);
 }
 
@@ -282,10 +317,14 @@ int bench_main(int argc, char** argv) {
   app.add_option("--only", only, "only the sets of these mesh names");
   app.add_flag("!--no-repeat", flags.repeat, "do not align each set twice to check it repeats");
   app.add_flag("!--no-auc", flags.auc, "skip the pairwise verified scores");
+  app.add_flag("--registered", flags.registered,
+               "also register every pair as overlap does (slow): column AUC registered");
   app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");
   app.add_flag("--verbose", flags.verbose, "every registration, with whether its pose is right");
   std::string sampler = to_string(flags.sampler);
   app.add_option("--sampler", sampler, "sampler of the fingerprints (repulsion, hard-core)");
+  app.add_flag("!--forget-refusals", flags.alignment.remember_refusals,
+               "accept joins of scans refused before for a misfit");
   app.add_option("--ambiguity-ratio", flags.alignment.registration.ambiguity_ratio,
                  "RegistrationOptions::ambiguity_ratio (0: no ambiguity test)");
   CLI11_PARSE(app, argc, argv);

@@ -11,6 +11,7 @@
 
 using namespace shapeprint;
 using fixtures::rotation_degrees;
+using fixtures::VirtualScannerOptions;
 using fixtures::VirtualSet;
 
 TEST(MergeFingerprints, IsTheElementwiseMinimumWithLocationsMoved) {
@@ -77,6 +78,30 @@ TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersS
            t.result.rmse <= r.max_rmse * r.voxel_size &&
            t.result.normal_agreement >= r.min_normal_agreement &&
            t.result.free_space_violation > r.max_free_space_violation;
+  }));
+}
+
+TEST(AlignScans, ScansRefusedOnceForAMisfitAreNotJoinedLaterByAHairsBreadth) {
+  // A human's fine views: view 0 laid onto the group of views 4 and 9 fits the shape but the
+  // surfaces meet too loosely (RMSE 0.529 and 0.524 voxel, over 0.52); a third try, onto view 9
+  // alone, passes at 0.516 in a pose 4 % of the diagonal off. Remembering the refusals keeps view
+  // 0 apart instead.
+  SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/human_012.off");
+  VirtualScannerOptions fine;
+  fine.resolution = 320;
+  fine.noise = 0.0002;
+  VirtualSet set(path, fine);
+  const ScanAlignment trusting = [&] {
+    VirtualSet forgetful = set;
+    forgetful.options.remember_refusals = false;
+    return forgetful.align();
+  }();
+  EXPECT_GT(set.worst_shift(trusting), 0.02);
+  const ScanAlignment a = set.align();
+  EXPECT_LT(set.worst_shift(a), 0.005);
+  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
+  EXPECT_TRUE(std::any_of(a.attempts.begin(), a.attempts.end(), [](const auto& t) {
+    return t.result.refusal == Refusal::RefusedBefore;
   }));
 }
 

@@ -223,6 +223,49 @@ TEST(OverlapCli, VerifiedScoreAndTransformMatchTheGroundTruth) {
   EXPECT_NE(bad.status, 0);
 }
 
+TEST(OverlapCli, RegisteredScoreIsTheFitOfAnAcceptedPoseAndZeroWithoutOne) {
+  SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
+  const auto scans = fixtures::bunny_scans(fixtures::data_dir());
+  const std::string dir = fixtures::data_dir() + "/bunny/scans/";
+  const CliRun r = run("overlap " + dir + "bun000.ply " + dir + "bun045.ply --register --json -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto near = nlohmann::json::parse(r.out);
+  EXPECT_GT(near["registered"].get<double>(), 0.6);  // true overlap 0.90
+  EXPECT_EQ(near["registered_refusal"], "");
+  Eigen::Matrix4d est;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) est(i, j) = near["registered_transform"][i][j];
+  const auto pose = [&](const std::string& name) {
+    for (const auto& s : scans)
+      if (s.name == name) return s.to_world;
+    throw std::runtime_error("no scan " + name);
+  };
+  const Eigen::Matrix4d truth = (pose("bun045").inverse() * pose("bun000")).matrix();
+  EXPECT_LT(rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>()),
+            2.0);
+
+  // The matrix: front and back (true overlap 0.001) are refused and score 0; the pair above
+  // scores as `overlap` said; symmetric with 1 on the diagonal.
+  const CliRun m = run("matrix " + dir + "bun000.ply " + dir + "bun045.ply " + dir +
+                       "bun180.ply --score registered --json -q");
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto g = nlohmann::json::parse(m.out)["registered"];
+  EXPECT_EQ(g[0][0].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(g[0][1].get<double>(), near["registered"].get<double>());
+  EXPECT_EQ(g[1][0].get<double>(), g[0][1].get<double>());
+  EXPECT_EQ(g[0][2].get<double>(), 0.0);
+
+  // Without the clouds there is nothing to register: a one-line error naming the file.
+  const fs::path out = fixtures::scratch_dir();
+  ASSERT_EQ(run("fingerprint -q " + dir + "bun000.ply -o " + out.string()).status, 0);
+  const std::string fp = (out / "bun000.fp").string();
+  const CliRun bad = run("matrix " + fp + " " + dir + "bun045.ply --score registered");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("bun000.fp"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("needs shapes"), std::string::npos) << bad.err;
+  EXPECT_NE(run("overlap " + fp + " " + dir + "bun045.ply --register").status, 0);
+}
+
 TEST(FragmentsCli, FitsTwoPiecesOfABrokenMeshBackTogether) {
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/teddy_172.off");
   const Surface mesh = read_surface(path);

@@ -212,6 +212,10 @@ void register_align_command(CLI::App& app) {
                   "better)")
       ->check(within(0.0, 1.0))
       ->capture_default_str();
+  sub->add_flag("!--forget-refusals", c->options.alignment.remember_refusals,
+                "join scans even after a registration of some of them fitted the shape and was "
+                "refused for its RMSE or for free space (by default such a join is refused as "
+                "'refused before')");
   sub->add_option("--min-resemblance", c->options.alignment.min_resemblance,
                   "pairs resembling less are never registered")
       ->check(within(0.0, 1.0))

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "shapeprint/applications/check_overlap.h"
 #include "shapeprint/applications/compare_matrix.h"
 #include "shapeprint/plot/heatmap.h"
 #include "shapeprint/util/atomic_file.h"
@@ -48,18 +49,37 @@ std::string csv_field(const std::string& s) {
 void run(const MatrixCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   SkippedInputs skipped = skipped_on_stderr();
+  const bool registered = c.score == "registered";
   std::vector<std::vector<Fingerprint>> fps;
+  std::vector<Surface> shapes;
   for (BatchInput& input : fingerprint_inputs(
            c.files, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,
            c.keep_going ? &skipped : nullptr, [&](const BatchParameters& p) { c.shape.report(p); }))
-    if (!input.scales.empty()) fps.push_back(std::move(input.scales));
+    if (!input.scales.empty()) {
+      if (registered && !input.surface)
+        throw std::invalid_argument(input.path +
+                                    ": --score registered needs shapes, not .fp files");
+      if (registered && input.scales.size() != 1)
+        throw std::invalid_argument(
+            "--score registered needs single-scale fingerprints: one --rho");
+      fps.push_back(std::move(input.scales));
+      if (registered) shapes.push_back(std::move(*input.surface));
+    }
   if (fps.empty()) throw std::runtime_error("no input could be read");
   const std::size_t n = fps.size();
   std::vector<std::string> names;
   for (const auto& fp : fps) names.push_back(fp[0].name);
-  const MatrixScore score = matrix_score_from_string(c.score);
-  const bool verified = score == MatrixScore::Verified;
-  const std::vector<std::vector<double>> r = compare_matrix(fps, score);
+  std::vector<std::vector<double>> r;
+  if (registered) {
+    std::vector<Fingerprint> single;
+    for (const auto& fp : fps) single.push_back(fp[0]);
+    r = registered_matrix(single, shapes);
+  } else {
+    r = compare_matrix(fps, matrix_score_from_string(c.score));
+  }
+  const char* title = registered              ? "registered fitness"
+                      : c.score == "verified" ? "verified overlap"
+                                              : "estimated resemblance";
 
   if (!c.csv.empty()) {
     write_atomically(c.csv, [&](const std::string& temporary) {
@@ -78,13 +98,12 @@ void run(const MatrixCommand& c) {
   if (!c.png.empty())
     write_heatmap_png(
         c.png,
-        std::string(verified ? "verified overlap" : "estimated resemblance") +
-            " (m = " + std::to_string(fps.front()[0].params.m) +
+        std::string(title) + " (m = " + std::to_string(fps.front()[0].params.m) +
             (fps.front().size() > 1 ? ", mean of " + std::to_string(fps.front().size()) + " scales)"
                                     : ")"),
         names, r);
   if (c.json) {
-    print_json({{"names", names}, {to_string(score), r}});
+    print_json({{"names", names}, {c.score, r}});
   } else {
     std::printf("%-16s", "");
     for (const auto& name : names) std::printf(" %s", fit_columns(name, 8, true).c_str());
@@ -113,10 +132,13 @@ void register_matrix_command(CLI::App& app) {
   sub->add_option("--score", c->score,
                   "resemblance: the estimated resemblance; verified: the share of the m "
                   "min-hashes whose matched shingles one rigid motion explains (tracks the "
-                  "overlap of partial scans better; single-scale only)")
-      ->check(CLI::IsMember({"resemblance", "verified"}))
+                  "overlap of partial scans better; single-scale only); registered (shapes "
+                  "only, seconds a pair): each pair registered as align registers it, the "
+                  "share of the first within a voxel of the second if the pose passes every "
+                  "acceptance test, else 0")
+      ->check(CLI::IsMember({"resemblance", "verified", "registered"}))
       ->capture_default_str();
-  sub->add_flag("--json", c->json, "print {names, resemblance | verified} as JSON");
+  sub->add_flag("--json", c->json, "print {names, resemblance | verified | registered} as JSON");
   sub->add_flag("--keep-going", c->keep_going,
                 "leave out each input that cannot be read or fingerprinted (named on stderr), "
                 "compare the rest, and exit with status 1 at the end");

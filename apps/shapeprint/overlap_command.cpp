@@ -16,7 +16,7 @@ namespace {
 
 struct OverlapCommand {
   std::string a, b, out;
-  bool json = false;
+  bool json = false, register_shapes = false;
   ShapeOptions shape;
 };
 
@@ -75,6 +75,9 @@ void run(const OverlapCommand& c) {
   const Surface* sb = inputs[1].surface ? &*inputs[1].surface : nullptr;
   OverlapCheckOptions options;
   options.regions = !c.out.empty();
+  options.register_shapes = c.register_shapes;
+  if (c.register_shapes && !(sa && sb))
+    throw std::invalid_argument("--register needs both shapes, not .fp files");
   const OverlapCheck check = check_overlap(fa, fb, sa, sb, options);
   const OverlapHints& hints = check.hints;
   const VerifiedOverlap& verified = check.verified;
@@ -103,6 +106,11 @@ void run(const OverlapCommand& c) {
       out["checked"] = checked_fitness(check);
       out["checked_transform"] = motion_to_json(check.checked->source_to_target);
     }
+    if (check.registered) {
+      out["registered"] = registered_fitness(check);
+      out["registered_transform"] = motion_to_json(check.registered->source_to_target);
+      out["registered_refusal"] = to_string(check.registered->refusal);
+    }
     if (check.region_a) out["region_fraction_a"] = check.region_a->share;
     if (check.region_b) out["region_fraction_b"] = check.region_b->share;
     print_json(out);
@@ -119,6 +127,11 @@ void run(const OverlapCommand& c) {
     std::printf("checked %.4f\t(after ICP from that motion: fitness %.3f, %s)\n",
                 checked_fitness(check), check.checked->fitness,
                 check.checked->accepted ? "accepted" : "rejected by align's test");
+  if (check.registered)
+    std::printf("registered %.4f\t(registered as align registers a pair: fitness %.3f, %s%s)\n",
+                registered_fitness(check), check.registered->fitness,
+                check.registered->accepted ? "accepted" : "refused: ",
+                to_string(check.registered->refusal));
   if (check.region_a)
     std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fa.name.c_str(),
                 100 * check.region_a->share);
@@ -147,7 +160,12 @@ void register_overlap_command(CLI::App& app) {
                 "verified_pairs, transform (4 x 4 rows, moving a onto b), checked and "
                 "checked_transform (when both are shapes: the fitness after ICP from transform "
                 "if it passes align's acceptance test, else 0, and that ICP's pose), files, "
-                "region_fraction_a/b (share in the consistent region)}");
+                "region_fraction_a/b (share in the consistent region); with --register also "
+                "registered, registered_transform and registered_refusal}");
+  sub->add_flag("--register", c->register_shapes,
+                "when both are shapes, also register them as align registers a pair (verified "
+                "motion, else RANSAC on the hinted regions; every acceptance test, ambiguity "
+                "included): 'registered' is the fitness of an accepted pose, else 0 (seconds)");
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

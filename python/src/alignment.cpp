@@ -27,7 +27,7 @@ auto fields_repr(std::string name, std::vector<std::string> fields) {
   };
 }
 
-py::dict overlap(const py::object& a, const py::object& b, int m) {
+py::dict overlap(const py::object& a, const py::object& b, int m, bool register_shapes) {
   std::vector<Fingerprint> fps;
   std::vector<Surface> surfaces;
   if (py::isinstance<Fingerprint>(a) && py::isinstance<Fingerprint>(b)) {
@@ -38,11 +38,15 @@ py::dict overlap(const py::object& a, const py::object& b, int m) {
     r.m = m;
     fps = fingerprints_of(surfaces, r);
   }
+  if (register_shapes && surfaces.empty())
+    throw std::invalid_argument("overlap: register=True needs shapes, not Fingerprints");
+  OverlapCheckOptions options;
+  options.register_shapes = register_shapes;
   OverlapCheck check;
   {
     const py::gil_scoped_release release;
     check = check_overlap(fps[0], fps[1], surfaces.empty() ? nullptr : &surfaces[0],
-                          surfaces.empty() ? nullptr : &surfaces[1]);
+                          surfaces.empty() ? nullptr : &surfaces[1], options);
   }
   py::dict out;  // the summary fields of `overlap --json`
   out["resemblance"] = check.hints.resemblance.resemblance;
@@ -53,6 +57,11 @@ py::dict overlap(const py::object& a, const py::object& b, int m) {
   if (check.checked) {
     out["checked"] = checked_fitness(check);
     out["checked_a_to_b"] = matrix_of(check.checked->source_to_target);
+  }
+  if (check.registered) {
+    out["registered"] = registered_fitness(check);
+    out["registered_a_to_b"] = matrix_of(check.registered->source_to_target);
+    out["registered_refusal"] = to_string(check.registered->refusal);
   }
   return out;
 }
@@ -206,10 +215,11 @@ void bind_options(py::module_& m) {
       .def_readwrite("start_from_verified", &AlignmentOptions::start_from_verified)
       .def_readwrite("check_guesses", &AlignmentOptions::check_guesses)
       .def_readwrite("refinement", &AlignmentOptions::refinement)
+      .def_readwrite("remember_refusals", &AlignmentOptions::remember_refusals)
       .def("__repr__",
-           fields_repr("AlignmentOptions",
-                       {"registration", "hint_radius", "min_resemblance", "max_registrations",
-                        "start_from_verified", "check_guesses", "refinement"}));
+           fields_repr("AlignmentOptions", {"registration", "hint_radius", "min_resemblance",
+                                            "max_registrations", "start_from_verified",
+                                            "check_guesses", "refinement", "remember_refusals"}));
 }
 
 }  // namespace
@@ -217,11 +227,14 @@ void bind_options(py::module_& m) {
 void bind_alignment(py::module_& m) {
   bind_options(m);
   m.def("overlap", &overlap, py::arg("a"), py::arg("b"), py::arg("m") = 1000,
+        py::arg("register") = false,
         "How much two shapes overlap: resemblance, and the share of agreeing min-hashes whose "
         "shingles one rigid motion (a_to_b, 4 x 4) carries onto each other. Fingerprints, or "
         "Surfaces / files fingerprinted with shared parameters; for shapes also `checked`, the "
         "fitness after ICP from that motion when it passes align's test (else 0), and its pose "
-        "`checked_a_to_b`.");
+        "`checked_a_to_b`; with register=True (shapes only, seconds) `registered`, the fitness "
+        "of the pair registered as align registers it when the pose passes every test (else 0), "
+        "`registered_a_to_b` and `registered_refusal` ('' when accepted).");
   m.def("align", &align, py::arg("scans"), py::arg("m") = 1000, py::arg("options") = py::none(),
         py::arg("max_registrations") = py::none(), py::arg("refinement_rounds") = py::none(),
         py::arg("min_stability") = py::none(),

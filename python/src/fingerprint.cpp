@@ -7,6 +7,7 @@
 
 #include "arrays.h"
 #include "bindings.h"
+#include "shapeprint/applications/check_overlap.h"
 #include "shapeprint/applications/compare_matrix.h"
 #include "shapeprint/applications/fingerprint_batch.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
@@ -189,7 +190,9 @@ void bind_fingerprint(py::module_& m) {
       "matrix",
       [](const py::iterable& items, const std::string& score, int m) {
         require_list(items, "matrix");
-        const MatrixScore how = matrix_score_from_string(score);
+        const bool registered = score == "registered";
+        const MatrixScore how =
+            registered ? MatrixScore::Verified : matrix_score_from_string(score);
         std::vector<std::vector<Fingerprint>> fps;
         std::vector<py::handle> shapes;
         for (const py::handle item : items) {
@@ -201,15 +204,21 @@ void bind_fingerprint(py::module_& m) {
         if (!shapes.empty() && !fps.empty())
           throw std::invalid_argument(
               "matrix takes Fingerprints, or Surfaces and files to fingerprint, not both");
+        if (registered && shapes.empty())
+          throw std::invalid_argument("matrix: score 'registered' needs shapes, not Fingerprints");
+        std::vector<Surface> surfaces;
+        std::vector<Fingerprint> single;
         if (!shapes.empty()) {
+          surfaces = surfaces_of(py::cast(shapes));
           FingerprintRequest r;
           r.m = m;
-          for (Fingerprint& fp : fingerprints_of(py::cast(shapes), r)) fps.push_back({fp});
+          single = fingerprints_of(surfaces, r);
+          for (const Fingerprint& fp : single) fps.push_back({fp});
         }
         std::vector<std::vector<double>> scores;
         {
           const py::gil_scoped_release release;
-          scores = compare_matrix(fps, how);
+          scores = registered ? registered_matrix(single, surfaces) : compare_matrix(fps, how);
         }
         const auto n = static_cast<py::ssize_t>(scores.size());
         py::array_t<double> out({n, n});
@@ -220,8 +229,9 @@ void bind_fingerprint(py::module_& m) {
       py::arg("shapes"), py::arg("score") = "resemblance", py::arg("m") = 1000,
       "The pairwise score matrix (n x n numpy array) of Fingerprints, or of Surfaces / files "
       "fingerprinted with shared parameters, as `shapeprint matrix` computes it: score "
-      "'resemblance' (estimated) or 'verified' (the share of min-hashes one rigid motion "
-      "explains).");
+      "'resemblance' (estimated), 'verified' (the share of min-hashes one rigid motion "
+      "explains) or, for shapes, 'registered' (each pair registered as align registers it: the "
+      "fitness of a pose that passes every test, else 0; seconds a pair).");
   m.def(
       "load", [](const std::filesystem::path& path) { return read_fingerprint(path.string()); },
       py::arg("path"), "Reads a single-scale `.fp` file.");

@@ -110,6 +110,25 @@ def test_overlap_and_align_of_bunny_scans_agree_with_the_cli(cli, data):
     assert apart["components"] == [[0], [1], [2]]
 
 
+def test_the_registered_score_agrees_with_the_cli(cli, data):
+    scans = data / "bunny/scans"
+    pair = (scans / "bun000.ply", scans / "bun045.ply")
+    mine = shapeprint.overlap(*pair, register=True)
+    theirs = json.loads(run(cli, "overlap", *pair, "--register", "--json"))
+    assert mine["registered"] == theirs["registered"] > 0.6
+    assert mine["registered_refusal"] == ""
+    assert np.allclose(mine["registered_a_to_b"], np.array(theirs["registered_transform"]))
+    three = [scans / "bun000.ply", scans / "bun045.ply", scans / "bun180.ply"]
+    matrix = shapeprint.matrix(three, score="registered")
+    assert matrix[0, 1] == matrix[1, 0] == mine["registered"]
+    assert matrix[0, 2] == 0.0  # front and back: refused
+    fp = shapeprint.fingerprint(scans / "bun000.ply")
+    with pytest.raises(ValueError, match="needs shapes"):
+        shapeprint.matrix([fp, fp], score="registered")
+    with pytest.raises(ValueError, match="needs shapes"):
+        shapeprint.overlap(fp, fp, register=True)
+
+
 def test_verify_tells_an_unchanged_copy_from_an_edited_one(cli, data, tmp_path):
     mesh = data / "retrieval/shrec07_watertight/cup_033.off"
     original = shapeprint.fingerprint(mesh, preset="fragile")

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <queue>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 
@@ -102,6 +103,14 @@ double groups_free_space_violation(const Group& source, const Group& target,
   return worst;
 }
 
+/// Whether a refused registration laid enough of one side on the other, normals agreeing, and
+/// failed only on how closely the surfaces meet or on what a scanner saw: the shape fitted
+/// there, so that pose, or another one later, is a second guess.
+bool remembers_refusal(const PairRegistration& r, const RegistrationOptions& o) {
+  return (r.refusal == Refusal::HighRmse || r.refusal == Refusal::FreeSpace) &&
+         r.fitness >= o.min_fitness && r.normal_agreement >= o.min_normal_agreement;
+}
+
 }  // namespace
 
 int default_registration_budget(std::size_t scans) {
@@ -189,6 +198,15 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     for (int b = a + 1; b < static_cast<int>(groups.size()); ++b) initial.push_back({0, 0, a, b});
   push_all(std::move(initial));
 
+  // Scan pairs an earlier registration placed and refused for a misfit (remembers_refusal).
+  std::set<std::pair<int, int>> refused_pairs;
+  auto refused_before = [&](const Group& source, const Group& target) {
+    for (int s : source.scans)
+      for (int t : target.scans)
+        if (refused_pairs.count({std::min(s, t), std::max(s, t)})) return true;
+    return false;
+  };
+
   ScanAlignment out;
   out.confidence.assign(n, 1.0);
   while (!heap.empty() && static_cast<int>(out.attempts.size()) < budget) {
@@ -244,6 +262,15 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
           attempt.result.accepted = false;
           attempt.result.refusal = Refusal::FreeSpace;
         }
+      }
+    }
+    if (options.remember_refusals) {
+      if (attempt.result.accepted && refused_before(groups[source], groups[target])) {
+        attempt.result.accepted = false;
+        attempt.result.refusal = Refusal::RefusedBefore;
+      } else if (remembers_refusal(attempt.result, options.registration)) {
+        for (int s : groups[source].scans)
+          for (int t : groups[target].scans) refused_pairs.insert({std::min(s, t), std::max(s, t)});
       }
     }
     attempt.confidence = pose_confidence(attempt.result, options.registration);

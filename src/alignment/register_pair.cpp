@@ -222,6 +222,8 @@ const char* to_string(Refusal refusal) {
       return "free space";
     case Refusal::Ambiguous:
       return "ambiguous";
+    case Refusal::RefusedBefore:
+      return "refused before";
   }
   return "";
 }

@@ -1,5 +1,9 @@
 #include "shapeprint/applications/check_overlap.h"
 
+#include <tbb/parallel_for.h>
+
+#include <stdexcept>
+
 #include "shapeprint/alignment/free_space.h"
 #include "shapeprint/geometry/points_near.h"
 #include "shapeprint/pipeline/parameters.h"
@@ -31,15 +35,28 @@ OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Sur
   OverlapCheck out;
   out.hints = overlap_hints(a, b);
   out.verified = verify_matches(out.hints, options.verify);
-  if (surface_a && surface_b && out.verified.inliers >= kMinMotionInliers) {
+  const double rho = a.params.shingles.rho;
+  if (surface_a && surface_b) {
     RegistrationOptions registration = options.registration;
     if (!(registration.voxel_size > 0))
       registration.voxel_size = default_voxel_size(std::vector<Surface>{*surface_a, *surface_b});
-    out.checked =
-        check_guess(as_oriented_cloud(*surface_a), as_oriented_cloud(*surface_b), registration,
-                    out.verified.a_to_b, own_view(*surface_a), own_view(*surface_b));
+    const Surface cloud_a = as_oriented_cloud(*surface_a), cloud_b = as_oriented_cloud(*surface_b);
+    const bool motion = out.verified.inliers >= kMinMotionInliers;
+    if (motion)
+      out.checked = check_guess(cloud_a, cloud_b, registration, out.verified.a_to_b,
+                                own_view(*surface_a), own_view(*surface_b));
+    if (options.register_shapes) {
+      std::vector<Eigen::Vector3d> centres_a, centres_b;
+      for (const MatchedShingle& m : out.hints.matches)
+        centres_a.push_back(m.centre_a.cast<double>()),
+            centres_b.push_back(m.centre_b.cast<double>());
+      out.registered =
+          register_pair(cloud_a, cloud_b, points_near(cloud_a.vertices, centres_a, rho),
+                        points_near(cloud_b.vertices, centres_b, rho), registration,
+                        motion ? std::optional<Eigen::Matrix4d>(out.verified.a_to_b) : std::nullopt,
+                        own_view(*surface_a), own_view(*surface_b));
+    }
   }
-  const double rho = a.params.shingles.rho;
   out.consistent = consistent_matches(out.hints.matches, rho / 2);
   if (options.regions) {
     if (surface_a)
@@ -52,6 +69,32 @@ OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Sur
 
 double checked_fitness(const OverlapCheck& check) {
   return check.checked && check.checked->accepted ? check.checked->fitness : 0.0;
+}
+
+double registered_fitness(const OverlapCheck& check) {
+  return check.registered && check.registered->accepted ? check.registered->fitness : 0.0;
+}
+
+std::vector<std::vector<double>> registered_matrix(const std::vector<Fingerprint>& fingerprints,
+                                                   const std::vector<Surface>& shapes,
+                                                   OverlapCheckOptions options) {
+  if (fingerprints.size() != shapes.size())
+    throw std::invalid_argument("registered_matrix: one fingerprint per shape is needed");
+  const std::size_t n = shapes.size();
+  options.register_shapes = true;
+  options.regions = false;
+  if (!(options.registration.voxel_size > 0) && n > 0)
+    options.registration.voxel_size = default_voxel_size(shapes);
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) pairs.push_back({i, j});
+  std::vector<std::vector<double>> out(n, std::vector<double>(n, 1.0));
+  tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) {
+    const auto [i, j] = pairs[k];
+    out[i][j] = out[j][i] = registered_fitness(
+        check_overlap(fingerprints[i], fingerprints[j], &shapes[i], &shapes[j], options));
+  });
+  return out;
 }
 
 }  // namespace shapeprint

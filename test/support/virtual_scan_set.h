@@ -21,8 +21,9 @@
 
 namespace shapeprint::fixtures {
 
-/// Ten virtual scans of a mesh, each read back from a file as a user's scans would be, with
-/// their fingerprints at `align`'s parameters and their ground-truth poses.
+/// Ten virtual scans of a mesh (the scanner's default settings unless `scanner` says otherwise),
+/// each read back from a file as a user's scans would be, with their fingerprints at `align`'s
+/// parameters and their ground-truth poses.
 struct VirtualSet {
   Surface mesh;
   std::vector<Surface> scans;
@@ -30,12 +31,13 @@ struct VirtualSet {
   std::vector<Fingerprint> fingerprints;
   AlignmentOptions options;
 
-  explicit VirtualSet(const std::string& path) : mesh(read_surface(path)) {
+  explicit VirtualSet(const std::string& path, const VirtualScannerOptions& scanner = {})
+      : mesh(read_surface(path)) {
     const std::filesystem::path dir = scratch_dir();
     std::filesystem::create_directories(dir);
     ReadOptions scanner_at_origin;
     scanner_at_origin.viewpoint = Eigen::Vector3d::Zero();
-    for (const auto& v : virtual_scans(mesh, {})) {
+    for (const auto& v : virtual_scans(mesh, scanner)) {
       const std::string file = (dir / (v.name + ".ply")).string();
       write_surface(v.scan, file);
       scans.push_back(read_surface(file, scanner_at_origin));
@@ -78,6 +80,22 @@ struct VirtualSet {
             std::max(worst, rotation_degrees(a.to_common[i].topLeftCorner<3, 3>().transpose() *
                                              (truth[c.front()].inverse() * truth[i]).rotation()));
     return worst;
+  }
+
+  /// The largest distance, in diagonals of the mesh, between a scan's centroid carried into the
+  /// mesh's frame through its component's first scan and where its true pose puts it.
+  double worst_shift(const ScanAlignment& a) const {
+    double worst = 0;
+    for (const auto& c : a.components)
+      for (int i : c) {
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3d& p : scans[i].vertices) centre += p;
+        centre /= static_cast<double>(scans[i].vertices.size());
+        const Eigen::Vector3d found =
+            truth[c.front()] * (a.to_common[i] * centre.homogeneous()).head<3>();
+        worst = std::max(worst, (found - truth[i] * centre).norm());
+      }
+    return worst / bounding_box_diagonal(mesh);
   }
 };
 

@@ -46,6 +46,13 @@ struct AlignmentOptions {
   /// (refine_poses.h), so every overlap decides the poses, not only the registrations that
   /// joined them. Not counted in the budget.
   RefinementOptions refinement;
+  /// Once a registration has laid two groups together with the shape fitting (enough partners,
+  /// normals agreeing) and was refused only because the surfaces meet too loosely (RMSE) or
+  /// a scanner saw empty space there, no later join of any of their scans is accepted, in that
+  /// pose or another (Refusal::RefusedBefore): a pair whose overlap misled one registration has
+  /// no pose the alignment can trust, and a second try that passes by a hair, from fewer scans,
+  /// is how wrong poses got in (docs/alignment.md, "Refused before").
+  bool remember_refusals = true;
 };
 
 /// One global registration tried.

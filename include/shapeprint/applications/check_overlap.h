@@ -20,6 +20,9 @@ struct OverlapCheckOptions {
   RegistrationOptions registration;
   /// Compute the vertices of each shape inside the likely overlap (OverlapRegion).
   bool regions = false;
+  /// When both shapes are given, also register them as `align` registers a pair
+  /// (OverlapCheck::registered): seconds, not milliseconds.
+  bool register_shapes = false;
 };
 
 /// The vertices of one shape near its matched shingles (balls of rho around their centres).
@@ -37,6 +40,10 @@ struct OverlapCheck {
   /// ICP from the verified motion with the acceptance test: when both shapes were given and the
   /// motion has at least kMinMotionInliers inliers.
   std::optional<PairRegistration> checked;
+  /// With OverlapCheckOptions::register_shapes and both shapes: register_pair from the verified
+  /// motion (when it has kMinMotionInliers inliers), else FPFH + RANSAC on the points within rho
+  /// of the matched shingles, with every acceptance test of `align`, ambiguity included.
+  std::optional<PairRegistration> registered;
   /// With OverlapCheckOptions::regions, for each shape given.
   std::optional<OverlapRegion> region_a, region_b;
 };
@@ -48,5 +55,15 @@ OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Sur
 
 /// The checked fitness as `overlap` reports it: the ICP fitness when the pose passed, else 0.
 double checked_fitness(const OverlapCheck& check);
+/// The registered fitness as `overlap` reports it: the fitness of an accepted pose, else 0.
+double registered_fitness(const OverlapCheck& check);
+
+/// registered_fitness of every two shapes (`fingerprints[i]` single-scale, of `shapes[i]`), the
+/// earlier registered onto the later and the matrix made symmetric; 1 on the diagonal. The
+/// voxel, when options leave it 0, is 1 % of the largest shape's diagonal for all pairs, as
+/// `align` chooses it. Pairs are registered in parallel; each repeats exactly.
+std::vector<std::vector<double>> registered_matrix(const std::vector<Fingerprint>& fingerprints,
+                                                   const std::vector<Surface>& shapes,
+                                                   OverlapCheckOptions options = {});
 
 }  // namespace shapeprint

@@ -222,5 +222,10 @@ TEST(AlignScans, APoseThatFitsLessThanAThirdOfTheScanIsRefused) {
   ASSERT_EQ(set.options.registration.min_fitness, 0.3);
   EXPECT_LT(set.worst_rotation_degrees(set.align()), 2.0);
   set.options.registration.min_fitness = 0.2;
+  // Since the alignment remembers refusals, the pose stays out without the fitness limit too
+  // (a registration of some of the same scans had fitted the shape and been refused); with
+  // neither, it gets in.
+  EXPECT_LT(set.worst_rotation_degrees(set.align()), 2.0);
+  set.options.remember_refusals = false;
   EXPECT_GT(set.worst_rotation_degrees(set.align()), 90.0);
 }

@@ -290,6 +290,15 @@ TEST(Cli, EveryDoorChecksItsInputWithOneLine) {
   const CliRun square = run("fingerprint -q " + (dir / "square.off").string());
   EXPECT_EQ(square.status, 0) << square.err;
   EXPECT_EQ(square.err, "");  // Qhull, which refuses flat inputs, prints nothing under -q
+  // Nor does it on a sheet a few hundred-millionths of its size thick, where its narrow-hull
+  // warnings used to come through.
+  std::ofstream sheet(dir / "thin_sheet.off");
+  sheet << "OFF\n6 4 0\n0 0 0\n1 0 0\n1 1 2e-8\n0 1 0\n0.5 0.5 1e-8\n0.2 0.7 3e-9\n"
+        << "3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 5\n";
+  sheet.close();
+  const CliRun thin = run("fingerprint -q " + (dir / "thin_sheet.off").string());
+  EXPECT_EQ(thin.status, 0) << thin.err;
+  EXPECT_EQ(thin.err, "");
 
   // File names up to the file system's 255 bytes, in UTF-8, work, and the text table cuts them
   // at character boundaries, every row as wide as the others.

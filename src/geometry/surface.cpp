@@ -34,9 +34,10 @@ double bounding_box_diagonal(const Surface& surface) {
   if (surface.vertices.empty()) return 0.0;
   const Eigen::Vector3d extents = principal_extents(surface.vertices);
   // Qhull needs four points spanning three dimensions, and on fewer (a triangle, a flat sheet, a
-  // line) it prints warnings on stderr even in its joggled mode: those get their principal box,
-  // which turns with them as the hull's does.
-  const bool flat = extents[2] < 1e-9 * extents[0];
+  // line) it prints warnings on stderr even in its joggled mode, as it does on sheets up to a few
+  // hundred-millionths of their size thick ("the initial hull is narrow"): those get their
+  // principal box, which turns with them as the hull's does and, that thin, has the same size.
+  const bool flat = extents[2] < 1e-6 * extents[0];
   if (surface.vertices.size() < 4 || !(extents[0] > 0) || flat) return extents.norm();
   try {
     return OrientedBoundingBox::CreateFromPoints(surface.vertices).extent_.norm();

@@ -2,9 +2,11 @@
 // bench/alignment_testbed.tsv (the shared meshes and libcgal-demo's), split once into a
 // development and a validation half, and the real bunny scans. Each set is aligned as
 // `shapeprint align` aligns it (align_scan_set); per set it prints the components, the scans
-// placed wrongly, the registrations against the budget, and the ROC AUC of
-// `matrix --score verified` (and of the plain resemblance) as a ranking of overlapping pairs
-// (>= 0.3) above disjoint ones (< 0.05). Each half ends with its totals.
+// placed wrongly, the registrations against the budget, and the ROC AUC as a ranking of
+// overlapping pairs (>= 0.3) above disjoint ones (< 0.05) of `matrix --score verified`, of the
+// plain resemblance, of the alignment's own overlaps (0 across components), of those within a
+// component and the verified score across, and with --registered of `matrix --score
+// registered`. Each half ends with its totals.
 //
 // A scan counts as placed wrongly when, carried into the mesh's frame through its component,
 // the 90th percentile of its points' distances to the mesh exceeds 0.5 % of the diagonal. A
@@ -13,7 +15,7 @@
 //
 //   build/bench/alignment_testbed [--half dev|val|both] [--only NAME...] [--cgal DIR]
 //                                 [--no-repeat] [--no-auc] [--no-bunny] [--verbose]
-//                                 [--sampler NAME]
+//                                 [--sampler NAME] [--registered] [--forget-refusals]
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 

@@ -23,6 +23,22 @@ using fixtures::rotation_degrees;
 
 namespace {
 CliRun run(const std::string& args) { return fixtures::run_cli(SHAPEPRINT_CLI, args); }
+
+/// How many degrees `motion` (4 x 4 rows in JSON, moving bun000 onto bun045) turns away from the
+/// ground truth's.
+double bun000_onto_bun045_rotation_error(const nlohmann::json& motion) {
+  const auto scans = fixtures::bunny_scans(fixtures::data_dir());
+  const auto pose = [&](const std::string& name) {
+    for (const auto& s : scans)
+      if (s.name == name) return s.to_world;
+    throw std::runtime_error("no scan " + name);
+  };
+  Eigen::Matrix4d est;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) est(i, j) = motion[i][j];
+  const Eigen::Matrix4d truth = (pose("bun045").inverse() * pose("bun000")).matrix();
+  return rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>());
+}
 }  // namespace
 
 TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
@@ -188,7 +204,6 @@ TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {
 
 TEST(OverlapCli, VerifiedScoreAndTransformMatchTheGroundTruth) {
   SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
-  const auto scans = fixtures::bunny_scans(fixtures::data_dir());
   const std::string dir = fixtures::data_dir() + "/bunny/scans/";
   const std::string params = " --delta 0.0017 --rho 0.0116 -q";  // 1.1 % and 7.5 % of the diagonal
   const CliRun r = run("overlap " + dir + "bun000.ply " + dir + "bun045.ply --json" + params);
@@ -197,17 +212,7 @@ TEST(OverlapCli, VerifiedScoreAndTransformMatchTheGroundTruth) {
   const double verified = near["verified"];
   EXPECT_GT(verified, 0.0);
   EXPECT_LE(verified, near["resemblance"].get<double>());
-  Eigen::Matrix4d est;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) est(i, j) = near["transform"][i][j];
-  const auto pose = [&](const std::string& name) {
-    for (const auto& s : scans)
-      if (s.name == name) return s.to_world;
-    throw std::runtime_error("no scan " + name);
-  };
-  const Eigen::Matrix4d truth = (pose("bun045").inverse() * pose("bun000")).matrix();
-  EXPECT_LT(rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>()),
-            5.0);
+  EXPECT_LT(bun000_onto_bun045_rotation_error(near["transform"]), 5.0);
 
   // The matrix of the same score: symmetric, 1 on the diagonal, the pair's value as above, and
   // the front/back pair (true overlap 0.001) far below it.
@@ -225,24 +230,13 @@ TEST(OverlapCli, VerifiedScoreAndTransformMatchTheGroundTruth) {
 
 TEST(OverlapCli, RegisteredScoreIsTheFitOfAnAcceptedPoseAndZeroWithoutOne) {
   SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
-  const auto scans = fixtures::bunny_scans(fixtures::data_dir());
   const std::string dir = fixtures::data_dir() + "/bunny/scans/";
   const CliRun r = run("overlap " + dir + "bun000.ply " + dir + "bun045.ply --register --json -q");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto near = nlohmann::json::parse(r.out);
   EXPECT_GT(near["registered"].get<double>(), 0.6);  // true overlap 0.90
   EXPECT_EQ(near["registered_refusal"], "");
-  Eigen::Matrix4d est;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) est(i, j) = near["registered_transform"][i][j];
-  const auto pose = [&](const std::string& name) {
-    for (const auto& s : scans)
-      if (s.name == name) return s.to_world;
-    throw std::runtime_error("no scan " + name);
-  };
-  const Eigen::Matrix4d truth = (pose("bun045").inverse() * pose("bun000")).matrix();
-  EXPECT_LT(rotation_degrees(truth.topLeftCorner<3, 3>().transpose() * est.topLeftCorner<3, 3>()),
-            2.0);
+  EXPECT_LT(bun000_onto_bun045_rotation_error(near["registered_transform"]), 2.0);
 
   // The matrix: front and back (true overlap 0.001) are refused and score 0; the pair above
   // scores as `overlap` said; symmetric with 1 on the diagonal.

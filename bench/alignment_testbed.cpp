@@ -113,12 +113,14 @@ struct Aucs {
   std::size_t positives = 0, negatives = 0;
 };
 
-/// What `matrix --score verified`, `matrix` and the alignment (`overlaps` of alignment.json, the
-/// smaller of the two shares) say of every pair, against the true overlap (the smaller share of
-/// either scan within 0.5 % of the diagonal of the other, in the true poses).
-/// With `registered`, also every pair registered as `overlap` registers two shapes.
-Aucs pair_aucs(const ScanSet& set, Sampler sampler, const ScanAlignment& alignment,
+/// What `matrix --score verified`, `matrix`, the alignment (`overlaps` of alignment.json, the
+/// smaller of the two shares) and `overlap_evidence` of alignment.json say of every pair, against
+/// the true overlap (the smaller share of either scan within 0.5 % of the diagonal of the other,
+/// in the true poses). With `registered`, also every pair registered as `overlap` registers two
+/// shapes.
+Aucs pair_aucs(const ScanSet& set, Sampler sampler, const ScanSetAlignment& found,
                bool registered) {
+  const ScanAlignment& alignment = found.alignment;
   BatchOptions options;  // matrix's defaults: the scan preset for single-view clouds
   options.request.base.sampling.method = sampler;
   const BatchParameters parameters = resolve_batch(set.scans, options);
@@ -137,16 +139,14 @@ Aucs pair_aucs(const ScanSet& set, Sampler sampler, const ScanAlignment& alignme
     for (const auto& f : fps) single.push_back(f[0]);
     registration = registered_matrix(single, set.scans);  // matrix --score registered
   }
-  std::vector<int> component(world.size(), -1);
-  for (std::size_t c = 0; c < alignment.components.size(); ++c)
-    for (int i : alignment.components[c]) component[i] = static_cast<int>(c);
+  const std::vector<std::vector<double>> evidence = overlap_evidence(found);
   std::vector<double> vp, vn, rp, rn, ap, an, cp, cn, gp, gn;
   for (std::size_t i = 0; i < world.size(); ++i)
     for (std::size_t j = i + 1; j < world.size(); ++j) {
       const double o = std::min(fixtures::overlap_fraction(world[i], world[j], radius),
                                 fixtures::overlap_fraction(world[j], world[i], radius));
       const double aligned = std::min(alignment.overlaps[i][j], alignment.overlaps[j][i]);
-      const double combined = component[i] == component[j] ? aligned : verified[i][j];
+      const double combined = evidence[i][j];
       if (o >= 0.3)
         vp.push_back(verified[i][j]), rp.push_back(resemblance[i][j]), ap.push_back(aligned),
             cp.push_back(combined), gp.push_back(registration[i][j]);
@@ -255,7 +255,7 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   const int wrong = wrongly_placed(set, a, distance, limit, &wrong_scans);
   const int n = static_cast<int>(set.scans.size());
   const int budget = default_registration_budget(set.scans.size());
-  const Aucs auc = flags.auc ? pair_aucs(set, flags.sampler, a, flags.registered) : Aucs{};
+  const Aucs auc = flags.auc ? pair_aucs(set, flags.sampler, result, flags.registered) : Aucs{};
   std::string wrong_list;
   for (int i : wrong_scans) wrong_list += (wrong_list.empty() ? "" : " ") + std::to_string(i);
   std::printf(

@@ -96,6 +96,10 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
       const double truth = fixtures::overlap_fraction(world[i], world[j], voxel);
       EXPECT_NEAR(reported, truth, 0.1) << name(all[i]) << " on " << name(all[j]);
       worst_overlap = std::max(worst_overlap, std::abs(reported - truth));
+      // One component: the evidence of every pair is its smaller overlap in the poses found.
+      const double back = result["overlaps"][name(all[j])][name(all[i])].get<double>();
+      EXPECT_EQ(result["overlap_evidence"][name(all[i])][name(all[j])].get<double>(),
+                std::min(reported, back));
     }
   RecordProperty("worst_overlap_error", std::to_string(worst_overlap));
   EXPECT_TRUE(fs::exists(out / "component_1.ply"));
@@ -146,6 +150,12 @@ TEST(AlignCli, BadInputIsReportedAndUnjoinableScansAreTheirOwnComponents) {
   EXPECT_EQ(result["components"].size(), 2u);
   EXPECT_TRUE(result["transforms"].contains("bun000"));
   EXPECT_TRUE(result["transforms"].contains("cup_033"));
+  // Across components no pose says how much they overlap: the evidence is their fingerprints'
+  // verified overlap, small for shapes that share nothing, and the same both ways.
+  const double evidence = result["overlap_evidence"]["bun000"]["cup_033"].get<double>();
+  EXPECT_LT(evidence, 0.05);
+  EXPECT_EQ(result["overlap_evidence"]["cup_033"]["bun000"].get<double>(), evidence);
+  EXPECT_FALSE(result["overlaps"].contains("bun000"));
   // Neither is placed, and the output says why they stayed apart.
   EXPECT_EQ(result["confidence"]["bun000"].get<double>(), 0.0);
   ASSERT_EQ(result["apart"].size(), 2u);

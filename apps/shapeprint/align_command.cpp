@@ -130,6 +130,12 @@ void run(const AlignCommand& c) {
     for (int i : comp)
       for (int j : comp)
         if (i != j) overlaps[names[i]][names[j]] = a.overlaps[i][j];
+  // Every pair: that overlap within a component, the fingerprints' verified overlap across.
+  nlohmann::json evidence = nlohmann::json::object();
+  const std::vector<std::vector<double>> scores = overlap_evidence(set);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    for (std::size_t j = 0; j < names.size(); ++j)
+      if (i != j) evidence[names[i]][names[j]] = scores[i][j];
   const nlohmann::json result = {
       {"transforms", transforms},
       {"components", comps},
@@ -138,6 +144,7 @@ void run(const AlignCommand& c) {
       {"registrations", a.attempts.size()},
       {"guess_checks", a.guess_checks},
       {"overlaps", overlaps},
+      {"overlap_evidence", evidence},
       {"refinement",
        {{"registrations", a.refinement_registrations}, {"accepted", a.refined_poses}}},
       {"accepted", set.accepted},

@@ -27,6 +27,15 @@ auto fields_repr(std::string name, std::vector<std::string> fields) {
   };
 }
 
+/// An n x n table as a numpy array.
+py::array_t<double> square_array(const std::vector<std::vector<double>>& table) {
+  const auto n = static_cast<py::ssize_t>(table.size());
+  py::array_t<double> out({n, n});
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (py::ssize_t j = 0; j < n; ++j) out.mutable_at(i, j) = table[i][j];
+  return out;
+}
+
 py::dict overlap(const py::object& a, const py::object& b, int m, bool register_shapes) {
   std::vector<Fingerprint> fps;
   std::vector<Surface> surfaces;
@@ -103,12 +112,8 @@ py::dict align(const py::iterable& scans, int m, const std::optional<AlignmentOp
     apart.append(component);
   }
   out["apart"] = apart;
-  const std::vector<std::vector<double>>& shares = alignment.overlaps;
-  const auto n = static_cast<py::ssize_t>(shares.size());
-  py::array_t<double> overlaps({n, n});
-  for (std::size_t i = 0; i < shares.size(); ++i)
-    for (std::size_t j = 0; j < shares.size(); ++j) overlaps.mutable_at(i, j) = shares[i][j];
-  out["overlaps"] = overlaps;
+  out["overlaps"] = square_array(alignment.overlaps);
+  out["overlap_evidence"] = square_array(overlap_evidence(set));
   return out;
 }
 

@@ -101,6 +101,8 @@ def test_overlap_and_align_of_bunny_scans_agree_with_the_cli(cli, data):
     assert overlaps.shape == (3, 3) and np.all(np.diag(overlaps) == 1.0)
     assert overlaps[1, 0] > 0.5  # bun045 lies mostly on bun000, 45 degrees away
     assert overlaps[1, 0] > overlaps[2, 0]  # and more of it than bun090 does
+    # One component: each pair's evidence is the smaller of its two overlaps.
+    assert np.array_equal(aligned["overlap_evidence"], np.minimum(overlaps, overlaps.T))
     tree = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply", scans / "bun090.ply"],
                             refinement_rounds=0)
     assert tree["refined_poses"] == 0 and tree["components"] == [[0, 1, 2]]

@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "shapeprint/applications/compare_matrix.h"
 #include "shapeprint/util/error.h"
 
 namespace shapeprint {
@@ -83,6 +84,18 @@ ScanSetAlignment align_scan_set(const std::vector<Surface>& scans, const ScanSet
     out.apart_reasons.push_back(out.components_by_size.size() == 1
                                     ? std::string()
                                     : apart_reason(out.alignment, component, budget));
+  return out;
+}
+
+std::vector<std::vector<double>> overlap_evidence(const ScanSetAlignment& set) {
+  const ScanAlignment& a = set.alignment;
+  std::vector<std::vector<Fingerprint>> single;
+  for (const Fingerprint& f : set.fingerprints) single.push_back({f});
+  std::vector<std::vector<double>> out = compare_matrix(single, MatrixScore::Verified);
+  for (const auto& component : a.components)
+    for (int i : component)
+      for (int j : component)
+        if (i != j) out[i][j] = std::min(a.overlaps[i][j], a.overlaps[j][i]);
   return out;
 }
 

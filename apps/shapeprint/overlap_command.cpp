@@ -83,12 +83,10 @@ void run(const OverlapCommand& c) {
   const VerifiedOverlap& verified = check.verified;
   std::vector<std::string> written;
   if (!c.out.empty()) {
-    std::vector<Eigen::Vector3d> centres_a, centres_b;
-    for (const MatchedShingle& m : check.consistent)
-      centres_a.push_back(m.centre_a.cast<double>()),
-          centres_b.push_back(m.centre_b.cast<double>());
-    write_side(c.out, fa.name, sa, check.region_a, centres_a, written);
-    write_side(c.out, fb.name, sb, check.region_b, centres_b, written);
+    write_side(c.out, fa.name, sa, check.region_a, matched_centres(check.consistent, true),
+               written);
+    write_side(c.out, fb.name, sb, check.region_b, matched_centres(check.consistent, false),
+               written);
   }
   if (c.json) {
     nlohmann::json out = {{"a", c.a},

@@ -64,12 +64,6 @@ struct Side {
   const std::vector<ScannerView>& views;
 };
 
-std::vector<Eigen::Vector3d> centres(const std::vector<MatchedShingle>& m, bool of_a) {
-  std::vector<Eigen::Vector3d> out;
-  for (const MatchedShingle& x : m) out.push_back((of_a ? x.centre_a : x.centre_b).cast<double>());
-  return out;
-}
-
 /// Every `stride`-th point of `cloud` and its normal (when it has normals).
 Surface thinned(const Surface& cloud, std::size_t stride) {
   Surface out;
@@ -239,8 +233,8 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       guess = verified.a_to_b;
     attempt.result = register_pair(
         source_cloud, target_cloud,
-        points_near(source_cloud.vertices, centres(hints.matches, true), hint_radius),
-        points_near(target_cloud.vertices, centres(hints.matches, false), hint_radius),
+        points_near(source_cloud.vertices, matched_centres(hints.matches, true), hint_radius),
+        points_near(target_cloud.vertices, matched_centres(hints.matches, false), hint_radius),
         options.registration, guess, whole ? groups[source].views : own_view(scans[c.scan_a]),
         whole ? groups[target].views : own_view(scans[c.scan_b]));
     // The source group's frame onto the target group's.

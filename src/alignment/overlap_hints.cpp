@@ -50,4 +50,13 @@ std::vector<MatchedShingle> consistent_matches(const std::vector<MatchedShingle>
   return out;
 }
 
+std::vector<Eigen::Vector3d> matched_centres(const std::vector<MatchedShingle>& matches,
+                                             bool side_a) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(matches.size());
+  for (const MatchedShingle& m : matches)
+    out.push_back((side_a ? m.centre_a : m.centre_b).cast<double>());
+  return out;
+}
+
 }  // namespace shapeprint

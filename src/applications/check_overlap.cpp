@@ -13,15 +13,9 @@ namespace {
 
 OverlapRegion region_of(const Surface& surface, const std::vector<MatchedShingle>& all,
                         const std::vector<MatchedShingle>& consistent, bool side_a, double rho) {
-  auto centres = [&](const std::vector<MatchedShingle>& matches) {
-    std::vector<Eigen::Vector3d> out;
-    for (const MatchedShingle& m : matches)
-      out.push_back((side_a ? m.centre_a : m.centre_b).cast<double>());
-    return out;
-  };
   OverlapRegion r;
-  r.consistent = points_near(surface.vertices, centres(consistent), rho);
-  r.matched = points_near(surface.vertices, centres(all), rho);
+  r.consistent = points_near(surface.vertices, matched_centres(consistent, side_a), rho);
+  r.matched = points_near(surface.vertices, matched_centres(all, side_a), rho);
   std::size_t inside = 0;
   for (bool in : r.consistent) inside += in;
   r.share = static_cast<double>(inside) / std::max<std::size_t>(1, r.consistent.size());
@@ -40,21 +34,21 @@ OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Sur
     RegistrationOptions registration = options.registration;
     if (!(registration.voxel_size > 0))
       registration.voxel_size = default_voxel_size(std::vector<Surface>{*surface_a, *surface_b});
-    const Surface cloud_a = as_oriented_cloud(*surface_a), cloud_b = as_oriented_cloud(*surface_b);
     const bool motion = out.verified.inliers >= kMinMotionInliers;
+    const Surface cloud_a =
+        motion || options.register_shapes ? as_oriented_cloud(*surface_a) : Surface{};
+    const Surface cloud_b =
+        motion || options.register_shapes ? as_oriented_cloud(*surface_b) : Surface{};
     if (motion)
       out.checked = check_guess(cloud_a, cloud_b, registration, out.verified.a_to_b,
                                 own_view(*surface_a), own_view(*surface_b));
     if (options.register_shapes) {
-      std::vector<Eigen::Vector3d> centres_a, centres_b;
-      for (const MatchedShingle& m : out.hints.matches)
-        centres_a.push_back(m.centre_a.cast<double>()),
-            centres_b.push_back(m.centre_b.cast<double>());
-      out.registered =
-          register_pair(cloud_a, cloud_b, points_near(cloud_a.vertices, centres_a, rho),
-                        points_near(cloud_b.vertices, centres_b, rho), registration,
-                        motion ? std::optional<Eigen::Matrix4d>(out.verified.a_to_b) : std::nullopt,
-                        own_view(*surface_a), own_view(*surface_b));
+      out.registered = register_pair(
+          cloud_a, cloud_b,
+          points_near(cloud_a.vertices, matched_centres(out.hints.matches, true), rho),
+          points_near(cloud_b.vertices, matched_centres(out.hints.matches, false), rho),
+          registration, motion ? std::optional<Eigen::Matrix4d>(out.verified.a_to_b) : std::nullopt,
+          own_view(*surface_a), own_view(*surface_b));
     }
   }
   out.consistent = consistent_matches(out.hints.matches, rho / 2);

@@ -36,9 +36,8 @@ FragmentFit fit_b_onto_a(const Surface& a, const Surface& b, const FingerprintPa
           .resemblance;
   const double rho = params.shingles.rho;
   out.consistent = consistent_matches(out.hints.matches, rho / 2);
-  std::vector<Eigen::Vector3d> centres_a, centres_b;
-  for (const MatchedShingle& m : out.consistent)
-    centres_a.push_back(m.centre_a.cast<double>()), centres_b.push_back(m.centre_b.cast<double>());
+  const std::vector<Eigen::Vector3d> centres_a = matched_centres(out.consistent, true);
+  const std::vector<Eigen::Vector3d> centres_b = matched_centres(out.consistent, false);
 
   // B's complement: its outward normals flipped, so that its fracture face meets A's with
   // normals agreeing.

@@ -34,4 +34,8 @@ OverlapHints overlap_hints(const Fingerprint& a, const Fingerprint& b);
 std::vector<MatchedShingle> consistent_matches(const std::vector<MatchedShingle>& matches,
                                                double tolerance);
 
+/// The shingle centres of `matches` on shape A (`side_a`) or on shape B, in that shape's frame.
+std::vector<Eigen::Vector3d> matched_centres(const std::vector<MatchedShingle>& matches,
+                                             bool side_a);
+
 }  // namespace shapeprint

@@ -118,11 +118,11 @@ struct Aucs {
 /// the true overlap (the smaller share of either scan within 0.5 % of the diagonal of the other,
 /// in the true poses). With `registered`, also every pair registered as `overlap` registers two
 /// shapes.
-Aucs pair_aucs(const ScanSet& set, Sampler sampler, const ScanSetAlignment& found,
+Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSetAlignment& found,
                bool registered) {
   const ScanAlignment& alignment = found.alignment;
   BatchOptions options;  // matrix's defaults: the scan preset for single-view clouds
-  options.request.base.sampling.method = sampler;
+  options.request.sampler = sampler;
   const BatchParameters parameters = resolve_batch(set.scans, options);
   std::vector<std::vector<Fingerprint>> fps =
       fingerprint_surfaces(set.scans, parameters.scales, options.limits, false);
@@ -209,8 +209,8 @@ struct Totals {
 
 struct Flags {
   bool repeat = true, auc = true, verbose = false, registered = false;
-  AlignmentOptions alignment;                  ///< `align`'s defaults unless flags change them
-  Sampler sampler = SamplingOptions{}.method;  ///< of the fingerprints (--sampler)
+  AlignmentOptions alignment;      ///< `align`'s defaults unless flags change them
+  std::optional<Sampler> sampler;  ///< of the fingerprints (--sampler); unset: the presets'
 };
 
 void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
@@ -239,7 +239,7 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   const auto start = Clock::now();
   ScanSetOptions options;
   options.alignment = flags.alignment;
-  options.batch.request.base.sampling.method = flags.sampler;
+  options.batch.request.sampler = flags.sampler;
   const ScanSetAlignment result = align_scan_set(
       set.scans, options, false, {}, {},
       flags.verbose ? std::function<void(const RegistrationAttempt&)>(on_attempt) : nullptr);
@@ -323,14 +323,15 @@ int bench_main(int argc, char** argv) {
                "also register every pair as overlap does (slow): column AUC registered");
   app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");
   app.add_flag("--verbose", flags.verbose, "every registration, with whether its pose is right");
-  std::string sampler = to_string(flags.sampler);
-  app.add_option("--sampler", sampler, "sampler of the fingerprints (repulsion, hard-core)");
+  std::string sampler;
+  app.add_option("--sampler", sampler,
+                 "sampler of the fingerprints (repulsion, hard-core); default: the presets'");
   app.add_flag("!--forget-refusals", flags.alignment.remember_refusals,
                "accept joins of scans refused before for a misfit");
   app.add_option("--ambiguity-ratio", flags.alignment.registration.ambiguity_ratio,
                  "RegistrationOptions::ambiguity_ratio (0: no ambiguity test)");
   CLI11_PARSE(app, argc, argv);
-  flags.sampler = sampler_from_string(sampler);
+  if (!sampler.empty()) flags.sampler = sampler_from_string(sampler);
   const std::string data = fixtures::data_dir();
   if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
   if (cgal.empty() && std::getenv("SHAPEPRINT_CGAL_DATA"))

@@ -31,9 +31,10 @@ namespace {
 constexpr SavedPrecision kPrecisions[] = {SavedPrecision::Digits6, SavedPrecision::Digits7,
                                           SavedPrecision::Float32};
 
-FingerprintParams params_for(const Surface& mesh, bool fragile) {
+FingerprintParams params_for(const Surface& mesh, bool fragile, std::optional<Sampler> sampler) {
   BatchOptions options;
   options.fragile = fragile;
+  options.request.sampler = sampler;
   options.auto_scan_preset = false;
   return resolve_batch(std::vector<Surface>{mesh}, options).scales[0];
 }
@@ -43,19 +44,20 @@ struct MeshResult {
   double bump = 0, flagged = 0, kept = 0;
 };
 
-/// Repulsion steps instead of each preset's own (-1: the preset's), and the sampler.
+/// Repulsion steps instead of each preset's own (-1: the preset's), and the sampler (unset: the
+/// preset's).
 struct PresetOverride {
   int whole = -1, fragile = -1;
-  Sampler sampler = SamplingOptions{}.method;
+  std::optional<Sampler> sampler;
 };
 
 MeshResult measure(const Surface& mesh, int motions, const PresetOverride& overrides) {
   MeshResult r;
   const double diagonal = bounding_box_diagonal(mesh);
-  FingerprintParams whole_params = params_for(mesh, false), fragile_params = params_for(mesh, true);
+  FingerprintParams whole_params = params_for(mesh, false, overrides.sampler),
+                    fragile_params = params_for(mesh, true, overrides.sampler);
   if (overrides.whole >= 0) whole_params.sampling.repulsion_iterations = overrides.whole;
   if (overrides.fragile >= 0) fragile_params.sampling.repulsion_iterations = overrides.fragile;
-  whole_params.sampling.method = fragile_params.sampling.method = overrides.sampler;
   const Fingerprint whole = fingerprint_surface(mesh, whole_params),
                     fragile = fingerprint_surface(mesh, fragile_params);
   for (SavedPrecision p : kPrecisions) r.whole[p] = r.fragile[p] = 1.0;
@@ -144,10 +146,11 @@ int bench_main(int argc, char** argv) {
   PresetOverride overrides;
   app.add_option("--whole-repulsion", overrides.whole, "repulsion steps of the whole-shape preset");
   app.add_option("--fragile-repulsion", overrides.fragile, "repulsion steps of the fragile preset");
-  std::string sampler = to_string(overrides.sampler);
-  app.add_option("--sampler", sampler, "sampler of both presets (repulsion, hard-core)");
+  std::string sampler;
+  app.add_option("--sampler", sampler,
+                 "sampler of both presets (repulsion, hard-core); default: each preset's");
   CLI11_PARSE(app, argc, argv);
-  overrides.sampler = sampler_from_string(sampler);
+  if (!sampler.empty()) overrides.sampler = sampler_from_string(sampler);
   const std::string data = fixtures::data_dir();
   if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
   if (cgal.empty() && std::getenv("SHAPEPRINT_CGAL_DATA"))

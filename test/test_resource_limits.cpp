@@ -25,15 +25,23 @@ TEST(ResourceLimits, EstimatesMatchWhatThePipelineMakes) {
     const Surface surface = read_surface(path);
     const FingerprintParams params = default_params(surface);
     const SurfaceMeasure measure = build_surface_measure(surface, params.measure);
-    const ShapeSignatures made = compute_signatures(surface, params);
+    FingerprintParams repulsion = params;
+    repulsion.sampling.method = Sampler::Repulsion;
+    const ShapeSignatures made = compute_signatures(surface, repulsion);
+    const ShapeSignatures made_hard_core = compute_signatures(surface, params);
     const ResourceEstimate before = estimate_resources(surface, params);
     const ResourceEstimate after = estimate_resources(measure, params);
-    std::printf("%s: quadrature %.0f before, %d made; samples %.0f before, %.0f after, %zu made\n",
-                name, before.quadrature_points, measure.num_points(), before.samples, after.samples,
-                made.samples.size());
-    // The measure's own figures are exact up to the stochastic rounding of the sample count.
+    std::printf(
+        "%s: quadrature %.0f before, %d made; samples %.0f before, %.0f after, %zu made "
+        "(repulsion), %zu (hard-core)\n",
+        name, before.quadrature_points, measure.num_points(), before.samples, after.samples,
+        made.samples.size(), made_hard_core.samples.size());
+    // The measure's own figures are exact up to the stochastic rounding of the sample count;
+    // hard-core thinning keeps within 20 % of it (sample_surface.h).
     EXPECT_EQ(after.quadrature_points, measure.num_points());
     EXPECT_NEAR(after.samples, static_cast<double>(made.samples.size()), 0.03 * after.samples);
+    EXPECT_NEAR(after.samples, static_cast<double>(made_hard_core.samples.size()),
+                0.2 * after.samples);
     EXPECT_EQ(after.min_hash_steps, after.samples * params.m);
     // Before the measure: meshes within a factor of two, clouds bounded by their point count.
     if (surface.is_point_cloud()) {

@@ -72,6 +72,7 @@ TEST_F(Bunny, SampleCountMatchesAreaOverPiDeltaSquared) {
 TEST_F(Bunny, RepulsionSpreadsSamplesAndCoversTheSurface) {
   SamplingOptions random_only;
   random_only.delta = delta;
+  random_only.method = Sampler::Repulsion;
   random_only.repulsion_iterations = 0;
   SamplingOptions relaxed = random_only;
   relaxed.repulsion_iterations = 20;
@@ -170,6 +171,7 @@ TEST(Sampling, RangeScanSamplesLieOnTheCloud) {
   SurfaceMeasure measure = build_surface_measure(scan, mo);
   SamplingOptions o;
   o.delta = delta;
+  o.method = Sampler::Repulsion;  // the scan presets' sampler
   auto samples = sample_surface(scan, measure, o);
   const double n = static_cast<double>(sample_count(measure.area, delta));
   EXPECT_NEAR(static_cast<double>(samples.size()), n, 0.1 * n);

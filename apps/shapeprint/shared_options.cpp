@@ -78,9 +78,10 @@ void add_shape_options(CLI::App& c, ShapeOptions& o) {
   c.add_option("--seed", b.seed, "random seed for sampling and permutations")
       ->capture_default_str();
   c.add_option("--sampler", o.sampler,
-               "repulsion (Turk 1992), poisson-disk (Open3D, meshes only) or hard-core (thinned "
-               "random placement: a re-saved moved copy keeps more of its samples)")
-      ->capture_default_str()
+               "hard-core (thinned random placement: a re-saved moved copy keeps its samples; the "
+               "default for whole shapes), repulsion (Turk 1992; the default of the scan, align "
+               "and fragments presets, and without steps of --fragile) or poisson-disk (Open3D, "
+               "meshes only)")
       ->check(CLI::IsMember({"repulsion", "poisson-disk", "hard-core"}));
   CLI::Option* repulsion = c.add_option("--repulsion-iterations", b.sampling.repulsion_iterations,
                                         "particle repulsion steps")
@@ -163,7 +164,7 @@ ReadOptions read_options_for(const std::vector<double>& viewpoint) {
 
 BatchOptions ShapeOptions::batch_options() const {
   BatchOptions b = batch;
-  b.request.base.sampling.method = sampler_from_string(sampler);
+  if (!sampler.empty()) b.request.sampler = sampler_from_string(sampler);
   b.request.base.signature.code = signature_code_from_string(signature_code);
   b.request.base.spin.beta = spin_beta_from_string(spin_beta);
   b.limits = allow_large ? ResourceLimits::unlimited() : ResourceLimits{};

@@ -13,8 +13,8 @@ namespace shapeprint::cli {
 /// Everything a command needs to read shapes and fingerprint them with shared parameters: the
 /// flags, turned into the library's BatchOptions.
 struct ShapeOptions {
-  BatchOptions batch;  ///< request, rhos, presets; limits are set by --allow-large
-  std::string sampler = "repulsion";
+  BatchOptions batch;   ///< request, rhos, presets; limits are set by --allow-large
+  std::string sampler;  ///< empty: the preset's
   std::string signature_code = to_string(FingerprintParams{}.signature.code);
   std::string spin_beta = to_string(SpinBeta::Angle);
   std::vector<double> viewpoint;  // empty or x y z

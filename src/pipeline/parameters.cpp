@@ -28,6 +28,7 @@ void make_fragile(ParameterRequest& request) {
   request.base.spin.bits_per_bin = 3;
   request.base.spin.bin_step = 0.5;
   request.rho_fraction = 0.05;
+  request.base.sampling.method = Sampler::Repulsion;
   request.base.sampling.repulsion_iterations = 0;
 }
 
@@ -42,11 +43,18 @@ bool made_for_authentication(const FingerprintParams& params) {
 void make_scan_preset(ParameterRequest& request) {
   request.delta_fraction = 0.011;
   request.rho_fraction = 0.075;
+  request.base.sampling.method = Sampler::Repulsion;
 }
 
-void make_alignment_preset(ParameterRequest& request) { request.rho_fraction = 0.07; }
+void make_alignment_preset(ParameterRequest& request) {
+  request.rho_fraction = 0.07;
+  request.base.sampling.method = Sampler::Repulsion;
+}
 
-void make_fragments_preset(ParameterRequest& request) { request.rho_fraction = 0.1; }
+void make_fragments_preset(ParameterRequest& request) {
+  request.rho_fraction = 0.1;
+  request.base.sampling.method = Sampler::Repulsion;
+}
 
 double default_voxel_size(std::span<const Surface> surfaces) {
   return 0.01 * reference_diagonal(surfaces);
@@ -54,6 +62,7 @@ double default_voxel_size(std::span<const Surface> surfaces) {
 
 FingerprintParams resolve_parameters(const ParameterRequest& request, double reference_diagonal) {
   FingerprintParams p = request.base;
+  if (request.sampler) p.sampling.method = *request.sampler;
   p.sampling.delta =
       request.delta.value_or(round_significant(request.delta_fraction * reference_diagonal));
   p.shingles.rho =

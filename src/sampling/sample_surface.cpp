@@ -109,7 +109,8 @@ std::vector<SurfacePoint> hard_core(const std::vector<SurfacePoint>& candidates,
   return kept;
 }
 
-/// The hard-core radius that keeps sample_count() in expectation: with k = oversampling, a
+/// The hard-core radius that would keep sample_count() in expectation for Poisson candidates on
+/// a plane: with k = oversampling, a
 /// candidate survives with probability (1 - e^-x) / x, x = k * (r / delta)^2, so x solves
 /// (1 - e^-x) / x = 1 / k (2.82 for k = 3, r = 0.97 delta).
 double hard_core_radius(double delta, double oversampling) {

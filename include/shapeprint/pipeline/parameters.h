@@ -19,14 +19,16 @@ struct ParameterRequest {
   double rho_fraction = 0.25;                ///< default rho = 25 % of the diagonal
   std::optional<double> quadrature_spacing;  ///< default rho / 25 (~2000 points per shingle)
   std::optional<double> normal_radius;       ///< default rho / 4
+  std::optional<Sampler> sampler;            ///< default base.sampling.method, set by presets
   FingerprintParams base;                    ///< all other fields are taken from here
 };
 
 /// The fragile preset for mesh authentication (paper, Section 5): finer spin images (8 x 12 bins,
 /// 3 bits per bin, step 0.5) and a default rho of 5 % of the diagonal, so that noise changes
 /// most signatures while an edit changes only the shingles that touch it.
-/// Sampling has no repulsion steps: they spread the change of one sample (a coordinate rounded
-/// differently when a moved copy is re-saved) over its neighbours (docs/accuracy.md).
+/// Sampling is plain random placement (no repulsion steps): they spread the change of one sample (a
+/// coordinate rounded differently when a moved copy is re-saved) over its neighbours
+/// (docs/accuracy.md).
 void make_fragile(ParameterRequest& request);
 
 /// Whether `params` have the fragile preset's spin images, which authentication needs: at the
@@ -35,15 +37,15 @@ bool made_for_authentication(const FingerprintParams& params);
 
 /// The range-scan preset: default delta 1.1 % and rho 7.5 % of the diagonal, so that shingles fit
 /// inside partial overlaps (docs/parameters.md: at the whole-shape defaults virtual scans of one
-/// mesh resemble each other about equally whatever their overlap).
+/// mesh resemble each other about equally whatever their overlap). Repulsion sampling.
 void make_scan_preset(ParameterRequest& request);
 
 /// The preset of `align`: rho 7 % of the largest scan's diagonal (delta stays 1 %), measured on
-/// the bunny scans (docs/alignment.md).
+/// the bunny scans (docs/alignment.md). Repulsion sampling, which its acceptance was tuned with.
 void make_alignment_preset(ParameterRequest& request);
 
 /// The preset of `fragments`: rho 10 % of the diagonal, so that shingles are small enough to lie
-/// on a fracture face, which is a fraction of a fragment.
+/// on a fracture face, which is a fraction of a fragment. Repulsion sampling.
 void make_fragments_preset(ParameterRequest& request);
 
 /// The registration voxel `align` and `fragments` default to: 1 % of reference_diagonal().

@@ -43,7 +43,8 @@ class ResourceError : public InputError {
 /// factor of two of the measure's), a cloud's as its point count (an upper bound); samples from
 /// the mesh area (0 for a cloud, whose area is known only from its measure).
 ResourceEstimate estimate_resources(const Surface& surface, const FingerprintParams& params);
-/// Once the measure is built: every figure from its points and area.
+/// Once the measure is built: every figure from its points and area (samples: the paper's
+/// sample_count(), which hard-core sampling meets within 20 %).
 ResourceEstimate estimate_resources(const SurfaceMeasure& measure, const FingerprintParams& params);
 
 /// Throws ResourceError naming `name` when `estimate` exceeds a limit.

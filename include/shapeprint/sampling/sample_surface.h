@@ -25,7 +25,9 @@ Sampler sampler_from_string(const std::string& name);  ///< throws std::invalid_
 
 struct SamplingOptions {
   double delta = 0.0;  ///< sample spacing (absolute length, > 0)
-  Sampler method = Sampler::Repulsion;
+  /// Whole shapes default to hard-core: a moved copy re-saved at file precision keeps its
+  /// samples (docs/accuracy.md). The scan presets choose repulsion, which alignment was tuned with.
+  Sampler method = Sampler::HardCore;
   int repulsion_iterations = 20;  ///< relaxation steps (repulsion only); 0 keeps the placement
   bool operator==(const SamplingOptions&) const = default;
 };
@@ -37,7 +39,9 @@ std::size_t sample_count(double area, double delta);
 /// and of rigid motion: every triangle (cloud point) draws its samples from a generator keyed by
 /// its own shape, and the samples are ordered by those keys. The count equals sample_count() in
 /// expectation (each element rounds its expected share stochastically). `seed` keys every draw.
-/// HardCore keeps the same invariances; its count is sample_count() in expectation too.
+/// HardCore keeps the same invariances; its count is within about 20 % of sample_count() (0.97
+/// to 1.16 times on five shared meshes and a bunny scan at the whole-shape defaults): its radius
+/// assumes Poisson candidates on a plane, and rounded counts are more regular and surfaces fold.
 std::vector<SurfacePoint> sample_surface(const Surface& surface, const SurfaceMeasure& measure,
                                          const SamplingOptions& options, std::uint64_t seed = 1);
 

@@ -70,6 +70,7 @@ add_library(shapeprint
   src/pipeline/fingerprint_shape.cpp
   src/pipeline/resource_limits.cpp
   src/alignment/free_space.cpp
+  src/alignment/fit_matched_motion.cpp
   src/alignment/overlap_hints.cpp
   src/alignment/verify_overlap.cpp
   src/alignment/register_pair.cpp
@@ -79,6 +80,7 @@ add_library(shapeprint
   src/retrieval/lsh_bands.cpp
   src/retrieval/packed_fingerprints.cpp
   src/retrieval/lsh_index.cpp
+  src/retrieval/lsh_self_join.cpp
   src/retrieval/classical_mds.cpp
   src/retrieval/retrieval_scores.cpp
 )
@@ -111,6 +113,7 @@ add_library(shapeprint_applications
   src/applications/authenticate.cpp
   src/applications/check_overlap.cpp
   src/applications/compare_matrix.cpp
+  src/applications/find_duplicates.cpp
   src/applications/fit_fragments.cpp
   src/applications/align_scan_set.cpp
   src/applications/shape_store.cpp
@@ -162,6 +165,7 @@ add_executable(shapeprint_cli
   apps/shapeprint/evaluate_command.cpp
   apps/shapeprint/overlap_command.cpp
   apps/shapeprint/align_command.cpp
+  apps/shapeprint/duplicates_command.cpp
   apps/shapeprint/fragments_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)

@@ -39,13 +39,6 @@ void append_number(std::string& out, double v, int width = 0, int precision = -1
   out.append(digits, end);
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string quoted = "\"";
-  for (char ch : s) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return quoted + "\"";
-}
-
 void run(const MatrixCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   SkippedInputs skipped = skipped_on_stderr();

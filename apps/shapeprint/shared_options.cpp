@@ -233,4 +233,11 @@ void prepare_output_folder(const std::string& dir) {
 
 void print_json(const nlohmann::json& document) { std::cout << document.dump(2) << std::endl; }
 
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
 }  // namespace shapeprint::cli

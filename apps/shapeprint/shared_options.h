@@ -59,6 +59,9 @@ SkippedInputs skipped_on_stderr();
 /// throws InputError naming it otherwise.
 void prepare_output_folder(const std::string& dir);
 
+/// `text` as one CSV field: quoted (with quotes doubled) when it holds a comma, quote or newline.
+std::string csv_field(const std::string& text);
+
 /// Prints a JSON document on stdout.
 void print_json(const nlohmann::json& document);
 

@@ -1,0 +1,119 @@
+// shapeprint duplicates FILES...: every copy, variant and part among the inputs, grouped.
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "commands.h"
+#include "shapeprint/applications/find_duplicates.h"
+#include "shapeprint/util/atomic_file.h"
+#include "shapeprint/util/error.h"
+#include "shapeprint/util/format.h"
+#include "shared_options.h"
+
+namespace shapeprint::cli {
+namespace {
+
+struct DuplicatesCommand {
+  std::vector<std::string> files;
+  std::string csv;
+  bool json = false, keep_going = false, quiet = false, no_parts = false;
+  int jobs = 0;
+  std::vector<double> viewpoint;
+  DuplicateOptions options;
+};
+
+std::string containment_text(const DuplicatePair& p) {
+  return p.containment ? significant(*p.containment, 3) : "-";
+}
+
+void write_csv(const std::string& path, const Duplicates& d) {
+  write_atomically(path, [&](const std::string& temporary) {
+    std::ofstream out(temporary);
+    out << "a,b,relation,resemblance,containment,mirrored\n";
+    for (const DuplicatePair& p : d.pairs)
+      out << csv_field(d.paths[p.a]) << ',' << csv_field(d.paths[p.b]) << ','
+          << to_string(p.relation) << ',' << significant(p.resemblance, 4) << ','
+          << (p.containment ? significant(*p.containment, 4) : "") << ','
+          << (p.mirrored ? "true" : "false") << '\n';
+    if (!out) throw InputError(path, "cannot write the CSV file");
+  });
+}
+
+void print_table(const Duplicates& d) {
+  std::printf("%zu files, %zu candidate pairs compared, %zu related pairs in %zu groups\n",
+              d.paths.size(), d.candidate_pairs, d.pairs.size(), d.groups.size());
+  for (std::size_t g = 0; g < d.groups.size(); ++g) {
+    std::printf("group %zu:", g + 1);
+    for (std::size_t i : d.groups[g]) std::printf(" %s", d.paths[i].c_str());
+    std::printf("\n");
+  }
+  if (d.pairs.empty()) return;
+  std::printf("%s %s relation resemblance containment mirrored\n", fit_columns("a", 24).c_str(),
+              fit_columns("b", 24).c_str());
+  for (const DuplicatePair& p : d.pairs)
+    std::printf("%s %s %-8s %11.3f %11s %s\n", fit_columns(d.paths[p.a], 24).c_str(),
+                fit_columns(d.paths[p.b], 24).c_str(), to_string(p.relation).c_str(), p.resemblance,
+                containment_text(p).c_str(), p.mirrored ? "yes" : "no");
+}
+
+void run(DuplicatesCommand& c) {
+  auto threads = limit_threads(c.jobs);
+  SkippedInputs skipped = skipped_on_stderr();
+  c.options.parts = !c.no_parts;
+  c.options.read = read_options_for(c.viewpoint);
+  c.options.show_progress = !c.quiet;
+  const Duplicates d = find_duplicates(c.files, c.options, c.keep_going ? &skipped : nullptr);
+  if (d.paths.empty()) throw std::runtime_error("no input could be read");
+  if (!c.csv.empty()) write_csv(c.csv, d);
+  if (c.json)
+    print_json(to_json(d));
+  else
+    print_table(d);
+  skipped.throw_if_any(c.files.size());
+}
+
+}  // namespace
+
+void register_duplicates_command(CLI::App& app) {
+  auto c = std::make_shared<DuplicatesCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "duplicates",
+      "find every copy, variant and part among meshes or scans: scale-normalised fingerprints "
+      "and absolute part scales, candidate pairs from an LSH self-join, re-ranked and grouped");
+  sub->add_option("files", c->files, "meshes or scans (any supported format)")
+      ->required()
+      ->expected(2, -1);
+  sub->add_option("--min", c->options.min_resemblance,
+                  "scale-normalised resemblance from which a pair is a variant")
+      ->capture_default_str()
+      ->check(within(1e-3, 1));
+  sub->add_option("--copy", c->options.copy_resemblance,
+                  "resemblance from which a pair is a copy (moved, re-saved, rescaled, mirrored)")
+      ->capture_default_str()
+      ->check(within(1e-3, 1));
+  sub->add_option("--containment", c->options.min_containment,
+                  "share of the smaller shape's part-scale shingles found in the larger from "
+                  "which it is a part")
+      ->capture_default_str()
+      ->check(within(1e-3, 1));
+  sub->add_flag("--no-parts", c->no_parts,
+                "skip the part scales (one fingerprint a shape instead of three; no containment)");
+  sub->add_option("--csv", c->csv, "write the related pairs as CSV");
+  sub->add_flag("--json", c->json,
+                "print {files, candidate_pairs, groups: [{members}], pairs: [{a, b, resemblance, "
+                "containment, relation, mirrored, transform}]}");
+  sub->add_flag("--keep-going", c->keep_going,
+                "leave out each input that cannot be read or fingerprinted (named on stderr), "
+                "relate the rest, and exit with status 1 at the end");
+  sub->add_option("--m", c->options.m, "fingerprint length")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--seed", c->options.seed, "random seed for sampling and permutations")
+      ->capture_default_str();
+  add_viewpoint_option(*sub, c->viewpoint);
+  add_jobs_option(*sub, c->jobs);
+  sub->add_flag("-q,--quiet", c->quiet, "no progress bars");
+  sub->callback([c] { run(*c); });
+}
+
+}  // namespace shapeprint::cli

@@ -1,0 +1,78 @@
+// Finding every copy, variant and part in a collection of shapes (what `shapeprint duplicates`
+// does): each shape fingerprinted scale-normalised, and at absolute part scales; candidate pairs
+// from an LSH self-join (never all pairs), re-ranked exactly, related and grouped.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shapeprint/applications/fingerprint_batch.h"
+
+namespace shapeprint {
+
+/// How two shapes of a collection are related.
+enum class Relation {
+  Copy,     ///< the same shape moved, re-saved, rescaled or mirrored: resemblance >= copy level
+  Variant,  ///< shares much of its geometry: resemblance >= min_resemblance
+  Part,     ///< most of the smaller shape's surface lies on the larger, at the same scale
+};
+std::string to_string(Relation relation);
+
+struct DuplicateOptions {
+  /// A pair resembling this much, scale-normalised (unit diagonal, whole-shape defaults), is a
+  /// copy or a variant.
+  double min_resemblance = 0.2;
+  double copy_resemblance = 0.8;  ///< at or above: a copy
+  /// Otherwise a pair is a part when this share of the smaller shape's part-scale shingles is
+  /// estimated to lie in the larger's (containment_estimate).
+  double min_containment = 0.5;
+  bool parts = true;  ///< fingerprint at the part scales too (three fingerprints a shape)
+  int m = 1000;
+  std::uint64_t seed = 1;
+  ResourceLimits limits;
+  ReadOptions read;
+  bool show_progress = false;  ///< bars on stderr over reading and fingerprinting
+};
+
+struct DuplicatePair {
+  std::size_t a = 0, b = 0;  ///< indices into Duplicates::paths; a part pair has the part as a
+  double resemblance = 0.0;  ///< scale-normalised
+  /// Share of a's shingles estimated to lie in b at the finest part scale both were
+  /// fingerprinted at; unset when they share none (diagonals more than 2-4x apart) or without
+  /// parts.
+  std::optional<double> containment;
+  Relation relation = Relation::Variant;
+  /// b is a mirror image of a: a reflection explains the matched shingles clearly better than
+  /// any rigid motion (never for mirror-symmetric shapes, whose mirror image is a moved copy).
+  bool mirrored = false;
+  /// Taking a's file coordinates onto b's (a similarity, improper when mirrored), when enough
+  /// matched shingles agree on one.
+  std::optional<Eigen::Matrix4d> transform;
+};
+
+struct Duplicates {
+  std::vector<std::string> paths;                ///< the inputs that were read, in input order
+  std::vector<DuplicatePair> pairs;              ///< by a, then b
+  std::vector<std::vector<std::size_t>> groups;  ///< connected by pairs, each sorted; by first
+  std::size_t candidate_pairs = 0;               ///< LSH candidates re-ranked exactly
+};
+
+/// |A n B| / |A| for multisets of sizes `size_a`, `size_b` of resemblance r = |A n B| / |A u B|:
+/// r (|A| + |B|) / ((1 + r) |A|), at most 1.
+double containment_estimate(double resemblance, double size_a, double size_b);
+
+/// Reads and fingerprints `paths` (meshes or scans; .fp files are refused: the job fingerprints
+/// at its own scales) and finds their related pairs. With `skipped`, unreadable inputs are left
+/// out there; without, the first one throws.
+Duplicates find_duplicates(const std::vector<std::string>& paths, const DuplicateOptions& options,
+                           SkippedInputs* skipped = nullptr);
+
+/// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",
+/// "resemblance", "containment" (or null), "relation", "mirrored", "transform" (4 x 4 rows, or
+/// null)}]}: what `duplicates --json` prints and shapeprint.duplicates() returns.
+nlohmann::json to_json(const Duplicates& duplicates);
+
+}  // namespace shapeprint

@@ -1,0 +1,304 @@
+#include "shapeprint/applications/find_duplicates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+
+#include "shapeprint/alignment/fit_matched_motion.h"
+#include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/applications/motion_json.h"
+#include "shapeprint/geometry/normalize.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/retrieval/lsh_self_join.h"
+#include "shapeprint/util/parallel.h"
+#include "shapeprint/util/progress.h"
+
+namespace shapeprint {
+namespace {
+
+/// Part scales are absolute: delta = 2^level file units, rho = kPartRhoOverDelta delta (small
+/// enough to fit inside a part, as the fragments preset), and each shape is fingerprinted at the
+/// two levels around 1 % of its diagonal, so two shapes whose diagonals are less than 2x apart
+/// always share one.
+constexpr double kPartRhoOverDelta = 10.0;
+constexpr double kPartDeltaFraction = 0.01;
+/// The smallest part whose containment the banding is chosen to find: a quarter of the larger
+/// shape's shingles (diagonals 2x apart).
+constexpr double kSmallestPartShare = 0.25;
+
+struct Shape {
+  std::string path;
+  double diagonal = 0;
+  Fingerprint whole;
+  std::map<int, Fingerprint> parts;  ///< by level
+};
+
+int lower_part_level(double diagonal) {
+  return static_cast<int>(std::floor(std::log2(kPartDeltaFraction * diagonal)));
+}
+
+FingerprintParams whole_params(const DuplicateOptions& o) {
+  ParameterRequest request;
+  request.base.m = o.m;
+  request.base.seed = o.seed;
+  return resolve_parameters(request, 1.0);  // shapes are normalised to a unit diagonal
+}
+
+FingerprintParams part_params(int level, const DuplicateOptions& o) {
+  ParameterRequest request;
+  request.base.m = o.m;
+  request.base.seed = o.seed;
+  request.delta = std::ldexp(1.0, level);
+  request.rho = kPartRhoOverDelta * *request.delta;
+  return resolve_parameters(request, 1.0);
+}
+
+/// Fingerprints every shape whole and at its part levels; a shape that fails goes to `skipped`
+/// (or throws without it) and is left out.
+std::vector<Shape> fingerprint_collection(const std::vector<Surface>& surfaces,
+                                          const std::vector<std::string>& paths,
+                                          const DuplicateOptions& o, SkippedInputs* skipped) {
+  const FingerprintParams whole = whole_params(o);
+  std::vector<Shape> shapes(surfaces.size());
+  std::vector<char> ok(surfaces.size(), 1);
+  ProgressBar bar("fingerprinting", surfaces.size(), o.show_progress && surfaces.size() > 1);
+  auto body = [&](std::size_t i) {
+    Shape& s = shapes[i];
+    s.path = paths[i];
+    s.diagonal = bounding_box_diagonal(surfaces[i]);
+    s.whole = fingerprint_surface(normalized(surfaces[i], Normalization::Diagonal), whole, nullptr,
+                                  {}, o.limits);
+    if (o.parts) {
+      const int level = lower_part_level(s.diagonal);
+      for (int l : {level, level + 1})
+        s.parts[l] = fingerprint_surface(surfaces[i], part_params(l, o), nullptr, {}, o.limits);
+    }
+    bar.advance();
+  };
+  if (skipped) {
+    tbb::parallel_for(std::size_t{0}, surfaces.size(), [&](std::size_t i) {
+      try {
+        body(i);
+      } catch (const std::exception& e) {
+        ok[i] = 0;
+        skipped->add(paths[i], e);
+        bar.advance();
+      }
+    });
+  } else {
+    parallel_for_first_error(surfaces.size(), body);
+  }
+  bar.finish();
+  std::vector<Shape> out;
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    if (ok[i]) out.push_back(std::move(shapes[i]));
+  return out;
+}
+
+/// Candidate pairs of `rows` (indices into shapes) from the LSH self-join of `fingerprint(row)`.
+template <typename Get>
+void add_candidates(const std::vector<std::size_t>& rows, const Get& fingerprint, int m,
+                    double threshold, std::set<RowPair>& out) {
+  if (rows.size() < 2) return;
+  PackedFingerprints packed(m);
+  packed.reserve(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    packed.add(static_cast<std::int64_t>(k), min_hash_keys(fingerprint(rows[k])));
+  for (const RowPair& p : lsh_candidate_pairs(packed, choose_lsh_bands(m, threshold)))
+    out.emplace(static_cast<std::uint32_t>(rows[p.first]),
+                static_cast<std::uint32_t>(rows[p.second]));
+}
+
+std::optional<Eigen::Matrix4d> fitted_motion(const Fingerprint& a, const Fingerprint& b,
+                                             bool& mirrored) {
+  MotionFitOptions fit;
+  fit.tolerance = 2 * a.params.sampling.delta;
+  const MatchedMotion motion = fit_matched_motion(overlap_hints(a, b).matches, fit);
+  mirrored = motion.found && motion.mirrored;
+  if (!motion.found) return std::nullopt;
+  return motion.a_to_b;
+}
+
+/// The pair (i, j) if it is related, oriented so that a part comes first.
+std::optional<DuplicatePair> relate(const std::vector<Shape>& shapes, std::size_t i, std::size_t j,
+                                    const DuplicateOptions& o) {
+  DuplicatePair p;
+  p.a = i;
+  p.b = j;
+  p.resemblance = estimate_resemblance(shapes[i].whole, shapes[j].whole).resemblance;
+  // Containment at each shared part level, of the shape with fewer shingles in the other.
+  int part_level = 0;
+  bool i_smaller = true;
+  for (const auto& [level, fa] : shapes[i].parts) {
+    const auto other = shapes[j].parts.find(level);
+    if (other == shapes[j].parts.end()) continue;
+    const Fingerprint& fb = other->second;
+    const double r = estimate_resemblance(fa, fb).resemblance;
+    const bool smaller = fa.num_shingles <= fb.num_shingles;
+    const double c = smaller ? containment_estimate(r, static_cast<double>(fa.num_shingles),
+                                                    static_cast<double>(fb.num_shingles))
+                             : containment_estimate(r, static_cast<double>(fb.num_shingles),
+                                                    static_cast<double>(fa.num_shingles));
+    if (!p.containment || c > *p.containment) {
+      p.containment = c;
+      part_level = level;
+      i_smaller = smaller;
+    }
+  }
+  if (p.resemblance >= o.copy_resemblance) {
+    p.relation = Relation::Copy;
+  } else if (p.resemblance >= o.min_resemblance) {
+    p.relation = Relation::Variant;
+  } else if (p.containment && *p.containment >= o.min_containment) {
+    p.relation = Relation::Part;
+  } else {
+    return std::nullopt;
+  }
+  if (p.relation == Relation::Part) {
+    if (!i_smaller) std::swap(p.a, p.b);
+    const Shape& a = shapes[p.a];
+    const Shape& b = shapes[p.b];
+    p.transform = fitted_motion(a.parts.at(part_level), b.parts.at(part_level), p.mirrored);
+  } else {
+    // Fitted between unit-diagonal copies: y_b = R y_a + t with y = x / diagonal, so
+    // x_b = (d_b / d_a) R x_a + d_b t.
+    const Shape& a = shapes[p.a];
+    const Shape& b = shapes[p.b];
+    p.transform = fitted_motion(a.whole, b.whole, p.mirrored);
+    if (p.transform) {
+      p.transform->topLeftCorner<3, 3>() *= b.diagonal / a.diagonal;
+      p.transform->topRightCorner<3, 1>() *= b.diagonal;
+    }
+  }
+  return p;
+}
+
+std::vector<std::vector<std::size_t>> connected_groups(std::size_t n,
+                                                       const std::vector<DuplicatePair>& pairs) {
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  auto root = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const DuplicatePair& p : pairs) {
+    const std::size_t ra = root(p.a), rb = root(p.b);
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  std::map<std::size_t, std::vector<std::size_t>> by_root;
+  for (std::size_t i = 0; i < n; ++i) by_root[root(i)].push_back(i);
+  std::vector<std::vector<std::size_t>> groups;
+  for (auto& [r, members] : by_root)
+    if (members.size() > 1) groups.push_back(std::move(members));
+  return groups;  // by first member: roots are the smallest index of their group
+}
+
+}  // namespace
+
+std::string to_string(Relation relation) {
+  switch (relation) {
+    case Relation::Copy:
+      return "copy";
+    case Relation::Variant:
+      return "variant";
+    case Relation::Part:
+      return "part";
+  }
+  return "unknown";
+}
+
+double containment_estimate(double resemblance, double size_a, double size_b) {
+  if (!(size_a > 0)) return 0.0;
+  return std::min(1.0, resemblance * (size_a + size_b) / ((1 + resemblance) * size_a));
+}
+
+Duplicates find_duplicates(const std::vector<std::string>& paths, const DuplicateOptions& o,
+                           SkippedInputs* skipped) {
+  if (!(o.min_resemblance > 0 && o.min_resemblance <= o.copy_resemblance &&
+        o.copy_resemblance <= 1))
+    throw std::invalid_argument(
+        "duplicates needs 0 < minimum resemblance <= copy resemblance <= 1");
+  if (!(o.min_containment > 0 && o.min_containment <= 1))
+    throw std::invalid_argument("the minimum containment must be in (0, 1]");
+  for (const std::string& path : paths)
+    if (path.size() >= 3 && path.compare(path.size() - 3, 3, ".fp") == 0)
+      throw std::invalid_argument(path +
+                                  ": duplicates fingerprints each shape at its own scales; give "
+                                  "the mesh or scan, not a .fp file");
+  std::vector<std::size_t> kept;
+  std::vector<Surface> surfaces;
+  if (skipped) {
+    surfaces = read_surfaces(paths, o.read, o.show_progress, skipped, kept);
+  } else {
+    surfaces = read_surfaces(paths, o.read, o.show_progress);
+    kept.resize(paths.size());
+    std::iota(kept.begin(), kept.end(), std::size_t{0});
+  }
+  std::vector<std::string> read_paths;
+  for (std::size_t k : kept) read_paths.push_back(paths[k]);
+  const std::vector<Shape> shapes = fingerprint_collection(surfaces, read_paths, o, skipped);
+  surfaces.clear();
+
+  std::vector<std::size_t> all(shapes.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  std::set<RowPair> candidates;
+  add_candidates(
+      all, [&](std::size_t i) -> const Fingerprint& { return shapes[i].whole; }, o.m,
+      o.min_resemblance, candidates);
+  if (o.parts) {
+    std::map<int, std::vector<std::size_t>> by_level;
+    for (std::size_t i = 0; i < shapes.size(); ++i)
+      for (const auto& [level, fp] : shapes[i].parts) by_level[level].push_back(i);
+    const double c = o.min_containment, k = kSmallestPartShare;
+    const double part_threshold = c * k / (1 + k - c * k);  // resemblance of such a part
+    for (const auto& [level, rows] : by_level)
+      add_candidates(
+          rows,
+          [&, level = level](std::size_t i) -> const Fingerprint& {
+            return shapes[i].parts.at(level);
+          },
+          o.m, part_threshold, candidates);
+  }
+
+  Duplicates out;
+  for (const Shape& s : shapes) out.paths.push_back(s.path);
+  out.candidate_pairs = candidates.size();
+  const std::vector<RowPair> ordered(candidates.begin(), candidates.end());
+  std::vector<std::optional<DuplicatePair>> related(ordered.size());
+  tbb::parallel_for(std::size_t{0}, ordered.size(), [&](std::size_t k) {
+    related[k] = relate(shapes, ordered[k].first, ordered[k].second, o);
+  });
+  for (auto& p : related)
+    if (p) out.pairs.push_back(*p);
+  std::sort(out.pairs.begin(), out.pairs.end(), [](const DuplicatePair& x, const DuplicatePair& y) {
+    return std::tie(x.a, x.b) < std::tie(y.a, y.b);
+  });
+  out.groups = connected_groups(shapes.size(), out.pairs);
+  return out;
+}
+
+nlohmann::json to_json(const Duplicates& d) {
+  nlohmann::json groups = nlohmann::json::array(), pairs = nlohmann::json::array();
+  for (const auto& group : d.groups) {
+    nlohmann::json members = nlohmann::json::array();
+    for (std::size_t i : group) members.push_back(d.paths[i]);
+    groups.push_back({{"members", members}});
+  }
+  for (const DuplicatePair& p : d.pairs)
+    pairs.push_back({{"a", d.paths[p.a]},
+                     {"b", d.paths[p.b]},
+                     {"resemblance", p.resemblance},
+                     {"containment", p.containment ? nlohmann::json(*p.containment) : nullptr},
+                     {"relation", to_string(p.relation)},
+                     {"mirrored", p.mirrored},
+                     {"transform", p.transform ? motion_to_json(*p.transform) : nullptr}});
+  return {{"files", d.paths.size()},
+          {"candidate_pairs", d.candidate_pairs},
+          {"groups", groups},
+          {"pairs", pairs}};
+}
+
+}  // namespace shapeprint

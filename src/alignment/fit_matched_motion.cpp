@@ -1,6 +1,8 @@
 #include "shapeprint/alignment/fit_matched_motion.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -15,27 +17,37 @@ const Eigen::Matrix4d kReflection = Eigen::Vector4d(-1, 1, 1, 1).asDiagonal();
 struct Fit {
   Eigen::Matrix4d a_to_b = Eigen::Matrix4d::Identity();
   std::vector<int> inliers;
+  double cost = std::numeric_limits<double>::infinity();
 };
 
-std::vector<int> inliers_of(const Eigen::Matrix4d& t, const Points& a, const Points& b,
-                            double tolerance) {
-  std::vector<int> out;
+/// MSAC (Torr and Zisserman 2000): each match costs its squared residual, at most the
+/// tolerance's, so of two motions fitting as many matches the closer one wins.
+Fit evaluate(const Eigen::Matrix4d& t, const Points& a, const Points& b, double tolerance) {
+  Fit fit;
+  fit.a_to_b = t;
+  fit.cost = 0;
   const Eigen::Matrix3d r = t.topLeftCorner<3, 3>();
   const Eigen::Vector3d shift = t.topRightCorner<3, 1>();
-  for (Eigen::Index i = 0; i < a.cols(); ++i)
-    if ((r * a.col(i) + shift - b.col(i)).norm() <= tolerance) out.push_back(static_cast<int>(i));
-  return out;
+  const double cap = tolerance * tolerance;
+  for (Eigen::Index i = 0; i < a.cols(); ++i) {
+    const double squared = (r * a.col(i) + shift - b.col(i)).squaredNorm();
+    fit.cost += std::min(squared, cap);
+    if (squared <= cap) fit.inliers.push_back(static_cast<int>(i));
+  }
+  return fit;
 }
 
 /// The rigid motion (det +1) taking the `pick` columns of `a` onto those of `b`.
 Eigen::Matrix4d rigid_fit(const Points& a, const Points& b, const std::vector<int>& pick) {
   Points pa(3, pick.size()), pb(3, pick.size());
-  for (std::size_t k = 0; k < pick.size(); ++k)
-    pa.col(k) = a.col(pick[k]), pb.col(k) = b.col(pick[k]);
+  for (std::size_t k = 0; k < pick.size(); ++k) {
+    pa.col(k) = a.col(pick[k]);
+    pb.col(k) = b.col(pick[k]);
+  }
   return Eigen::umeyama(pa, pb, false);
 }
 
-/// RANSAC for the rigid motion taking `a` onto `b`, then refined on its inliers.
+/// RANSAC for the rigid motion taking `a` onto `b`, then refitted to its inliers until they stay.
 Fit best_rigid_fit(const Points& a, const Points& b, const MotionFitOptions& o) {
   Fit best;
   const int n = static_cast<int>(a.cols());
@@ -48,15 +60,20 @@ Fit best_rigid_fit(const Points& a, const Points& b, const MotionFitOptions& o) 
     // A triple too thin to fix a rotation within the tolerance says nothing.
     const double area = (a.col(j) - a.col(i)).cross(a.col(k) - a.col(i)).norm();
     if (area < 4 * o.tolerance * o.tolerance) continue;
-    const Eigen::Matrix4d t = rigid_fit(a, b, {i, j, k});
-    std::vector<int> in = inliers_of(t, a, b, o.tolerance);
-    if (in.size() > best.inliers.size()) best = {t, std::move(in)};
+    Fit fit = evaluate(rigid_fit(a, b, {i, j, k}), a, b, o.tolerance);
+    if (fit.cost < best.cost) best = std::move(fit);
   }
-  for (int round = 0; round < 3 && best.inliers.size() >= 3; ++round) {
-    const Eigen::Matrix4d t = rigid_fit(a, b, best.inliers);
-    std::vector<int> in = inliers_of(t, a, b, o.tolerance);
-    if (in.size() < best.inliers.size()) break;
-    best = {t, std::move(in)};
+  for (int round = 0; round < 5 && best.inliers.size() >= 3; ++round) {
+    Fit refitted = evaluate(rigid_fit(a, b, best.inliers), a, b, o.tolerance);
+    const bool same = refitted.inliers == best.inliers;
+    if (refitted.cost <= best.cost) best = std::move(refitted);
+    if (same) break;
+  }
+  // Matches off by a good part of the tolerance still pull the fit; the closest ones decide it.
+  const Fit close = evaluate(best.a_to_b, a, b, 0.1 * o.tolerance);
+  if (close.inliers.size() >= 3) {
+    Fit refitted = evaluate(rigid_fit(a, b, close.inliers), a, b, o.tolerance);
+    if (refitted.inliers.size() >= best.inliers.size()) best = std::move(refitted);
   }
   return best;
 }

@@ -1,0 +1,268 @@
+// Finding copies, variants and parts: the LSH self-join finds exactly the pairs that share a
+// band, the containment estimate is exact on multiset sizes, the motion fit recovers rigid
+// motions and reflections from noisy matches, and on a real mesh every kind of copy is found,
+// related as it was made, with its transform, and nothing unrelated joins the group.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+#include <set>
+
+#include "scratch.h"
+#include "shapeprint/alignment/fit_matched_motion.h"
+#include "shapeprint/applications/find_duplicates.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
+#include "shapeprint/retrieval/lsh_self_join.h"
+#include "test_support.h"
+
+using namespace shapeprint;
+
+TEST(LshSelfJoin, FindsExactlyThePairsThatShareABand) {
+  std::mt19937_64 rng(3);
+  const int m = 200;
+  PackedFingerprints packed(m);
+  std::vector<std::vector<std::uint64_t>> keys;
+  for (int i = 0; i < 300; ++i) {
+    // Every fifth row resembles the one before it (0.5-0.9 shared components), the rest are
+    // unrelated.
+    const bool planted = i % 5 == 1;
+    keys.push_back(fixtures::synthetic_keys(rng, m, planted ? &keys.back() : nullptr,
+                                            planted ? 0.5 + 0.1 * (i % 4) : 0));
+    packed.add(i, keys.back());
+  }
+  const LshBands bands{50, 4};
+  const std::vector<RowPair> found = lsh_candidate_pairs(packed, bands);
+  std::set<RowPair> expected;
+  for (std::uint32_t i = 0; i < keys.size(); ++i)
+    for (std::uint32_t j = i + 1; j < keys.size(); ++j) {
+      const std::vector<std::uint64_t> a = band_keys(keys[i], bands), b = band_keys(keys[j], bands);
+      for (int k = 0; k < bands.bands; ++k)
+        if (a[k] == b[k]) {
+          expected.insert({i, j});
+          break;
+        }
+    }
+  EXPECT_EQ(std::set<RowPair>(found.begin(), found.end()), expected);
+  EXPECT_TRUE(std::is_sorted(found.begin(), found.end()));
+  // Planted pairs (resemblance >= 0.5 with r = 4 rows and 50 bands: P >= 0.96) are all found.
+  int planted_found = 0;
+  for (const RowPair& p : found) planted_found += p.second == p.first + 1 && p.second % 5 == 1;
+  EXPECT_EQ(planted_found, 60);
+  EXPECT_THROW(lsh_candidate_pairs(packed, LshBands{60, 4}), std::invalid_argument);
+}
+
+TEST(Containment, IsExactOnMultisetSizes) {
+  // A of 70 inside B of 100: |A n B| = 70, |A u B| = 100.
+  EXPECT_NEAR(containment_estimate(0.7, 70, 100), 1.0, 1e-12);
+  // Half of A (40 of 80) shared with B of 60: r = 40 / 100.
+  EXPECT_NEAR(containment_estimate(0.4, 80, 60), 0.5, 1e-12);
+  EXPECT_EQ(containment_estimate(0.0, 10, 10), 0.0);
+  EXPECT_LE(containment_estimate(0.99, 100, 10), 1.0);
+}
+
+namespace {
+
+/// Matches of random centres on a unit shape carried by `motion`, of which `outliers` share are
+/// paired with random points instead.
+std::vector<MatchedShingle> noisy_matches(const Eigen::Matrix4d& motion, const Eigen::Matrix3Xd& a,
+                                          double outliers, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1), jitter(-0.002, 0.002);
+  std::vector<MatchedShingle> out;
+  for (Eigen::Index i = 0; i < a.cols(); ++i) {
+    MatchedShingle s;
+    s.centre_a = a.col(i).cast<float>();
+    Eigen::Vector3d b = motion.topLeftCorner<3, 3>() * a.col(i) + motion.topRightCorner<3, 1>();
+    if (u(rng) < outliers) b = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 2;
+    s.centre_b = (b + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng))).cast<float>();
+    out.push_back(s);
+  }
+  return out;
+}
+
+Eigen::Matrix4d as_matrix(const Eigen::Isometry3d& t) { return t.matrix(); }
+
+}  // namespace
+
+TEST(FitMatchedMotion, RecoversRigidMotionsAndReflectionsAndLeavesSymmetricShapesUnflagged) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::Matrix3Xd a(3, 80);
+  for (Eigen::Index i = 0; i < a.cols(); ++i)
+    a.col(i) = Eigen::Vector3d(u(rng), 0.6 * u(rng), 0.3 * u(rng));
+  const Eigen::Matrix4d motion = as_matrix(fixtures::random_rigid_motion(9, 1.0));
+  MotionFitOptions o;
+  o.tolerance = 0.02;
+
+  const MatchedMotion rigid = fit_matched_motion(noisy_matches(motion, a, 0.6, 1), o);
+  ASSERT_TRUE(rigid.found);
+  EXPECT_FALSE(rigid.mirrored);
+  EXPECT_LT((rigid.a_to_b - motion).cwiseAbs().maxCoeff(), 0.02);
+  EXPECT_GE(rigid.inliers, 20);
+
+  Eigen::Matrix4d reflection = motion;
+  reflection.col(0) = -reflection.col(0);  // motion after x -> -x
+  const MatchedMotion mirrored = fit_matched_motion(noisy_matches(reflection, a, 0.6, 2), o);
+  ASSERT_TRUE(mirrored.found);
+  EXPECT_TRUE(mirrored.mirrored);
+  EXPECT_LT((mirrored.a_to_b.topLeftCorner<3, 3>().determinant()), 0);
+  EXPECT_LT((mirrored.a_to_b - reflection).cwiseAbs().maxCoeff(), 0.02);
+
+  // A shape symmetric under S: x -> 1 - x. Its mirror image is also a rigid motion of it
+  // (reflection * S), and shingles that look alike match either way: about half of the matches
+  // follow each, and handedness cannot be told.
+  Eigen::Matrix4d s = Eigen::Matrix4d::Identity();
+  s(0, 0) = -1;
+  s(0, 3) = 1;
+  const Eigen::Matrix3Xd half_a = a.leftCols(40), half_b = a.rightCols(40);
+  std::vector<MatchedShingle> mirror_matches = noisy_matches(reflection, half_a, 0.2, 3);
+  for (const MatchedShingle& m : noisy_matches(reflection * s, half_b, 0.2, 4))
+    mirror_matches.push_back(m);
+  const MatchedMotion ambiguous = fit_matched_motion(mirror_matches, o);
+  EXPECT_TRUE(ambiguous.found);
+  EXPECT_FALSE(ambiguous.mirrored);
+  EXPECT_GE(ambiguous.other_handedness_inliers, ambiguous.inliers / 2);
+
+  // Random pairs fit no motion.
+  EXPECT_FALSE(fit_matched_motion(noisy_matches(motion, a, 1.0, 4), o).found);
+  o.tolerance = 0;
+  EXPECT_THROW(fit_matched_motion(mirror_matches, o), std::invalid_argument);
+}
+
+namespace {
+
+/// `s` under the linear map and shift `t`; an improper map turns the triangles inside out, so a
+/// mirror image (as modelling programs make one) also reverses them to keep them facing out.
+Surface mapped(const Surface& s, const Eigen::Matrix4d& t) {
+  Surface out = transformed(s, t);
+  if (t.topLeftCorner<3, 3>().determinant() < 0)
+    for (Eigen::Vector3i& f : out.triangles) std::swap(f[1], f[2]);
+  return out;
+}
+
+/// `a` and `b` in one file: `b` scaled to `scale` times a's diagonal and placed beside it.
+Surface merged(const Surface& a, const Surface& b, double scale) {
+  Surface out = a;
+  const double da = bounding_box_diagonal(a), s = scale * da / bounding_box_diagonal(b);
+  const Eigen::Vector3d shift = Eigen::Vector3d(da * (0.6 + 0.5 * scale), 0, 0);
+  for (const Eigen::Vector3d& v : b.vertices) out.vertices.push_back(s * v + shift);
+  const int offset = static_cast<int>(a.vertices.size());
+  for (const Eigen::Vector3i& f : b.triangles)
+    out.triangles.push_back(f + Eigen::Vector3i::Constant(offset));
+  return out;
+}
+
+const DuplicatePair* find_pair(const Duplicates& d, const std::string& a, const std::string& b) {
+  for (const DuplicatePair& p : d.pairs)
+    if (d.paths[p.a].ends_with(a) && d.paths[p.b].ends_with(b)) return &p;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(FindDuplicates, EveryKindOfCopyIsFoundRelatedAndPlacedAndNothingUnrelatedJoins) {
+  SHAPEPRINT_REQUIRE_DATA(bunny_path, "bunny/reconstruction/bun_zipper_res2.ply");
+  SHAPEPRINT_REQUIRE_DATA(horse_path, "articulated/sumner_horse/horse_ref.obj");
+  SHAPEPRINT_REQUIRE_DATA(cup_path, "retrieval/shrec07_watertight/cup_033.off");
+  const Surface bunny = read_surface(bunny_path), horse = read_surface(horse_path);
+  const std::string dir = fixtures::scratch_dir().string();
+  const double diagonal = bounding_box_diagonal(bunny);
+  const Eigen::Matrix4d motion = as_matrix(fixtures::random_rigid_motion(11, diagonal));
+  Eigen::Matrix4d mirror = motion;
+  mirror.col(0) = -mirror.col(0);
+  Eigen::Matrix4d inches = Eigen::Matrix4d::Identity();
+  inches.topLeftCorner<3, 3>() *= 25.4;
+  write_surface(bunny, dir + "/bunny.ply");
+  write_surface(fixtures::resaved(mapped(bunny, motion), fixtures::SavedPrecision::Digits7),
+                dir + "/bunny_moved.ply");
+  write_surface(mapped(bunny, inches), dir + "/bunny_inches.ply");
+  write_surface(mapped(bunny, mirror), dir + "/bunny_mirrored.ply");
+  write_surface(fixtures::cropped(bunny, 0.7, Eigen::Vector3d(0, 1, 0)), dir + "/bunny_cut.ply");
+  // The horse moved next to the bunny: what matters is that the bunny is a part of the file.
+  Surface horse_beside = horse;
+  const Eigen::Vector3d centre = 0.5 * (horse.vertices.front() + horse.vertices.back());
+  for (Eigen::Vector3d& v : horse_beside.vertices) v -= centre;
+  write_surface(merged(bunny, horse_beside, 0.6), dir + "/bunny_and_horse.ply");
+  const std::vector<std::string> paths = {dir + "/bunny.ply",
+                                          dir + "/bunny_moved.ply",
+                                          dir + "/bunny_inches.ply",
+                                          dir + "/bunny_mirrored.ply",
+                                          dir + "/bunny_cut.ply",
+                                          dir + "/bunny_and_horse.ply",
+                                          cup_path};
+  const Duplicates d = find_duplicates(paths, {});
+
+  // One group: the bunny, its copies and the file it is part of; the cup stays alone.
+  ASSERT_EQ(d.groups.size(), 1u);
+  EXPECT_EQ(d.groups[0], (std::vector<std::size_t>{0, 1, 2, 3, 4, 5}));
+  for (const DuplicatePair& p : d.pairs) EXPECT_NE(p.b, 6u) << d.paths[p.a];
+
+  // A copy keeps its samples, so its matched centres coincide and the transform is close. A
+  // mirror image is sampled anew (the samples' polar angles turn the other way), and so is a part
+  // (its quadrature grid lies in its own principal-axes frame): their centres and transforms are
+  // as good as the sample spacing delta (1 % of the diagonal).
+  auto expect_transform = [&](const DuplicatePair* p, const Eigen::Matrix4d& truth,
+                              bool resampled = false) {
+    ASSERT_TRUE(p && p->transform);
+    SCOPED_TRACE(d.paths[p->a] + " onto " + d.paths[p->b]);
+    const Eigen::Matrix4d& t = *p->transform;
+    const double scale = std::cbrt(std::abs(truth.topLeftCorner<3, 3>().determinant()));
+    EXPECT_LT((t.topLeftCorner<3, 3>() - truth.topLeftCorner<3, 3>()).norm() / scale,
+              resampled ? 0.1 : 0.002);
+    EXPECT_LT((t.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm(),
+              (resampled ? 0.02 : 0.001) * diagonal * scale);
+  };
+  const DuplicatePair* moved = find_pair(d, "/bunny.ply", "/bunny_moved.ply");
+  ASSERT_TRUE(moved);
+  EXPECT_EQ(moved->relation, Relation::Copy);
+  EXPECT_FALSE(moved->mirrored);
+  expect_transform(moved, motion);
+  const DuplicatePair* rescaled = find_pair(d, "/bunny.ply", "/bunny_inches.ply");
+  ASSERT_TRUE(rescaled);
+  EXPECT_EQ(rescaled->relation, Relation::Copy);
+  expect_transform(rescaled, inches);
+  const DuplicatePair* mirrored = find_pair(d, "/bunny.ply", "/bunny_mirrored.ply");
+  ASSERT_TRUE(mirrored);
+  EXPECT_TRUE(mirrored->mirrored);
+  expect_transform(mirrored, mirror, true);
+  // Parts come first in their pair.
+  const DuplicatePair* cut = find_pair(d, "/bunny_cut.ply", "/bunny.ply");
+  ASSERT_TRUE(cut);
+  EXPECT_EQ(cut->relation, Relation::Part);
+  ASSERT_TRUE(cut->containment);
+  EXPECT_GE(*cut->containment, 0.5);
+  expect_transform(cut, Eigen::Matrix4d::Identity(), true);
+  const DuplicatePair* in_merged = find_pair(d, "/bunny.ply", "/bunny_and_horse.ply");
+  ASSERT_TRUE(in_merged);
+  EXPECT_EQ(in_merged->relation, Relation::Part);
+  expect_transform(in_merged, Eigen::Matrix4d::Identity(), true);
+  for (const DuplicatePair& p : d.pairs)
+    if (!d.paths[p.a].ends_with("mirrored.ply") && !d.paths[p.b].ends_with("mirrored.ply"))
+      EXPECT_FALSE(p.mirrored) << d.paths[p.a] << " " << d.paths[p.b];
+
+  // The same inputs give the same answer.
+  EXPECT_EQ(to_json(find_duplicates(paths, {})), to_json(d));
+}
+
+TEST(FindDuplicates, RefusesFingerprintsAndNamesUnreadableInputs) {
+  SHAPEPRINT_REQUIRE_DATA(cup_path, "retrieval/shrec07_watertight/cup_033.off");
+  const std::string dir = fixtures::scratch_dir().string();
+  try {
+    find_duplicates({cup_path, dir + "/a.fp"}, {});
+    FAIL() << "a .fp input was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("a.fp"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(find_duplicates({cup_path, dir + "/missing.off"}, {}), InputError);
+  SkippedInputs skipped;
+  const Duplicates d = find_duplicates({cup_path, dir + "/missing.off", cup_path}, {}, &skipped);
+  EXPECT_EQ(skipped.size(), 1u);
+  ASSERT_EQ(d.paths.size(), 2u);
+  ASSERT_EQ(d.pairs.size(), 1u);  // the same file twice is a copy of itself
+  EXPECT_EQ(d.pairs[0].relation, Relation::Copy);
+  DuplicateOptions bad;
+  bad.min_resemblance = 0.9;
+  bad.copy_resemblance = 0.5;
+  EXPECT_THROW(find_duplicates({cup_path, cup_path}, bad), std::invalid_argument);
+}

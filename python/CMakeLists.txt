@@ -7,6 +7,7 @@ pybind11_add_module(_shapeprint
   src/fingerprint.cpp
   src/store.cpp
   src/alignment.cpp
+  src/duplicates.cpp
 )
 target_link_libraries(_shapeprint PRIVATE shapeprint_applications)
 set_target_properties(_shapeprint PROPERTIES

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -616,4 +617,58 @@ TEST(Cli, TheExitStatusTellsTheKindOfError) {
   EXPECT_EQ(
       run("compare " + (dir / "a/tet.fp").string() + " " + (dir / "b/tet.fp").string()).status, 7);
   EXPECT_EQ(run("fingerprint " + mesh + " -q --rho 0.001 --delta 0.01").status, 2);
+}
+
+TEST(Cli, DuplicatesGroupsCopiesWritesCsvAndRefusesBadInputOnOneLine) {
+  SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper_res3.ply");
+  SHAPEPRINT_REQUIRE_DATA(cup, "retrieval/shrec07_watertight/cup_033.off");
+  const fs::path dir = scratch();
+  const shapeprint::Surface bunny = shapeprint::read_surface(mesh);
+  const std::string copy = (dir / "copy.obj").string();
+  shapeprint::write_surface(
+      shapeprint::fixtures::resaved(
+          shapeprint::transformed(bunny,
+                                  shapeprint::fixtures::random_rigid_motion(3, 0.2).matrix()),
+          shapeprint::fixtures::SavedPrecision::Float32),
+      copy);
+  const std::string csv = (dir / "pairs.csv").string();
+  const CliRun found =
+      run("duplicates -q --json " + mesh + " " + cup + " " + copy + " --csv " + csv);
+  ASSERT_EQ(found.status, 0) << found.err;
+  const auto j = nlohmann::json::parse(found.out);
+  EXPECT_EQ(j["files"], 3);
+  ASSERT_EQ(j["groups"].size(), 1u);
+  EXPECT_EQ(j["groups"][0]["members"], nlohmann::json({mesh, copy}));
+  ASSERT_EQ(j["pairs"].size(), 1u);
+  EXPECT_EQ(j["pairs"][0]["relation"], "copy");
+  EXPECT_EQ(j["pairs"][0]["mirrored"], false);
+  EXPECT_EQ(j["pairs"][0]["transform"].size(), 4u);
+  std::ifstream in(csv);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(
+      text.rfind("a,b,relation,resemblance,containment,mirrored\n" + mesh + "," + copy + ",copy,",
+                 0),
+      0u)
+      << text;
+  // The table names the group and the pair.
+  const CliRun table = run("duplicates -q " + mesh + " " + cup + " " + copy);
+  EXPECT_NE(table.out.find("1 related pairs in 1 groups"), std::string::npos) << table.out;
+
+  auto expect_refused = [](const CliRun& r, const std::string& part, int status) {
+    EXPECT_EQ(r.status, status) << r.err;
+    EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  };
+  const std::string fp = (dir / "bunny.fp").string();
+  expect_refused(run("duplicates -q " + mesh + " " + fp), fp + ": duplicates fingerprints", 2);
+  const std::string missing = (dir / "missing.ply").string();
+  const CliRun gone = run("duplicates -q " + mesh + " " + missing);
+  EXPECT_NE(gone.status, 0);
+  EXPECT_NE(gone.err.find(missing), std::string::npos) << gone.err;
+  expect_refused(run("duplicates -q --min 0 " + mesh + " " + cup), "--min", 105);
+  // --keep-going relates what it can read, names the rest and exits 1.
+  const CliRun kept = run("duplicates -q --json --keep-going " + mesh + " " + missing + " " + copy);
+  EXPECT_EQ(kept.status, 1) << kept.err;
+  EXPECT_NE(kept.err.find(missing), std::string::npos) << kept.err;
+  EXPECT_EQ(nlohmann::json::parse(kept.out)["groups"].size(), 1u);
 }

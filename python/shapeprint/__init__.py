@@ -22,6 +22,7 @@ from ._shapeprint import (  # noqa: F401
     Surface,
     __version__,
     align,
+    duplicates,
     fingerprint,
     fragments,
     is_server_location,
@@ -56,8 +57,8 @@ def _one_line_type_errors(function, name):
     return call
 
 
-for _name in ("align", "fingerprint", "fragments", "load", "matrix", "overlap", "read", "verify",
-              "set_max_threads", "is_server_location"):
+for _name in ("align", "duplicates", "fingerprint", "fragments", "load", "matrix", "overlap",
+              "read", "verify", "set_max_threads", "is_server_location"):
     globals()[_name] = _one_line_type_errors(globals()[_name], _name)
 for _class in (Surface, Store, AlignmentOptions, RegistrationOptions, RefinementOptions):
     _class.__init__ = _one_line_type_errors(_class.__init__, _class.__name__)

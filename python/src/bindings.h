@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,10 @@ void bind_geometry(pybind11::module_& m);     // Surface, read
 void bind_fingerprint(pybind11::module_& m);  // Fingerprint, fingerprint, load
 void bind_store(pybind11::module_& m);        // Store
 void bind_alignment(pybind11::module_& m);    // options, overlap, align, fragments, verify
+void bind_duplicates(pybind11::module_& m);   // duplicates
+
+/// A JSON document as the Python objects json.loads makes of it (as the CLI's --json prints it).
+pybind11::object from_json(const nlohmann::json& document);
 
 /// The options of shapeprint.fingerprint().
 struct FingerprintRequest {

@@ -18,13 +18,9 @@
 namespace py = pybind11;
 
 namespace shapeprint::python {
-namespace {
-
 py::object from_json(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
-
-}  // namespace
 
 void require_list(const py::handle& items, const std::string& call) {
   if (py::isinstance<py::str>(items))

@@ -50,4 +50,5 @@ PYBIND11_MODULE(_shapeprint, m) {
   shapeprint::python::bind_fingerprint(m);
   shapeprint::python::bind_store(m);
   shapeprint::python::bind_alignment(m);
+  shapeprint::python::bind_duplicates(m);
 }

@@ -364,3 +364,33 @@ def test_any_constructor_arguments_give_a_result_or_a_typed_error(tmp_path):
             assert message and "\n" not in message.strip(), (call, message)
             tried += 1
     assert tried > 50  # most draws are wrong on purpose
+
+
+def test_duplicates_finds_a_moved_and_a_mirrored_copy_and_agrees_with_the_cli(cli, data, tmp_path):
+    bunny = shapeprint.read(data / "bunny/reconstruction/bun_zipper_res3.ply")
+    rotation = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    moved = shapeprint.Surface(bunny.vertices @ rotation.T + [0.3, 0.1, -0.2], bunny.faces,
+                               name="moved")
+    mirror = bunny.vertices * [-1.0, 1.0, 1.0]
+    mirrored = shapeprint.Surface(mirror, bunny.faces[:, [0, 2, 1]], name="mirrored")
+    cup = data / "retrieval/shrec07_watertight/cup_033.off"
+    found = shapeprint.duplicates([bunny, moved, mirrored, cup])
+    assert found["files"] == 4
+    assert [g["members"] for g in found["groups"]] == [[bunny.name, "moved", "mirrored"]]
+    pairs = {(p["a"], p["b"]): p for p in found["pairs"]}
+    copy = pairs[(bunny.name, "moved")]
+    assert copy["relation"] == "copy" and not copy["mirrored"]
+    transform = np.array(copy["transform"])
+    assert np.allclose(transform[:3, :3], rotation, atol=2e-3)
+    assert np.allclose(transform[:3, 3], [0.3, 0.1, -0.2], atol=2e-3)
+    assert pairs[(bunny.name, "mirrored")]["mirrored"]
+    assert np.linalg.det(np.array(pairs[(bunny.name, "mirrored")]["transform"])[:3, :3]) < 0
+    with pytest.raises(ValueError, match="not a .fp file"):
+        shapeprint.duplicates([cup, tmp_path / "x.fp"])
+    with pytest.raises(ValueError, match="a list"):
+        shapeprint.duplicates(str(cup))
+    # Files through the CLI give the same answer, named as given.
+    path = data / "bunny/reconstruction/bun_zipper_res3.ply"
+    cli_found = json.loads(run(cli, "duplicates", "-q", "--json", path, cup, cup))
+    assert shapeprint.duplicates([path, cup, cup]) == cli_found
+    assert [g["members"] for g in cli_found["groups"]] == [[str(cup), str(cup)]]

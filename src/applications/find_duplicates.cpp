@@ -215,19 +215,31 @@ double containment_estimate(double resemblance, double size_a, double size_b) {
   return std::min(1.0, resemblance * (size_a + size_b) / ((1 + resemblance) * size_a));
 }
 
-Duplicates find_duplicates(const std::vector<std::string>& paths, const DuplicateOptions& o,
-                           SkippedInputs* skipped) {
+namespace {
+
+void check_options(const DuplicateOptions& o) {
   if (!(o.min_resemblance > 0 && o.min_resemblance <= o.copy_resemblance &&
         o.copy_resemblance <= 1))
     throw std::invalid_argument(
         "duplicates needs 0 < minimum resemblance <= copy resemblance <= 1");
   if (!(o.min_containment > 0 && o.min_containment <= 1))
     throw std::invalid_argument("the minimum containment must be in (0, 1]");
+}
+
+}  // namespace
+
+void require_shape_paths(const std::vector<std::string>& paths) {
   for (const std::string& path : paths)
     if (path.size() >= 3 && path.compare(path.size() - 3, 3, ".fp") == 0)
       throw std::invalid_argument(path +
                                   ": duplicates fingerprints each shape at its own scales; give "
                                   "the mesh or scan, not a .fp file");
+}
+
+Duplicates find_duplicates(const std::vector<std::string>& paths, const DuplicateOptions& o,
+                           SkippedInputs* skipped) {
+  check_options(o);
+  require_shape_paths(paths);
   std::vector<std::size_t> kept;
   std::vector<Surface> surfaces;
   if (skipped) {
@@ -237,10 +249,18 @@ Duplicates find_duplicates(const std::vector<std::string>& paths, const Duplicat
     kept.resize(paths.size());
     std::iota(kept.begin(), kept.end(), std::size_t{0});
   }
-  std::vector<std::string> read_paths;
-  for (std::size_t k : kept) read_paths.push_back(paths[k]);
-  const std::vector<Shape> shapes = fingerprint_collection(surfaces, read_paths, o, skipped);
-  surfaces.clear();
+  std::vector<std::string> names;
+  for (std::size_t k : kept) names.push_back(paths[k]);
+  return find_duplicates(surfaces, names, o, skipped);
+}
+
+Duplicates find_duplicates(const std::vector<Surface>& surfaces,
+                           const std::vector<std::string>& names, const DuplicateOptions& o,
+                           SkippedInputs* skipped) {
+  check_options(o);
+  if (names.size() != surfaces.size())
+    throw std::invalid_argument("find_duplicates needs one name per surface");
+  const std::vector<Shape> shapes = fingerprint_collection(surfaces, names, o, skipped);
 
   std::vector<std::size_t> all(shapes.size());
   std::iota(all.begin(), all.end(), std::size_t{0});

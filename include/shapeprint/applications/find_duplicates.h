@@ -64,10 +64,20 @@ struct Duplicates {
 /// r (|A| + |B|) / ((1 + r) |A|), at most 1.
 double containment_estimate(double resemblance, double size_a, double size_b);
 
+/// Throws std::invalid_argument naming the first .fp file among `paths`: the job fingerprints
+/// each shape at its own scales, so it needs the shapes.
+void require_shape_paths(const std::vector<std::string>& paths);
+
 /// Reads and fingerprints `paths` (meshes or scans; .fp files are refused: the job fingerprints
 /// at its own scales) and finds their related pairs. With `skipped`, unreadable inputs are left
-/// out there; without, the first one throws.
+/// out there; without, the first one throws. Throws std::invalid_argument for thresholds out of
+/// order (0 < min_resemblance <= copy_resemblance <= 1, 0 < min_containment <= 1).
 Duplicates find_duplicates(const std::vector<std::string>& paths, const DuplicateOptions& options,
+                           SkippedInputs* skipped = nullptr);
+
+/// The same for shapes already read, named `names` (one per surface) in the result.
+Duplicates find_duplicates(const std::vector<Surface>& surfaces,
+                           const std::vector<std::string>& names, const DuplicateOptions& options,
                            SkippedInputs* skipped = nullptr);
 
 /// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",

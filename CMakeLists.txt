@@ -129,6 +129,7 @@ add_library(shapeprint_plot
   src/plot/palette.cpp
   src/plot/png_canvas.cpp
   src/plot/scatter_plot.cpp
+  src/plot/contact_sheet.cpp
   src/plot/point_render.cpp
 )
 target_link_libraries(shapeprint_plot PUBLIC shapeprint PRIVATE PkgConfig::CAIRO)

@@ -17,6 +17,12 @@ target_compile_definitions(alignment_testbed PRIVATE SHAPEPRINT_SOURCE_DIR="${PR
 add_executable(invariance invariance.cpp)
 target_link_libraries(invariance PRIVATE shapeprint_applications shapeprint_test_support CLI11::CLI11)
 target_compile_definitions(invariance PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The variant test bed of `duplicates`; sha256 (a peer: file hashes) from OpenSSL.
+find_package(OpenSSL REQUIRED)
+add_executable(duplicates duplicates.cpp)
+target_link_libraries(duplicates PRIVATE shapeprint_applications shapeprint_test_support
+                      OpenSSL::Crypto CLI11::CLI11)
+target_compile_definitions(duplicates PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(scaling scaling.cpp)
 target_link_libraries(scaling PRIVATE shapeprint shapeprint_plot shapeprint_test_support CLI11::CLI11)
 

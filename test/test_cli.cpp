@@ -650,9 +650,16 @@ TEST(Cli, DuplicatesGroupsCopiesWritesCsvAndRefusesBadInputOnOneLine) {
                  0),
       0u)
       << text;
-  // The table names the group and the pair.
-  const CliRun table = run("duplicates -q " + mesh + " " + cup + " " + copy);
+  // The table names the group and the pair; --png draws one contact sheet per group.
+  const fs::path sheets = dir / "sheets";
+  const CliRun table =
+      run("duplicates -q " + mesh + " " + cup + " " + copy + " --png " + sheets.string());
   EXPECT_NE(table.out.find("1 related pairs in 1 groups"), std::string::npos) << table.out;
+  std::ifstream png(sheets / "group_001.png", std::ios::binary);
+  char signature[4] = {};
+  png.read(signature, 4);
+  EXPECT_EQ(std::string(signature + 1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(sheets / "group_002.png"));
 
   auto expect_refused = [](const CliRun& r, const std::string& part, int status) {
     EXPECT_EQ(r.status, status) << r.err;
@@ -666,6 +673,10 @@ TEST(Cli, DuplicatesGroupsCopiesWritesCsvAndRefusesBadInputOnOneLine) {
   EXPECT_NE(gone.status, 0);
   EXPECT_NE(gone.err.find(missing), std::string::npos) << gone.err;
   expect_refused(run("duplicates -q --min 0 " + mesh + " " + cup), "--min", 105);
+  std::ofstream(dir / "plain") << "x";
+  expect_refused(
+      run("duplicates -q " + mesh + " " + cup + " --png " + (dir / "plain" / "d").string()),
+      "cannot create the output folder", 4);
   // --keep-going relates what it can read, names the rest and exits 1.
   const CliRun kept = run("duplicates -q --json --keep-going " + mesh + " " + missing + " " + copy);
   EXPECT_EQ(kept.status, 1) << kept.err;

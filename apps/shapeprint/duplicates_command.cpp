@@ -1,10 +1,13 @@
 // shapeprint duplicates FILES...: every copy, variant and part among the inputs, grouped.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 
 #include "commands.h"
 #include "shapeprint/applications/find_duplicates.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/plot/contact_sheet.h"
 #include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 #include "shapeprint/util/format.h"
@@ -15,7 +18,7 @@ namespace {
 
 struct DuplicatesCommand {
   std::vector<std::string> files;
-  std::string csv;
+  std::string csv, png;
   bool json = false, keep_going = false, quiet = false, no_parts = false;
   int jobs = 0;
   std::vector<double> viewpoint;
@@ -39,6 +42,33 @@ void write_csv(const std::string& path, const Duplicates& d) {
   });
 }
 
+/// DIR/group_NNN.png per group: each member's thumbnail, captioned with its file name and how it
+/// relates to the group's first member (when they were paired).
+void write_contact_sheets(const std::string& dir, const Duplicates& d, const ReadOptions& read) {
+  constexpr std::size_t kMaxPoints = 20000;  // enough for a 240-pixel thumbnail
+  for (std::size_t g = 0; g < d.groups.size(); ++g) {
+    const std::vector<std::size_t>& members = d.groups[g];
+    std::vector<Thumbnail> thumbnails;
+    for (std::size_t i : members) {
+      const Surface s = read_surface(d.paths[i], read);
+      Thumbnail t;
+      t.caption = std::filesystem::path(d.paths[i]).filename().string();
+      for (const DuplicatePair& p : d.pairs)
+        if (i != members[0] && ((p.a == members[0] && p.b == i) || (p.b == members[0] && p.a == i)))
+          t.caption += " (" + to_string(p.relation) + (p.mirrored ? ", mirrored" : "") + ")";
+      const std::size_t stride = s.vertices.size() / kMaxPoints + 1;
+      for (std::size_t k = 0; k < s.vertices.size(); k += stride) t.points.push_back(s.vertices[k]);
+      thumbnails.push_back(std::move(t));
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "group_%03zu.png", g + 1);
+    write_contact_sheet_png(
+        (std::filesystem::path(dir) / name).string(),
+        "group " + std::to_string(g + 1) + ": " + std::to_string(members.size()) + " related files",
+        thumbnails);
+  }
+}
+
 void print_table(const Duplicates& d) {
   std::printf("%zu files, %zu candidate pairs compared, %zu related pairs in %zu groups\n",
               d.paths.size(), d.candidate_pairs, d.pairs.size(), d.groups.size());
@@ -48,12 +78,12 @@ void print_table(const Duplicates& d) {
     std::printf("\n");
   }
   if (d.pairs.empty()) return;
-  std::printf("%s %s relation resemblance containment mirrored\n", fit_columns("a", 24).c_str(),
-              fit_columns("b", 24).c_str());
+  // Paths last and whole: a table cut to columns would hide which file is which.
+  std::printf("relation resemblance containment mirrored  a -> b (a part first)\n");
   for (const DuplicatePair& p : d.pairs)
-    std::printf("%s %s %-8s %11.3f %11s %s\n", fit_columns(d.paths[p.a], 24).c_str(),
-                fit_columns(d.paths[p.b], 24).c_str(), to_string(p.relation).c_str(), p.resemblance,
-                containment_text(p).c_str(), p.mirrored ? "yes" : "no");
+    std::printf("%-8s %11.3f %11s %-8s  %s -> %s\n", to_string(p.relation).c_str(), p.resemblance,
+                containment_text(p).c_str(), p.mirrored ? "yes" : "no", d.paths[p.a].c_str(),
+                d.paths[p.b].c_str());
 }
 
 void run(DuplicatesCommand& c) {
@@ -62,9 +92,11 @@ void run(DuplicatesCommand& c) {
   c.options.parts = !c.no_parts;
   c.options.read = read_options_for(c.viewpoint);
   c.options.show_progress = !c.quiet;
+  if (!c.png.empty()) prepare_output_folder(c.png);
   const Duplicates d = find_duplicates(c.files, c.options, c.keep_going ? &skipped : nullptr);
   if (d.paths.empty()) throw std::runtime_error("no input could be read");
   if (!c.csv.empty()) write_csv(c.csv, d);
+  if (!c.png.empty()) write_contact_sheets(c.png, d, c.options.read);
   if (c.json)
     print_json(to_json(d));
   else
@@ -99,6 +131,8 @@ void register_duplicates_command(CLI::App& app) {
   sub->add_flag("--no-parts", c->no_parts,
                 "skip the part scales (one fingerprint a shape instead of three; no containment)");
   sub->add_option("--csv", c->csv, "write the related pairs as CSV");
+  sub->add_option("--png", c->png,
+                  "write a contact sheet per group into this folder (group_001.png, ...)");
   sub->add_flag("--json", c->json,
                 "print {files, candidate_pairs, groups: [{members}], pairs: [{a, b, resemblance, "
                 "containment, relation, mirrored, transform}]}");

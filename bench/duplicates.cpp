@@ -1,0 +1,470 @@
+// The variant test bed of `shapeprint duplicates` (issue 30): every mesh of
+// bench/alignment_testbed.tsv (the same development / validation split, by model) with variants
+// of it written as files — other formats, moved, rescaled, decimated, subdivided, mirrored, noisy,
+// cut to 70 %, merged with another model, four copies on a plate — and, side by side in one run,
+// what finds them: a file hash (sha256), a canonical vertex hash (sorted rounded coordinates),
+// Osada's D2 shape distribution and plain resemblance (each at the threshold best on the
+// development half), and `duplicates` itself. Positives are (original, variant) pairs; pairs of
+// two variants of one model (and a merged file with the other model's family) count neither way;
+// every other pair is a negative, other models of the same class among them.
+//
+//   build/bench/duplicates [--half dev|val|both] [--only NAME...] [--cgal DIR] [--keep DIR]
+#include <openssl/sha.h>
+#include <tbb/parallel_for.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+
+#include "report_errors.h"
+#include "shapeprint/applications/find_duplicates.h"
+#include "shapeprint/fingerprint/resemblance.h"
+#include "shapeprint/geometry/normalize.h"
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/io/write_surface.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/pipeline/parameters.h"
+#include "test_support.h"
+#include "testbed_meshes.h"
+
+using namespace shapeprint;
+
+namespace {
+
+struct File {
+  std::string path, kind;  ///< kind "original" or the variant's
+  int family = 0;          ///< index of the model it was made from
+  int other_family = -1;   ///< a merged file's second model
+};
+
+Surface mapped(const Surface& s, const Eigen::Matrix4d& t) {
+  Surface out = transformed(s, t);
+  if (t.topLeftCorner<3, 3>().determinant() < 0)
+    for (Eigen::Vector3i& f : out.triangles) std::swap(f[1], f[2]);
+  return out;
+}
+
+/// Every triangle split into four at its edge midpoints (shared midpoints merged by the reader).
+Surface subdivided(const Surface& s) {
+  Surface out;
+  out.vertices = s.vertices;
+  std::map<std::pair<int, int>, int> midpoint;
+  auto mid = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    const auto [it, added] = midpoint.emplace(key, static_cast<int>(out.vertices.size()));
+    if (added) out.vertices.push_back(0.5 * (s.vertices[a] + s.vertices[b]));
+    return it->second;
+  };
+  for (const Eigen::Vector3i& f : s.triangles) {
+    const int ab = mid(f[0], f[1]), bc = mid(f[1], f[2]), ca = mid(f[2], f[0]);
+    out.triangles.push_back({f[0], ab, ca});
+    out.triangles.push_back({ab, f[1], bc});
+    out.triangles.push_back({ca, bc, f[2]});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+/// `a` with `b` (scaled to `scale` times a's diagonal) beside it.
+Surface merged(const Surface& a, const Surface& b, double scale) {
+  Surface out = a;
+  const double da = bounding_box_diagonal(a), s = scale * da / bounding_box_diagonal(b);
+  Eigen::Vector3d lo = b.vertices[0], a_hi = a.vertices[0];
+  for (const auto& v : b.vertices) lo = lo.cwiseMin(v);
+  for (const auto& v : a.vertices) a_hi = a_hi.cwiseMax(v);
+  const Eigen::Vector3d shift = Eigen::Vector3d(a_hi.x() + 0.1 * da, 0, 0) - s * lo;
+  const int offset = static_cast<int>(out.vertices.size());
+  for (const auto& v : b.vertices) out.vertices.push_back(s * v + Eigen::Vector3d(shift.x(), 0, 0));
+  for (const auto& f : b.triangles) out.triangles.push_back(f + Eigen::Vector3i::Constant(offset));
+  return out;
+}
+
+/// Four copies of `s` on a 2 x 2 grid, as a print plate holds them.
+Surface plate(const Surface& s) {
+  Surface out;
+  const double step = 1.1 * bounding_box_diagonal(s);
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d shift((k % 2) * step, (k / 2) * step, 0);
+    const int offset = static_cast<int>(out.vertices.size());
+    for (const auto& v : s.vertices) out.vertices.push_back(v + shift);
+    for (const auto& f : s.triangles)
+      out.triangles.push_back(f + Eigen::Vector3i::Constant(offset));
+  }
+  return out;
+}
+
+/// Writes the variants of model `family` (the next model's mesh `other` for the merge).
+void write_variants(const Surface& mesh, const Surface& other, int family, int other_family,
+                    const std::string& name, const std::filesystem::path& dir,
+                    std::vector<File>& files) {
+  const double diagonal = bounding_box_diagonal(mesh);
+  auto add = [&](const std::string& kind, const Surface& s, const std::string& extension) {
+    const std::string path = (dir / (name + "_" + kind + extension)).string();
+    write_surface(s, path);
+    files.push_back({path, kind, family, kind == "merged" ? other_family : -1});
+  };
+  const std::uint64_t seed = 1000 + static_cast<std::uint64_t>(family);
+  const Eigen::Matrix4d motion = fixtures::random_rigid_motion(seed, diagonal).matrix();
+  Eigen::Matrix4d mirror = fixtures::random_rigid_motion(seed + 1, diagonal).matrix();
+  mirror.col(0) = -mirror.col(0);
+  Eigen::Matrix4d inches = Eigen::Matrix4d::Identity(), metres = inches;
+  inches.topLeftCorner<3, 3>() *= 25.4;
+  metres.topLeftCorner<3, 3>() *= 0.001;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  const Eigen::Vector3d cut_direction =
+      Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+  add("stl", mesh, ".stl");
+  add("obj", mesh, ".obj");
+  add("off", mesh, ".off");
+  add("moved", fixtures::resaved(mapped(mesh, motion), fixtures::SavedPrecision::Digits7), ".ply");
+  add("inches", mapped(mesh, inches), ".obj");
+  add("metres", mapped(mesh, metres), ".ply");
+  add("decimated-50", fixtures::decimated(mesh, 0.5), ".ply");
+  add("decimated-10", fixtures::decimated(mesh, 0.1), ".ply");
+  add("subdivided", subdivided(mesh), ".ply");
+  add("mirrored", mapped(mesh, mirror), ".ply");
+  add("noisy-0.2", fixtures::with_noise(mesh, 0.002 * diagonal, seed), ".ply");
+  add("noisy-0.5", fixtures::with_noise(mesh, 0.005 * diagonal, seed), ".ply");
+  add("cut-70", fixtures::cropped(mesh, 0.7, cut_direction), ".ply");
+  add("merged", merged(mesh, other, 0.6), ".ply");
+  add("plate", plate(mesh), ".ply");
+}
+
+const std::vector<std::string> kKinds = {"stl",        "obj",      "off",          "moved",
+                                         "inches",     "metres",   "decimated-50", "decimated-10",
+                                         "subdivided", "mirrored", "noisy-0.2",    "noisy-0.5",
+                                         "cut-70",     "merged",   "plate"};
+const std::set<std::string> kPartKinds = {"cut-70", "merged", "plate"};
+
+enum class Truth { Positive, Negative, Either };
+
+Truth truth(const File& a, const File& b) {
+  if (a.family == b.family) {
+    if (a.kind == "original" || b.kind == "original") return Truth::Positive;
+    return Truth::Either;
+  }
+  if (a.other_family == b.family || b.other_family == a.family) return Truth::Either;
+  return Truth::Negative;
+}
+
+std::string hex(const unsigned char* digest) {
+  std::string out;
+  char byte[3];
+  for (int i = 0; i < SHA256_DIGEST_LENGTH; ++i)
+    std::snprintf(byte, 3, "%02x", digest[i]), out += byte;
+  return out;
+}
+
+std::string file_sha256(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);
+  return hex(digest);
+}
+
+/// The sorted vertex coordinates rounded to 10^-5 of the diagonal, hashed: what mesh libraries
+/// use as a geometry identifier (independent of vertex order and file format, not of motion).
+std::string vertex_hash(const Surface& s) {
+  const double quantum = 1e-5 * bounding_box_diagonal(s);
+  std::vector<std::array<long long, 3>> rounded;
+  for (const auto& v : s.vertices)
+    rounded.push_back({std::llround(v.x() / quantum), std::llround(v.y() / quantum),
+                       std::llround(v.z() / quantum)});
+  std::sort(rounded.begin(), rounded.end());
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  SHA256(reinterpret_cast<const unsigned char*>(rounded.data()), rounded.size() * 24, digest);
+  return hex(digest);
+}
+
+/// Osada et al.'s D2: the distances between 2^14 pairs of area-weighted random surface points,
+/// over their mean (scale-invariant), in 64 bins on [0, 4).
+std::vector<double> d2_histogram(const Surface& s) {
+  std::vector<double> cumulative;
+  double total = 0;
+  for (const auto& f : s.triangles) {
+    total +=
+        0.5 *
+        (s.vertices[f[1]] - s.vertices[f[0]]).cross(s.vertices[f[2]] - s.vertices[f[0]]).norm();
+    cumulative.push_back(total);
+  }
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto point = [&] {
+    const std::size_t t =
+        std::lower_bound(cumulative.begin(), cumulative.end(), u(rng) * total) - cumulative.begin();
+    const Eigen::Vector3i& f = s.triangles[std::min(t, s.triangles.size() - 1)];
+    double a = u(rng), b = u(rng);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    return Eigen::Vector3d(s.vertices[f[0]] + a * (s.vertices[f[1]] - s.vertices[f[0]]) +
+                           b * (s.vertices[f[2]] - s.vertices[f[0]]));
+  };
+  std::vector<double> d(1 << 14);
+  double mean = 0;
+  for (double& x : d) mean += x = (point() - point()).norm();
+  mean /= static_cast<double>(d.size());
+  std::vector<double> bins(64, 0.0);
+  for (double x : d) bins[std::min(63, static_cast<int>(16 * x / mean))] += 1.0 / d.size();
+  return bins;
+}
+
+double l1(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += std::abs(a[i] - b[i]);
+  return s;
+}
+
+using PairSet = std::set<std::pair<int, int>>;
+
+struct Score {
+  int tp = 0, fp = 0, positives = 0;
+  std::map<std::string, std::pair<int, int>> per_kind;  // found, of
+  double precision() const { return tp + fp ? static_cast<double>(tp) / (tp + fp) : 1.0; }
+  double recall() const { return positives ? static_cast<double>(tp) / positives : 0.0; }
+  double f1() const {
+    const double p = precision(), r = recall();
+    return p + r > 0 ? 2 * p * r / (p + r) : 0;
+  }
+};
+
+Score score(const std::vector<File>& files, const PairSet& found) {
+  Score s;
+  for (std::size_t i = 0; i < files.size(); ++i)
+    for (std::size_t j = i + 1; j < files.size(); ++j) {
+      const Truth t = truth(files[i], files[j]);
+      const bool hit = found.count({static_cast<int>(i), static_cast<int>(j)}) > 0;
+      if (t == Truth::Positive) {
+        ++s.positives;
+        s.tp += hit;
+        const std::string& kind = files[i].kind == "original" ? files[j].kind : files[i].kind;
+        auto& [n_found, n_of] = s.per_kind[kind];
+        n_found += hit;
+        ++n_of;
+      } else if (t == Truth::Negative) {
+        s.fp += hit;
+      }
+    }
+  return s;
+}
+
+/// Pairs whose score passes `keep`, over all pairs (the peers compare every pair).
+template <typename Keep>
+PairSet all_pairs(std::size_t n, const Keep& keep) {
+  PairSet out;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (keep(i, j)) out.emplace(static_cast<int>(i), static_cast<int>(j));
+  return out;
+}
+
+/// The threshold of `value(i, j)` (kept when >= threshold, or <= with `below`) best by F1 over
+/// `candidates`.
+template <typename Value>
+double best_threshold(const std::vector<File>& files, const Value& value, bool below,
+                      const std::vector<double>& candidates) {
+  double best = candidates.front(), best_f1 = -1;
+  for (double t : candidates) {
+    const double f1 = score(files, all_pairs(files.size(),
+                                             [&](std::size_t i, std::size_t j) {
+                                               const double v = value(i, j);
+                                               return below ? v <= t : v >= t;
+                                             }))
+                          .f1();
+    if (f1 > best_f1) best_f1 = f1, best = t;
+  }
+  return best;
+}
+
+struct Half {
+  std::vector<File> files;
+  std::vector<std::string> sha, vertex;
+  std::vector<std::vector<double>> d2;
+  std::vector<Fingerprint> whole;
+  Duplicates found;
+  double job_seconds = 0;
+};
+
+Half build_half(const std::vector<bench::SetEntry>& entries, const std::string& data,
+                const std::string& cgal, const std::filesystem::path& dir) {
+  Half h;
+  std::vector<Surface> meshes;
+  for (const auto& e : entries) meshes.push_back(read_surface(e.file(data, cgal)));
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    h.files.push_back({entries[k].file(data, cgal), "original", static_cast<int>(k)});
+    const std::size_t other = (k + 1) % entries.size();
+    write_variants(meshes[k], meshes[other], static_cast<int>(k), static_cast<int>(other),
+                   entries[k].name(), dir, h.files);
+  }
+  std::vector<std::string> paths;
+  for (const File& f : h.files) paths.push_back(f.path);
+  const auto start = std::chrono::steady_clock::now();
+  DuplicateOptions options;
+  options.show_progress = true;
+  h.found = find_duplicates(paths, options);
+  h.job_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ParameterRequest request;
+  const FingerprintParams whole = resolve_parameters(request, 1.0);
+  h.sha.resize(paths.size());
+  h.vertex.resize(paths.size());
+  h.d2.resize(paths.size());
+  h.whole.resize(paths.size());
+  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t i) {
+    const Surface s = read_surface(paths[i]);
+    h.sha[i] = file_sha256(paths[i]);
+    h.vertex[i] = vertex_hash(s);
+    h.d2[i] = d2_histogram(s);
+    h.whole[i] = fingerprint_surface(normalized(s, Normalization::Diagonal), whole);
+  });
+  return h;
+}
+
+struct Thresholds {
+  double d2 = 0, resemblance = 0;
+};
+
+void report(const std::string& title, const Half& h, const Thresholds& t) {
+  const std::size_t n = h.files.size();
+  std::map<std::string, Score> methods;
+  methods["sha256"] =
+      score(h.files, all_pairs(n, [&](auto i, auto j) { return h.sha[i] == h.sha[j]; }));
+  methods["vertex hash"] =
+      score(h.files, all_pairs(n, [&](auto i, auto j) { return h.vertex[i] == h.vertex[j]; }));
+  methods["D2"] =
+      score(h.files, all_pairs(n, [&](auto i, auto j) { return l1(h.d2[i], h.d2[j]) <= t.d2; }));
+  methods["resemblance"] =
+      score(h.files, all_pairs(n, [&](auto i, auto j) {
+              return estimate_resemblance(h.whole[i], h.whole[j]).resemblance >= t.resemblance;
+            }));
+  PairSet found;
+  int parts = 0, parts_of = 0, mirrored = 0, mirrored_of = 0;
+  std::map<std::string, int> index;
+  for (std::size_t i = 0; i < n; ++i) index[h.files[i].path] = static_cast<int>(i);
+  for (const DuplicatePair& p : h.found.pairs) {
+    int a = index.at(h.found.paths[p.a]), b = index.at(h.found.paths[p.b]);
+    if (a > b) std::swap(a, b);
+    found.emplace(a, b);
+    const File &fa = h.files[a], &fb = h.files[b];
+    if (truth(fa, fb) != Truth::Positive) continue;
+    const std::string& kind = fa.kind == "original" ? fb.kind : fa.kind;
+    if (kPartKinds.count(kind)) parts += p.relation == Relation::Part;
+    if (kind == "mirrored") mirrored += p.mirrored;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (h.files[i].kind != "original") {
+      parts_of += kPartKinds.count(h.files[i].kind) > 0;
+      mirrored_of += h.files[i].kind == "mirrored";
+    }
+  methods["duplicates"] = score(h.files, found);
+
+  const std::vector<std::string> order = {"sha256", "vertex hash", "D2", "resemblance",
+                                          "duplicates"};
+  std::printf("\n## %s: %zu files (%zu models)\n\n", title.c_str(), n, n / (kKinds.size() + 1));
+  std::printf(
+      "| method | threshold | precision | recall | recall without decimated-10 "
+      "|\n|---|---|---|---|---|\n");
+  for (const std::string& m : order) {
+    const Score& s = methods[m];
+    int found10 = 0, of10 = 0;
+    for (const auto& [kind, counts] : s.per_kind)
+      if (kind != "decimated-10") found10 += counts.first, of10 += counts.second;
+    const std::string threshold = m == "D2" ? "L1 <= " + std::to_string(t.d2).substr(0, 5)
+                                  : m == "resemblance"
+                                      ? ">= " + std::to_string(t.resemblance).substr(0, 5)
+                                  : m == "duplicates" ? "defaults"
+                                                      : "equal";
+    std::printf("| %s | %s | %.3f | %.3f | %.3f |\n", m.c_str(), threshold.c_str(), s.precision(),
+                s.recall(), of10 ? static_cast<double>(found10) / of10 : 0.0);
+  }
+  std::printf("\n| kind |");
+  for (const std::string& m : order) std::printf(" %s |", m.c_str());
+  std::printf("\n|---|---|---|---|---|---|\n");
+  for (const std::string& kind : kKinds) {
+    std::printf("| %s |", kind.c_str());
+    for (const std::string& m : order) {
+      const auto& c = methods[m].per_kind[kind];
+      std::printf(" %d / %d |", c.first, c.second);
+    }
+    std::printf("\n");
+  }
+  std::printf(
+      "\nduplicates: parts (cut-70, merged, plate) related as part %d / %d; mirrored "
+      "copies flagged %d / %d; %zu candidate pairs of %zu; whole job (reading, 3 "
+      "fingerprints a file, joining) %.1f s = %.1f files/s\n",
+      parts, parts_of, mirrored, mirrored_of, h.found.candidate_pairs, n * (n - 1) / 2,
+      h.job_seconds, n / h.job_seconds);
+}
+
+int bench_main(int argc, char** argv) {
+  CLI::App app("the variant test bed of shapeprint duplicates, side by side with its peers");
+  std::string half = "both", cgal, keep,
+              list = std::string(SHAPEPRINT_SOURCE_DIR) + "/bench/alignment_testbed.tsv";
+  std::vector<std::string> only;
+  app.add_option("--half", half, "dev, val or both")->check(CLI::IsMember({"dev", "val", "both"}));
+  app.add_option("--sets", list, "the list of meshes (half, scanner, source, path)");
+  app.add_option("--cgal", cgal, "libcgal-demo's data folder; default $SHAPEPRINT_CGAL_DATA");
+  app.add_option("--only", only, "only these mesh names");
+  app.add_option("--keep", keep, "write the variants here (kept) instead of a temporary folder");
+  CLI11_PARSE(app, argc, argv);
+  const std::string data = fixtures::data_dir();
+  if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
+  if (cgal.empty() && std::getenv("SHAPEPRINT_CGAL_DATA"))
+    cgal = std::getenv("SHAPEPRINT_CGAL_DATA");
+  const std::vector<bench::SetEntry> sets = bench::read_sets(list);
+  fixtures::ScratchDir scratch("shapeprint-duplicates");
+  Thresholds chosen;
+  bool have_thresholds = false;
+  for (const std::string h : {"dev", "val"}) {
+    std::vector<bench::SetEntry> entries;
+    for (const auto& e : sets)
+      if (e.half == h &&
+          (only.empty() || std::find(only.begin(), only.end(), e.name()) != only.end())) {
+        if (e.source == "cgal" && cgal.empty())
+          throw std::runtime_error(e.path + " needs --cgal (libcgal-demo's data)");
+        entries.push_back(e);
+      }
+    // The peers' thresholds are chosen on the development half, so it is built even for --half
+    // val.
+    if (entries.empty()) {
+      if (h == "dev")
+        throw std::runtime_error(
+            "thresholds are chosen on the development half: --only needs one "
+            "of its meshes");
+      continue;
+    }
+    const std::filesystem::path dir =
+        (keep.empty() ? scratch.path() : std::filesystem::path(keep)) / h;
+    std::filesystem::create_directories(dir);
+    const Half built = build_half(entries, data, cgal, dir);
+    if (!have_thresholds) {
+      std::vector<double> d2_candidates, r_candidates;
+      for (int k = 1; k <= 100; ++k) d2_candidates.push_back(0.01 * k);
+      for (int k = 1; k <= 99; ++k) r_candidates.push_back(0.01 * k);
+      chosen.d2 = best_threshold(
+          built.files, [&](auto i, auto j) { return l1(built.d2[i], built.d2[j]); }, true,
+          d2_candidates);
+      chosen.resemblance = best_threshold(
+          built.files,
+          [&](auto i, auto j) {
+            return estimate_resemblance(built.whole[i], built.whole[j]).resemblance;
+          },
+          false, r_candidates);
+      have_thresholds = true;
+    }
+    if (half == "both" || half == h)
+      report(h == "dev" ? "Development half" : "Validation half", built, chosen);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return bench::report_errors("duplicates", [&] { return bench_main(argc, argv); });
+}

@@ -142,6 +142,7 @@ const std::vector<std::string> kKinds = {"stl",        "obj",      "off",       
                                          "subdivided", "mirrored", "noisy-0.2",    "noisy-0.5",
                                          "cut-70",     "merged",   "plate"};
 const std::set<std::string> kPartKinds = {"cut-70", "merged", "plate"};
+constexpr double kPermissiveResemblance = 0.05, kPermissiveContainment = 0.2;
 
 enum class Truth { Positive, Negative, Either };
 
@@ -305,8 +306,12 @@ Half build_half(const std::vector<bench::SetEntry>& entries, const std::string& 
   std::vector<std::string> paths;
   for (const File& f : h.files) paths.push_back(f.path);
   const auto start = std::chrono::steady_clock::now();
+  // Permissive thresholds, so that every pair's evidence is kept and the thresholds of
+  // `duplicates` can be chosen on the development half afterwards (dup_pairs).
   DuplicateOptions options;
   options.show_progress = true;
+  options.min_resemblance = kPermissiveResemblance;
+  options.min_containment = kPermissiveContainment;
   h.found = find_duplicates(paths, options);
   h.job_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ParameterRequest request;
@@ -327,7 +332,52 @@ Half build_half(const std::vector<bench::SetEntry>& entries, const std::string& 
 
 struct Thresholds {
   double d2 = 0, resemblance = 0;
+  double dup_resemblance = 0, dup_containment = 0;  ///< of `duplicates`: verified values
 };
+
+/// The pairs `duplicates` relates at verified resemblance >= `min_r` or verified containment >=
+/// `min_c` (over its permissive run); with `parts` and `mirrored`, how many positive part kinds
+/// it relates as parts and how many mirrored copies it flags.
+PairSet dup_pairs(const Half& h, double min_r, double min_c, int* parts = nullptr,
+                  int* mirrored = nullptr) {
+  std::map<std::string, int> index;
+  for (std::size_t i = 0; i < h.files.size(); ++i) index[h.files[i].path] = static_cast<int>(i);
+  PairSet found;
+  for (const DuplicatePair& p : h.found.pairs) {
+    const bool resembles = p.verified >= min_r;
+    const bool part = !resembles && p.verified_containment && *p.verified_containment >= min_c;
+    if (!resembles && !part) continue;
+    int a = index.at(h.found.paths[p.a]), b = index.at(h.found.paths[p.b]);
+    if (a > b) std::swap(a, b);
+    found.emplace(a, b);
+    const File &fa = h.files[a], &fb = h.files[b];
+    if (truth(fa, fb) != Truth::Positive) continue;
+    const std::string& kind = fa.kind == "original" ? fb.kind : fa.kind;
+    if (parts && kPartKinds.count(kind)) *parts += part;
+    if (mirrored && kind == "mirrored") *mirrored += p.mirrored;
+  }
+  return found;
+}
+
+/// The thresholds of `duplicates` with the highest recall at precision >= 0.99 on `h` (the
+/// issue's target), else the highest F1.
+std::pair<double, double> choose_dup_thresholds(const Half& h) {
+  std::pair<double, double> best{0.2, 0.5};
+  double best_recall = -1, best_f1 = -1;
+  bool met = false;
+  for (double r = 0.05; r <= 0.501; r += 0.025)
+    for (double c = 0.2; c <= 0.951; c += 0.05) {
+      const Score s = score(h.files, dup_pairs(h, r, c));
+      const bool ok = s.precision() >= 0.99;
+      if ((ok && (!met || s.recall() > best_recall)) || (!ok && !met && s.f1() > best_f1)) {
+        best = {r, c};
+        best_recall = s.recall();
+        best_f1 = s.f1();
+        met = met || ok;
+      }
+    }
+  return best;
+}
 
 void report(const std::string& title, const Half& h, const Thresholds& t) {
   const std::size_t n = h.files.size();
@@ -342,20 +392,8 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
       score(h.files, all_pairs(n, [&](auto i, auto j) {
               return estimate_resemblance(h.whole[i], h.whole[j]).resemblance >= t.resemblance;
             }));
-  PairSet found;
   int parts = 0, parts_of = 0, mirrored = 0, mirrored_of = 0;
-  std::map<std::string, int> index;
-  for (std::size_t i = 0; i < n; ++i) index[h.files[i].path] = static_cast<int>(i);
-  for (const DuplicatePair& p : h.found.pairs) {
-    int a = index.at(h.found.paths[p.a]), b = index.at(h.found.paths[p.b]);
-    if (a > b) std::swap(a, b);
-    found.emplace(a, b);
-    const File &fa = h.files[a], &fb = h.files[b];
-    if (truth(fa, fb) != Truth::Positive) continue;
-    const std::string& kind = fa.kind == "original" ? fb.kind : fa.kind;
-    if (kPartKinds.count(kind)) parts += p.relation == Relation::Part;
-    if (kind == "mirrored") mirrored += p.mirrored;
-  }
+  const PairSet found = dup_pairs(h, t.dup_resemblance, t.dup_containment, &parts, &mirrored);
   for (std::size_t i = 0; i < n; ++i)
     if (h.files[i].kind != "original") {
       parts_of += kPartKinds.count(h.files[i].kind) > 0;
@@ -374,11 +412,13 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
     int found10 = 0, of10 = 0;
     for (const auto& [kind, counts] : s.per_kind)
       if (kind != "decimated-10") found10 += counts.first, of10 += counts.second;
-    const std::string threshold = m == "D2" ? "L1 <= " + std::to_string(t.d2).substr(0, 5)
-                                  : m == "resemblance"
-                                      ? ">= " + std::to_string(t.resemblance).substr(0, 5)
-                                  : m == "duplicates" ? "defaults"
-                                                      : "equal";
+    const std::string threshold =
+        m == "D2"            ? "L1 <= " + std::to_string(t.d2).substr(0, 5)
+        : m == "resemblance" ? ">= " + std::to_string(t.resemblance).substr(0, 5)
+        : m == "duplicates"
+            ? "verified >= " + std::to_string(t.dup_resemblance).substr(0, 5) +
+                  ", containment >= " + std::to_string(t.dup_containment).substr(0, 4)
+            : "equal";
     std::printf("| %s | %s | %.3f | %.3f | %.3f |\n", m.c_str(), threshold.c_str(), s.precision(),
                 s.recall(), of10 ? static_cast<double>(found10) / of10 : 0.0);
   }
@@ -455,6 +495,7 @@ int bench_main(int argc, char** argv) {
             return estimate_resemblance(built.whole[i], built.whole[j]).resemblance;
           },
           false, r_candidates);
+      std::tie(chosen.dup_resemblance, chosen.dup_containment) = choose_dup_thresholds(built);
       have_thresholds = true;
     }
     if (half == "both" || half == h)

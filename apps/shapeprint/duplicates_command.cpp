@@ -25,19 +25,20 @@ struct DuplicatesCommand {
   DuplicateOptions options;
 };
 
-std::string containment_text(const DuplicatePair& p) {
-  return p.containment ? significant(*p.containment, 3) : "-";
+std::string optional_text(const std::optional<double>& v, int digits) {
+  return v ? significant(*v, digits) : "";
 }
 
 void write_csv(const std::string& path, const Duplicates& d) {
   write_atomically(path, [&](const std::string& temporary) {
     std::ofstream out(temporary);
-    out << "a,b,relation,resemblance,containment,mirrored\n";
+    out << "a,b,relation,resemblance,verified,containment,verified_containment,mirrored\n";
     for (const DuplicatePair& p : d.pairs)
       out << csv_field(d.paths[p.a]) << ',' << csv_field(d.paths[p.b]) << ','
           << to_string(p.relation) << ',' << significant(p.resemblance, 4) << ','
-          << (p.containment ? significant(*p.containment, 4) : "") << ','
-          << (p.mirrored ? "true" : "false") << '\n';
+          << significant(p.verified, 4) << ',' << optional_text(p.containment, 4) << ','
+          << optional_text(p.verified_containment, 4) << ',' << (p.mirrored ? "true" : "false")
+          << '\n';
     if (!out) throw InputError(path, "cannot write the CSV file");
   });
 }
@@ -79,11 +80,13 @@ void print_table(const Duplicates& d) {
   }
   if (d.pairs.empty()) return;
   // Paths last and whole: a table cut to columns would hide which file is which.
-  std::printf("relation resemblance containment mirrored  a -> b (a part first)\n");
-  for (const DuplicatePair& p : d.pairs)
-    std::printf("%-8s %11.3f %11s %-8s  %s -> %s\n", to_string(p.relation).c_str(), p.resemblance,
-                containment_text(p).c_str(), p.mirrored ? "yes" : "no", d.paths[p.a].c_str(),
-                d.paths[p.b].c_str());
+  std::printf("relation resemblance verified containment mirrored  a -> b (a part first)\n");
+  for (const DuplicatePair& p : d.pairs) {
+    const std::string containment = optional_text(p.verified_containment, 3);
+    std::printf("%-8s %11.3f %8.3f %11s %-8s  %s -> %s\n", to_string(p.relation).c_str(),
+                p.resemblance, p.verified, containment.empty() ? "-" : containment.c_str(),
+                p.mirrored ? "yes" : "no", d.paths[p.a].c_str(), d.paths[p.b].c_str());
+  }
 }
 
 void run(DuplicatesCommand& c) {

@@ -112,14 +112,22 @@ void add_candidates(const std::vector<std::size_t>& rows, const Get& fingerprint
                 static_cast<std::uint32_t>(rows[p.second]));
 }
 
-std::optional<Eigen::Matrix4d> fitted_motion(const Fingerprint& a, const Fingerprint& b,
-                                             bool& mirrored) {
+/// The motion the matched shingles of `a` and `b` agree on, and the estimate `r` scaled by the
+/// share of the matched shingle pairs it fits: chance matches between unrelated shapes scatter
+/// and fit no one motion, so they drop out.
+struct VerifiedMatch {
+  MatchedMotion motion;
+  double verified = 0;
+};
+
+VerifiedMatch verify(const Fingerprint& a, const Fingerprint& b, double r) {
   MotionFitOptions fit;
   fit.tolerance = 2 * a.params.sampling.delta;
-  const MatchedMotion motion = fit_matched_motion(overlap_hints(a, b).matches, fit);
-  mirrored = motion.found && motion.mirrored;
-  if (!motion.found) return std::nullopt;
-  return motion.a_to_b;
+  const std::vector<MatchedShingle> matches = overlap_hints(a, b).matches;
+  VerifiedMatch out;
+  out.motion = fit_matched_motion(matches, fit);
+  if (out.motion.found) out.verified = r * out.motion.inliers / static_cast<double>(matches.size());
+  return out;
 }
 
 /// The pair (i, j) if it is related, oriented so that a part comes first.
@@ -132,6 +140,7 @@ std::optional<DuplicatePair> relate(const std::vector<Shape>& shapes, std::size_
   // Containment at each shared part level, of the shape with fewer shingles in the other.
   int part_level = 0;
   bool i_smaller = true;
+  double part_resemblance = 0;
   for (const auto& [level, fa] : shapes[i].parts) {
     const auto other = shapes[j].parts.find(level);
     if (other == shapes[j].parts.end()) continue;
@@ -146,33 +155,44 @@ std::optional<DuplicatePair> relate(const std::vector<Shape>& shapes, std::size_
       p.containment = c;
       part_level = level;
       i_smaller = smaller;
+      part_resemblance = r;
     }
   }
-  if (p.resemblance >= o.copy_resemblance) {
-    p.relation = Relation::Copy;
-  } else if (p.resemblance >= o.min_resemblance) {
-    p.relation = Relation::Variant;
-  } else if (p.containment && *p.containment >= o.min_containment) {
-    p.relation = Relation::Part;
-  } else {
-    return std::nullopt;
+  // Verified values never exceed the estimates, so pairs below every threshold stop here.
+  const bool may_resemble = p.resemblance >= o.min_resemblance;
+  const bool may_contain = p.containment && *p.containment >= o.min_containment;
+  if (!may_resemble && !may_contain) return std::nullopt;
+  VerifiedMatch whole_match, part_match;
+  if (may_resemble) {
+    whole_match = verify(shapes[i].whole, shapes[j].whole, p.resemblance);
+    p.verified = whole_match.verified;
   }
-  if (p.relation == Relation::Part) {
-    if (!i_smaller) std::swap(p.a, p.b);
-    const Shape& a = shapes[p.a];
-    const Shape& b = shapes[p.b];
-    p.transform = fitted_motion(a.parts.at(part_level), b.parts.at(part_level), p.mirrored);
-  } else {
+  const std::size_t part = i_smaller ? i : j, whole = i_smaller ? j : i;
+  if (may_contain) {
+    const Fingerprint& fa = shapes[part].parts.at(part_level);
+    const Fingerprint& fb = shapes[whole].parts.at(part_level);
+    part_match = verify(fa, fb, part_resemblance);
+    p.verified_containment =
+        containment_estimate(part_match.verified, static_cast<double>(fa.num_shingles),
+                             static_cast<double>(fb.num_shingles));
+  }
+  if (p.verified >= o.min_resemblance) {
+    p.relation = p.verified >= o.copy_resemblance ? Relation::Copy : Relation::Variant;
+    p.mirrored = whole_match.motion.mirrored;
     // Fitted between unit-diagonal copies: y_b = R y_a + t with y = x / diagonal, so
     // x_b = (d_b / d_a) R x_a + d_b t.
-    const Shape& a = shapes[p.a];
-    const Shape& b = shapes[p.b];
-    p.transform = fitted_motion(a.whole, b.whole, p.mirrored);
-    if (p.transform) {
-      p.transform->topLeftCorner<3, 3>() *= b.diagonal / a.diagonal;
-      p.transform->topRightCorner<3, 1>() *= b.diagonal;
-    }
+    Eigen::Matrix4d t = whole_match.motion.a_to_b;
+    t.topLeftCorner<3, 3>() *= shapes[j].diagonal / shapes[i].diagonal;
+    t.topRightCorner<3, 1>() *= shapes[j].diagonal;
+    p.transform = t;
+    return p;
   }
+  if (!p.verified_containment || *p.verified_containment < o.min_containment) return std::nullopt;
+  p.a = part;
+  p.b = whole;
+  p.relation = Relation::Part;
+  p.mirrored = part_match.motion.mirrored;
+  p.transform = part_match.motion.a_to_b;
   return p;
 }
 
@@ -311,7 +331,10 @@ nlohmann::json to_json(const Duplicates& d) {
     pairs.push_back({{"a", d.paths[p.a]},
                      {"b", d.paths[p.b]},
                      {"resemblance", p.resemblance},
+                     {"verified", p.verified},
                      {"containment", p.containment ? nlohmann::json(*p.containment) : nullptr},
+                     {"verified_containment",
+                      p.verified_containment ? nlohmann::json(*p.verified_containment) : nullptr},
                      {"relation", to_string(p.relation)},
                      {"mirrored", p.mirrored},
                      {"transform", p.transform ? motion_to_json(*p.transform) : nullptr}});

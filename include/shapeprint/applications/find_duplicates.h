@@ -15,20 +15,23 @@ namespace shapeprint {
 
 /// How two shapes of a collection are related.
 enum class Relation {
-  Copy,     ///< the same shape moved, re-saved, rescaled or mirrored: resemblance >= copy level
-  Variant,  ///< shares much of its geometry: resemblance >= min_resemblance
-  Part,     ///< most of the smaller shape's surface lies on the larger, at the same scale
+  Copy,     ///< the same shape moved, re-saved or rescaled: verified >= copy_resemblance
+  Variant,  ///< shares much of its geometry: verified >= min_resemblance
+  Part,     ///< most of the smaller shape lies on the larger, at the same scale: verified
+            ///< containment >= min_containment
 };
 std::string to_string(Relation relation);
 
 struct DuplicateOptions {
-  /// A pair resembling this much, scale-normalised (unit diagonal, whole-shape defaults), is a
-  /// copy or a variant.
-  double min_resemblance = 0.2;
+  /// A pair whose verified resemblance, scale-normalised (unit diagonal, whole-shape defaults),
+  /// reaches this is a copy or a variant. This and min_containment were chosen on the
+  /// development half of bench/duplicates: the highest recall at pairwise precision >= 0.99
+  /// (docs/duplicates.md).
+  double min_resemblance = 0.05;
   double copy_resemblance = 0.8;  ///< at or above: a copy
   /// Otherwise a pair is a part when this share of the smaller shape's part-scale shingles is
-  /// estimated to lie in the larger's (containment_estimate).
-  double min_containment = 0.5;
+  /// estimated to lie in the larger's, from the verified resemblance (verified_containment).
+  double min_containment = 0.2;
   bool parts = true;  ///< fingerprint at the part scales too (three fingerprints a shape)
   int m = 1000;
   std::uint64_t seed = 1;
@@ -39,17 +42,24 @@ struct DuplicateOptions {
 
 struct DuplicatePair {
   std::size_t a = 0, b = 0;  ///< indices into Duplicates::paths; a part pair has the part as a
-  double resemblance = 0.0;  ///< scale-normalised
-  /// Share of a's shingles estimated to lie in b at the finest part scale both were
-  /// fingerprinted at; unset when they share none (diagonals more than 2-4x apart) or without
-  /// parts.
+  double resemblance = 0.0;  ///< estimated, scale-normalised
+  /// The resemblance times the share of the matched shingle pairs that one motion (rigid, or a
+  /// reflection and one) fits: chance matches between unrelated shapes fit none. 0 when the
+  /// resemblance is below min_resemblance (not verified).
+  double verified = 0.0;
+  /// Share of a's shingles estimated to lie in b (containment_estimate) at the part scale both
+  /// were fingerprinted at where it is largest; unset when they share none (diagonals more than
+  /// 2-4x apart) or without parts.
   std::optional<double> containment;
+  /// The same from the verified part-scale resemblance; set when containment reaches
+  /// min_containment (the pair was tried as a part).
+  std::optional<double> verified_containment;
   Relation relation = Relation::Variant;
   /// b is a mirror image of a: a reflection explains the matched shingles clearly better than
   /// any rigid motion (never for mirror-symmetric shapes, whose mirror image is a moved copy).
   bool mirrored = false;
-  /// Taking a's file coordinates onto b's (a similarity, improper when mirrored), when enough
-  /// matched shingles agree on one.
+  /// Taking a's file coordinates onto b's (a similarity, improper when mirrored): the motion the
+  /// matched shingles agree on, set for every related pair.
   std::optional<Eigen::Matrix4d> transform;
 };
 
@@ -81,8 +91,9 @@ Duplicates find_duplicates(const std::vector<Surface>& surfaces,
                            SkippedInputs* skipped = nullptr);
 
 /// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",
-/// "resemblance", "containment" (or null), "relation", "mirrored", "transform" (4 x 4 rows, or
-/// null)}]}: what `duplicates --json` prints and shapeprint.duplicates() returns.
+/// "resemblance", "verified", "containment" and "verified_containment" (or null), "relation",
+/// "mirrored", "transform" (4 x 4 rows, or null)}]}: what `duplicates --json` prints and
+/// shapeprint.duplicates() returns.
 nlohmann::json to_json(const Duplicates& duplicates);
 
 }  // namespace shapeprint

@@ -23,6 +23,8 @@ add_executable(duplicates duplicates.cpp)
 target_link_libraries(duplicates PRIVATE shapeprint_applications shapeprint_test_support
                       OpenSSL::Crypto CLI11::CLI11)
 target_compile_definitions(duplicates PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(self_join self_join.cpp)
+target_link_libraries(self_join PRIVATE shapeprint shapeprint_test_support CLI11::CLI11)
 add_executable(scaling scaling.cpp)
 target_link_libraries(scaling PRIVATE shapeprint shapeprint_plot shapeprint_test_support CLI11::CLI11)
 

@@ -678,6 +678,17 @@ TEST(Cli, DuplicatesGroupsCopiesWritesCsvAndRefusesBadInputOnOneLine) {
   expect_refused(
       run("duplicates -q " + mesh + " " + cup + " --png " + (dir / "plain" / "d").string()),
       "cannot create the output folder", 4);
+  // A store's fingerprints join the same way, named by their stored names.
+  const std::string db = (dir / "shapes.db").string();
+  ASSERT_EQ(run("db init -q " + db + " --normalize diagonal").status, 0);
+  ASSERT_EQ(run("db add -q " + db + " " + mesh + " " + cup + " " + copy).status, 0);
+  const CliRun stored = run("duplicates -q --json --db " + db);
+  ASSERT_EQ(stored.status, 0) << stored.err;
+  const auto sj = nlohmann::json::parse(stored.out);
+  ASSERT_EQ(sj["groups"].size(), 1u);
+  EXPECT_EQ(sj["groups"][0]["members"], nlohmann::json({"bun_zipper_res3", "copy"}));
+  EXPECT_EQ(sj["pairs"][0]["relation"], "copy");
+  expect_refused(run("duplicates -q --db " + db + " " + mesh), "FILES (two or more) or --db", 2);
   // --keep-going relates what it can read, names the rest and exits 1.
   const CliRun kept = run("duplicates -q --json --keep-going " + mesh + " " + missing + " " + copy);
   EXPECT_EQ(kept.status, 1) << kept.err;

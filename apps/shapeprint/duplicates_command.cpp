@@ -18,7 +18,7 @@ namespace {
 
 struct DuplicatesCommand {
   std::vector<std::string> files;
-  std::string csv, png;
+  std::string csv, png, db;
   bool json = false, keep_going = false, quiet = false, no_parts = false;
   int jobs = 0;
   std::vector<double> viewpoint;
@@ -95,9 +95,21 @@ void run(DuplicatesCommand& c) {
   c.options.parts = !c.no_parts;
   c.options.read = read_options_for(c.viewpoint);
   c.options.show_progress = !c.quiet;
+  if (c.db.empty() == c.files.empty())
+    throw std::invalid_argument("duplicates takes FILES (two or more) or --db STORE, not both");
+  if (c.db.empty() && c.files.size() < 2)
+    throw std::invalid_argument("duplicates needs at least two files");
+  if (!c.png.empty() && !c.db.empty())
+    throw std::invalid_argument("--png draws the files; a store holds fingerprints only");
   if (!c.png.empty()) prepare_output_folder(c.png);
-  const Duplicates d = find_duplicates(c.files, c.options, c.keep_going ? &skipped : nullptr);
-  if (d.paths.empty()) throw std::runtime_error("no input could be read");
+  Duplicates d;
+  if (c.db.empty()) {
+    d = find_duplicates(c.files, c.options, c.keep_going ? &skipped : nullptr);
+  } else {
+    const std::unique_ptr<FingerprintStore> store = open_store(c.db);
+    d = find_duplicates(*store, c.options);
+  }
+  if (d.paths.empty() && c.db.empty()) throw std::runtime_error("no input could be read");
   if (!c.csv.empty()) write_csv(c.csv, d);
   if (!c.png.empty()) write_contact_sheets(c.png, d, c.options.read);
   if (c.json)
@@ -115,9 +127,10 @@ void register_duplicates_command(CLI::App& app) {
       "duplicates",
       "find every copy, variant and part among meshes or scans: scale-normalised fingerprints "
       "and absolute part scales, candidate pairs from an LSH self-join, re-ranked and grouped");
-  sub->add_option("files", c->files, "meshes or scans (any supported format)")
-      ->required()
-      ->expected(2, -1);
+  sub->add_option("files", c->files, "meshes or scans (any supported format)")->expected(0, -1);
+  sub->add_option("--db", c->db,
+                  "join the fingerprints of this store instead (copies and variants: a store "
+                  "holds one scale, so no parts)");
   sub->add_option("--min", c->options.min_resemblance,
                   "scale-normalised resemblance from which a pair is a variant")
       ->capture_default_str()

@@ -216,6 +216,47 @@ std::vector<std::vector<std::size_t>> connected_groups(std::size_t n,
   return groups;  // by first member: roots are the smallest index of their group
 }
 
+/// Candidates of `shapes` by the LSH self-joins, related and grouped.
+Duplicates join_collection(const std::vector<Shape>& shapes, const DuplicateOptions& o) {
+  const int m = shapes.empty() ? o.m : shapes.front().whole.params.m;  // a store's own m
+  std::vector<std::size_t> all(shapes.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  std::set<RowPair> candidates;
+  add_candidates(
+      all, [&](std::size_t i) -> const Fingerprint& { return shapes[i].whole; }, m,
+      o.min_resemblance, candidates);
+  if (o.parts) {
+    std::map<int, std::vector<std::size_t>> by_level;
+    for (std::size_t i = 0; i < shapes.size(); ++i)
+      for (const auto& [level, fp] : shapes[i].parts) by_level[level].push_back(i);
+    const double c = o.min_containment, k = kSmallestPartShare;
+    const double part_threshold = c * k / (1 + k - c * k);  // resemblance of such a part
+    for (const auto& [level, rows] : by_level)
+      add_candidates(
+          rows,
+          [&, level = level](std::size_t i) -> const Fingerprint& {
+            return shapes[i].parts.at(level);
+          },
+          m, part_threshold, candidates);
+  }
+
+  Duplicates out;
+  for (const Shape& s : shapes) out.paths.push_back(s.path);
+  out.candidate_pairs = candidates.size();
+  const std::vector<RowPair> ordered(candidates.begin(), candidates.end());
+  std::vector<std::optional<DuplicatePair>> related(ordered.size());
+  tbb::parallel_for(std::size_t{0}, ordered.size(), [&](std::size_t k) {
+    related[k] = relate(shapes, ordered[k].first, ordered[k].second, o);
+  });
+  for (auto& p : related)
+    if (p) out.pairs.push_back(*p);
+  std::sort(out.pairs.begin(), out.pairs.end(), [](const DuplicatePair& x, const DuplicatePair& y) {
+    return std::tie(x.a, x.b) < std::tie(y.a, y.b);
+  });
+  out.groups = connected_groups(shapes.size(), out.pairs);
+  return out;
+}
+
 }  // namespace
 
 std::string to_string(Relation relation) {
@@ -280,43 +321,20 @@ Duplicates find_duplicates(const std::vector<Surface>& surfaces,
   check_options(o);
   if (names.size() != surfaces.size())
     throw std::invalid_argument("find_duplicates needs one name per surface");
-  const std::vector<Shape> shapes = fingerprint_collection(surfaces, names, o, skipped);
+  return join_collection(fingerprint_collection(surfaces, names, o, skipped), o);
+}
 
-  std::vector<std::size_t> all(shapes.size());
-  std::iota(all.begin(), all.end(), std::size_t{0});
-  std::set<RowPair> candidates;
-  add_candidates(
-      all, [&](std::size_t i) -> const Fingerprint& { return shapes[i].whole; }, o.m,
-      o.min_resemblance, candidates);
-  if (o.parts) {
-    std::map<int, std::vector<std::size_t>> by_level;
-    for (std::size_t i = 0; i < shapes.size(); ++i)
-      for (const auto& [level, fp] : shapes[i].parts) by_level[level].push_back(i);
-    const double c = o.min_containment, k = kSmallestPartShare;
-    const double part_threshold = c * k / (1 + k - c * k);  // resemblance of such a part
-    for (const auto& [level, rows] : by_level)
-      add_candidates(
-          rows,
-          [&, level = level](std::size_t i) -> const Fingerprint& {
-            return shapes[i].parts.at(level);
-          },
-          o.m, part_threshold, candidates);
-  }
-
-  Duplicates out;
-  for (const Shape& s : shapes) out.paths.push_back(s.path);
-  out.candidate_pairs = candidates.size();
-  const std::vector<RowPair> ordered(candidates.begin(), candidates.end());
-  std::vector<std::optional<DuplicatePair>> related(ordered.size());
-  tbb::parallel_for(std::size_t{0}, ordered.size(), [&](std::size_t k) {
-    related[k] = relate(shapes, ordered[k].first, ordered[k].second, o);
-  });
-  for (auto& p : related)
-    if (p) out.pairs.push_back(*p);
-  std::sort(out.pairs.begin(), out.pairs.end(), [](const DuplicatePair& x, const DuplicatePair& y) {
-    return std::tie(x.a, x.b) < std::tie(y.a, y.b);
-  });
-  out.groups = connected_groups(shapes.size(), out.pairs);
+Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& o) {
+  check_options(o);
+  std::vector<std::int64_t> ids;
+  for (const ShapeRecord& r : store.list()) ids.push_back(r.id);
+  std::vector<Shape> shapes;
+  for (StoredShape& stored : store.load(ids))
+    shapes.push_back({stored.record.name, 1.0, std::move(stored.fingerprint), {}});
+  Duplicates out = join_collection(shapes, o);
+  // Stored centres are in the store's frame: file coordinates only without normalisation.
+  if (store.header().normalization != Normalization::None)
+    for (DuplicatePair& p : out.pairs) p.transform.reset();
   return out;
 }
 

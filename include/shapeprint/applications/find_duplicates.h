@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shapeprint/applications/fingerprint_batch.h"
+#include "shapeprint/store/fingerprint_store.h"
 
 namespace shapeprint {
 
@@ -89,6 +90,12 @@ Duplicates find_duplicates(const std::vector<std::string>& paths, const Duplicat
 Duplicates find_duplicates(const std::vector<Surface>& surfaces,
                            const std::vector<std::string>& names, const DuplicateOptions& options,
                            SkippedInputs* skipped = nullptr);
+
+/// The fingerprints of a store joined the same way, named by their stored names: copies and
+/// variants only (a store holds one scale, so there are no parts; `parts` and the part threshold
+/// play no part), with the store's m; transforms only for a store without normalisation, whose
+/// stored shingle centres are in file coordinates.
+Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& options);
 
 /// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",
 /// "resemblance", "verified", "containment" and "verified_containment" (or null), "relation",

@@ -43,13 +43,6 @@ struct File {
   int other_family = -1;   ///< a merged file's second model
 };
 
-Surface mapped(const Surface& s, const Eigen::Matrix4d& t) {
-  Surface out = transformed(s, t);
-  if (t.topLeftCorner<3, 3>().determinant() < 0)
-    for (Eigen::Vector3i& f : out.triangles) std::swap(f[1], f[2]);
-  return out;
-}
-
 /// Every triangle split into four at its edge midpoints (shared midpoints merged by the reader).
 Surface subdivided(const Surface& s) {
   Surface out;
@@ -123,13 +116,14 @@ void write_variants(const Surface& mesh, const Surface& other, int family, int o
   add("stl", mesh, ".stl");
   add("obj", mesh, ".obj");
   add("off", mesh, ".off");
-  add("moved", fixtures::resaved(mapped(mesh, motion), fixtures::SavedPrecision::Digits7), ".ply");
-  add("inches", mapped(mesh, inches), ".obj");
-  add("metres", mapped(mesh, metres), ".ply");
+  add("moved", fixtures::resaved(fixtures::mapped(mesh, motion), fixtures::SavedPrecision::Digits7),
+      ".ply");
+  add("inches", fixtures::mapped(mesh, inches), ".obj");
+  add("metres", fixtures::mapped(mesh, metres), ".ply");
   add("decimated-50", fixtures::decimated(mesh, 0.5), ".ply");
   add("decimated-10", fixtures::decimated(mesh, 0.1), ".ply");
   add("subdivided", subdivided(mesh), ".ply");
-  add("mirrored", mapped(mesh, mirror), ".ply");
+  add("mirrored", fixtures::mapped(mesh, mirror), ".ply");
   add("noisy-0.2", fixtures::with_noise(mesh, 0.002 * diagonal, seed), ".ply");
   add("noisy-0.5", fixtures::with_noise(mesh, 0.005 * diagonal, seed), ".ply");
   add("cut-70", fixtures::cropped(mesh, 0.7, cut_direction), ".ply");

@@ -132,15 +132,6 @@ TEST(FitMatchedMotion, RecoversRigidMotionsAndReflectionsAndLeavesSymmetricShape
 
 namespace {
 
-/// `s` under the linear map and shift `t`; an improper map turns the triangles inside out, so a
-/// mirror image (as modelling programs make one) also reverses them to keep them facing out.
-Surface mapped(const Surface& s, const Eigen::Matrix4d& t) {
-  Surface out = transformed(s, t);
-  if (t.topLeftCorner<3, 3>().determinant() < 0)
-    for (Eigen::Vector3i& f : out.triangles) std::swap(f[1], f[2]);
-  return out;
-}
-
 /// `a` and `b` in one file: `b` scaled to `scale` times a's diagonal and placed beside it.
 Surface merged(const Surface& a, const Surface& b, double scale) {
   Surface out = a;
@@ -174,10 +165,11 @@ TEST(FindDuplicates, EveryKindOfCopyIsFoundRelatedAndPlacedAndNothingUnrelatedJo
   Eigen::Matrix4d inches = Eigen::Matrix4d::Identity();
   inches.topLeftCorner<3, 3>() *= 25.4;
   write_surface(bunny, dir + "/bunny.ply");
-  write_surface(fixtures::resaved(mapped(bunny, motion), fixtures::SavedPrecision::Digits7),
-                dir + "/bunny_moved.ply");
-  write_surface(mapped(bunny, inches), dir + "/bunny_inches.ply");
-  write_surface(mapped(bunny, mirror), dir + "/bunny_mirrored.ply");
+  write_surface(
+      fixtures::resaved(fixtures::mapped(bunny, motion), fixtures::SavedPrecision::Digits7),
+      dir + "/bunny_moved.ply");
+  write_surface(fixtures::mapped(bunny, inches), dir + "/bunny_inches.ply");
+  write_surface(fixtures::mapped(bunny, mirror), dir + "/bunny_mirrored.ply");
   write_surface(fixtures::cropped(bunny, 0.7, Eigen::Vector3d(0, 1, 0)), dir + "/bunny_cut.ply");
   // The horse moved next to the bunny: what matters is that the bunny is a part of the file.
   Surface horse_beside = horse;

@@ -132,6 +132,13 @@ Surface resaved(const Surface& surface, SavedPrecision precision) {
   return out;
 }
 
+Surface mapped(const Surface& surface, const Eigen::Matrix4d& t) {
+  Surface out = transformed(surface, t);
+  if (t.topLeftCorner<3, 3>().determinant() < 0)
+    for (Eigen::Vector3i& f : out.triangles) std::swap(f[1], f[2]);
+  return out;
+}
+
 Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vector3d& direction) {
   const Eigen::Vector3d axis = direction.normalized();
   std::vector<std::pair<double, int>> order;  // (height of the centroid, triangle)

@@ -42,6 +42,11 @@ std::string to_string(SavedPrecision precision);
 /// The surface as it reads back after being saved at `precision` (each coordinate rounded).
 Surface resaved(const Surface& surface, SavedPrecision precision);
 
+/// `surface` under the linear map and shift `t` (a similarity, or a mirror); an improper map turns
+/// the triangles inside out, so a mirror image (as modelling programs make one) also reverses
+/// them to keep them facing out.
+Surface mapped(const Surface& surface, const Eigen::Matrix4d& t);
+
 /// The part of a mesh on one side of a plane (normal `direction`), placed so that it keeps about
 /// `area_fraction` of the area (whole triangles, chosen by their centroids).
 Surface cropped(const Surface& surface, double area_fraction, const Eigen::Vector3d& direction);

@@ -400,6 +400,7 @@ int bench_main(int argc, char** argv) {
     r.base = base;
     r.delta = delta;
     r.rho = rho;
+    r.base.sampling.method = Sampler::Repulsion;  // what resolve_batch gives range scans
     if (normal_radius > 0) r.normal_radius = normal_radius;
     scans_experiment(data, resolve_parameters(r, 1.0), out, overlap_radius);
   }

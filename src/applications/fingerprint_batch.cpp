@@ -31,6 +31,9 @@ BatchParameters resolve_batch(const std::vector<Surface>& surfaces, const BatchO
     make_scan_preset(out.effective);
     out.chose_scan_preset = true;
   }
+  // Range scans keep the sampler the scan presets use even when lengths are given: the
+  // partial-overlap figures were measured with it (docs/accuracy.md).
+  if (all_scans && !options.fragile) out.effective.base.sampling.method = Sampler::Repulsion;
   out.reference_diagonal = reference_diagonal(surfaces);
   out.scales = resolve_scales(out.effective, options.rhos, out.reference_diagonal);
   double smallest = out.reference_diagonal;

@@ -52,8 +52,9 @@ struct BatchParameters {
 /// Applies the presets of `options` to its request (no preset chosen from the inputs yet).
 ParameterRequest effective_request(const BatchOptions& options);
 
-/// Resolves `options` against `surfaces` (at least one). Throws std::invalid_argument for
-/// lengths out of range.
+/// Resolves `options` against `surfaces` (at least one); when every surface is a range scan the
+/// sampler is repulsion (the scan presets'), unless the request names one. Throws
+/// std::invalid_argument for lengths out of range.
 BatchParameters resolve_batch(const std::vector<Surface>& surfaces, const BatchOptions& options);
 
 /// Inputs a batch left out: each named with its reason, through `report` (e.g. a line on stderr)

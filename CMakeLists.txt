@@ -26,8 +26,12 @@ find_package(TBB REQUIRED)
 find_package(OpenMP REQUIRED)  # only to run Open3D's registration on one thread
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# lib3mf's pkg-config file asks for libzip and zlib too, which only its static build needs.
+find_path(LIB3MF_INCLUDE_DIR Model/COM/NMR_DLLInterfaces.h PATH_SUFFIXES lib3mf REQUIRED)
+find_library(LIB3MF_LIBRARY 3MF REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(PostgreSQL REQUIRED)
 
@@ -46,6 +50,8 @@ add_library(shapeprint
   src/io/read_pcd.cpp
   src/io/read_ply.cpp
   src/io/read_stl.cpp
+  src/io/read_gltf.cpp
+  src/io/read_3mf.cpp
   src/io/text_lines.cpp
   src/io/write_surface.cpp
   src/io/read_scan_poses.cpp
@@ -93,8 +99,9 @@ target_include_directories(shapeprint PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(shapeprint PRIVATE ${LIB3MF_INCLUDE_DIR})
 target_link_libraries(shapeprint PUBLIC Eigen3::Eigen Open3D::Open3D TBB::tbb nlohmann_json::nlohmann_json
-                      PRIVATE OpenMP::OpenMP_CXX)
+                      PRIVATE OpenMP::OpenMP_CXX TinyGLTF::TinyGLTF ${LIB3MF_LIBRARY})
 
 add_library(shapeprint_store
   src/store/fingerprint_store.cpp
@@ -239,5 +246,5 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libeigen3-dev, libopen3d-dev, libtbb-dev, nlohmann-json3-dev, libsqlite3-dev, libpq-dev, libcairo2-dev, python3, python3-numpy")
+    "libeigen3-dev, libopen3d-dev, libtbb-dev, nlohmann-json3-dev, libtinygltf-dev, lib3mf-dev, libsqlite3-dev, libpq-dev, libcairo2-dev, python3, python3-numpy")
 include(CPack)

@@ -116,6 +116,8 @@ void write_variants(const Surface& mesh, const Surface& other, int family, int o
   add("stl", mesh, ".stl");
   add("obj", mesh, ".obj");
   add("off", mesh, ".off");
+  add("glb", mesh, ".glb");
+  add("3mf", mesh, ".3mf");
   add("moved", fixtures::resaved(fixtures::mapped(mesh, motion), fixtures::SavedPrecision::Digits7),
       ".ply");
   add("inches", fixtures::mapped(mesh, inches), ".obj");
@@ -131,10 +133,10 @@ void write_variants(const Surface& mesh, const Surface& other, int family, int o
   add("plate", plate(mesh), ".ply");
 }
 
-const std::vector<std::string> kKinds = {"stl",        "obj",      "off",          "moved",
-                                         "inches",     "metres",   "decimated-50", "decimated-10",
-                                         "subdivided", "mirrored", "noisy-0.2",    "noisy-0.5",
-                                         "cut-70",     "merged",   "plate"};
+const std::vector<std::string> kKinds = {
+    "stl",       "obj",       "off",          "glb",          "3mf",        "moved",
+    "inches",    "metres",    "decimated-50", "decimated-10", "subdivided", "mirrored",
+    "noisy-0.2", "noisy-0.5", "cut-70",       "merged",       "plate"};
 const std::set<std::string> kPartKinds = {"cut-70", "merged", "plate"};
 constexpr double kPermissiveResemblance = 0.05, kPermissiveContainment = 0.2;
 

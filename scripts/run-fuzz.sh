@@ -11,12 +11,13 @@ runs=${1:-1000000}
 seconds=${2:-1800}
 shift $(($# < 2 ? $# : 2))
 formats=("$@")
-[[ ${#formats[@]} -gt 0 ]] || formats=(fp off ply obj stl xyz pcd conf labels)
+[[ ${#formats[@]} -gt 0 ]] || formats=(fp off ply obj stl gltf glb 3mf xyz pcd conf labels)
 command -v clang++-14 >/dev/null || sudo apt-get install -y clang-14 libfuzzer-14-dev libclang-rt-14-dev
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSHAPEPRINT_FUZZ=ON -DSHAPEPRINT_BUILD_TESTS=OFF -DSHAPEPRINT_BUILD_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j "$(nproc)" --target "${formats[@]/#/fuzz_}"
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizer-suppressions.txt:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 for format in "${formats[@]}"; do
   mkdir -p "build-fuzz/corpus/$format" "build-fuzz/findings/$format"

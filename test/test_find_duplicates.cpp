@@ -229,9 +229,11 @@ TEST(FindDuplicates, EveryKindOfCopyIsFoundRelatedAndPlacedAndNothingUnrelatedJo
   ASSERT_TRUE(in_merged);
   EXPECT_EQ(in_merged->relation, Relation::Part);
   expect_transform(in_merged, Eigen::Matrix4d::Identity(), true);
-  for (const DuplicatePair& p : d.pairs)
-    if (!d.paths[p.a].ends_with("mirrored.ply") && !d.paths[p.b].ends_with("mirrored.ply"))
+  for (const DuplicatePair& p : d.pairs) {
+    if (!d.paths[p.a].ends_with("mirrored.ply") && !d.paths[p.b].ends_with("mirrored.ply")) {
       EXPECT_FALSE(p.mirrored) << d.paths[p.a] << " " << d.paths[p.b];
+    }
+  }
 
   // The same inputs give the same answer.
   EXPECT_EQ(to_json(find_duplicates(paths, {})), to_json(d));

@@ -54,7 +54,8 @@ void register_fingerprint_command(CLI::App& app) {
   auto c = std::make_shared<FingerprintCommand>();
   CLI::App* sub = app.add_subcommand(
       "fingerprint", "compute the fingerprint of each mesh or scan, written as DIR/<name>.fp");
-  sub->add_option("inputs", c->inputs, "meshes (ply obj off stl) or clouds (ply pcd xyz)")
+  sub->add_option("inputs", c->inputs,
+                  "meshes (ply obj off stl gltf glb 3mf) or clouds (ply pcd xyz xyzn pts)")
       ->required();
   sub->add_option("-o,--output", c->output_dir, "output directory (default: next to each input)");
   sub->add_flag("--json", c->json, "print a JSON summary of the written fingerprints");

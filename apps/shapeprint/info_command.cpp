@@ -1,9 +1,12 @@
-// shapeprint info X.fp: header and summary of a fingerprint file.
+// shapeprint info X.fp: header and summary of a fingerprint file. shapeprint info SHAPE: what a
+// mesh or scan file holds, and the parts of a file with several objects (glTF).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "commands.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
+#include "shapeprint/io/read_surface.h"
 #include "shapeprint/util/format.h"
 #include "shared_options.h"
 
@@ -48,7 +51,51 @@ void print_scale(const Fingerprint& fp) {
                                                  "fingerprints of the same algorithm)");
 }
 
+/// The area of one part of a file's mesh.
+double part_area(const MeshArrays& arrays, const MeshPart& part) {
+  Surface piece;
+  piece.vertices = arrays.vertices;
+  const auto first = arrays.triangles.begin() + static_cast<std::ptrdiff_t>(part.first_triangle);
+  piece.triangles.assign(first, first + static_cast<std::ptrdiff_t>(part.triangle_count));
+  return mesh_area(piece);
+}
+
+void run_shape(const InfoCommand& c) {
+  const Surface surface = read_surface(c.path);
+  const bool mesh = !surface.is_point_cloud();
+  MeshArrays arrays;
+  if (mesh) arrays = read_mesh_arrays(c.path);
+  nlohmann::json doc = {{"file", c.path},
+                        {"kind", mesh ? "mesh" : "cloud"},
+                        {"vertices", surface.vertices.size()},
+                        {"triangles", surface.triangles.size()},
+                        {"diagonal", bounding_box_diagonal(surface)}};
+  if (mesh) doc["area"] = mesh_area(surface);
+  doc["parts"] = nlohmann::json::array();
+  for (const MeshPart& p : arrays.parts)
+    doc["parts"].push_back(
+        {{"name", p.name}, {"triangles", p.triangle_count}, {"area", part_area(arrays, p)}});
+  if (c.json) {
+    print_json(doc);
+    return;
+  }
+  std::printf("file            %s\n", c.path.c_str());
+  std::printf("%-15s %zu vertices, %zu triangles (after cleaning)\n", mesh ? "mesh" : "cloud",
+              surface.vertices.size(), surface.triangles.size());
+  if (mesh) std::printf("area            %.6g\n", mesh_area(surface));
+  std::printf("diagonal        %.6g (principal-axes box)\n", bounding_box_diagonal(surface));
+  if (arrays.parts.empty()) return;
+  std::printf("parts           %zu\n", arrays.parts.size());
+  for (const nlohmann::json& p : doc["parts"])
+    std::printf("  %-30s %8zu triangles, area %.6g\n", p["name"].get<std::string>().c_str(),
+                p["triangles"].get<std::size_t>(), p["area"].get<double>());
+}
+
 void run(const InfoCommand& c) {
+  if (std::filesystem::path(c.path).extension() != ".fp") {
+    run_shape(c);
+    return;
+  }
   const std::vector<Fingerprint> scales = read_fingerprint_scales(c.path);
   if (c.json) {
     print_json(to_json(scales, c.entries));
@@ -64,9 +111,10 @@ void run(const InfoCommand& c) {
 
 void register_info_command(CLI::App& app) {
   auto c = std::make_shared<InfoCommand>();
-  CLI::App* sub = app.add_subcommand("info", "show the header and summary of a fingerprint");
-  sub->add_option("fingerprint", c->path, ".fp file")->required();
-  sub->add_flag("--json", c->json, "print the header as JSON");
+  CLI::App* sub = app.add_subcommand(
+      "info", "show the header and summary of a fingerprint, or what a shape file holds");
+  sub->add_option("file", c->path, ".fp file, or a mesh or scan (its size and parts)")->required();
+  sub->add_flag("--json", c->json, "print the header (or the shape's summary) as JSON");
   sub->add_flag("--entries", c->entries, "with --json: include the m min-hash entries");
   sub->callback([c] { run(*c); });
 }

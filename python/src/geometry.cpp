@@ -86,7 +86,8 @@ void bind_geometry(py::module_& m) {
         return read_surface(path.string(), options);
       },
       py::arg("path"), py::arg("viewpoint") = py::none(),
-      "Reads a mesh (PLY, OBJ, OFF, STL) or a scan (PLY without faces, PCD, XYZ, XYZN, PTS).");
+      "Reads a mesh (PLY, OBJ, OFF, STL, glTF/GLB, 3MF) or a scan (PLY without faces, PCD, XYZ, "
+      "XYZN, PTS).");
 }
 
 }  // namespace shapeprint::python

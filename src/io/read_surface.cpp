@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <queue>
 #include <sstream>
@@ -19,6 +20,8 @@
 #include <unordered_map>
 
 #include "open3d_quiet.h"
+#include "read_3mf.h"
+#include "read_gltf.h"
 #include "read_obj.h"
 #include "read_off.h"
 #include "read_pcd.h"
@@ -41,7 +44,8 @@ std::string lower_extension(const std::string& path) {
 }
 
 bool is_mesh_format(const std::string& ext) {
-  return ext == ".ply" || ext == ".obj" || ext == ".off" || ext == ".stl";
+  return ext == ".ply" || ext == ".obj" || ext == ".off" || ext == ".stl" || ext == ".gltf" ||
+         ext == ".glb" || ext == ".3mf";
 }
 
 bool is_cloud_format(const std::string& ext) {
@@ -291,8 +295,9 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
   require_file(path);
   const std::string ext = lower_extension(path);
   if (!is_mesh_format(ext) && !is_cloud_format(ext)) {
-    throw InputError(path, "unsupported format '" + ext +
-                               "' (meshes: ply obj off stl; clouds: ply pcd xyz xyzn pts)");
+    throw InputError(path,
+                     "unsupported format '" + ext +
+                         "' (meshes: ply obj off stl gltf glb 3mf; clouds: ply pcd xyz xyzn pts)");
   }
   if (!is_mesh_format(ext)) {
     std::optional<Eigen::Vector3d> file_viewpoint;
@@ -308,11 +313,24 @@ Surface read_surface(const std::string& path, const ReadOptions& options) {
   return make_mesh(std::move(arrays.vertices), std::move(arrays.triangles), path);
 }
 
+namespace {
+
+/// A plate of copies of one object has one name for every part: number each of them ("bolt #1",
+/// "bolt #2") so that a listing tells them apart.
+void number_repeated_names(std::vector<MeshPart>& parts) {
+  std::map<std::string, int> uses, seen;
+  for (const MeshPart& p : parts) ++uses[p.name];
+  for (MeshPart& p : parts)
+    if (uses[p.name] > 1) p.name += " #" + std::to_string(++seen[p.name]);
+}
+
+}  // namespace
+
 MeshArrays read_mesh_arrays(const std::string& path) {
   require_file(path);
   const std::string ext = lower_extension(path);
   if (!is_mesh_format(ext))
-    throw InputError(path, "unsupported mesh format '" + ext + "' (ply obj off stl)");
+    throw InputError(path, "unsupported mesh format '" + ext + "' (ply obj off stl gltf glb 3mf)");
   // Open3D's readers crash or leak on malformed meshes (docs/reliability.md), and Debian's sends
   // OBJ to assimp, several times slower (docs/performance.md): shapeprint reads meshes itself.
   MeshArrays out;
@@ -322,8 +340,13 @@ MeshArrays read_mesh_arrays(const std::string& path) {
     read_ply(path, out.vertices, out.triangles);
   else if (ext == ".obj")
     read_obj(path, out.vertices, out.triangles);
+  else if (ext == ".gltf" || ext == ".glb")
+    read_gltf(path, out.vertices, out.triangles, out.parts);
+  else if (ext == ".3mf")
+    read_3mf(path, out.vertices, out.triangles, out.parts);
   else
     read_stl(path, out.vertices, out.triangles);
+  number_repeated_names(out.parts);
   return out;
 }
 

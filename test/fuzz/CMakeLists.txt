@@ -1,7 +1,7 @@
 # Fuzz harnesses (docs/reliability.md). With SHAPEPRINT_FUZZ (clang, scripts/run-fuzz.sh) each is
 # a libFuzzer binary; otherwise each is linked with replay_main.cpp and its corpus folder becomes
 # a test, so every input ever committed keeps being read.
-set(SHAPEPRINT_FUZZ_FORMATS fp off ply obj stl xyz pcd conf labels)
+set(SHAPEPRINT_FUZZ_FORMATS fp off ply obj stl gltf glb 3mf xyz pcd conf labels)
 foreach(format ${SHAPEPRINT_FUZZ_FORMATS})
   set(target fuzz_${format})
   if(SHAPEPRINT_FUZZ)

@@ -1,8 +1,8 @@
 // One libFuzzer harness per reader, as shapeprint calls it: the bytes become a file of the
-// reader's format (SHAPEPRINT_FUZZ_FORMAT: fp, off, ply, obj, stl, xyz, pcd, conf, labels) and
-// the reader must either return or throw InputError. Any other exception, a crash, a hang or a
-// leak is a finding (docs/reliability.md). Built with libFuzzer by scripts/run-fuzz.sh; in the
-// normal build replay_main.cpp runs the committed corpus through it.
+// reader's format (SHAPEPRINT_FUZZ_FORMAT: fp, off, ply, obj, stl, gltf, glb, 3mf, xyz, pcd, conf,
+// labels) and the reader must either return or throw InputError. Any other exception, a crash, a
+// hang or a leak is a finding (docs/reliability.md). Built with libFuzzer by scripts/run-fuzz.sh;
+// in the normal build replay_main.cpp runs the committed corpus through it.
 #include <unistd.h>
 
 #include <cstddef>

@@ -12,9 +12,10 @@ namespace shapeprint {
 
 /// One agreeing component: the winning shingle of each fingerprint.
 struct MatchedShingle {
-  std::uint32_t shingle_a = 0, shingle_b = 0;  ///< sample indices on each shape
-  Eigen::Vector3f centre_a, centre_b;          ///< in each shape's own frame
-  Eigen::Vector3f normal_a, normal_b;
+  std::uint32_t shingle_a = 0, shingle_b = 0;          ///< sample indices on each shape
+  Eigen::Vector3f centre_a = Eigen::Vector3f::Zero(),  ///< in each shape's own frame
+      centre_b = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal_a = Eigen::Vector3f::Zero(), normal_b = Eigen::Vector3f::Zero();
   std::uint32_t components = 1;  ///< agreeing min-hash components this pair won
 };
 

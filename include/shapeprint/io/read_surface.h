@@ -1,6 +1,7 @@
-// Reads a triangle mesh (PLY, OBJ, OFF, STL) or a point cloud / range scan (PLY without faces,
-// PCD, XYZ, XYZN, PTS), validates it, and gives clouds oriented normals. Meshes, PLY and PCD are
-// read by shapeprint's own readers (src/io/), XYZ, XYZN and PTS by Open3D's.
+// Reads a triangle mesh (PLY, OBJ, OFF, STL, glTF 2.0 / GLB, 3MF) or a point cloud / range scan
+// (PLY without faces, PCD, XYZ, XYZN, PTS), validates it, and gives clouds oriented normals.
+// Meshes, PLY and PCD are read by shapeprint's own readers (src/io/; glTF through tinygltf, 3MF
+// through lib3mf), XYZ, XYZN and PTS by Open3D's.
 #pragma once
 
 #include <optional>
@@ -25,11 +26,21 @@ struct ReadOptions {
 /// Degenerate (zero-area) triangles and unreferenced vertices are dropped.
 Surface read_surface(const std::string& path, const ReadOptions& options = {});
 
+/// One object of a file that holds several (a glTF node placing a mesh, a 3MF build item): its
+/// triangles are
+/// `triangle_count` consecutive ones of MeshArrays::triangles from `first_triangle`.
+struct MeshPart {
+  std::string name;
+  std::size_t first_triangle = 0, triangle_count = 0;
+};
+
 /// A mesh file's vertices and triangles exactly as the file has them (no cleaning), for output
-/// that must keep the input's numbering; the same errors as read_surface.
+/// that must keep the input's numbering; the same errors as read_surface. `parts` lists the
+/// objects of a file that has several (glTF, 3MF), else is empty.
 struct MeshArrays {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;
+  std::vector<MeshPart> parts;
 };
 MeshArrays read_mesh_arrays(const std::string& path);
 

@@ -30,6 +30,7 @@ from ._shapeprint import (  # noqa: F401
     matrix,
     overlap,
     read,
+    read_parts,
     set_max_threads,
     verify,
     version_line,
@@ -58,7 +59,7 @@ def _one_line_type_errors(function, name):
 
 
 for _name in ("align", "duplicates", "fingerprint", "fragments", "load", "matrix", "overlap",
-              "read", "verify", "set_max_threads", "is_server_location"):
+              "read", "read_parts", "verify", "set_max_threads", "is_server_location"):
     globals()[_name] = _one_line_type_errors(globals()[_name], _name)
 for _class in (Surface, Store, AlignmentOptions, RegistrationOptions, RefinementOptions):
     _class.__init__ = _one_line_type_errors(_class.__init__, _class.__name__)

@@ -88,6 +88,28 @@ void bind_geometry(py::module_& m) {
       py::arg("path"), py::arg("viewpoint") = py::none(),
       "Reads a mesh (PLY, OBJ, OFF, STL, glTF/GLB, 3MF) or a scan (PLY without faces, PCD, XYZ, "
       "XYZN, PTS).");
+  m.def(
+      "read_parts",
+      [](const std::filesystem::path& path) {
+        MeshArrays arrays;
+        {
+          const py::gil_scoped_release release;
+          arrays = read_mesh_arrays(path.string());
+        }
+        py::list parts;
+        for (const MeshPart& p : arrays.parts) {
+          py::dict part;
+          part["name"] = p.name;
+          part["first_triangle"] = p.first_triangle;
+          part["triangles"] = p.triangle_count;
+          parts.append(part);
+        }
+        return parts;
+      },
+      py::arg("path"),
+      "The objects of a mesh file that holds several (glTF nodes, 3MF build items), as `info` "
+      "lists them: dicts of name, first_triangle and triangles (consecutive in the file's "
+      "triangle order); [] for other files.");
 }
 
 }  // namespace shapeprint::python

@@ -3,6 +3,7 @@ arrays equal those from files, Python and the CLI agree on resemblances, queries
 authentication, bad input raises ValueError or OSError with the CLI's one-line messages, and
 long calls let other Python threads run."""
 import json
+import pathlib
 import re
 import subprocess
 import threading
@@ -394,3 +395,20 @@ def test_duplicates_finds_a_moved_and_a_mirrored_copy_and_agrees_with_the_cli(cl
     cli_found = json.loads(run(cli, "duplicates", "-q", "--json", path, cup, cup))
     assert shapeprint.duplicates([path, cup, cup]) == cli_found
     assert [g["members"] for g in cli_found["groups"]] == [[str(cup), str(cup)]]
+
+
+def test_a_3mf_plate_reads_as_one_surface_whose_parts_are_listed_as_the_cli_lists_them(cli, tmp_path):
+    plate = pathlib.Path(__file__).resolve().parents[2] / "test/fuzz/corpus/3mf/plate_of_three.3mf"
+    parts = shapeprint.read_parts(plate)
+    assert [p["name"] for p in parts] == ["tetrahedron #1", "tetrahedron #2", "pair"]
+    assert [p["triangles"] for p in parts] == [4, 4, 8]
+    assert sum(p["triangles"] for p in parts) == len(shapeprint.read(plate).faces)
+    listed = json.loads(subprocess.run([cli, "info", "--json", str(plate)], check=True,
+                                       capture_output=True, text=True).stdout)
+    assert [p["name"] for p in listed["parts"]] == [p["name"] for p in parts]
+    assert shapeprint.read_parts(pathlib.Path(__file__).resolve().parents[2]
+                                 / "test/fuzz/corpus/off/tetrahedron.off") == []
+    broken = tmp_path / "broken.3mf"
+    broken.write_bytes(plate.read_bytes()[:500])
+    with pytest.raises(ValueError, match="broken.3mf: 3MF"):
+        shapeprint.read_parts(broken)

@@ -105,21 +105,25 @@ TEST(AlignScans, ScansRefusedOnceForAMisfitAreNotJoinedLaterByAHairsBreadth) {
   }));
 }
 
-TEST(AlignScans, AViewThatSharesTooLittleStaysApartAndSaysWhy) {
-  // A fish's views: view 0 looks at its head, whose fingerprint resembles no other view's
-  // enough to try a registration. The other nine join in their true poses; view 0 is kept apart
-  // rather than guessed, and the reason is that nothing was tried.
+TEST(AlignScans, ASmallViewIsTriedAgainstTheGroupThatHoldsItByContainment) {
+  // A fish's views: view 0 looks at its head and holds far fewer shingles than the group of the
+  // other nine. Its resemblance with that group is below min_resemblance (a small set's
+  // resemblance with a union shrinks as the union grows), so it was never tried and stayed
+  // apart; candidates are now kept by the containment of the smaller side, and it joins the
+  // group in its true pose.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/fish_237.off");
   const VirtualSet set(path);
   const ScanAlignment a = set.align();
-  EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
-  ASSERT_EQ(a.components.size(), 2u);
-  EXPECT_EQ(a.components[0], std::vector<int>{0});
-  EXPECT_EQ(a.confidence[0], 0.0);
-  for (int i = 1; i < 10; ++i) EXPECT_GT(a.confidence[i], 0.0) << i;
-  EXPECT_TRUE(std::none_of(a.attempts.begin(), a.attempts.end(), [](const auto& t) {
+  set.expect_joined_in_true_poses(a);
+  // The first registration tried with view 0 is onto the other nine, which it resembles less
+  // than min_resemblance; their refusal then put view 0 against each of the nine, one of which
+  // joined it.
+  const auto with_zero = std::find_if(a.attempts.begin(), a.attempts.end(), [](const auto& t) {
     return t.source_scans == std::vector<int>{0} || t.target_scans == std::vector<int>{0};
-  }));
+  });
+  ASSERT_NE(with_zero, a.attempts.end());
+  EXPECT_EQ(with_zero->source_scans.size() + with_zero->target_scans.size(), 10u);
+  EXPECT_LT(with_zero->resemblance, set.options.min_resemblance);
 }
 
 TEST(AlignScans, PairsWhoseVerifiedMotionFitsAfterIcpAreTriedFirst) {

@@ -224,7 +224,8 @@ void register_align_command(CLI::App& app) {
                 "refused for its RMSE or for free space (by default such a join is refused as "
                 "'refused before')");
   sub->add_option("--min-resemblance", c->options.alignment.min_resemblance,
-                  "pairs resembling less are never registered")
+                  "pairs whose smaller side is contained less in the larger (estimated from the "
+                  "resemblance) are never registered")
       ->check(within(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--max-registrations", c->options.alignment.max_registrations,

@@ -105,6 +105,14 @@ bool remembers_refusal(const PairRegistration& r, const RegistrationOptions& o) 
          r.fitness >= o.min_fitness && r.normal_agreement >= o.min_normal_agreement;
 }
 
+/// The share of the smaller fingerprint's shingles estimated to lie in the larger's, from their
+/// resemblance `r` (at least r): a scan's resemblance with a large group shrinks as the group
+/// grows, its containment in it does not.
+double smaller_contained(const Fingerprint& a, const Fingerprint& b, double r) {
+  const double na = static_cast<double>(a.num_shingles), nb = static_cast<double>(b.num_shingles);
+  return std::max(r, na <= nb ? containment_estimate(r, na, nb) : containment_estimate(r, nb, na));
+}
+
 }  // namespace
 
 int default_registration_budget(std::size_t scans) {
@@ -172,7 +180,9 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       const Side y = group_side(c.scan_b >= 0 ? c.scan_b : c.b);
       // verify_overlap's own default: the matches verified within 2 delta.
       const MatchedMotion m = matched_motion(x.fingerprint, y.fingerprint);
-      if (m.verified.resemblance.resemblance < options.min_resemblance) return;
+      if (smaller_contained(x.fingerprint, y.fingerprint, m.verified.resemblance.resemblance) <
+          options.min_resemblance)
+        return;
       kept[k] = 1;
       c.verified = m.verified.verified;
       c.resemblance = m.verified.resemblance.resemblance;

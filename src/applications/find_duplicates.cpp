@@ -271,11 +271,6 @@ std::string to_string(Relation relation) {
   return "unknown";
 }
 
-double containment_estimate(double resemblance, double size_a, double size_b) {
-  if (!(size_a > 0)) return 0.0;
-  return std::min(1.0, resemblance * (size_a + size_b) / ((1 + resemblance) * size_a));
-}
-
 namespace {
 
 void check_options(const DuplicateOptions& o) {

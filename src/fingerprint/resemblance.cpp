@@ -59,6 +59,11 @@ double exact_resemblance(const std::vector<Signature>& a, const std::vector<Sign
   return uni ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
 }
 
+double containment_estimate(double resemblance, double size_a, double size_b) {
+  if (!(size_a > 0)) return 0.0;
+  return std::min(1.0, resemblance * (size_a + size_b) / ((1 + resemblance) * size_a));
+}
+
 double chernoff_permutations(double r, double relative_error, double eta) {
   return 4.0 * std::log(2.0 / eta) / (relative_error * relative_error * r);
 }

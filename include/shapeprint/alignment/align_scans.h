@@ -30,7 +30,10 @@ struct AlignmentOptions {
   /// Points within this of a matched shingle centre form the hinted overlap; 0 = the
   /// fingerprints' rho (a matched centre stands for its whole shingle).
   double hint_radius = 0.0;
-  /// Pairs resembling less are never tried (they would rarely verify).
+  /// Pairs are never tried when the smaller side's shingles are estimated to lie in the
+  /// larger's less than this (containment_estimate from the resemblance and the shingle counts;
+  /// at least the resemblance): they would rarely verify. Containment rather than resemblance,
+  /// since a scan's resemblance with a group shrinks as the group grows.
   double min_resemblance = 0.01;
   /// Registrations tried at most; 0: default_registration_budget(n) for n scans.
   int max_registrations = 0;

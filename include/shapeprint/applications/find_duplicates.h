@@ -71,10 +71,6 @@ struct Duplicates {
   std::size_t candidate_pairs = 0;               ///< LSH candidates re-ranked exactly
 };
 
-/// |A n B| / |A| for multisets of sizes `size_a`, `size_b` of resemblance r = |A n B| / |A u B|:
-/// r (|A| + |B|) / ((1 + r) |A|), at most 1.
-double containment_estimate(double resemblance, double size_a, double size_b);
-
 /// Throws std::invalid_argument naming the first .fp file among `paths`: the job fingerprints
 /// each shape at its own scales, so it needs the shapes.
 void require_shape_paths(const std::vector<std::string>& paths);

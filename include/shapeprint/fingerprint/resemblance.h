@@ -39,6 +39,10 @@ MultiScaleEstimate estimate_resemblance(const std::vector<Fingerprint>& a,
 /// Exact multiset resemblance sum_s min(m1, m2) / sum_s max(m1, m2); 0 when both are empty.
 double exact_resemblance(const std::vector<Signature>& a, const std::vector<Signature>& b);
 
+/// |A n B| / |A| for multisets of sizes `size_a`, `size_b` of resemblance r = |A n B| / |A u B|:
+/// r (|A| + |B|) / ((1 + r) |A|), at most 1 (0 for an empty A).
+double containment_estimate(double resemblance, double size_a, double size_b);
+
 /// The m needed by the Chernoff bound of Section 4, Equation 5, for relative error `delta` with
 /// probability 1 - eta at resemblance r: m >= 4 ln(2/eta) / (delta^2 r).
 double chernoff_permutations(double r, double relative_error, double eta);

@@ -13,6 +13,7 @@
 
 using namespace shapeprint;
 namespace fs = std::filesystem;
+using fixtures::expect_input_error;
 
 namespace {
 
@@ -21,18 +22,6 @@ namespace {
 /// z and moved 10 along x, transforms written as 3MF writes them (row vectors, translation last).
 fs::path corpus(const std::string& name) {
   return fs::path(SHAPEPRINT_SOURCE_DIR) / "test/fuzz/corpus/3mf" / name;
-}
-
-void expect_input_error(const fs::path& path, const std::string& what) {
-  try {
-    read_surface(path.string());
-    FAIL() << "no error for " << path;
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
-    EXPECT_NE(message.find(what), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
-  }
 }
 
 }  // namespace

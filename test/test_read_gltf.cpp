@@ -16,6 +16,7 @@
 
 using namespace shapeprint;
 namespace fs = std::filesystem;
+using fixtures::expect_input_error;
 using nlohmann::json;
 
 namespace {
@@ -75,18 +76,6 @@ fs::path write_glb(const std::string& name, const json& doc, std::string buffer)
   const fs::path path = fixtures::scratch_dir() / (name + ".glb");
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
-}
-
-void expect_input_error(const fs::path& path, const std::string& what) {
-  try {
-    read_surface(path.string());
-    FAIL() << "no error for " << path;
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
-    EXPECT_NE(message.find(what), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
-  }
 }
 
 const double kTetrahedronArea = 1.5 + std::sqrt(3.0) / 2;

@@ -17,25 +17,13 @@
 
 using namespace shapeprint;
 namespace fs = std::filesystem;
+using fixtures::expect_input_error;
 
 namespace {
 
 fs::path scratch(const std::string& name) { return fixtures::scratch_dir() / name; }
 
 void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
-
-/// Expects read_surface to throw an InputError whose message names the file and contains `what`.
-void expect_input_error(const fs::path& path, const std::string& what) {
-  try {
-    read_surface(path.string());
-    FAIL() << "no error for " << path;
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
-    EXPECT_NE(message.find(what), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
-  }
-}
 
 }  // namespace
 

@@ -8,6 +8,8 @@
 #include <map>
 #include <string>
 
+#include "shapeprint/io/read_surface.h"
+#include "shapeprint/util/error.h"
 #include "test_support.h"
 
 namespace shapeprint::fixtures {
@@ -24,6 +26,20 @@ inline std::filesystem::path scratch_dir() {
   auto it = folders.find(name);
   if (it == folders.end()) it = folders.emplace(name, ScratchDir(folder)).first;
   return it->second.path();
+}
+
+/// Expects read_surface to throw an InputError whose message names the file, contains `what`
+/// and fits on one line.
+inline void expect_input_error(const std::filesystem::path& path, const std::string& what) {
+  try {
+    read_surface(path.string());
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+  }
 }
 
 }  // namespace shapeprint::fixtures

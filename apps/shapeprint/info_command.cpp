@@ -1,5 +1,5 @@
 // shapeprint info X.fp: header and summary of a fingerprint file. shapeprint info SHAPE: what a
-// mesh or scan file holds, and the parts of a file with several objects (glTF).
+// mesh or scan file holds, and the parts of a file with several objects (glTF, 3MF).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -82,8 +82,8 @@ void run_shape(const InfoCommand& c) {
   std::printf("file            %s\n", c.path.c_str());
   std::printf("%-15s %zu vertices, %zu triangles (after cleaning)\n", mesh ? "mesh" : "cloud",
               surface.vertices.size(), surface.triangles.size());
-  if (mesh) std::printf("area            %.6g\n", mesh_area(surface));
-  std::printf("diagonal        %.6g (principal-axes box)\n", bounding_box_diagonal(surface));
+  if (mesh) std::printf("area            %.6g\n", doc["area"].get<double>());
+  std::printf("diagonal        %.6g (principal-axes box)\n", doc["diagonal"].get<double>());
   if (arrays.parts.empty()) return;
   std::printf("parts           %zu\n", arrays.parts.size());
   for (const nlohmann::json& p : doc["parts"])

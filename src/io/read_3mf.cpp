@@ -58,16 +58,9 @@ class ThreeMfReader {
             "build item");
       check(NMR::lib3mf_builditem_getobjectresource(item.get(), object.out()), item.get(),
             "a build item's object");
-      Eigen::Matrix4d placed = Eigen::Matrix4d::Identity();
-      BOOL has_transform = false;
-      check(NMR::lib3mf_builditem_hasobjecttransform(item.get(), &has_transform), item.get(),
-            "a build item's transform");
-      if (has_transform) {
-        NMR::MODELTRANSFORM t;
-        check(NMR::lib3mf_builditem_getobjecttransform(item.get(), &t), item.get(),
-              "a build item's transform");
-        placed = to_matrix(t);
-      }
+      const Eigen::Matrix4d placed =
+          transform_of(item.get(), NMR::lib3mf_builditem_hasobjecttransform,
+                       NMR::lib3mf_builditem_getobjecttransform, "a build item's transform");
       MeshPart part;
       part.name = name_of(object.get());
       if (part.name.empty()) part.name = "item " + std::to_string(k + 1);
@@ -93,6 +86,18 @@ class ThreeMfReader {
     if (handle && NMR::lib3mf_getlasterror(handle, &code, &message) == LIB3MF_OK && message)
       detail = message;
     fail(std::string(what) + (detail.empty() ? "" : " (" + detail + ")"));
+  }
+
+  /// The transform of a build item or a component (`has` and `get` are lib3mf's for it); the
+  /// identity when it has none.
+  template <class Has, class Get>
+  Eigen::Matrix4d transform_of(NMR::PLib3MFBase* handle, Has has, Get get, const char* what) const {
+    BOOL present = false;
+    check(has(handle, &present), handle, what);
+    if (!present) return Eigen::Matrix4d::Identity();
+    NMR::MODELTRANSFORM t;
+    check(get(handle, &t), handle, what);
+    return to_matrix(t);
   }
 
   std::string name_of(NMR::PLib3MFBase* object) const {
@@ -126,16 +131,9 @@ class ThreeMfReader {
             "a component");
       check(NMR::lib3mf_component_getobjectresource(component.get(), child.out()), component.get(),
             "a component's object");
-      Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
-      BOOL has_transform = false;
-      check(NMR::lib3mf_component_hastransform(component.get(), &has_transform), component.get(),
-            "a component's transform");
-      if (has_transform) {
-        NMR::MODELTRANSFORM t;
-        check(NMR::lib3mf_component_gettransform(component.get(), &t), component.get(),
-              "a component's transform");
-        local = to_matrix(t);
-      }
+      const Eigen::Matrix4d local =
+          transform_of(component.get(), NMR::lib3mf_component_hastransform,
+                       NMR::lib3mf_component_gettransform, "a component's transform");
       add_object(child.get(), world * local, depth + 1);
     }
   }

@@ -3,9 +3,11 @@
 #include <tiny_gltf.h>
 
 #include <Eigen/Geometry>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <limits>
 
 #include "shapeprint/util/error.h"
@@ -30,8 +32,9 @@ class GltfReader {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skip_image, nullptr);
     std::string err, warn;
-    const bool binary = path_.size() >= 4 && (path_.substr(path_.size() - 4) == ".glb" ||
-                                              path_.substr(path_.size() - 4) == ".GLB");
+    std::string extension = std::filesystem::path(path_).extension().string();
+    for (char& ch : extension) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    const bool binary = extension == ".glb";  // as read_surface chose this reader
     bool ok = false;
     try {
       ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)

@@ -81,6 +81,36 @@ TEST(ResemblanceReal, CopyResavedWithSevenDigitsKeepsResemblance) {
   EXPECT_GE(r, 0.95);  // 0.991 measured
 }
 
+TEST(ResemblanceReal, CopiesMovedAndResavedAtFilePrecisionKeepResemblance) {
+  // Moved by motions as large as the shape, reordered and rounded as a text file with 6 or 7
+  // significant digits or float32 would round them: the whole-shape fingerprint must stay >= 0.95
+  // (issue 33). Before algorithm 4 the development half of bench/invariance averaged 0.948 at 6
+  // digits, 33 of 46 meshes above 0.95 (docs/accuracy.md).
+  for (const char* relative :
+       {"retrieval/shrec07_watertight/airplane_061.off", "retrieval/shrec07_watertight/cup_033.off",
+        "retrieval/shrec07_watertight/human_012.off", "articulated/sumner_horse/horse_ref.obj"}) {
+    SHAPEPRINT_REQUIRE_DATA(path, relative);
+    const Surface mesh = read_surface(path);
+    const FingerprintParams p = defaults_for({&mesh});
+    const Fingerprint original = fingerprint_surface(mesh, p);
+    for (std::uint64_t seed : {7, 8}) {
+      const Surface moved = fixtures::shuffled(
+          transformed(mesh,
+                      fixtures::random_rigid_motion(seed, bounding_box_diagonal(mesh)).matrix()),
+          seed);
+      for (fixtures::SavedPrecision precision :
+           {fixtures::SavedPrecision::Digits6, fixtures::SavedPrecision::Digits7,
+            fixtures::SavedPrecision::Float32}) {
+        const double r = estimate_resemblance(
+                             original, fingerprint_surface(fixtures::resaved(moved, precision), p))
+                             .resemblance;
+        EXPECT_GE(r, 0.95) << relative << ", motion " << seed << ", "
+                           << fixtures::to_string(precision);
+      }
+    }
+  }
+}
+
 TEST(ResemblanceReal, RemeshedCopyBeatsDifferentObjects) {
   SHAPEPRINT_REQUIRE_DATA(bunny_path, "bunny/reconstruction/bun_zipper.ply");
   SHAPEPRINT_REQUIRE_DATA(teddy_path, "retrieval/shrec07_watertight/teddy_162.off");

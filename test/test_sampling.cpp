@@ -166,12 +166,13 @@ TEST(Sampling, RangeScanSamplesLieOnTheCloud) {
   SHAPEPRINT_REQUIRE_DATA(path, "bunny/scans/bun045.ply");
   Surface scan = read_surface(path);
   const double delta = 0.003;
-  SurfaceMeasureOptions mo;
-  mo.spacing = delta / 4;
-  SurfaceMeasure measure = build_surface_measure(scan, mo);
   SamplingOptions o;
   o.delta = delta;
   o.method = Sampler::Repulsion;  // the scan presets' sampler
+  SurfaceMeasureOptions mo;
+  mo.spacing = delta / 4;
+  mo.anchors = anchor_rule(o);  // as compute_signatures builds the measure for it
+  SurfaceMeasure measure = build_surface_measure(scan, mo);
   auto samples = sample_surface(scan, measure, o);
   const double n = static_cast<double>(sample_count(measure.area, delta));
   EXPECT_NEAR(static_cast<double>(samples.size()), n, 0.1 * n);

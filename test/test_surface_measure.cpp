@@ -40,3 +40,43 @@ TEST(SurfaceMeasure, FinerTessellationOfTheSameSurfaceGivesTheSameQuadrature) {
   }
   EXPECT_LT(difference, 0.05);
 }
+
+TEST(SurfaceMeasure, KeysOfACopyMovedAndResavedAtSixDigitsStayTheSame) {
+  // A box of large triangles, as CAD models are: each face is split into a lattice of equal
+  // points, so many bulges tie exactly and only a margin keeps rounding from choosing the
+  // anchors (with a margin of 1e-9 R, 58 % of the keys of libcgal-demo's joint.off survived such
+  // a copy; docs/accuracy.md). The copy is mapped back exactly, so points can be matched by
+  // position.
+  open3d::geometry::TriangleMesh box = *open3d::geometry::TriangleMesh::CreateBox(2.0, 1.0, 0.5);
+  Surface mesh;
+  mesh.vertices = box.vertices_;
+  mesh.triangles = box.triangles_;
+  SurfaceMeasureOptions o;
+  o.spacing = 0.01 * bounding_box_diagonal(mesh);
+  const SurfaceMeasure original = build_surface_measure(mesh, o);
+  for (std::uint64_t seed : {3, 4}) {
+    const Eigen::Isometry3d motion =
+        fixtures::random_rigid_motion(seed, bounding_box_diagonal(mesh));
+    const Surface copy =
+        transformed(fixtures::resaved(fixtures::shuffled(transformed(mesh, motion.matrix()), seed),
+                                      fixtures::SavedPrecision::Digits6),
+                    motion.inverse().matrix());
+    const SurfaceMeasure back = build_surface_measure(copy, o);
+    ASSERT_EQ(back.num_points(), original.num_points());
+    std::size_t matched = 0, same_key = 0, same_tangent = 0;
+    for (int i = 0; i < original.num_points(); ++i) {
+      int nearest = -1;
+      double best = 1e-3 * o.spacing * 1e-3 * o.spacing;
+      back.grid.visit_ball(original.points[i], 1e-3 * o.spacing, [&](int j, double d2) {
+        if (d2 <= best) best = d2, nearest = j;
+      });
+      if (nearest < 0) continue;
+      ++matched;
+      same_key += back.keys[nearest] == original.keys[i];
+      same_tangent += back.tangents[nearest].dot(original.tangents[i]) > 0.9999;
+    }
+    EXPECT_EQ(matched, static_cast<std::size_t>(original.num_points()));
+    EXPECT_GT(static_cast<double>(same_key) / matched, 0.99) << "motion " << seed;
+    EXPECT_GT(static_cast<double>(same_tangent) / matched, 0.99) << "motion " << seed;
+  }
+}

@@ -206,33 +206,80 @@ void unite_within_cells(const Elements& e, const std::vector<std::uint64_t>& cel
   }
 }
 
-/// Keys and phases from each point's distances r1 <= r2 to its two nearest *anchors*: key = hash
-/// of floor(r1 / q) and floor(r2 / q), phase = frac((r1 + sqrt(2) r2) / q), with q the key quantum.
-/// Anchors are the points where the bulge s = |x - local centroid within R| is largest within R (R
-/// = 4 q), a property of the surface near them alone, so neither rigid motion nor reordering
-/// changes the keys, float rounding of a re-saved file (~1e-7) shifts phases by only ~1e-5, and an
-/// edit changes keys only near it. A surface without anchors (a plane, a sphere) falls back to its
-/// area centroid as the only anchor.
-void assign_keys(SurfaceMeasure& measure) {
+/// The unit tangent at point i towards `target`, or none (zero) when the target lies within
+/// `reach` of the point's normal line; zero at a fold without a normal.
+Eigen::Vector3d tangent_within(const SurfaceMeasure& measure, int i, const Eigen::Vector3d& target,
+                               double reach) {
+  const Eigen::Vector3d& n = measure.normals[i];
+  Eigen::Vector3d t = target - measure.points[i];
+  t -= t.dot(n) * n;
+  return t.norm() > reach ? t.normalized() : Eigen::Vector3d::Zero();
+}
+
+/// AnchorRule::Plain: towards the local centroid, any perpendicular on a flat spot.
+Eigen::Vector3d tangent_towards(const SurfaceMeasure& measure, int i,
+                                const Eigen::Vector3d& local_centroid) {
+  const Eigen::Vector3d& n = measure.normals[i];
+  if (n.isZero()) return n;
+  const Eigen::Vector3d t = tangent_within(measure, i, local_centroid, 1e-9 * measure.key_quantum);
+  return t.isZero() ? n.unitOrthogonal() : t;
+}
+
+/// AnchorRule::Stable: towards the nearest of the anchors `index` that lies at least half a
+/// quantum off the point's normal line (the second at the anchor itself), else any perpendicular.
+Eigen::Vector3d tangent_towards(const SurfaceMeasure& measure, int i,
+                                const Eigen::MatrixXd& anchors, const std::vector<int>& index,
+                                int found) {
+  const Eigen::Vector3d& n = measure.normals[i];
+  if (n.isZero()) return n;
+  for (int k = 0; k < found; ++k) {
+    const Eigen::Vector3d t =
+        tangent_within(measure, i, anchors.col(index[k]), 0.5 * measure.key_quantum);
+    if (!t.isZero()) return t;
+  }
+  return n.unitOrthogonal();
+}
+
+/// Keys, phases and tangents from each point's distances r1 <= r2 to its two nearest *anchors*:
+/// key = hash of floor(r1 / q) and floor(r2 / q), phase = frac((r1 + sqrt(2) r2) / q), with q
+/// the key quantum, and the tangent towards the nearest anchor. Anchors are the points where the
+/// bulge s = |x - local centroid within R| is largest within R (R = 4 q), a property of the surface
+/// near them alone, so neither rigid motion nor reordering changes the keys, and an edit changes
+/// keys only near it. A surface without anchors (a plane, a sphere) falls back to its area
+/// centroid as the only anchor.
+///
+/// A copy re-saved at 6 significant digits moves every coordinate by up to ~1e-5 of the
+/// diagonal, and each of these choices must survive that (docs/accuracy.md, "Invariance at file
+/// precision"): the local centroid weighs its points by a kernel that falls smoothly to zero at R,
+/// so a point crossing the rim does not shift it; an anchor must beat every other point within R
+/// by a margin well above that rounding, so the many equal bulges of a CAD lattice make no
+/// anchor instead of one chosen by rounding; and the tangent points to an anchor, a
+/// direction rounding cannot turn, where the direction to the local centroid (often nearly under
+/// the point) could. AnchorRule::Plain keeps algorithm 3's choices instead: a hard ball, a margin
+/// of 1e-9 R and the tangent towards the local centroid.
+void assign_keys(SurfaceMeasure& measure, AnchorRule rule) {
   const std::vector<Eigen::Vector3d>& positions = measure.points;
   const int n = measure.num_points();
   const double radius = 4 * measure.key_quantum;
+  const bool stable = rule == AnchorRule::Stable;
   std::vector<double> bulge(n);
-  measure.local_centroids.resize(n);
+  std::vector<Eigen::Vector3d> local_centroids(n);
   tbb::parallel_for(0, n, [&](int i) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double weight = 0;
-    measure.grid.visit_ball(positions[i], radius, [&](int j, double) {
-      sum += measure.weights[j] * positions[j], weight += measure.weights[j];
+    measure.grid.visit_ball(positions[i], radius, [&](int j, double d2) {
+      const double fall = stable ? 1 - d2 / (radius * radius) : 1.0;
+      const double w = measure.weights[j] * fall * fall;
+      sum += w * positions[j], weight += w;
     });
-    measure.local_centroids[i] = weight > 0 ? (sum / weight).eval() : positions[i];
-    bulge[i] = (positions[i] - measure.local_centroids[i]).norm();
+    local_centroids[i] = weight > 0 ? Eigen::Vector3d(sum / weight) : positions[i];
+    bulge[i] = (positions[i] - local_centroids[i]).norm();
   });
   std::vector<char> is_anchor(n, 0);
   tbb::parallel_for(0, n, [&](int i) {
-    // A margin, so that two points tied up to float rounding are both not anchors, whatever the
-    // order of the file: a strict comparison would pick one by rounding.
-    const double margin = 1e-9 * radius;
+    // Two points whose bulges differ by less than the margin are both not anchors, whatever the
+    // order or the rounding of the file: a strict comparison would pick one by rounding.
+    const double margin = (stable ? 1e-3 : 1e-9) * radius;
     bool top = bulge[i] > margin;
     auto beaten_within = [&](double r) {
       measure.grid.visit_ball(positions[i], r, [&](int j, double) {
@@ -252,6 +299,7 @@ void assign_keys(SurfaceMeasure& measure) {
 
   measure.keys.resize(n);
   measure.phases.resize(n);
+  measure.tangents.resize(n);
   tbb::parallel_for(0, n, [&](int i) {
     // The distances to the two nearest anchors: the second tells apart the points at one
     // distance from the first, so few points share a key (and with it their generator).
@@ -264,6 +312,8 @@ void assign_keys(SurfaceMeasure& measure) {
     measure.phases[i] = phase - std::floor(phase);
     measure.keys[i] =
         hash_combine(mix64(static_cast<std::uint64_t>(r1)), static_cast<std::uint64_t>(r2));
+    measure.tangents[i] = stable ? tangent_towards(measure, i, anchors, index, found)
+                                 : tangent_towards(measure, i, local_centroids[i]);
   });
 }
 
@@ -400,7 +450,7 @@ SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasur
   // The projection kernel spans a few quadrature points (and a cloud's link length).
   measure.smoothing_radius = std::max(2.0 * options.spacing, link_length);
   measure.grid = PointGrid(measure.points, measure.smoothing_radius);
-  assign_keys(measure);
+  assign_keys(measure, options.anchors);
   return measure;
 }
 

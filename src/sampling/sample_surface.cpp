@@ -21,17 +21,6 @@ namespace {
 
 constexpr std::uint64_t kPlacementPurpose = 0x5a3b;
 
-/// A unit tangent at point i that turns with the shape: towards the area centroid of the points
-/// near it (SurfaceMeasure::local_centroids), or any perpendicular on a flat spot.
-Eigen::Vector3d tangent_direction(const SurfaceMeasure& measure, int i) {
-  const Eigen::Vector3d& n = measure.normals[i];
-  if (n.isZero()) return n;  // a fold without a normal: no tangent plane to draw in
-  Eigen::Vector3d t = measure.local_centroids[i] - measure.points[i];
-  t -= t.dot(n) * n;
-  if (t.norm() > 1e-9 * measure.key_quantum) return t.normalized();
-  return n.unitOrthogonal();
-}
-
 constexpr double kHardCoreOversampling = 3.0;
 
 /// Random placement of `oversampling` times sample_count() points; with `priorities`, each
@@ -58,8 +47,9 @@ std::vector<SurfacePoint> random_placement(const SurfaceMeasure& measure,
     const int count = static_cast<int>(lambda) + (u < lambda - std::floor(lambda) ? 1 : 0);
     if (count == 0) return;
     // Each sample lands in the disc of the point's area around it, at a polar position measured
-    // from a direction fixed by the surface, so the draw turns with the shape.
-    const Eigen::Vector3d t = tangent_direction(measure, i);
+    // from a direction fixed by the surface (towards the nearest anchor), so the draw turns with
+    // the shape.
+    const Eigen::Vector3d& t = measure.tangents[i];
     const Eigen::Vector3d b = measure.normals[i].cross(t);
     const double reach = std::sqrt(measure.weights[i] / M_PI);
     for (int k = 0; k < count; ++k) {
@@ -90,7 +80,8 @@ std::vector<SurfacePoint> random_placement(const SurfaceMeasure& measure,
   return samples;
 }
 
-/// Matern type II thinning: a candidate stays when none within `radius` ranks higher. Each
+/// Matern type II thinning: a candidate stays when none within `radius` ranks higher (or ranks
+/// alike and comes earlier). Each
 /// choice depends only on the candidates near it, so a changed candidate changes only those.
 std::vector<SurfacePoint> hard_core(const std::vector<SurfacePoint>& candidates,
                                     const std::vector<double>& priority, double radius) {
@@ -100,7 +91,12 @@ std::vector<SurfacePoint> hard_core(const std::vector<SurfacePoint>& candidates,
   std::vector<char> keep(candidates.size(), 1);  // not vector<bool>: written by several threads
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
     grid.visit_ball(positions[i], radius, [&](int j, double) {
-      if (static_cast<std::size_t>(j) != i && priority[j] > priority[i]) keep[i] = 0;
+      // Equal ranks (two anchors nearest to each other draw alike) go to the one earlier in the
+      // key order, so both cannot stay.
+      const std::size_t other = static_cast<std::size_t>(j);
+      if (other != i &&
+          (priority[other] > priority[i] || (priority[other] == priority[i] && other < i)))
+        keep[i] = 0;
     });
   });
   std::vector<SurfacePoint> kept;
@@ -182,6 +178,12 @@ Sampler sampler_from_string(const std::string& name) {
   if (name == "hard-core") return Sampler::HardCore;
   throw std::invalid_argument("unknown sampler '" + name +
                               "' (repulsion, poisson-disk, hard-core)");
+}
+
+AnchorRule anchor_rule(const SamplingOptions& options) {
+  return options.method == Sampler::Repulsion && options.repulsion_iterations > 0
+             ? AnchorRule::Plain
+             : AnchorRule::Stable;
 }
 
 std::size_t sample_count(double area, double delta) {

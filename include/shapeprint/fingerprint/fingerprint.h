@@ -24,8 +24,10 @@ namespace shapeprint {
 /// per cell (independent of tessellation), patch-graph shingles, projection onto the measure.
 /// 3: spin-image coordinates and shares in single precision, added into four copies of the
 /// image (at the default quantisation the signatures of every shared shape stayed the same; at
-/// fine quantisation they differ).
-constexpr std::uint32_t kAlgorithmVersion = 3;
+/// fine quantisation they differ). 4: sampling seeds that survive a re-save at 6 significant
+/// digits (anchors by a margin over smoothly weighted local centroids, draws turned towards the
+/// nearest anchor; equal hard-core ranks decided by the key order).
+constexpr std::uint32_t kAlgorithmVersion = 4;
 
 /// The largest fingerprint length m a .fp file holds.
 constexpr int kMaxFingerprintLength = 1'000'000;

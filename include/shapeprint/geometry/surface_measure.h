@@ -12,6 +12,17 @@
 
 namespace shapeprint {
 
+/// How the anchors that seed the sampler's draws are chosen (see SurfaceMeasure::keys).
+enum class AnchorRule : std::uint8_t {
+  /// Algorithm 3's rule, kept for repulsion (the scan, align and fragments presets): its steps
+  /// spread every changed sample over its neighbours whatever the seeds, and alignment's
+  /// acceptance tests were chosen with its samples.
+  Plain = 0,
+  /// Choices that survive a re-save at 6 significant digits: smoothly weighted local centroids,
+  /// a margin between competing anchors, draws turned towards the nearest anchor.
+  Stable = 1,
+};
+
 struct SurfaceMeasureOptions {
   /// Spacing of the quadrature points (absolute length, > 0). A triangle at least half this
   /// wide is split into k x k similar sub-triangles, k = max(1, round(sqrt(area) / spacing)),
@@ -24,6 +35,8 @@ struct SurfaceMeasureOptions {
   double patch_size = 0.0;
   /// Clouds: two points are linked when closer than this times the median neighbour distance.
   double cloud_link_factor = 3.0;
+  /// Not stored in a fingerprint: compute_signatures() derives it from the sampler.
+  AnchorRule anchors = AnchorRule::Stable;
   bool operator==(const SurfaceMeasureOptions&) const = default;
 };
 
@@ -41,9 +54,9 @@ struct SurfaceMeasure {
   /// surface near the point, so an edit leaves the draws elsewhere unchanged.
   std::vector<std::uint64_t> keys;
   std::vector<double> phases;
-  /// Area centroid of the points within 4 key quanta of each point: how far a point lies from
-  /// it picks the anchors, and the direction to it orients the sampler's draws.
-  std::vector<Eigen::Vector3d> local_centroids;
+  /// Unit tangent at each point towards its nearest anchor: the direction the sampler's draws are
+  /// measured from, so they turn with the shape (zero where a fold leaves no normal).
+  std::vector<Eigen::Vector3d> tangents;
 
   // Patches: connected pieces of the surface inside one cell of side `patch_size`, linked when
   // they touch (CSR adjacency), each with a ball that holds all its points.

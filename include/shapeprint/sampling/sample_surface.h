@@ -32,6 +32,10 @@ struct SamplingOptions {
   bool operator==(const SamplingOptions&) const = default;
 };
 
+/// The anchor rule the measure is built with for these options: Plain when repulsion steps
+/// follow the placement, else Stable (hard-core, and plain random placement as --fragile uses).
+AnchorRule anchor_rule(const SamplingOptions& options);
+
 /// Expected sample count ceil(area / (pi delta^2)).
 std::size_t sample_count(double area, double delta);
 

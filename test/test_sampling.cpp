@@ -171,8 +171,8 @@ TEST(Sampling, RangeScanSamplesLieOnTheCloud) {
   o.method = Sampler::Repulsion;  // the scan presets' sampler
   SurfaceMeasureOptions mo;
   mo.spacing = delta / 4;
-  mo.anchors = anchor_rule(o);  // as compute_signatures builds the measure for it
-  SurfaceMeasure measure = build_surface_measure(scan, mo);
+  // As compute_signatures builds the measure for this sampler.
+  SurfaceMeasure measure = build_surface_measure(scan, mo, anchor_rule(o));
   auto samples = sample_surface(scan, measure, o);
   const double n = static_cast<double>(sample_count(measure.area, delta));
   EXPECT_NEAR(static_cast<double>(samples.size()), n, 0.1 * n);

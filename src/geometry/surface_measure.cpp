@@ -435,7 +435,8 @@ void aggregate(const Elements& e, double spacing, int cells_per_patch, SurfaceMe
 
 }  // namespace
 
-SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options) {
+SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options,
+                                     AnchorRule anchors) {
   if (!(options.spacing > 0)) throw std::invalid_argument("quadrature spacing must be positive");
   SurfaceMeasure measure;
   measure.key_quantum = options.spacing;
@@ -450,7 +451,7 @@ SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasur
   // The projection kernel spans a few quadrature points (and a cloud's link length).
   measure.smoothing_radius = std::max(2.0 * options.spacing, link_length);
   measure.grid = PointGrid(measure.points, measure.smoothing_radius);
-  assign_keys(measure, options.anchors);
+  assign_keys(measure, anchors);
   return measure;
 }
 

@@ -46,9 +46,7 @@ ShapeSignatures compute_signatures(const Surface& surface, const FingerprintPara
   {
     StageTimer timer(times ? &times->sampling : nullptr);
     require_within_limits(surface.name, estimate_resources(surface, params), params, limits);
-    SurfaceMeasureOptions measure_options = params.measure;
-    measure_options.anchors = anchor_rule(params.sampling);
-    measure = build_surface_measure(surface, measure_options);
+    measure = build_surface_measure(surface, params.measure, anchor_rule(params.sampling));
     require_within_limits(surface.name, estimate_resources(measure, params), params, limits);
     out.samples = sample_surface(surface, measure, params.sampling, params.seed);
     out.area = measure.area;

@@ -35,8 +35,6 @@ struct SurfaceMeasureOptions {
   double patch_size = 0.0;
   /// Clouds: two points are linked when closer than this times the median neighbour distance.
   double cloud_link_factor = 3.0;
-  /// Not stored in a fingerprint: compute_signatures() derives it from the sampler.
-  AnchorRule anchors = AnchorRule::Stable;
   bool operator==(const SurfaceMeasureOptions&) const = default;
 };
 
@@ -54,8 +52,9 @@ struct SurfaceMeasure {
   /// surface near the point, so an edit leaves the draws elsewhere unchanged.
   std::vector<std::uint64_t> keys;
   std::vector<double> phases;
-  /// Unit tangent at each point towards its nearest anchor: the direction the sampler's draws are
-  /// measured from, so they turn with the shape (zero where a fold leaves no normal).
+  /// Unit tangent at each point towards its nearest anchor (AnchorRule::Plain: towards its local
+  /// centroid): the direction the sampler's draws are measured from, so they turn with the shape
+  /// (zero where a fold leaves no normal).
   std::vector<Eigen::Vector3d> tangents;
 
   // Patches: connected pieces of the surface inside one cell of side `patch_size`, linked when
@@ -79,6 +78,9 @@ struct SurfaceMeasure {
 /// Builds the measure. Cells are laid out in the surface's principal-axes frame centred at its
 /// area centroid, so a rigid motion of the input does not change them. Mesh pieces are connected
 /// through shared vertices; cloud points when closer than the link length (see options).
-SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options);
+/// `anchors` picks how the sampler's seeds are chosen; the pipeline takes it from the sampler
+/// (anchor_rule() in sampling/sample_surface.h), so a fingerprint does not store it.
+SurfaceMeasure build_surface_measure(const Surface& surface, const SurfaceMeasureOptions& options,
+                                     AnchorRule anchors = AnchorRule::Stable);
 
 }  // namespace shapeprint

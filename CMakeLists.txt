@@ -62,6 +62,7 @@ add_library(shapeprint
   src/geometry/surface_measure.cpp
   src/geometry/project_to_surface.cpp
   src/geometry/normalize.cpp
+  src/geometry/separate_pieces.cpp
   src/sampling/sample_surface.cpp
   src/shingles/shingle.cpp
   src/signatures/spin_image.cpp

@@ -16,6 +16,7 @@
 //   build/bench/alignment_testbed [--half dev|val|both] [--only NAME...] [--cgal DIR]
 //                                 [--no-repeat] [--no-auc] [--no-bunny] [--verbose]
 //                                 [--sampler NAME] [--registered] [--forget-refusals]
+//                                 [--scores-only]
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
@@ -117,10 +118,9 @@ struct Aucs {
 /// smaller of the two shares) and `overlap_evidence` of alignment.json say of every pair, against
 /// the true overlap (the smaller share of either scan within 0.5 % of the diagonal of the other,
 /// in the true poses). With `registered`, also every pair registered as `overlap` registers two
-/// shapes.
-Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSetAlignment& found,
+/// shapes. Without `found` (--scores-only) the alignment's columns are nan.
+Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSetAlignment* found,
                bool registered) {
-  const ScanAlignment& alignment = found.alignment;
   BatchOptions options;  // matrix's defaults: the scan preset for single-view clouds
   options.request.sampler = sampler;
   const BatchParameters parameters = resolve_batch(set.scans, options);
@@ -139,13 +139,16 @@ Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSet
     for (const auto& f : fps) single.push_back(f[0]);
     registration = registered_matrix(single, set.scans);  // matrix --score registered
   }
-  const std::vector<std::vector<double>> evidence = overlap_evidence(found);
+  const std::vector<std::vector<double>> evidence =
+      found ? overlap_evidence(*found)
+            : std::vector<std::vector<double>>(n, std::vector<double>(n, NAN));
   std::vector<double> vp, vn, rp, rn, ap, an, cp, cn, gp, gn;
   for (std::size_t i = 0; i < world.size(); ++i)
     for (std::size_t j = i + 1; j < world.size(); ++j) {
       const double o = std::min(fixtures::overlap_fraction(world[i], world[j], radius),
                                 fixtures::overlap_fraction(world[j], world[i], radius));
-      const double aligned = std::min(alignment.overlaps[i][j], alignment.overlaps[j][i]);
+      const double aligned =
+          found ? std::min(found->alignment.overlaps[i][j], found->alignment.overlaps[j][i]) : NAN;
       const double combined = evidence[i][j];
       if (o >= 0.3)
         vp.push_back(verified[i][j]), rp.push_back(resemblance[i][j]), ap.push_back(aligned),
@@ -156,8 +159,8 @@ Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSet
     }
   return {roc_auc(vp, vn),
           roc_auc(rp, rn),
-          roc_auc(ap, an),
-          roc_auc(cp, cn),
+          found ? roc_auc(ap, an) : NAN,
+          found ? roc_auc(cp, cn) : NAN,
           registered ? roc_auc(gp, gn) : NAN,
           vp.size(),
           vn.size()};
@@ -208,7 +211,7 @@ struct Totals {
 };
 
 struct Flags {
-  bool repeat = true, auc = true, verbose = false, registered = false;
+  bool repeat = true, auc = true, verbose = false, registered = false, scores_only = false;
   AlignmentOptions alignment;      ///< `align`'s defaults unless flags change them
   std::optional<Sampler> sampler;  ///< of the fingerprints (--sampler); unset: the presets'
 };
@@ -237,6 +240,20 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   };
   if (flags.verbose) std::fprintf(stderr, "set %s (%s)\n", set.name.c_str(), set.scanner.c_str());
   const auto start = Clock::now();
+  if (flags.scores_only) {
+    const Aucs auc = pair_aucs(set, flags.sampler, nullptr, flags.registered);
+    std::printf(
+        "| %s | %s | %s | %zu | - | - | - | %.2f | %.2f | - | - | %.2f | %zu/%zu | - | %.1f |\n",
+        set.half.c_str(), set.scanner.c_str(), set.name.c_str(), set.scans.size(), auc.verified,
+        auc.resemblance, auc.registered, auc.positives, auc.negatives,
+        std::chrono::duration<double>(Clock::now() - start).count());
+    std::fflush(stdout);
+    ++t.sets;
+    if (std::isfinite(auc.verified))
+      t.auc_verified += auc.verified, t.auc_resemblance += auc.resemblance,
+          t.auc_registered += auc.registered, ++t.aucs;
+    return;
+  }
   ScanSetOptions options;
   options.alignment = flags.alignment;
   options.batch.request.sampler = flags.sampler;
@@ -255,7 +272,7 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   const int wrong = wrongly_placed(set, a, distance, limit, &wrong_scans);
   const int n = static_cast<int>(set.scans.size());
   const int budget = default_registration_budget(set.scans.size());
-  const Aucs auc = flags.auc ? pair_aucs(set, flags.sampler, result, flags.registered) : Aucs{};
+  const Aucs auc = flags.auc ? pair_aucs(set, flags.sampler, &result, flags.registered) : Aucs{};
   std::string wrong_list;
   for (int i : wrong_scans) wrong_list += (wrong_list.empty() ? "" : " ") + std::to_string(i);
   std::printf(
@@ -319,6 +336,8 @@ int bench_main(int argc, char** argv) {
   app.add_option("--only", only, "only the sets of these mesh names");
   app.add_flag("!--no-repeat", flags.repeat, "do not align each set twice to check it repeats");
   app.add_flag("!--no-auc", flags.auc, "skip the pairwise verified scores");
+  app.add_flag("--scores-only", flags.scores_only,
+               "no alignment: only the fingerprints' scores (and --registered) of every pair");
   app.add_flag("--registered", flags.registered,
                "also register every pair as overlap does (slow): column AUC registered");
   app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");

@@ -646,7 +646,8 @@ TEST(Cli, DuplicatesGroupsCopiesWritesCsvAndRefusesBadInputOnOneLine) {
   std::ifstream in(csv);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(
-      text.rfind("a,b,relation,resemblance,verified,containment,verified_containment,mirrored\n" +
+      text.rfind("a,b,relation,resemblance,verified,containment,verified_containment,mirrored,"
+                 "piece\n" +
                      mesh + "," + copy + ",copy,",
                  0),
       0u)

@@ -1,7 +1,8 @@
 // Finding copies, variants and parts: the LSH self-join finds exactly the pairs that share a
 // band, the containment estimate is exact on multiset sizes, the motion fit recovers rigid
 // motions and reflections from noisy matches, and on a real mesh every kind of copy is found,
-// related as it was made, with its transform, and nothing unrelated joins the group.
+// related as it was made, with its transform, and nothing unrelated joins the group; a mesh's
+// separate pieces are told apart, and a model is found as a piece of a plate of its copies.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -11,6 +12,7 @@
 #include "scratch.h"
 #include "shapeprint/alignment/fit_matched_motion.h"
 #include "shapeprint/applications/find_duplicates.h"
+#include "shapeprint/geometry/separate_pieces.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/retrieval/lsh_self_join.h"
@@ -237,6 +239,79 @@ TEST(FindDuplicates, EveryKindOfCopyIsFoundRelatedAndPlacedAndNothingUnrelatedJo
 
   // The same inputs give the same answer.
   EXPECT_EQ(to_json(find_duplicates(paths, {})), to_json(d));
+}
+
+TEST(SeparatePieces, TellsApartPiecesOfATenthOfTheAreaLargestFirstAndIgnoresSpecks) {
+  SHAPEPRINT_REQUIRE_DATA(bunny_path, "bunny/reconstruction/bun_zipper_res2.ply");
+  SHAPEPRINT_REQUIRE_DATA(horse_path, "articulated/sumner_horse/horse_ref.obj");
+  const Surface bunny = read_surface(bunny_path), horse = read_surface(horse_path);
+  EXPECT_TRUE(separate_pieces(bunny, 0.1, 8).empty());
+  Surface both = merged(bunny, horse, 0.6);
+  // A speck far away: a piece, but of far less than a tenth of the area.
+  const int n = static_cast<int>(both.vertices.size());
+  for (const Eigen::Vector3d& v :
+       {Eigen::Vector3d(9, 9, 9), Eigen::Vector3d(9.001, 9, 9), Eigen::Vector3d(9, 9.001, 9)})
+    both.vertices.push_back(v);
+  both.triangles.push_back({n, n + 1, n + 2});
+  both.name = "both";
+  const std::vector<Surface> pieces = separate_pieces(both, 0.1, 8);
+  ASSERT_EQ(pieces.size(), 2u);
+  const double bunny_area = mesh_area(bunny), horse_area = mesh_area(pieces[1]);
+  EXPECT_GT(bunny_area, horse_area);  // the horse is scaled to 0.6 of the bunny's diagonal
+  EXPECT_NEAR(mesh_area(pieces[0]), bunny_area, 1e-9 * bunny_area);
+  EXPECT_EQ(pieces[0].triangles.size(), bunny.triangles.size());
+  EXPECT_EQ(pieces[1].triangles.size(), horse.triangles.size());
+  EXPECT_EQ(pieces[0].name, "both piece 1");
+  EXPECT_NEAR(bounding_box_diagonal(pieces[0]), bounding_box_diagonal(bunny),
+              1e-9 * bounding_box_diagonal(bunny));
+  EXPECT_EQ(separate_pieces(both, 0.1, 1).size(), 0u);  // one piece allowed: nothing to tell apart
+  EXPECT_TRUE(separate_pieces(both, 0.6, 8).empty());   // only the bunny holds 60 %
+}
+
+TEST(FindDuplicates, AModelIsFoundAsAPieceOfAPlateOfItsCopiesWithTheMotionOntoThatPiece) {
+  SHAPEPRINT_REQUIRE_DATA(bunny_path, "bunny/reconstruction/bun_zipper_res2.ply");
+  SHAPEPRINT_REQUIRE_DATA(cup_path, "retrieval/shrec07_watertight/cup_033.off");
+  const Surface bunny = read_surface(bunny_path);
+  const double diagonal = bounding_box_diagonal(bunny);
+  // Four copies, each turned its own way, on a 2 x 2 grid: the plate's diagonal is about three
+  // times the bunny's, so the two share no part scale and only the pieces can relate them.
+  Surface plate;
+  std::vector<Eigen::Matrix4d> motions;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Matrix4d motion = as_matrix(fixtures::random_rigid_motion(20 + k, 0));
+    motion.topRightCorner<3, 1>() += 1.5 * diagonal * Eigen::Vector3d(k % 2, k / 2, 0);
+    motions.push_back(motion);
+    const Surface copy = fixtures::mapped(bunny, motion);
+    const int offset = static_cast<int>(plate.vertices.size());
+    plate.vertices.insert(plate.vertices.end(), copy.vertices.begin(), copy.vertices.end());
+    for (const Eigen::Vector3i& f : copy.triangles)
+      plate.triangles.push_back(f + Eigen::Vector3i::Constant(offset));
+  }
+  const std::string dir = fixtures::scratch_dir().string();
+  write_surface(bunny, dir + "/bunny.ply");
+  write_surface(plate, dir + "/plate.ply");
+  const std::vector<std::string> paths = {dir + "/bunny.ply", dir + "/plate.ply", cup_path};
+
+  const Duplicates d = find_duplicates(paths, {});
+  ASSERT_EQ(d.pairs.size(), 1u) << to_json(d).dump();
+  const DuplicatePair& p = d.pairs[0];
+  EXPECT_TRUE(d.paths[p.a].ends_with("/bunny.ply") && d.paths[p.b].ends_with("/plate.ply"));
+  EXPECT_EQ(p.relation, Relation::Part);
+  ASSERT_GE(p.piece, 1u);
+  ASSERT_LE(p.piece, 4u);
+  ASSERT_TRUE(p.verified_containment && p.transform);
+  EXPECT_GE(*p.verified_containment, 0.8);  // a copy of the piece
+  EXPECT_FALSE(p.mirrored);
+  // The transform lays the bunny on one of the four copies, as a moved copy's does.
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Matrix4d& motion : motions)
+    best = std::min(best, (*p.transform - motion).norm() / diagonal);
+  EXPECT_LT(best, 0.002);
+  EXPECT_EQ(to_json(find_duplicates(paths, {})), to_json(d));
+
+  DuplicateOptions whole_files;
+  whole_files.pieces = false;
+  for (const DuplicatePair& q : find_duplicates(paths, whole_files).pairs) EXPECT_EQ(q.piece, 0u);
 }
 
 TEST(FindDuplicates, RefusesFingerprintsAndNamesUnreadableInputs) {

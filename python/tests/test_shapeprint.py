@@ -397,6 +397,22 @@ def test_duplicates_finds_a_moved_and_a_mirrored_copy_and_agrees_with_the_cli(cl
     assert [g["members"] for g in cli_found["groups"]] == [[str(cup), str(cup)]]
 
 
+def test_duplicates_finds_a_model_as_a_piece_of_a_plate_of_its_copies(data):
+    bunny = shapeprint.read(data / "bunny/reconstruction/bun_zipper_res3.ply")
+    size = np.ptp(bunny.vertices, axis=0).max()
+    shifts = [[0, 0, 0], [1.5 * size, 0, 0], [0, 1.5 * size, 0]]
+    n = len(bunny.vertices)
+    plate = shapeprint.Surface(np.vstack([bunny.vertices + s for s in shifts]),
+                               np.vstack([bunny.faces + k * n for k in range(3)]), name="plate")
+    found = shapeprint.duplicates([bunny, plate])
+    [pair] = found["pairs"]
+    assert (pair["a"], pair["b"], pair["relation"]) == (bunny.name, "plate", "part")
+    assert pair["piece"] in (1, 2, 3)
+    shift = np.array(shifts[pair["piece"] - 1])  # equal areas: pieces in the plate's order
+    assert np.allclose(np.array(pair["transform"])[:3, 3], shift, atol=2e-3 * size)
+    assert all(p["piece"] is None for p in shapeprint.duplicates([bunny, plate], pieces=False)["pairs"])
+
+
 def test_a_3mf_plate_reads_as_one_surface_whose_parts_are_listed_as_the_cli_lists_them(cli, tmp_path):
     plate = pathlib.Path(__file__).resolve().parents[2] / "test/fuzz/corpus/3mf/plate_of_three.3mf"
     parts = shapeprint.read_parts(plate)

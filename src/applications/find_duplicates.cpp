@@ -11,6 +11,7 @@
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/applications/motion_json.h"
 #include "shapeprint/geometry/normalize.h"
+#include "shapeprint/geometry/separate_pieces.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/retrieval/lsh_self_join.h"
 #include "shapeprint/util/parallel.h"
@@ -28,12 +29,22 @@ constexpr double kPartDeltaFraction = 0.01;
 /// The smallest part whose containment the banding is chosen to find: a quarter of the larger
 /// shape's shingles (diagonals 2x apart).
 constexpr double kSmallestPartShare = 0.25;
+/// A file's separate pieces are fingerprinted apart when each holds this share of its area (a
+/// plate of up to ten copies), at most kMaxPieces of them.
+constexpr double kMinPieceShare = 0.1;
+constexpr int kMaxPieces = 8;
+
+struct Piece {
+  double diagonal = 0;
+  Fingerprint fingerprint;  ///< scale-normalised, as Shape::whole
+};
 
 struct Shape {
   std::string path;
   double diagonal = 0;
   Fingerprint whole;
   std::map<int, Fingerprint> parts;  ///< by level
+  std::vector<Piece> pieces;         ///< largest first; empty for a shape in one piece
 };
 
 int lower_part_level(double diagonal) {
@@ -71,6 +82,11 @@ std::vector<Shape> fingerprint_collection(const std::vector<Surface>& surfaces,
     s.diagonal = bounding_box_diagonal(surfaces[i]);
     s.whole = fingerprint_surface(normalized(surfaces[i], Normalization::Diagonal), whole, nullptr,
                                   {}, o.limits);
+    if (o.pieces)
+      for (const Surface& piece : separate_pieces(surfaces[i], kMinPieceShare, kMaxPieces))
+        s.pieces.push_back({bounding_box_diagonal(piece),
+                            fingerprint_surface(normalized(piece, Normalization::Diagonal), whole,
+                                                nullptr, {}, o.limits)});
     if (o.parts) {
       const int level = lower_part_level(s.diagonal);
       for (int l : {level, level + 1})
@@ -98,18 +114,22 @@ std::vector<Shape> fingerprint_collection(const std::vector<Surface>& surfaces,
   return out;
 }
 
-/// Candidate pairs of `rows` (indices into shapes) from the LSH self-join of `fingerprint(row)`.
+/// Candidate pairs of shapes from the LSH self-join of fingerprints: row k is `fingerprint(k)`,
+/// of shape `owners[k]` (a shape may own several rows: its pieces); rows of one shape never pair.
 template <typename Get>
-void add_candidates(const std::vector<std::size_t>& rows, const Get& fingerprint, int m,
+void add_candidates(const std::vector<std::size_t>& owners, const Get& fingerprint, int m,
                     double threshold, std::set<RowPair>& out) {
-  if (rows.size() < 2) return;
+  if (owners.size() < 2) return;
   PackedFingerprints packed(m);
-  packed.reserve(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k)
-    packed.add(static_cast<std::int64_t>(k), min_hash_keys(fingerprint(rows[k])));
-  for (const RowPair& p : lsh_candidate_pairs(packed, choose_lsh_bands(m, threshold)))
-    out.emplace(static_cast<std::uint32_t>(rows[p.first]),
-                static_cast<std::uint32_t>(rows[p.second]));
+  packed.reserve(owners.size());
+  for (std::size_t k = 0; k < owners.size(); ++k)
+    packed.add(static_cast<std::int64_t>(k), min_hash_keys(fingerprint(k)));
+  for (const RowPair& p : lsh_candidate_pairs(packed, choose_lsh_bands(m, threshold))) {
+    const std::size_t a = owners[p.first], b = owners[p.second];
+    if (a != b)
+      out.emplace(static_cast<std::uint32_t>(std::min(a, b)),
+                  static_cast<std::uint32_t>(std::max(a, b)));
+  }
 }
 
 /// The motion the matched shingles of `a` and `b` agree on, and the estimate `r` scaled by the
@@ -130,9 +150,20 @@ VerifiedMatch verify(const Fingerprint& a, const Fingerprint& b, double r) {
   return out;
 }
 
-/// The pair (i, j) if it is related, oriented so that a part comes first.
-std::optional<DuplicatePair> relate(const std::vector<Shape>& shapes, std::size_t i, std::size_t j,
-                                    const DuplicateOptions& o) {
+/// Takes a's file coordinates onto b's from a motion fitted between their unit-diagonal copies:
+/// y_b = R y_a + t with y = x / diagonal, so x_b = (d_b / d_a) R x_a + d_b t.
+Eigen::Matrix4d file_motion(const Eigen::Matrix4d& normalised, double diagonal_a,
+                            double diagonal_b) {
+  Eigen::Matrix4d t = normalised;
+  t.topLeftCorner<3, 3>() *= diagonal_b / diagonal_a;
+  t.topRightCorner<3, 1>() *= diagonal_b;
+  return t;
+}
+
+/// The pair (i, j) if it is related as whole shapes or at a part scale, oriented so that a part
+/// comes first.
+std::optional<DuplicatePair> relate_shapes(const std::vector<Shape>& shapes, std::size_t i,
+                                           std::size_t j, const DuplicateOptions& o) {
   DuplicatePair p;
   p.a = i;
   p.b = j;
@@ -179,12 +210,7 @@ std::optional<DuplicatePair> relate(const std::vector<Shape>& shapes, std::size_
   if (p.verified >= o.min_resemblance) {
     p.relation = p.verified >= o.copy_resemblance ? Relation::Copy : Relation::Variant;
     p.mirrored = whole_match.motion.mirrored;
-    // Fitted between unit-diagonal copies: y_b = R y_a + t with y = x / diagonal, so
-    // x_b = (d_b / d_a) R x_a + d_b t.
-    Eigen::Matrix4d t = whole_match.motion.a_to_b;
-    t.topLeftCorner<3, 3>() *= shapes[j].diagonal / shapes[i].diagonal;
-    t.topRightCorner<3, 1>() *= shapes[j].diagonal;
-    p.transform = t;
+    p.transform = file_motion(whole_match.motion.a_to_b, shapes[i].diagonal, shapes[j].diagonal);
     return p;
   }
   if (!p.verified_containment || *p.verified_containment < o.min_containment) return std::nullopt;
@@ -194,6 +220,50 @@ std::optional<DuplicatePair> relate(const std::vector<Shape>& shapes, std::size_
   p.mirrored = part_match.motion.mirrored;
   p.transform = part_match.motion.a_to_b;
   return p;
+}
+
+/// (i, j) as a part pair when one is a copy or variant of a separate piece of the other (a model
+/// and a plate holding copies of it): the piece it matches best, by verified resemblance.
+std::optional<DuplicatePair> relate_through_pieces(const std::vector<Shape>& shapes, std::size_t i,
+                                                   std::size_t j, const DuplicateOptions& o) {
+  std::optional<DuplicatePair> best;
+  double best_verified = 0;
+  for (const auto& [part, whole] : {std::pair{i, j}, std::pair{j, i}}) {
+    const Fingerprint& a = shapes[part].whole;
+    for (std::size_t k = 0; k < shapes[whole].pieces.size(); ++k) {
+      const Piece& piece = shapes[whole].pieces[k];
+      const double r = estimate_resemblance(a, piece.fingerprint).resemblance;
+      if (r < o.min_resemblance) continue;
+      const VerifiedMatch match = verify(a, piece.fingerprint, r);
+      if (match.verified < o.min_resemblance || match.verified <= best_verified) continue;
+      best_verified = match.verified;
+      DuplicatePair p;
+      p.a = part;
+      p.b = whole;
+      p.resemblance = estimate_resemblance(a, shapes[whole].whole).resemblance;
+      const double na = static_cast<double>(a.num_shingles),
+                   nb = static_cast<double>(piece.fingerprint.num_shingles);
+      p.containment = containment_estimate(r, na, nb);
+      p.verified_containment = containment_estimate(match.verified, na, nb);
+      p.relation = Relation::Part;
+      p.piece = k + 1;
+      p.mirrored = match.motion.mirrored;
+      p.transform = file_motion(match.motion.a_to_b, shapes[part].diagonal, piece.diagonal);
+      best = p;
+    }
+  }
+  return best;
+}
+
+/// The pair (i, j) if it is related, oriented so that a part comes first. A part found through a
+/// piece is preferred to one found at a part scale: it names the piece, and its motion is a
+/// copy's.
+std::optional<DuplicatePair> relate(const std::vector<Shape>& shapes, std::size_t i, std::size_t j,
+                                    const DuplicateOptions& o) {
+  std::optional<DuplicatePair> p = relate_shapes(shapes, i, j, o);
+  if (p && p->relation != Relation::Part) return p;
+  std::optional<DuplicatePair> through_piece = relate_through_pieces(shapes, i, j, o);
+  return through_piece ? through_piece : p;
 }
 
 std::vector<std::vector<std::size_t>> connected_groups(std::size_t n,
@@ -219,23 +289,30 @@ std::vector<std::vector<std::size_t>> connected_groups(std::size_t n,
 /// Candidates of `shapes` by the LSH self-joins, related and grouped.
 Duplicates join_collection(const std::vector<Shape>& shapes, const DuplicateOptions& o) {
   const int m = shapes.empty() ? o.m : shapes.front().whole.params.m;  // a store's own m
-  std::vector<std::size_t> all(shapes.size());
-  std::iota(all.begin(), all.end(), std::size_t{0});
+  // Whole shapes and their pieces in one join: a file that is a copy of another's piece meets it
+  // there.
+  std::vector<std::size_t> owners;
+  std::vector<const Fingerprint*> rows;
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    owners.push_back(i), rows.push_back(&shapes[i].whole);
+    for (const Piece& piece : shapes[i].pieces)
+      owners.push_back(i), rows.push_back(&piece.fingerprint);
+  }
   std::set<RowPair> candidates;
   add_candidates(
-      all, [&](std::size_t i) -> const Fingerprint& { return shapes[i].whole; }, m,
-      o.min_resemblance, candidates);
+      owners, [&](std::size_t k) -> const Fingerprint& { return *rows[k]; }, m, o.min_resemblance,
+      candidates);
   if (o.parts) {
     std::map<int, std::vector<std::size_t>> by_level;
     for (std::size_t i = 0; i < shapes.size(); ++i)
       for (const auto& [level, fp] : shapes[i].parts) by_level[level].push_back(i);
     const double c = o.min_containment, k = kSmallestPartShare;
     const double part_threshold = c * k / (1 + k - c * k);  // resemblance of such a part
-    for (const auto& [level, rows] : by_level)
+    for (const auto& [level, level_owners] : by_level)
       add_candidates(
-          rows,
-          [&, level = level](std::size_t i) -> const Fingerprint& {
-            return shapes[i].parts.at(level);
+          level_owners,
+          [&, level = level, &level_owners = level_owners](std::size_t r) -> const Fingerprint& {
+            return shapes[level_owners[r]].parts.at(level);
           },
           m, part_threshold, candidates);
   }
@@ -325,7 +402,7 @@ Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& o) {
   for (const ShapeRecord& r : store.list()) ids.push_back(r.id);
   std::vector<Shape> shapes;
   for (StoredShape& stored : store.load(ids))
-    shapes.push_back({stored.record.name, 1.0, std::move(stored.fingerprint), {}});
+    shapes.push_back({stored.record.name, 1.0, std::move(stored.fingerprint), {}, {}});
   Duplicates out = join_collection(shapes, o);
   // Stored centres are in the store's frame: file coordinates only without normalisation.
   if (store.header().normalization != Normalization::None)
@@ -349,6 +426,7 @@ nlohmann::json to_json(const Duplicates& d) {
                      {"verified_containment",
                       p.verified_containment ? nlohmann::json(*p.verified_containment) : nullptr},
                      {"relation", to_string(p.relation)},
+                     {"piece", p.piece ? nlohmann::json(p.piece) : nullptr},
                      {"mirrored", p.mirrored},
                      {"transform", p.transform ? motion_to_json(*p.transform) : nullptr}});
   return {{"files", d.paths.size()},

@@ -19,7 +19,8 @@ enum class Relation {
   Copy,     ///< the same shape moved, re-saved or rescaled: verified >= copy_resemblance
   Variant,  ///< shares much of its geometry: verified >= min_resemblance
   Part,     ///< most of the smaller shape lies on the larger, at the same scale: verified
-            ///< containment >= min_containment
+            ///< containment >= min_containment; or it is a copy or variant of one of the
+            ///< larger's separate pieces (DuplicatePair::piece)
 };
 std::string to_string(Relation relation);
 
@@ -34,6 +35,10 @@ struct DuplicateOptions {
   /// estimated to lie in the larger's, from the verified resemblance (verified_containment).
   double min_containment = 0.2;
   bool parts = true;  ///< fingerprint at the part scales too (three fingerprints a shape)
+  /// Fingerprint each separate piece of a mesh too (connected pieces of at least a tenth of its
+  /// area, the 8 largest; separate_pieces), scale-normalised as the whole: a model then meets a
+  /// plate or an assembly holding a copy of it.
+  bool pieces = true;
   int m = 1000;
   std::uint64_t seed = 1;
   ResourceLimits limits;
@@ -46,16 +51,20 @@ struct DuplicatePair {
   double resemblance = 0.0;  ///< estimated, scale-normalised
   /// The resemblance times the share of the matched shingle pairs that one motion (rigid, or a
   /// reflection and one) fits: chance matches between unrelated shapes fit none. 0 when the
-  /// resemblance is below min_resemblance (not verified).
+  /// resemblance is below min_resemblance (not verified) and for a pair found through a piece.
   double verified = 0.0;
   /// Share of a's shingles estimated to lie in b (containment_estimate) at the part scale both
   /// were fingerprinted at where it is largest; unset when they share none (diagonals more than
-  /// 2-4x apart) or without parts.
+  /// 2-4x apart) or without parts. For a pair found through a piece: a's share in that piece,
+  /// both scale-normalised.
   std::optional<double> containment;
   /// The same from the verified part-scale resemblance; set when containment reaches
   /// min_containment (the pair was tried as a part).
   std::optional<double> verified_containment;
   Relation relation = Relation::Variant;
+  /// The separate piece of b (1 = the largest) that a is a copy or variant of, when the pair was
+  /// found through it (a part); 0 otherwise.
+  std::size_t piece = 0;
   /// b is a mirror image of a: a reflection explains the matched shingles clearly better than
   /// any rigid motion (never for mirror-symmetric shapes, whose mirror image is a moved copy).
   bool mirrored = false;
@@ -95,8 +104,8 @@ Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& opti
 
 /// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",
 /// "resemblance", "verified", "containment" and "verified_containment" (or null), "relation",
-/// "mirrored", "transform" (4 x 4 rows, or null)}]}: what `duplicates --json` prints and
-/// shapeprint.duplicates() returns.
+/// "piece" (or null), "mirrored", "transform" (4 x 4 rows, or null)}]}: what `duplicates --json`
+/// prints and shapeprint.duplicates() returns.
 nlohmann::json to_json(const Duplicates& duplicates);
 
 }  // namespace shapeprint

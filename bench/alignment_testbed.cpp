@@ -249,8 +249,9 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
         std::chrono::duration<double>(Clock::now() - start).count());
     std::fflush(stdout);
     ++t.sets;
-    if (std::isfinite(auc.verified))
+    if (std::isfinite(auc.verified))  // the alignment's columns stay nan
       t.auc_verified += auc.verified, t.auc_resemblance += auc.resemblance,
+          t.auc_aligned += auc.aligned, t.auc_combined += auc.combined,
           t.auc_registered += auc.registered, ++t.aucs;
     return;
   }

@@ -138,7 +138,7 @@ const std::vector<std::string> kKinds = {
     "inches",    "metres",    "decimated-50", "decimated-10", "subdivided", "mirrored",
     "noisy-0.2", "noisy-0.5", "cut-70",       "merged",       "plate"};
 const std::set<std::string> kPartKinds = {"cut-70", "merged", "plate"};
-constexpr double kPermissiveResemblance = 0.05, kPermissiveContainment = 0.2;
+constexpr double kPermissiveResemblance = 0.01, kPermissiveContainment = 0.2;
 
 enum class Truth { Positive, Negative, Either };
 
@@ -361,7 +361,9 @@ std::pair<double, double> choose_dup_thresholds(const Half& h) {
   std::pair<double, double> best{0.2, 0.5};
   double best_recall = -1, best_f1 = -1;
   bool met = false;
-  for (double r = 0.05; r <= 0.501; r += 0.025)
+  std::vector<double> resemblances = {0.01, 0.015, 0.02, 0.025, 0.03, 0.04};
+  for (double r = 0.05; r <= 0.501; r += 0.025) resemblances.push_back(r);
+  for (double r : resemblances)
     for (double c = 0.2; c <= 0.951; c += 0.05) {
       const Score s = score(h.files, dup_pairs(h, r, c));
       const bool ok = s.precision() >= 0.99;
@@ -396,6 +398,9 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
       mirrored_of += h.files[i].kind == "mirrored";
     }
   methods["duplicates"] = score(h.files, found);
+  const DuplicateOptions defaults;
+  methods["duplicates at the library's defaults"] =
+      score(h.files, dup_pairs(h, defaults.min_resemblance, defaults.min_containment));
 
   const std::vector<std::string> order = {"sha256", "vertex hash", "D2", "resemblance",
                                           "duplicates"};
@@ -403,7 +408,9 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
   std::printf(
       "| method | threshold | precision | recall | recall without decimated-10 "
       "|\n|---|---|---|---|---|\n");
-  for (const std::string& m : order) {
+  std::vector<std::string> rows = order;
+  rows.push_back("duplicates at the library's defaults");
+  for (const std::string& m : rows) {
     const Score& s = methods[m];
     int found10 = 0, of10 = 0;
     for (const auto& [kind, counts] : s.per_kind)
@@ -414,6 +421,9 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
         : m == "duplicates"
             ? "verified >= " + std::to_string(t.dup_resemblance).substr(0, 5) +
                   ", containment >= " + std::to_string(t.dup_containment).substr(0, 4)
+        : m == rows.back()
+            ? "verified >= " + std::to_string(defaults.min_resemblance).substr(0, 5) +
+                  ", containment >= " + std::to_string(defaults.min_containment).substr(0, 4)
             : "equal";
     std::printf("| %s | %s | %.3f | %.3f | %.3f |\n", m.c_str(), threshold.c_str(), s.precision(),
                 s.recall(), of10 ? static_cast<double>(found10) / of10 : 0.0);

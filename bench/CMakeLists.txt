@@ -19,9 +19,12 @@ target_link_libraries(invariance PRIVATE shapeprint_applications shapeprint_test
 target_compile_definitions(invariance PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The variant test bed of `duplicates`; sha256 (a peer: file hashes) from OpenSSL.
 find_package(OpenSSL REQUIRED)
-add_executable(duplicates duplicates.cpp)
+# Re-meshed variants by CGAL's isotropic remeshing (header-only; libcgal-dev comes with the
+# libcgal-demo meshes).
+find_package(CGAL REQUIRED)
+add_executable(duplicates duplicates.cpp remeshed.cpp)
 target_link_libraries(duplicates PRIVATE shapeprint_applications shapeprint_test_support
-                      OpenSSL::Crypto CLI11::CLI11)
+                      OpenSSL::Crypto CLI11::CLI11 CGAL::CGAL)
 target_compile_definitions(duplicates PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(self_join self_join.cpp)
 target_link_libraries(self_join PRIVATE shapeprint shapeprint_test_support CLI11::CLI11)

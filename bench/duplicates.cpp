@@ -1,7 +1,8 @@
 // The variant test bed of `shapeprint duplicates` (issue 30): every mesh of
 // bench/alignment_testbed.tsv (the same development / validation split, by model) with variants
-// of it written as files — other formats, moved, rescaled, decimated, subdivided, mirrored, noisy,
-// cut to 70 %, merged with another model, four copies on a plate — and, side by side in one run,
+// of it written as files — other formats, moved, rescaled, decimated, subdivided, re-meshed
+// (isotropic), mirrored, noisy, cut to 70 %, merged with another model, four copies on a plate —
+// and, side by side in one run,
 // what finds them: a file hash (sha256), a canonical vertex hash (sorted rounded coordinates),
 // Osada's D2 shape distribution and plain resemblance (each at the threshold best on the
 // development half), and `duplicates` itself. Positives are (original, variant) pairs; pairs of
@@ -22,6 +23,7 @@
 #include <random>
 #include <set>
 
+#include "remeshed.h"
 #include "report_errors.h"
 #include "shapeprint/applications/find_duplicates.h"
 #include "shapeprint/fingerprint/resemblance.h"
@@ -125,6 +127,7 @@ void write_variants(const Surface& mesh, const Surface& other, int family, int o
   add("decimated-50", fixtures::decimated(mesh, 0.5), ".ply");
   add("decimated-10", fixtures::decimated(mesh, 0.1), ".ply");
   add("subdivided", subdivided(mesh), ".ply");
+  add("remeshed", bench::remeshed(mesh, 0.01 * diagonal), ".ply");
   add("mirrored", fixtures::mapped(mesh, mirror), ".ply");
   add("noisy-0.2", fixtures::with_noise(mesh, 0.002 * diagonal, seed), ".ply");
   add("noisy-0.5", fixtures::with_noise(mesh, 0.005 * diagonal, seed), ".ply");
@@ -134,9 +137,9 @@ void write_variants(const Surface& mesh, const Surface& other, int family, int o
 }
 
 const std::vector<std::string> kKinds = {
-    "stl",       "obj",       "off",          "glb",          "3mf",        "moved",
-    "inches",    "metres",    "decimated-50", "decimated-10", "subdivided", "mirrored",
-    "noisy-0.2", "noisy-0.5", "cut-70",       "merged",       "plate"};
+    "stl",      "obj",       "off",          "glb",          "3mf",        "moved",
+    "inches",   "metres",    "decimated-50", "decimated-10", "subdivided", "remeshed",
+    "mirrored", "noisy-0.2", "noisy-0.5",    "cut-70",       "merged",     "plate"};
 const std::set<std::string> kPartKinds = {"cut-70", "merged", "plate"};
 constexpr double kPermissiveResemblance = 0.01, kPermissiveContainment = 0.2;
 

@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libopen3d-dev libtbb-dev libcli11-dev nlohmann-json3-dev
   libsqlite3-dev libpq-dev postgresql libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
   libssl-dev libtinygltf-dev lib3mf-dev
-  libcgal-demo
+  libcgal-dev libcgal-demo
   python3 python3-dev python3-numpy python3-pytest python3-pybind11 pybind11-dev
   python3-dask python3-distributed
 )

@@ -1,5 +1,6 @@
 // Stores: a shape database made by `shapeprint db init` (an SQLite file or a PostgreSQL URI),
-// with add, query, names and remove as the `db` commands do them.
+// with add, query, names and remove as the `db` commands do them, and duplicates as
+// `shapeprint duplicates --db` finds them.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -7,6 +8,7 @@
 
 #include "bindings.h"
 #include "shapeprint/applications/evaluate_collection.h"
+#include "shapeprint/applications/find_duplicates.h"
 #include "shapeprint/applications/shape_space.h"
 #include "shapeprint/applications/shape_store.h"
 
@@ -139,6 +141,19 @@ class Store {
     return d;
   }
 
+  py::object duplicates(double min_resemblance, double copy_resemblance, double min_coverage) {
+    DuplicateOptions options;
+    options.min_resemblance = min_resemblance;
+    options.copy_resemblance = copy_resemblance;
+    options.min_coverage = min_coverage;
+    Duplicates found;
+    {
+      const py::gil_scoped_release release;
+      found = find_duplicates(*store_, options);
+    }
+    return from_json(to_json(found));
+  }
+
   py::dict evaluate(const std::map<std::string, std::string>& labels) {
     RetrievalEvaluation e;
     {
@@ -185,6 +200,13 @@ void bind_store(py::module_& m) {
            py::arg("labels") = std::map<std::string, std::string>{},
            "The shape space as `shapeprint embed` draws it: classical MDS of 1 - resemblance. "
            "Returns {names, labels, xy (n x 2)}; `labels` override stored labels by name.")
+      .def("duplicates", &Store::duplicates,
+           py::arg("min_resemblance") = DuplicateOptions{}.min_resemblance,
+           py::arg("copy_resemblance") = DuplicateOptions{}.copy_resemblance,
+           py::arg("min_coverage") = DuplicateOptions{}.min_coverage,
+           "Copies and variants among the stored fingerprints, as `shapeprint duplicates --db` "
+           "finds them (named by their stored names; a store holds one scale, so no parts): "
+           "what shapeprint.duplicates() returns.")
       .def("evaluate", &Store::evaluate, py::arg("labels") = std::map<std::string, std::string>{},
            "Leave-one-out retrieval scores as `shapeprint evaluate --json` prints them.")
       .def("__len__", [](Store& s) { return s.names().size(); })

@@ -86,6 +86,20 @@ def test_python_and_the_cli_agree_on_store_queries(cli, data, tmp_path):
         store.remove(["nothing"])
 
 
+def test_store_duplicates_finds_a_stored_copy_as_the_cli_does(cli, data, tmp_path):
+    bunny = shapeprint.read(data / "bunny/reconstruction/bun_zipper_res3.ply")
+    rotation = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    moved = shapeprint.Surface(bunny.vertices @ rotation.T * 25.4, bunny.faces, name="moved")
+    db = tmp_path / "shapes.db"
+    run(cli, "db", "init", db, "--normalize", "diagonal", "-q")
+    store = shapeprint.Store(str(db))
+    store.add([bunny, moved, data / "retrieval/shrec07_watertight/cup_033.off"])
+    found = store.duplicates()
+    assert [g["members"] for g in found["groups"]] == [["bun_zipper_res3", "moved"]]
+    assert found["pairs"][0]["relation"] == "copy"
+    assert found == json.loads(run(cli, "duplicates", "--db", db, "--json", "-q"))
+
+
 def test_overlap_and_align_of_bunny_scans_agree_with_the_cli(cli, data):
     scans = data / "bunny/scans"
     mine = shapeprint.overlap(scans / "bun000.ply", scans / "bun045.ply")

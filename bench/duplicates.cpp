@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -78,6 +79,30 @@ Surface merged(const Surface& a, const Surface& b, double scale) {
   for (const auto& v : b.vertices) out.vertices.push_back(s * v + Eigen::Vector3d(shift.x(), 0, 0));
   for (const auto& f : b.triangles) out.triangles.push_back(f + Eigen::Vector3i::Constant(offset));
   return out;
+}
+
+/// How far `s` is from mirror-symmetric, over the diagonal: reflected in each plane through its
+/// centroid normal to a principal axis, the 90th percentile of its vertices' distances to
+/// itself, the least over the three planes.
+double mirror_asymmetry(const Surface& s) {
+  std::vector<Eigen::Vector3d> points;
+  const std::size_t stride = std::max<std::size_t>(1, s.vertices.size() / 4000);
+  for (std::size_t i = 0; i < s.vertices.size(); i += stride) points.push_back(s.vertices[i]);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) covariance += (p - centroid) * (p - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(covariance);
+  const fixtures::SurfaceDistance distance(s);
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d e = axes.eigenvectors().col(k);
+    std::vector<Eigen::Vector3d> reflected;
+    for (const Eigen::Vector3d& p : points) reflected.push_back(p - 2 * (p - centroid).dot(e) * e);
+    best = std::min(best, distance.quantile(reflected, 0.9));
+  }
+  return best / bounding_box_diagonal(s);
 }
 
 /// Four copies of `s` on a 2 x 2 grid, as a print plate holds them.
@@ -336,9 +361,9 @@ struct Thresholds {
 
 /// The pairs `duplicates` relates at verified resemblance >= `min_r` or verified containment >=
 /// `min_c` (over its permissive run); with `parts` and `mirrored`, how many positive part kinds
-/// it relates as parts and how many mirrored copies it flags.
+/// it relates as parts and, by model, whether it flags the mirrored copy it finds.
 PairSet dup_pairs(const Half& h, double min_r, double min_c, bool use_coverage = true,
-                  int* parts = nullptr, int* mirrored = nullptr) {
+                  int* parts = nullptr, std::map<int, bool>* mirrored = nullptr) {
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < h.files.size(); ++i) index[h.files[i].path] = static_cast<int>(i);
   // The library's tests (relate in find_duplicates.cpp) at these thresholds, the coverage at its
@@ -361,7 +386,7 @@ PairSet dup_pairs(const Half& h, double min_r, double min_c, bool use_coverage =
     if (truth(fa, fb) != Truth::Positive) continue;
     const std::string& kind = fa.kind == "original" ? fb.kind : fa.kind;
     if (parts && kPartKinds.count(kind)) *parts += part;
-    if (mirrored && kind == "mirrored") *mirrored += p.mirrored;
+    if (mirrored && kind == "mirrored") (*mirrored)[fa.family] = p.mirrored;
   }
   return found;
 }
@@ -401,8 +426,20 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
       score(h.files, all_pairs(n, [&](auto i, auto j) {
               return estimate_resemblance(h.whole[i], h.whole[j]).resemblance >= t.resemblance;
             }));
-  int parts = 0, parts_of = 0, mirrored = 0, mirrored_of = 0;
-  const PairSet found = dup_pairs(h, t.dup_resemblance, t.dup_containment, true, &parts, &mirrored);
+  int parts = 0, parts_of = 0, mirrored_of = 0;
+  std::map<int, bool> flagged;
+  const PairSet found = dup_pairs(h, t.dup_resemblance, t.dup_containment, true, &parts, &flagged);
+  // Whether each model is mirror-symmetric (its mirror image is then a moved copy, and
+  // "mirrored" cannot be told): within 1 % of the diagonal, delta, the fingerprints' resolution.
+  int mirrored = 0, asymmetric = 0, asymmetric_flagged = 0;
+  for (const File& f : h.files)
+    if (f.kind == "original") {
+      const double asymmetry = mirror_asymmetry(read_surface(f.path));
+      const auto it = flagged.find(f.family);
+      const bool flag = it != flagged.end() && it->second;
+      mirrored += flag;
+      if (asymmetry > 0.01) ++asymmetric, asymmetric_flagged += flag;
+    }
   for (std::size_t i = 0; i < n; ++i)
     if (h.files[i].kind != "original") {
       parts_of += kPartKinds.count(h.files[i].kind) > 0;
@@ -455,10 +492,11 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
   }
   std::printf(
       "\nduplicates: parts (cut-70, merged, plate) related as part %d / %d; mirrored "
-      "copies flagged %d / %d; %zu candidate pairs of %zu; whole job (reading, 3 "
-      "fingerprints a file, joining) %.1f s = %.1f files/s\n",
-      parts, parts_of, mirrored, mirrored_of, h.found.candidate_pairs, n * (n - 1) / 2,
-      h.job_seconds, n / h.job_seconds);
+      "copies flagged %d / %d (of models that are not mirror-symmetric within 1 %% of the "
+      "diagonal: %d / %d); %zu candidate pairs of %zu; whole job (reading, 3 fingerprints a "
+      "file and one per piece, joining) %.1f s = %.1f files/s\n",
+      parts, parts_of, mirrored, mirrored_of, asymmetric_flagged, asymmetric,
+      h.found.candidate_pairs, n * (n - 1) / 2, h.job_seconds, n / h.job_seconds);
 }
 
 int bench_main(int argc, char** argv) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -285,4 +286,37 @@ TEST(DbCli, ConcurrentWritersAllSucceed) {
       for (const std::string& name : batch) EXPECT_EQ(stored.count(name), 1u) << db << " " << name;
     EXPECT_EQ(stored.size(), 9u) << db;
   }
+}
+
+TEST(DbCli, DuplicatesOfAStoreJoinInTheDatabaseWhenItsIndexIsBandedLowEnough) {
+  // A moved copy of a fourleg and an unrelated cup, in SQLite and PostgreSQL stores banded for
+  // 0.05 (the database joins its index) and for 0.3 (the join runs in memory): one answer.
+  SHAPEPRINT_REQUIRE_DATA(folder, "retrieval/shrec07_watertight");
+  namespace fixtures = shapeprint::fixtures;
+  const shapeprint::Surface fourleg = shapeprint::read_surface(folder + "/fourleg_386.off");
+  const std::string moved = (scratch() / "fourleg_moved.ply").string();
+  shapeprint::write_surface(
+      fixtures::mapped(fourleg, fixtures::random_rigid_motion(5, 1.0).matrix()), moved);
+  const std::string inputs = folder + "/fourleg_386.off " + moved + " " + folder + "/cup_034.off";
+  std::optional<nlohmann::json> first;
+  for (const std::string& threshold : {"0.05", "0.3"})
+    for (const std::string& db :
+         {(scratch() / ("t" + threshold + ".db")).string(),
+          shapeprint::fixtures::PostgresServer::instance().create_database()}) {
+      SCOPED_TRACE(db + " banded for " + threshold);
+      ASSERT_EQ(run("db init '" + db + "' --normalize diagonal -q --threshold " + threshold).status,
+                0);
+      ASSERT_EQ(run("db add -q '" + db + "' " + inputs).status, 0);
+      const CliRun found = run("duplicates --json --db '" + db + "'");
+      ASSERT_EQ(found.status, 0) << found.err;
+      const auto j = nlohmann::json::parse(found.out);
+      EXPECT_EQ(j["groups"],
+                nlohmann::json::parse(R"([{"members": ["fourleg_386", "fourleg_moved"]}])"));
+      const bool in_database = threshold == std::string("0.05");
+      EXPECT_EQ(found.err.find("the database joined its LSH index") != std::string::npos,
+                in_database)
+          << found.err;
+      if (!first) first = j;
+      EXPECT_EQ(j["pairs"], (*first)["pairs"]);
+    }
 }

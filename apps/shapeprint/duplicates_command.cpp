@@ -115,6 +115,15 @@ void run(DuplicatesCommand& c) {
   } else {
     const std::unique_ptr<FingerprintStore> store = open_store(c.db);
     d = find_duplicates(*store, c.options);
+    if (!c.quiet)
+      std::fprintf(stderr, "%s\n",
+                   d.joined_by_store
+                       ? "duplicates: the database joined its LSH index"
+                       : ("duplicates: joined in memory (the store's LSH index is banded for "
+                          "resemblance " +
+                          significant(store->header().lsh_threshold, 3) + ", above --min " +
+                          significant(c.options.min_resemblance, 3) + ")")
+                             .c_str());
   }
   if (d.paths.empty() && c.db.empty()) throw std::runtime_error("no input could be read");
   if (!c.csv.empty()) write_csv(c.csv, d);

@@ -315,8 +315,8 @@ std::vector<std::vector<std::size_t>> connected_groups(std::size_t n,
   return groups;  // by first member: roots are the smallest index of their group
 }
 
-/// Candidates of `shapes` by the LSH self-joins, related and grouped.
-Duplicates join_collection(const std::vector<Shape>& shapes, const DuplicateOptions& o) {
+/// Candidate pairs of `shapes` by the LSH self-joins of their fingerprints in memory.
+std::set<RowPair> lsh_join(const std::vector<Shape>& shapes, const DuplicateOptions& o) {
   const int m = shapes.empty() ? o.m : shapes.front().whole.params.m;  // a store's own m
   // Whole shapes and their pieces in one join: a file that is a copy of another's piece meets it
   // there.
@@ -345,7 +345,12 @@ Duplicates join_collection(const std::vector<Shape>& shapes, const DuplicateOpti
           },
           m, part_threshold, candidates);
   }
+  return candidates;
+}
 
+/// The `candidates` of `shapes` related and grouped.
+Duplicates relate_candidates(const std::vector<Shape>& shapes, const std::set<RowPair>& candidates,
+                             const DuplicateOptions& o) {
   Duplicates out;
   for (const Shape& s : shapes) out.paths.push_back(s.path);
   out.candidate_pairs = candidates.size();
@@ -424,17 +429,42 @@ Duplicates find_duplicates(const std::vector<Surface>& surfaces,
   check_options(o);
   if (names.size() != surfaces.size())
     throw std::invalid_argument("find_duplicates needs one name per surface");
-  return join_collection(fingerprint_collection(surfaces, names, o, skipped), o);
+  const std::vector<Shape> shapes = fingerprint_collection(surfaces, names, o, skipped);
+  return relate_candidates(shapes, lsh_join(shapes, o), o);
 }
 
 Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& o) {
   check_options(o);
-  std::vector<std::int64_t> ids;
-  for (const ShapeRecord& r : store.list()) ids.push_back(r.id);
+  const std::vector<ShapeRecord> records = store.list();
+  std::map<std::int64_t, std::size_t> index;
   std::vector<Shape> shapes;
-  for (StoredShape& stored : store.load(ids))
-    shapes.push_back({stored.record.name, 1.0, std::move(stored.fingerprint), {}, {}});
-  Duplicates out = join_collection(shapes, o);
+  for (const ShapeRecord& r : records) {
+    index[r.id] = shapes.size();
+    shapes.push_back({r.name, 1.0, {}, {}, {}});
+  }
+  // The store's index is banded for its own threshold, so it finds the pairs asked for only when
+  // that threshold is no higher; then the database joins, and only the fingerprints of shapes in
+  // a candidate pair are loaded.
+  const bool by_index = o.min_resemblance >= store.header().lsh_threshold;
+  std::set<RowPair> candidates;
+  std::vector<std::int64_t> ids;
+  if (by_index) {
+    for (const auto& [a, b] : store.lsh_pairs()) {
+      candidates.emplace(static_cast<std::uint32_t>(index.at(a)),
+                         static_cast<std::uint32_t>(index.at(b)));
+      ids.push_back(a), ids.push_back(b);
+    }
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  } else {
+    for (const ShapeRecord& r : records) ids.push_back(r.id);
+  }
+  if (!ids.empty())  // load({}) would load every shape
+    for (StoredShape& stored : store.load(ids))
+      shapes[index.at(stored.record.id)].whole = std::move(stored.fingerprint);
+  if (!by_index) candidates = lsh_join(shapes, o);
+  Duplicates out = relate_candidates(shapes, candidates, o);
+  out.joined_by_store = by_index;
   // Stored centres are in the store's frame: file coordinates only without normalisation.
   if (store.header().normalization != Normalization::None)
     for (DuplicatePair& p : out.pairs) p.transform.reset();

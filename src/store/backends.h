@@ -33,6 +33,12 @@ StoreHeader decode_header(long long schema_version, const std::string& params,
 Fingerprint decode_stored_fingerprint(const std::string& blob, const std::string& location,
                                       const std::string& name);
 
+/// The LSH self-join both backends run (FingerprintStore::lsh_pairs): the primary key (band,
+/// bucket, shape) of lsh_buckets serves it.
+constexpr const char* kLshSelfJoin =
+    "SELECT DISTINCT a.shape, b.shape FROM lsh_buckets a JOIN lsh_buckets b ON a.band = b.band "
+    "AND a.bucket = b.bucket AND a.shape < b.shape ORDER BY 1, 2";
+
 /// The bucket keys stored for a fingerprint, as the signed 64-bit integers SQL columns hold.
 std::vector<long long> bucket_columns(const std::vector<std::uint64_t>& keys, const LshBands& b);
 

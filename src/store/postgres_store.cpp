@@ -278,6 +278,14 @@ class PostgresStore final : public FingerprintStore {
     return packed;
   }
 
+  std::vector<std::pair<std::int64_t, std::int64_t>> lsh_pairs() override {
+    Result r = c_->exec(kLshSelfJoin, {}, "cannot read the LSH index");
+    std::vector<std::pair<std::int64_t, std::int64_t>> out;
+    for (int i = 0; i < PQntuples(r.get()); ++i)
+      out.emplace_back(std::stoll(cell(r, i, 0)), std::stoll(cell(r, i, 1)));
+    return out;
+  }
+
   std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) override {
     const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
     Result r = c_->exec(

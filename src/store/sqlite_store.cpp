@@ -287,6 +287,13 @@ class SqliteStore final : public FingerprintStore {
     return packed;
   }
 
+  std::vector<std::pair<std::int64_t, std::int64_t>> lsh_pairs() override {
+    Statement s(*c_, kLshSelfJoin);
+    std::vector<std::pair<std::int64_t, std::int64_t>> out;
+    while (s.step("cannot read the LSH index")) out.emplace_back(s.integer(0), s.integer(1));
+    return out;
+  }
+
   std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) override {
     Statement s(*c_, "SELECT shape FROM lsh_buckets WHERE band = ? AND bucket = ?");
     const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);

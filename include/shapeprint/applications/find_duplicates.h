@@ -93,6 +93,9 @@ struct Duplicates {
   std::vector<DuplicatePair> pairs;              ///< by a, then b
   std::vector<std::vector<std::size_t>> groups;  ///< connected by pairs, each sorted; by first
   std::size_t candidate_pairs = 0;               ///< LSH candidates re-ranked exactly
+  /// A store's candidates came from the database's own LSH self-join (its index is banded for a
+  /// resemblance no higher than min_resemblance); otherwise from a join in memory.
+  bool joined_by_store = false;
 };
 
 /// Throws std::invalid_argument naming the first .fp file among `paths`: the job fingerprints
@@ -115,7 +118,10 @@ Duplicates find_duplicates(const std::vector<Surface>& surfaces,
 /// The fingerprints of a store joined the same way, named by their stored names: copies and
 /// variants only (a store holds one scale, so there are no parts; `parts` and the part threshold
 /// play no part), with the store's m; transforms only for a store without normalisation, whose
-/// stored shingle centres are in file coordinates.
+/// stored shingle centres are in file coordinates. When min_resemblance is at least the store's
+/// LSH threshold (`db init --threshold`) the database joins its own index
+/// (FingerprintStore::lsh_pairs) and only shapes in candidate pairs are loaded; below it, every
+/// fingerprint is loaded and joined in memory at min_resemblance.
 Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& options);
 
 /// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shapeprint/fingerprint/fingerprint.h"
@@ -73,6 +74,10 @@ class FingerprintStore {
   virtual PackedFingerprints load_keys(const std::vector<std::int64_t>& ids) = 0;
   /// Ids of the shapes sharing at least one LSH bucket with `keys` (the stored index).
   virtual std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) = 0;
+  /// Every pair of stored shapes (smaller id first, in id order) that share a bucket in some
+  /// band: the LSH self-join, run by the database over its index, so the fingerprints need not
+  /// be loaded to find the pairs.
+  virtual std::vector<std::pair<std::int64_t, std::int64_t>> lsh_pairs() = 0;
 
   /// Throws InputError naming the store when this process cannot change it (a read-only file or
   /// folder): checked by add and remove, and worth checking before long work that ends in one.

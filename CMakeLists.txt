@@ -78,7 +78,6 @@ add_library(shapeprint
   src/pipeline/resource_limits.cpp
   src/alignment/free_space.cpp
   src/alignment/fit_matched_motion.cpp
-  src/alignment/centre_coverage.cpp
   src/alignment/overlap_hints.cpp
   src/alignment/verify_overlap.cpp
   src/alignment/register_pair.cpp

@@ -362,22 +362,15 @@ struct Thresholds {
 /// The pairs `duplicates` relates at verified resemblance >= `min_r` or verified containment >=
 /// `min_c` (over its permissive run); with `parts` and `mirrored`, how many positive part kinds
 /// it relates as parts and, by model, whether it flags the mirrored copy it finds.
-PairSet dup_pairs(const Half& h, double min_r, double min_c, bool use_coverage = true,
-                  int* parts = nullptr, std::map<int, bool>* mirrored = nullptr) {
+PairSet dup_pairs(const Half& h, double min_r, double min_c, int* parts = nullptr,
+                  std::map<int, bool>* mirrored = nullptr) {
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < h.files.size(); ++i) index[h.files[i].path] = static_cast<int>(i);
-  // The library's tests (relate in find_duplicates.cpp) at these thresholds, the coverage at its
-  // default.
-  const double coverage = use_coverage ? DuplicateOptions{}.min_coverage : 2.0;
+  // The library's tests (relate in find_duplicates.cpp) at these thresholds.
   PairSet found;
   for (const DuplicatePair& p : h.found.pairs) {
-    const bool contained = p.verified_containment && *p.verified_containment >= min_c;
-    const bool resembles =
-        !p.piece && p.resemblance >= min_r && (p.verified >= min_r || p.coverage >= coverage);
-    const bool at_part_scale = !p.piece && p.containment && *p.containment >= min_c &&
-                               (contained || (p.part_coverage && *p.part_coverage >= coverage));
-    const bool through_piece = p.piece && (contained || p.coverage >= coverage);
-    const bool part = !resembles && (at_part_scale || through_piece);
+    const bool resembles = !p.piece && p.verified >= min_r;
+    const bool part = !resembles && p.verified_containment && *p.verified_containment >= min_c;
     if (!resembles && !part) continue;
     int a = index.at(h.found.paths[p.a]), b = index.at(h.found.paths[p.b]);
     if (a > b) std::swap(a, b);
@@ -428,7 +421,7 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
             }));
   int parts = 0, parts_of = 0, mirrored_of = 0;
   std::map<int, bool> flagged;
-  const PairSet found = dup_pairs(h, t.dup_resemblance, t.dup_containment, true, &parts, &flagged);
+  const PairSet found = dup_pairs(h, t.dup_resemblance, t.dup_containment, &parts, &flagged);
   // Whether each model is mirror-symmetric (its mirror image is then a moved copy, and
   // "mirrored" cannot be told): within 1 % of the diagonal, delta, the fingerprints' resolution.
   int mirrored = 0, asymmetric = 0, asymmetric_flagged = 0;
@@ -449,8 +442,6 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
   const DuplicateOptions defaults;
   methods["duplicates at the library's defaults"] =
       score(h.files, dup_pairs(h, defaults.min_resemblance, defaults.min_containment));
-  methods["duplicates without the coverage test"] =
-      score(h.files, dup_pairs(h, t.dup_resemblance, t.dup_containment, false));
 
   const std::vector<std::string> order = {"sha256", "vertex hash", "D2", "resemblance",
                                           "duplicates"};
@@ -459,7 +450,6 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
       "| method | threshold | precision | recall | recall without decimated-10 "
       "|\n|---|---|---|---|---|\n");
   std::vector<std::string> rows = order;
-  rows.push_back("duplicates without the coverage test");
   rows.push_back("duplicates at the library's defaults");
   for (const std::string& m : rows) {
     const Score& s = methods[m];
@@ -469,7 +459,7 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
     const std::string threshold =
         m == "D2"            ? "L1 <= " + std::to_string(t.d2).substr(0, 5)
         : m == "resemblance" ? ">= " + std::to_string(t.resemblance).substr(0, 5)
-        : m == "duplicates" || m == rows[rows.size() - 2]
+        : m == "duplicates"
             ? "verified >= " + std::to_string(t.dup_resemblance).substr(0, 5) +
                   ", containment >= " + std::to_string(t.dup_containment).substr(0, 4)
         : m == rows.back()

@@ -647,7 +647,7 @@ TEST(Cli, DuplicatesGroupsCopiesWritesCsvAndRefusesBadInputOnOneLine) {
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(
       text.rfind("a,b,relation,resemblance,verified,containment,verified_containment,mirrored,"
-                 "piece,coverage,part_coverage\n" +
+                 "piece\n" +
                      mesh + "," + copy + ",copy,",
                  0),
       0u)

@@ -2,8 +2,7 @@
 // band, the containment estimate is exact on multiset sizes, the motion fit recovers rigid
 // motions and reflections from noisy matches, and on a real mesh every kind of copy is found,
 // related as it was made, with its transform, and nothing unrelated joins the group; a mesh's
-// separate pieces are told apart, and a model is found as a piece of a plate of its copies; the
-// centre coverage tells a re-sampled copy's motion from a wrong one and measures a part's share.
+// separate pieces are told apart, and a model is found as a piece of a plate of its copies.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -11,14 +10,11 @@
 #include <set>
 
 #include "scratch.h"
-#include "shapeprint/alignment/centre_coverage.h"
 #include "shapeprint/alignment/fit_matched_motion.h"
 #include "shapeprint/applications/find_duplicates.h"
 #include "shapeprint/geometry/separate_pieces.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
-#include "shapeprint/pipeline/fingerprint_shape.h"
-#include "shapeprint/pipeline/parameters.h"
 #include "shapeprint/retrieval/lsh_self_join.h"
 #include "test_support.h"
 
@@ -245,33 +241,6 @@ TEST(FindDuplicates, EveryKindOfCopyIsFoundRelatedAndPlacedAndNothingUnrelatedJo
   EXPECT_EQ(to_json(find_duplicates(paths, {})), to_json(d));
 }
 
-TEST(CentreCoverage, IsAboutOneForMovedAndNoisyCopiesLowForAWrongMotionAndTheShareForAPart) {
-  SHAPEPRINT_REQUIRE_DATA(horse_path, "articulated/sumner_horse/horse_ref.obj");
-  const Surface horse = read_surface(horse_path);
-  const double diagonal = bounding_box_diagonal(horse);
-  const FingerprintParams params = resolve_parameters({}, diagonal);
-  const double tolerance = 3 * params.sampling.delta;
-  const Fingerprint original = fingerprint_surface(horse, params);
-  const Eigen::Matrix4d motion = as_matrix(fixtures::random_rigid_motion(31, diagonal));
-  const Fingerprint moved = fingerprint_surface(fixtures::mapped(horse, motion), params);
-  EXPECT_GE(centre_coverage(original, moved, motion, tolerance), 0.99);
-  EXPECT_GE(centre_coverage(moved, original, motion.inverse(), tolerance), 0.99);
-  EXPECT_LE(centre_coverage(original, moved, Eigen::Matrix4d::Identity(), tolerance), 0.3);
-  // Noise of half a percent of the diagonal re-samples the surface: other centres, as near.
-  const Fingerprint noisy =
-      fingerprint_surface(fixtures::with_noise(horse, 0.005 * diagonal, 7), params);
-  EXPECT_GE(centre_coverage(noisy, original, Eigen::Matrix4d::Identity(), tolerance), 0.9);
-  EXPECT_GE(centre_coverage(original, noisy, Eigen::Matrix4d::Identity(), tolerance), 0.9);
-  // 70 % of the area: all of the part lies on the whole, about 70 % of the whole on the part.
-  const Fingerprint part =
-      fingerprint_surface(fixtures::cropped(horse, 0.7, Eigen::Vector3d(1, 0, 0)), params);
-  EXPECT_GE(centre_coverage(part, original, Eigen::Matrix4d::Identity(), tolerance), 0.95);
-  const double whole_on_part =
-      centre_coverage(original, part, Eigen::Matrix4d::Identity(), tolerance);
-  EXPECT_GT(whole_on_part, 0.55);
-  EXPECT_LT(whole_on_part, 0.85);
-}
-
 TEST(SeparatePieces, TellsApartPiecesOfATenthOfTheAreaLargestFirstAndIgnoresSpecks) {
   SHAPEPRINT_REQUIRE_DATA(bunny_path, "bunny/reconstruction/bun_zipper_res2.ply");
   SHAPEPRINT_REQUIRE_DATA(horse_path, "articulated/sumner_horse/horse_ref.obj");
@@ -343,33 +312,6 @@ TEST(FindDuplicates, AModelIsFoundAsAPieceOfAPlateOfItsCopiesWithTheMotionOntoTh
   DuplicateOptions whole_files;
   whole_files.pieces = false;
   for (const DuplicatePair& q : find_duplicates(paths, whole_files).pairs) EXPECT_EQ(q.piece, 0u);
-}
-
-TEST(FindDuplicates, ANoisyCopyIsAVariantWhenItsMotionLaysItOnTheOriginalThoughFewMatchesFit) {
-  SHAPEPRINT_REQUIRE_DATA(teddy_path, "retrieval/shrec07_watertight/teddy_162.off");
-  SHAPEPRINT_REQUIRE_DATA(cup_path, "retrieval/shrec07_watertight/cup_033.off");
-  const Surface teddy = read_surface(teddy_path);
-  const double diagonal = bounding_box_diagonal(teddy);
-  const std::string dir = fixtures::scratch_dir().string();
-  write_surface(fixtures::with_noise(teddy, 0.002 * diagonal, 1001), dir + "/noisy.ply");
-  // A resemblance threshold above what the noisy copy's verified matches reach: the coverage
-  // test is what relates it.
-  DuplicateOptions options;
-  options.min_resemblance = 0.25;
-  const Duplicates d = find_duplicates({teddy_path, dir + "/noisy.ply", cup_path}, options);
-  ASSERT_EQ(d.pairs.size(), 1u) << to_json(d).dump();
-  const DuplicatePair& p = d.pairs[0];
-  EXPECT_TRUE(d.paths[p.b].ends_with("/noisy.ply"));
-  EXPECT_EQ(p.relation, Relation::Variant);
-  EXPECT_GE(p.resemblance, options.min_resemblance);
-  EXPECT_LT(p.verified, options.min_resemblance);
-  EXPECT_GE(p.coverage, options.min_coverage);
-  ASSERT_TRUE(p.transform);
-  EXPECT_LT((*p.transform - Eigen::Matrix4d::Identity()).norm(), 0.05);
-  // Only the coverage test relates it: above its coverage the pair is gone.
-  ASSERT_LT(p.coverage, 1.0);
-  options.min_coverage = std::min(1.0, p.coverage + 1e-9);
-  EXPECT_TRUE(find_duplicates({teddy_path, dir + "/noisy.ply", cup_path}, options).pairs.empty());
 }
 
 TEST(FindDuplicates, RefusesFingerprintsAndNamesUnreadableInputs) {

@@ -32,15 +32,13 @@ std::string optional_text(const std::optional<double>& v, int digits) {
 void write_csv(const std::string& path, const Duplicates& d) {
   write_atomically(path, [&](const std::string& temporary) {
     std::ofstream out(temporary);
-    out << "a,b,relation,resemblance,verified,containment,verified_containment,mirrored,piece,"
-           "coverage,part_coverage\n";
+    out << "a,b,relation,resemblance,verified,containment,verified_containment,mirrored,piece\n";
     for (const DuplicatePair& p : d.pairs)
       out << csv_field(d.paths[p.a]) << ',' << csv_field(d.paths[p.b]) << ','
           << to_string(p.relation) << ',' << significant(p.resemblance, 4) << ','
           << significant(p.verified, 4) << ',' << optional_text(p.containment, 4) << ','
           << optional_text(p.verified_containment, 4) << ',' << (p.mirrored ? "true" : "false")
-          << ',' << (p.piece ? std::to_string(p.piece) : "") << ',' << significant(p.coverage, 4)
-          << ',' << optional_text(p.part_coverage, 4) << '\n';
+          << ',' << (p.piece ? std::to_string(p.piece) : "") << '\n';
     if (!out) throw InputError(path, "cannot write the CSV file");
   });
 }
@@ -83,15 +81,15 @@ void print_table(const Duplicates& d) {
   if (d.pairs.empty()) return;
   // Paths last and whole: a table cut to columns would hide which file is which.
   std::printf(
-      "relation resemblance verified coverage containment mirrored  a -> b (a part first; the "
-      "piece of b it matches)\n");
+      "relation resemblance verified containment mirrored  a -> b (a part first; the piece of b "
+      "it matches)\n");
   for (const DuplicatePair& p : d.pairs) {
     const std::string containment = optional_text(p.verified_containment, 3);
     const std::string piece = p.piece ? " (piece " + std::to_string(p.piece) + ")" : "";
-    std::printf("%-8s %11.3f %8.3f %8.3f %11s %-8s  %s -> %s%s\n", to_string(p.relation).c_str(),
-                p.resemblance, p.verified, p.coverage,
-                containment.empty() ? "-" : containment.c_str(), p.mirrored ? "yes" : "no",
-                d.paths[p.a].c_str(), d.paths[p.b].c_str(), piece.c_str());
+    std::printf("%-8s %11.3f %8.3f %11s %-8s  %s -> %s%s\n", to_string(p.relation).c_str(),
+                p.resemblance, p.verified, containment.empty() ? "-" : containment.c_str(),
+                p.mirrored ? "yes" : "no", d.paths[p.a].c_str(), d.paths[p.b].c_str(),
+                piece.c_str());
   }
 }
 
@@ -160,12 +158,6 @@ void register_duplicates_command(CLI::App& app) {
                   "which it is a part")
       ->capture_default_str()
       ->check(within(1e-3, 1));
-  sub->add_option("--coverage", c->options.min_coverage,
-                  "share of each shape's fingerprint centres that the motion of its matched "
-                  "shingles lays within 3 delta of the other's from which a pair is related even "
-                  "when few matches fit it (a noisy or re-sampled copy)")
-      ->capture_default_str()
-      ->check(within(1e-3, 1));
   sub->add_flag("--no-parts", c->no_parts,
                 "skip the part scales (one fingerprint a shape instead of three; no containment)");
   sub->add_flag("--no-pieces", c->no_pieces,
@@ -176,8 +168,8 @@ void register_duplicates_command(CLI::App& app) {
                   "write a contact sheet per group into this folder (group_001.png, ...)");
   sub->add_flag("--json", c->json,
                 "print {files, candidate_pairs, groups: [{members}], pairs: [{a, b, resemblance, "
-                "verified, containment, verified_containment, coverage, part_coverage, relation, "
-                "piece, mirrored, transform}]}");
+                "verified, containment, verified_containment, relation, piece, mirrored, "
+                "transform}]}");
   sub->add_flag("--keep-going", c->keep_going,
                 "leave out each input that cannot be read or fingerprinted (named on stderr), "
                 "relate the rest, and exit with status 1 at the end");

@@ -11,8 +11,7 @@ namespace shapeprint::python {
 namespace {
 
 py::object duplicates(const py::handle& shapes, double min_resemblance, double copy_resemblance,
-                      double min_containment, double min_coverage, bool parts, bool pieces, int m,
-                      std::uint64_t seed) {
+                      double min_containment, bool parts, bool pieces, int m, std::uint64_t seed) {
   require_list(shapes, "duplicates");
   // Each input named as given: a path as written, a Surface by its name.
   std::vector<std::string> names, paths;
@@ -27,7 +26,6 @@ py::object duplicates(const py::handle& shapes, double min_resemblance, double c
   options.min_resemblance = min_resemblance;
   options.copy_resemblance = copy_resemblance;
   options.min_containment = min_containment;
-  options.min_coverage = min_coverage;
   options.parts = parts;
   options.pieces = pieces;
   options.m = m;
@@ -47,14 +45,13 @@ void bind_duplicates(py::module_& m) {
   m.def("duplicates", &duplicates, py::arg("shapes"),
         py::arg("min_resemblance") = defaults.min_resemblance,
         py::arg("copy_resemblance") = defaults.copy_resemblance,
-        py::arg("min_containment") = defaults.min_containment,
-        py::arg("min_coverage") = defaults.min_coverage, py::arg("parts") = defaults.parts,
+        py::arg("min_containment") = defaults.min_containment, py::arg("parts") = defaults.parts,
         py::arg("pieces") = defaults.pieces, py::arg("m") = defaults.m,
         py::arg("seed") = defaults.seed,
         "Every copy, variant and part among shapes (Surfaces or paths), as `shapeprint "
         "duplicates --json` finds them: {'files', 'candidate_pairs', 'groups': [{'members'}], "
         "'pairs': [{'a', 'b', 'resemblance', 'verified', 'containment', 'verified_containment', "
-        "'coverage', 'part_coverage', 'relation' ('copy', 'variant' or "
+        "'relation' ('copy', 'variant' or "
         "'part', a part first), 'piece' (the piece of b that a matches, 1 = the largest, or None), "
         "'mirrored', 'transform' (a's coordinates onto b's, 4 x 4 rows, "
         "or None)}]}.");

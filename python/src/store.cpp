@@ -141,11 +141,10 @@ class Store {
     return d;
   }
 
-  py::object duplicates(double min_resemblance, double copy_resemblance, double min_coverage) {
+  py::object duplicates(double min_resemblance, double copy_resemblance) {
     DuplicateOptions options;
     options.min_resemblance = min_resemblance;
     options.copy_resemblance = copy_resemblance;
-    options.min_coverage = min_coverage;
     Duplicates found;
     {
       const py::gil_scoped_release release;
@@ -203,7 +202,6 @@ void bind_store(py::module_& m) {
       .def("duplicates", &Store::duplicates,
            py::arg("min_resemblance") = DuplicateOptions{}.min_resemblance,
            py::arg("copy_resemblance") = DuplicateOptions{}.copy_resemblance,
-           py::arg("min_coverage") = DuplicateOptions{}.min_coverage,
            "Copies and variants among the stored fingerprints, as `shapeprint duplicates --db` "
            "finds them (named by their stored names; a store holds one scale, so no parts): "
            "what shapeprint.duplicates() returns.")

@@ -1,6 +1,5 @@
 #include "shapeprint/applications/find_duplicates.h"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -8,7 +7,6 @@
 #include <set>
 #include <stdexcept>
 
-#include "shapeprint/alignment/centre_coverage.h"
 #include "shapeprint/alignment/fit_matched_motion.h"
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/applications/motion_json.h"
@@ -134,31 +132,21 @@ void add_candidates(const std::vector<std::size_t>& owners, const Get& fingerpri
   }
 }
 
-/// A matched centre fits a motion within 2 delta; an entry centre is covered within 3 delta (the
-/// centres of a re-sampled copy lie up to a sample spacing from the original's).
-constexpr double kFitToleranceOverDelta = 2.0, kCoverageToleranceOverDelta = 3.0;
-
-/// The motion the matched shingles of `a` and `b` agree on, the estimate `r` scaled by the share
-/// of the matched shingle pairs it fits (chance matches between unrelated shapes scatter and fit
-/// no one motion, so they drop out), and how much of each shape the motion lays on the other.
+/// The motion the matched shingles of `a` and `b` agree on, and the estimate `r` scaled by the
+/// share of the matched shingle pairs it fits: chance matches between unrelated shapes scatter
+/// and fit no one motion, so they drop out.
 struct VerifiedMatch {
   MatchedMotion motion;
   double verified = 0;
-  double a_in_b = 0, b_in_a = 0;  ///< centre_coverage each way; 0 without a motion
 };
 
 VerifiedMatch verify(const Fingerprint& a, const Fingerprint& b, double r) {
   MotionFitOptions fit;
-  const double delta = a.params.sampling.delta;
-  fit.tolerance = kFitToleranceOverDelta * delta;
+  fit.tolerance = 2 * a.params.sampling.delta;
   const std::vector<MatchedShingle> matches = overlap_hints(a, b).matches;
   VerifiedMatch out;
   out.motion = fit_matched_motion(matches, fit);
-  if (!out.motion.found) return out;
-  out.verified = r * out.motion.inliers / static_cast<double>(matches.size());
-  const double tolerance = kCoverageToleranceOverDelta * delta;
-  out.a_in_b = centre_coverage(a, b, out.motion.a_to_b, tolerance);
-  out.b_in_a = centre_coverage(b, a, out.motion.a_to_b.inverse(), tolerance);
+  if (out.motion.found) out.verified = r * out.motion.inliers / static_cast<double>(matches.size());
   return out;
 }
 
@@ -209,7 +197,6 @@ std::optional<DuplicatePair> relate_shapes(const std::vector<Shape>& shapes, std
   if (may_resemble) {
     whole_match = verify(shapes[i].whole, shapes[j].whole, p.resemblance);
     p.verified = whole_match.verified;
-    p.coverage = std::min(whole_match.a_in_b, whole_match.b_in_a);
   }
   const std::size_t part = i_smaller ? i : j, whole = i_smaller ? j : i;
   if (may_contain) {
@@ -219,25 +206,14 @@ std::optional<DuplicatePair> relate_shapes(const std::vector<Shape>& shapes, std
     p.verified_containment =
         containment_estimate(part_match.verified, static_cast<double>(fa.num_shingles),
                              static_cast<double>(fb.num_shingles));
-    p.part_coverage = part_match.a_in_b;
   }
-  if (p.verified >= o.min_resemblance || p.coverage >= o.min_coverage) {
+  if (p.verified >= o.min_resemblance) {
     p.relation = p.verified >= o.copy_resemblance ? Relation::Copy : Relation::Variant;
     p.mirrored = whole_match.motion.mirrored;
     p.transform = file_motion(whole_match.motion.a_to_b, shapes[i].diagonal, shapes[j].diagonal);
     return p;
   }
-  const bool contained = p.verified_containment && *p.verified_containment >= o.min_containment;
-  if (!contained && !(p.part_coverage && *p.part_coverage >= o.min_coverage)) return std::nullopt;
-  if (part_match.a_in_b >= o.min_coverage && part_match.b_in_a >= o.min_coverage) {
-    // Each lies on the other at the part scale: the same shape at the same size (a variant too
-    // re-sampled for the scale-normalised test), not a part.
-    p.relation = Relation::Variant;
-    p.coverage = std::min(part_match.a_in_b, part_match.b_in_a);
-    p.mirrored = part_match.motion.mirrored;
-    p.transform = part == i ? part_match.motion.a_to_b : part_match.motion.a_to_b.inverse().eval();
-    return p;
-  }
+  if (!p.verified_containment || *p.verified_containment < o.min_containment) return std::nullopt;
   p.a = part;
   p.b = whole;
   p.relation = Relation::Part;
@@ -247,8 +223,8 @@ std::optional<DuplicatePair> relate_shapes(const std::vector<Shape>& shapes, std
 }
 
 /// (i, j) as a part pair when one is a copy or variant of a separate piece of the other (a model
-/// and a plate holding copies of it): its verified containment in the piece, or the piece's
-/// coverage, reaches the threshold. The piece it matches best, by verified resemblance.
+/// and a plate holding copies of it): its verified containment in the piece reaches the
+/// threshold. The piece it matches best, by verified resemblance.
 std::optional<DuplicatePair> relate_through_pieces(const std::vector<Shape>& shapes, std::size_t i,
                                                    std::size_t j, const DuplicateOptions& o) {
   std::optional<DuplicatePair> best;
@@ -263,8 +239,7 @@ std::optional<DuplicatePair> relate_through_pieces(const std::vector<Shape>& sha
       const double na = static_cast<double>(a.num_shingles),
                    nb = static_cast<double>(piece.fingerprint.num_shingles);
       const double contained = containment_estimate(match.verified, na, nb);
-      const double coverage = std::min(match.a_in_b, match.b_in_a);
-      if (contained < o.min_containment && coverage < o.min_coverage) continue;
+      if (contained < o.min_containment) continue;
       if (best && match.verified <= best_verified) continue;
       best_verified = match.verified;
       DuplicatePair p;
@@ -273,7 +248,6 @@ std::optional<DuplicatePair> relate_through_pieces(const std::vector<Shape>& sha
       p.resemblance = estimate_resemblance(a, shapes[whole].whole).resemblance;
       p.containment = containment_estimate(r, na, nb);
       p.verified_containment = contained;
-      p.coverage = coverage;
       p.relation = Relation::Part;
       p.piece = k + 1;
       p.mirrored = match.motion.mirrored;
@@ -391,8 +365,6 @@ void check_options(const DuplicateOptions& o) {
         "duplicates needs 0 < minimum resemblance <= copy resemblance <= 1");
   if (!(o.min_containment > 0 && o.min_containment <= 1))
     throw std::invalid_argument("the minimum containment must be in (0, 1]");
-  if (!(o.min_coverage > 0 && o.min_coverage <= 1))
-    throw std::invalid_argument("the minimum coverage must be in (0, 1]");
 }
 
 }  // namespace
@@ -479,20 +451,17 @@ nlohmann::json to_json(const Duplicates& d) {
     groups.push_back({{"members", members}});
   }
   for (const DuplicatePair& p : d.pairs)
-    pairs.push_back(
-        {{"a", d.paths[p.a]},
-         {"b", d.paths[p.b]},
-         {"resemblance", p.resemblance},
-         {"verified", p.verified},
-         {"containment", p.containment ? nlohmann::json(*p.containment) : nullptr},
-         {"verified_containment",
-          p.verified_containment ? nlohmann::json(*p.verified_containment) : nullptr},
-         {"coverage", p.coverage},
-         {"part_coverage", p.part_coverage ? nlohmann::json(*p.part_coverage) : nullptr},
-         {"relation", to_string(p.relation)},
-         {"piece", p.piece ? nlohmann::json(p.piece) : nullptr},
-         {"mirrored", p.mirrored},
-         {"transform", p.transform ? motion_to_json(*p.transform) : nullptr}});
+    pairs.push_back({{"a", d.paths[p.a]},
+                     {"b", d.paths[p.b]},
+                     {"resemblance", p.resemblance},
+                     {"verified", p.verified},
+                     {"containment", p.containment ? nlohmann::json(*p.containment) : nullptr},
+                     {"verified_containment",
+                      p.verified_containment ? nlohmann::json(*p.verified_containment) : nullptr},
+                     {"relation", to_string(p.relation)},
+                     {"piece", p.piece ? nlohmann::json(p.piece) : nullptr},
+                     {"mirrored", p.mirrored},
+                     {"transform", p.transform ? motion_to_json(*p.transform) : nullptr}});
   return {{"files", d.paths.size()},
           {"candidate_pairs", d.candidate_pairs},
           {"groups", groups},

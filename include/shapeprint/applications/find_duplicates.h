@@ -17,12 +17,10 @@ namespace shapeprint {
 /// How two shapes of a collection are related.
 enum class Relation {
   Copy,     ///< the same shape moved, re-saved or rescaled: verified >= copy_resemblance
-  Variant,  ///< shares much of its geometry: verified >= min_resemblance, or coverage >=
-            ///< min_coverage
+  Variant,  ///< shares much of its geometry: verified >= min_resemblance
   Part,     ///< most of the smaller shape lies on the larger, at the same scale: verified
-            ///< containment >= min_containment or part_coverage >= min_coverage (each shape
-            ///< lying on the other is a variant instead); or it is contained in one of the
-            ///< larger's separate pieces the same way (DuplicatePair::piece)
+            ///< containment >= min_containment; or it is so contained in one of the larger's
+            ///< separate pieces (DuplicatePair::piece)
 };
 std::string to_string(Relation relation);
 
@@ -36,11 +34,6 @@ struct DuplicateOptions {
   /// Otherwise a pair is a part when this share of the smaller shape's part-scale shingles is
   /// estimated to lie in the larger's, from the verified resemblance (verified_containment).
   double min_containment = 0.2;
-  /// A pair whose verified resemblance (or containment) falls short is still related when the
-  /// motion its matched shingles agree on lays this share of each shape's entry centres within
-  /// 3 delta of the other's (of the part's, for a part): centre_coverage, DuplicatePair::coverage.
-  /// Chosen with the thresholds above.
-  double min_coverage = 0.9;
   bool parts = true;  ///< fingerprint at the part scales too (three fingerprints a shape)
   /// Fingerprint each separate piece of a mesh too (connected pieces of at least a tenth of its
   /// area, the 8 largest; separate_pieces), scale-normalised as the whole: a model then meets a
@@ -68,14 +61,6 @@ struct DuplicatePair {
   /// The same from the verified part-scale resemblance; set when containment reaches
   /// min_containment (the pair was tried as a part).
   std::optional<double> verified_containment;
-  /// The smaller share of either shape's entry centres that the motion of its matched shingles
-  /// lays on the other's (centre_coverage): about 1 for a copy or a re-sampled variant, whatever
-  /// its resemblance; 0 when not verified or no motion fits. For a pair found through a piece, a
-  /// and that piece.
-  double coverage = 0.0;
-  /// The share of the part's entry centres that the part-scale motion lays on the whole's; set
-  /// when the pair was tried as a part.
-  std::optional<double> part_coverage;
   Relation relation = Relation::Variant;
   /// The separate piece of b (1 = the largest) that a is a copy or variant of, when the pair was
   /// found through it (a part); 0 otherwise.
@@ -105,8 +90,7 @@ void require_shape_paths(const std::vector<std::string>& paths);
 /// Reads and fingerprints `paths` (meshes or scans; .fp files are refused: the job fingerprints
 /// at its own scales) and finds their related pairs. With `skipped`, unreadable inputs are left
 /// out there; without, the first one throws. Throws std::invalid_argument for thresholds out of
-/// order (0 < min_resemblance <= copy_resemblance <= 1, 0 < min_containment <= 1,
-/// 0 < min_coverage <= 1).
+/// order (0 < min_resemblance <= copy_resemblance <= 1, 0 < min_containment <= 1).
 Duplicates find_duplicates(const std::vector<std::string>& paths, const DuplicateOptions& options,
                            SkippedInputs* skipped = nullptr);
 
@@ -125,9 +109,8 @@ Duplicates find_duplicates(const std::vector<Surface>& surfaces,
 Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& options);
 
 /// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",
-/// "resemblance", "verified", "containment" and "verified_containment" (or null), "coverage",
-/// "part_coverage" (or null), "relation", "piece" (or null), "mirrored", "transform" (4 x 4 rows,
-/// or null)}]}: what `duplicates --json`
+/// "resemblance", "verified", "containment" and "verified_containment" (or null), "relation",
+/// "piece" (or null), "mirrored", "transform" (4 x 4 rows, or null)}]}: what `duplicates --json`
 /// prints and shapeprint.duplicates() returns.
 nlohmann::json to_json(const Duplicates& duplicates);
 

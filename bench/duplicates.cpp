@@ -419,29 +419,42 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
       score(h.files, all_pairs(n, [&](auto i, auto j) {
               return estimate_resemblance(h.whole[i], h.whole[j]).resemblance >= t.resemblance;
             }));
-  int parts = 0, parts_of = 0, mirrored_of = 0;
-  std::map<int, bool> flagged;
-  const PairSet found = dup_pairs(h, t.dup_resemblance, t.dup_containment, &parts, &flagged);
-  // Whether each model is mirror-symmetric (its mirror image is then a moved copy, and
-  // "mirrored" cannot be told): within 1 % of the diagonal, delta, the fingerprints' resolution.
-  int mirrored = 0, asymmetric = 0, asymmetric_flagged = 0;
-  for (const File& f : h.files)
-    if (f.kind == "original") {
-      const double asymmetry = mirror_asymmetry(read_surface(f.path));
-      const auto it = flagged.find(f.family);
-      const bool flag = it != flagged.end() && it->second;
-      mirrored += flag;
-      if (asymmetry > 0.01) ++asymmetric, asymmetric_flagged += flag;
-    }
+  int parts_of = 0, mirrored_of = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (h.files[i].kind != "original") {
       parts_of += kPartKinds.count(h.files[i].kind) > 0;
       mirrored_of += h.files[i].kind == "mirrored";
     }
+  // Whether each model is mirror-symmetric (its mirror image is then a moved copy, and
+  // "mirrored" cannot be told): within 1 % of the diagonal, delta, the fingerprints' resolution.
+  std::map<int, bool> asymmetric;
+  for (const File& f : h.files)
+    if (f.kind == "original") asymmetric[f.family] = mirror_asymmetry(read_surface(f.path)) > 0.01;
+  const int asymmetric_models = static_cast<int>(
+      std::count_if(asymmetric.begin(), asymmetric.end(), [](const auto& a) { return a.second; }));
+  // Parts related as parts and mirrored copies flagged at `duplicates`' thresholds r and c.
+  auto relations = [&](double r, double c) {
+    int parts = 0, mirrored = 0, asymmetric_flagged = 0;
+    std::map<int, bool> flagged;
+    const PairSet found = dup_pairs(h, r, c, &parts, &flagged);
+    for (const auto& [family, flag] : flagged) {
+      mirrored += flag;
+      asymmetric_flagged += flag && asymmetric.at(family);
+    }
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "parts (cut-70, merged, plate) related as part %d / %d; mirrored copies flagged "
+                  "%d / %d (of models that are not mirror-symmetric within 1 %% of the diagonal: "
+                  "%d / %d)",
+                  parts, parts_of, mirrored, mirrored_of, asymmetric_flagged, asymmetric_models);
+    return std::pair{found, std::string(line)};
+  };
+  const auto [found, chosen_relations] = relations(t.dup_resemblance, t.dup_containment);
   methods["duplicates"] = score(h.files, found);
   const DuplicateOptions defaults;
-  methods["duplicates at the library's defaults"] =
-      score(h.files, dup_pairs(h, defaults.min_resemblance, defaults.min_containment));
+  const auto [found_at_defaults, default_relations] =
+      relations(defaults.min_resemblance, defaults.min_containment);
+  methods["duplicates at the library's defaults"] = score(h.files, found_at_defaults);
 
   const std::vector<std::string> order = {"sha256", "vertex hash", "D2", "resemblance",
                                           "duplicates"};
@@ -470,23 +483,21 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
                 s.recall(), of10 ? static_cast<double>(found10) / of10 : 0.0);
   }
   std::printf("\n| kind |");
-  for (const std::string& m : order) std::printf(" %s |", m.c_str());
-  std::printf("\n|---|---|---|---|---|---|\n");
+  for (const std::string& m : rows) std::printf(" %s |", m.c_str());
+  std::printf("\n|---|---|---|---|---|---|---|\n");
   for (const std::string& kind : kKinds) {
     std::printf("| %s |", kind.c_str());
-    for (const std::string& m : order) {
+    for (const std::string& m : rows) {
       const auto& c = methods[m].per_kind[kind];
       std::printf(" %d / %d |", c.first, c.second);
     }
     std::printf("\n");
   }
   std::printf(
-      "\nduplicates: parts (cut-70, merged, plate) related as part %d / %d; mirrored "
-      "copies flagged %d / %d (of models that are not mirror-symmetric within 1 %% of the "
-      "diagonal: %d / %d); %zu candidate pairs of %zu; whole job (reading, 3 fingerprints a "
-      "file and one per piece, joining) %.1f s = %.1f files/s\n",
-      parts, parts_of, mirrored, mirrored_of, asymmetric_flagged, asymmetric,
-      h.found.candidate_pairs, n * (n - 1) / 2, h.job_seconds, n / h.job_seconds);
+      "\nduplicates: %s; at the library's defaults: %s; %zu candidate pairs of %zu; whole job "
+      "(reading, 3 fingerprints a file and one per piece, joining) %.1f s = %.1f files/s\n",
+      chosen_relations.c_str(), default_relations.c_str(), h.found.candidate_pairs, n * (n - 1) / 2,
+      h.job_seconds, n / h.job_seconds);
 }
 
 int bench_main(int argc, char** argv) {

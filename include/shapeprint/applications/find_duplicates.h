@@ -27,8 +27,9 @@ std::string to_string(Relation relation);
 struct DuplicateOptions {
   /// A pair whose verified resemblance, scale-normalised (unit diagonal, whole-shape defaults),
   /// reaches this is a copy or a variant. This and min_containment were chosen on the
-  /// development half of bench/duplicates: the highest recall at pairwise precision >= 0.99
-  /// (docs/duplicates.md).
+  /// development half of bench/duplicates: the highest recall at pairwise precision >= 0.99 over
+  /// a grid from 0.05. A grid from 0.01 chose 0.025 there, which on the validation half relates
+  /// different models of one class (precision 0.65), so the default stays (docs/duplicates.md).
   double min_resemblance = 0.05;
   double copy_resemblance = 0.8;  ///< at or above: a copy
   /// Otherwise a pair is a part when this share of the smaller shape's part-scale shingles is

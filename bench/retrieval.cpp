@@ -219,6 +219,12 @@ void synthetic_store(std::size_t n) {
       "mean candidates | recall at r >= 0.3 |\n|---|---|---|---|---|---|\n");
   print_comparison("SQLite, synthetic", n, c);
   std::printf("\n(20 queries; exhaustive = read every stored key from the file, then scan)\n");
+  const auto join_start = Clock::now();
+  const std::size_t pairs = store->lsh_pairs().size();
+  std::printf(
+      "\nThe LSH self-join in SQL (FingerprintStore::lsh_pairs, what `duplicates --db` runs on a "
+      "store banded no higher than --min): %zu candidate pairs among %zu shapes in %.2f s.\n",
+      pairs, n, seconds_since(join_start));
 }
 
 void real_shapes() {

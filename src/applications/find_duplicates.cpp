@@ -229,6 +229,7 @@ std::optional<DuplicatePair> relate_through_pieces(const std::vector<Shape>& sha
                                                    std::size_t j, const DuplicateOptions& o) {
   std::optional<DuplicatePair> best;
   double best_verified = 0;
+  const double resemblance = estimate_resemblance(shapes[i].whole, shapes[j].whole).resemblance;
   for (const auto& [part, whole] : {std::pair{i, j}, std::pair{j, i}}) {
     const Fingerprint& a = shapes[part].whole;
     for (std::size_t k = 0; k < shapes[whole].pieces.size(); ++k) {
@@ -245,7 +246,7 @@ std::optional<DuplicatePair> relate_through_pieces(const std::vector<Shape>& sha
       DuplicatePair p;
       p.a = part;
       p.b = whole;
-      p.resemblance = estimate_resemblance(a, shapes[whole].whole).resemblance;
+      p.resemblance = resemblance;
       p.containment = containment_estimate(r, na, nb);
       p.verified_containment = contained;
       p.relation = Relation::Part;

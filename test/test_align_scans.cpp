@@ -66,8 +66,10 @@ TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersS
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_081.off");
   VirtualSet set(path);
   // Ranked by the verified overlap alone, the groups try such a pair of single scans (with the
-  // guess checks, the wrong pose never comes up on this set).
+  // guess checks, the wrong pose never comes up on this set). Remembered refusals would rule
+  // the pair out before it is registered; this test is about the scanners.
   set.options.check_guesses = false;
+  set.options.remember_refusals = false;
   const ScanAlignment a = set.align();
   // Every pose is right (without the guess checks not every view joins), and a registration of
   // two single scans passed every closeness test and was refused by the free-space test alone.
@@ -100,9 +102,25 @@ TEST(AlignScans, ScansRefusedOnceForAMisfitAreNotJoinedLaterByAHairsBreadth) {
   const ScanAlignment a = set.align();
   EXPECT_LT(set.worst_shift(a), 0.005);
   EXPECT_LT(set.worst_rotation_degrees(a), 2.0);
-  EXPECT_TRUE(std::any_of(a.attempts.begin(), a.attempts.end(), [](const auto& t) {
-    return t.result.refusal == Refusal::RefusedBefore;
-  }));
+  // View 0 was refused onto a group for a misfit; no later registration lays two groups holding
+  // view 0 and a member of that group together again (none is spent on a join that cannot pass).
+  const auto misfit = std::find_if(a.attempts.begin(), a.attempts.end(), [](const auto& t) {
+    const bool with_zero =
+        t.source_scans == std::vector<int>{0} || t.target_scans == std::vector<int>{0};
+    return with_zero &&
+           (t.result.refusal == Refusal::HighRmse || t.result.refusal == Refusal::FreeSpace);
+  });
+  ASSERT_NE(misfit, a.attempts.end());
+  const std::vector<int>& other =
+      misfit->source_scans == std::vector<int>{0} ? misfit->target_scans : misfit->source_scans;
+  auto holds = [](const std::vector<int>& g, int s) {
+    return std::find(g.begin(), g.end(), s) != g.end();
+  };
+  for (auto t = misfit + 1; t != a.attempts.end(); ++t)
+    for (int s : other)
+      EXPECT_FALSE((holds(t->source_scans, 0) && holds(t->target_scans, s)) ||
+                   (holds(t->target_scans, 0) && holds(t->source_scans, s)))
+          << "attempt " << (t - a.attempts.begin()) << " joins view 0 and view " << s;
 }
 
 TEST(AlignScans, ASmallViewIsTriedAgainstTheGroupThatHoldsItByContainment) {

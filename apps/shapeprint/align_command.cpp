@@ -221,8 +221,8 @@ void register_align_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("!--forget-refusals", c->options.alignment.remember_refusals,
                 "join scans even after a registration of some of them fitted the shape and was "
-                "refused for its RMSE or for free space (by default such a join is refused as "
-                "'refused before')");
+                "refused for its RMSE or for free space (by default no such join is tried "
+                "again)");
   sub->add_option("--min-resemblance", c->options.alignment.min_resemblance,
                   "pairs whose smaller side is contained less in the larger (estimated from the "
                   "resemblance) are never registered")

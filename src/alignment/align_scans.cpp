@@ -167,6 +167,17 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
 
   std::priority_queue<Candidate> heap;
   std::size_t checks = 0;
+  // Scan pairs an earlier registration placed and refused for a misfit (remembers_refusal).
+  // No join of two groups holding such a pair across them is accepted, so none is tried: the
+  // budget goes to joins that can pass.
+  std::set<std::pair<int, int>> refused_pairs;
+  auto refused_before = [&](int a, int b) {
+    if (!options.remember_refusals) return false;
+    for (int s : groups[a].scans)
+      for (int t : groups[b].scans)
+        if (refused_pairs.count({std::min(s, t), std::max(s, t)})) return true;
+    return false;
+  };
   auto group_side = [&](int g) {
     return Side{groups[g].fingerprint, groups[g].cloud, groups[g].views};
   };
@@ -176,6 +187,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     std::vector<char> kept(batch.size(), 0), checked(batch.size(), 0);
     tbb::parallel_for(std::size_t{0}, batch.size(), [&](std::size_t k) {
       Candidate& c = batch[k];
+      if (refused_before(c.a, c.b)) return;
       const Side x = group_side(c.scan_a >= 0 ? c.scan_a : c.a);
       const Side y = group_side(c.scan_b >= 0 ? c.scan_b : c.b);
       // verify_overlap's own default: the matches verified within 2 delta.
@@ -202,21 +214,13 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     for (int b = a + 1; b < static_cast<int>(groups.size()); ++b) initial.push_back({0, 0, a, b});
   push_all(std::move(initial));
 
-  // Scan pairs an earlier registration placed and refused for a misfit (remembers_refusal).
-  std::set<std::pair<int, int>> refused_pairs;
-  auto refused_before = [&](const Group& source, const Group& target) {
-    for (int s : source.scans)
-      for (int t : target.scans)
-        if (refused_pairs.count({std::min(s, t), std::max(s, t)})) return true;
-    return false;
-  };
-
   ScanAlignment out;
   out.confidence.assign(n, 1.0);
   while (!heap.empty() && static_cast<int>(out.attempts.size()) < budget) {
     const Candidate c = heap.top();
     heap.pop();
     if (!groups[c.a].alive || !groups[c.b].alive) continue;  // stale: a group has merged
+    if (refused_before(c.a, c.b)) continue;  // a refusal since it was pushed rules it out
     const bool whole = c.scan_a < 0;
     // Whole groups: the one with fewer points moves onto the other. Single scans: a onto b; the
     // first n groups keep each scan's own cloud after merging.
@@ -268,15 +272,9 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
         }
       }
     }
-    if (options.remember_refusals) {
-      if (attempt.result.accepted && refused_before(groups[source], groups[target])) {
-        attempt.result.accepted = false;
-        attempt.result.refusal = Refusal::RefusedBefore;
-      } else if (remembers_refusal(attempt.result, options.registration)) {
-        for (int s : groups[source].scans)
-          for (int t : groups[target].scans) refused_pairs.insert({std::min(s, t), std::max(s, t)});
-      }
-    }
+    if (options.remember_refusals && remembers_refusal(attempt.result, options.registration))
+      for (int s : groups[source].scans)
+        for (int t : groups[target].scans) refused_pairs.insert({std::min(s, t), std::max(s, t)});
     attempt.confidence = pose_confidence(attempt.result, options.registration);
     out.attempts.push_back(attempt);
     if (on_attempt) on_attempt(attempt);

@@ -222,8 +222,6 @@ const char* to_string(Refusal refusal) {
       return "free space";
     case Refusal::Ambiguous:
       return "ambiguous";
-    case Refusal::RefusedBefore:
-      return "refused before";
   }
   return "";
 }

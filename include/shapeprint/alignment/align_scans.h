@@ -51,10 +51,11 @@ struct AlignmentOptions {
   RefinementOptions refinement;
   /// Once a registration has laid two groups together with the shape fitting (enough partners,
   /// normals agreeing) and was refused only because the surfaces meet too loosely (RMSE) or
-  /// a scanner saw empty space there, no later join of any of their scans is accepted, in that
-  /// pose or another (Refusal::RefusedBefore): a pair whose overlap misled one registration has
-  /// no pose the alignment can trust, and a second try that passes by a hair, from fewer scans,
-  /// is how wrong poses got in (docs/alignment.md, "Refused before").
+  /// a scanner saw empty space there, no later join of groups holding any two of their scans
+  /// across them is tried, in that pose or another: a pair whose overlap misled one
+  /// registration has no pose the alignment can trust, and a second try that passes by a hair,
+  /// from fewer scans, is how wrong poses got in (docs/alignment.md, "Refused before"). Such
+  /// joins are not registered at all, so they cost no budget.
   bool remember_refusals = true;
 };
 

@@ -75,12 +75,8 @@ enum class Refusal {
   Unstable,         ///< the overlap does not hold the pose: the scans can slide on each other
   FreeSpace,        ///< points lie where a scanner saw empty space
   Ambiguous,        ///< a clearly different pose fits about as well
-  /// a registration of some of the same scans was refused for a misfit before
-  /// (AlignmentOptions::remember_refusals)
-  RefusedBefore,
 };
-/// "fitness", "rmse", "normals", "unstable", "free space", "ambiguous", "refused before" ("" for
-/// None).
+/// "fitness", "rmse", "normals", "unstable", "free space", "ambiguous" ("" for None).
 const char* to_string(Refusal refusal);
 
 struct PairRegistration {

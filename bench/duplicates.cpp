@@ -357,20 +357,26 @@ Half build_half(const std::vector<bench::SetEntry>& entries, const std::string& 
 struct Thresholds {
   double d2 = 0, resemblance = 0;
   double dup_resemblance = 0, dup_containment = 0;  ///< of `duplicates`: verified values
+  /// DuplicateOptions::part_size_ratio (0: a pair resembling as a variant is never a part)
+  double part_size_ratio = DuplicateOptions{}.part_size_ratio;
 };
 
 /// The pairs `duplicates` relates at verified resemblance >= `min_r` or verified containment >=
-/// `min_c` (over its permissive run); with `parts` and `mirrored`, how many positive part kinds
-/// it relates as parts and, by model, whether it flags the mirrored copy it finds.
-PairSet dup_pairs(const Half& h, double min_r, double min_c, int* parts = nullptr,
-                  std::map<int, bool>* mirrored = nullptr) {
+/// `min_c` (over its permissive run); with `parts`, `mirrored` and `others_as_part`, how many
+/// positive part kinds it relates as parts, by model whether it flags the mirrored copy it finds,
+/// and how many positive pairs of the other kinds (copies and variants) it calls parts.
+PairSet dup_pairs(const Half& h, double min_r, double min_c, double part_size_ratio,
+                  int* parts = nullptr, std::map<int, bool>* mirrored = nullptr,
+                  int* others_as_part = nullptr) {
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < h.files.size(); ++i) index[h.files[i].path] = static_cast<int>(i);
   // The library's tests (relate in find_duplicates.cpp) at these thresholds.
   PairSet found;
   for (const DuplicatePair& p : h.found.pairs) {
     const bool resembles = !p.piece && p.verified >= min_r;
-    const bool part = !resembles && p.verified_containment && *p.verified_containment >= min_c;
+    const bool contained = p.verified_containment && *p.verified_containment >= min_c;
+    const bool part =
+        contained && (!resembles || (p.size_ratio && *p.size_ratio <= part_size_ratio));
     if (!resembles && !part) continue;
     int a = index.at(h.found.paths[p.a]), b = index.at(h.found.paths[p.b]);
     if (a > b) std::swap(a, b);
@@ -379,6 +385,7 @@ PairSet dup_pairs(const Half& h, double min_r, double min_c, int* parts = nullpt
     if (truth(fa, fb) != Truth::Positive) continue;
     const std::string& kind = fa.kind == "original" ? fb.kind : fa.kind;
     if (parts && kPartKinds.count(kind)) *parts += part;
+    if (others_as_part && !kPartKinds.count(kind)) *others_as_part += part;
     if (mirrored && kind == "mirrored") (*mirrored)[fa.family] = p.mirrored;
   }
   return found;
@@ -386,7 +393,7 @@ PairSet dup_pairs(const Half& h, double min_r, double min_c, int* parts = nullpt
 
 /// The thresholds of `duplicates` with the highest recall at precision >= 0.99 on `h` (the
 /// issue's target), else the highest F1.
-std::pair<double, double> choose_dup_thresholds(const Half& h) {
+std::pair<double, double> choose_dup_thresholds(const Half& h, double part_size_ratio) {
   std::pair<double, double> best{0.2, 0.5};
   double best_recall = -1, best_f1 = -1;
   bool met = false;
@@ -394,7 +401,7 @@ std::pair<double, double> choose_dup_thresholds(const Half& h) {
   for (double r = 0.05; r <= 0.501; r += 0.025) resemblances.push_back(r);
   for (double r : resemblances)
     for (double c = 0.2; c <= 0.951; c += 0.05) {
-      const Score s = score(h.files, dup_pairs(h, r, c));
+      const Score s = score(h.files, dup_pairs(h, r, c, part_size_ratio));
       const bool ok = s.precision() >= 0.99;
       if ((ok && (!met || s.recall() > best_recall)) || (!ok && !met && s.f1() > best_f1)) {
         best = {r, c};
@@ -434,19 +441,20 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
       std::count_if(asymmetric.begin(), asymmetric.end(), [](const auto& a) { return a.second; }));
   // Parts related as parts and mirrored copies flagged at `duplicates`' thresholds r and c.
   auto relations = [&](double r, double c) {
-    int parts = 0, mirrored = 0, asymmetric_flagged = 0;
+    int parts = 0, mirrored = 0, asymmetric_flagged = 0, others_as_part = 0;
     std::map<int, bool> flagged;
-    const PairSet found = dup_pairs(h, r, c, &parts, &flagged);
+    const PairSet found = dup_pairs(h, r, c, t.part_size_ratio, &parts, &flagged, &others_as_part);
     for (const auto& [family, flag] : flagged) {
       mirrored += flag;
       asymmetric_flagged += flag && asymmetric.at(family);
     }
-    char line[200];
+    char line[300];
     std::snprintf(line, sizeof line,
-                  "parts (cut-70, merged, plate) related as part %d / %d; mirrored copies flagged "
-                  "%d / %d (of models that are not mirror-symmetric within 1 %% of the diagonal: "
-                  "%d / %d)",
-                  parts, parts_of, mirrored, mirrored_of, asymmetric_flagged, asymmetric_models);
+                  "parts (cut-70, merged, plate) related as part %d / %d; copies and variants of "
+                  "the other kinds related as part %d; mirrored copies flagged %d / %d (of models "
+                  "that are not mirror-symmetric within 1 %% of the diagonal: %d / %d)",
+                  parts, parts_of, others_as_part, mirrored, mirrored_of, asymmetric_flagged,
+                  asymmetric_models);
     return std::pair{found, std::string(line)};
   };
   const auto [found, chosen_relations] = relations(t.dup_resemblance, t.dup_containment);
@@ -505,11 +513,16 @@ int bench_main(int argc, char** argv) {
   std::string half = "both", cgal, keep,
               list = std::string(SHAPEPRINT_SOURCE_DIR) + "/bench/alignment_testbed.tsv";
   std::vector<std::string> only;
+  Thresholds chosen;
   app.add_option("--half", half, "dev, val or both")->check(CLI::IsMember({"dev", "val", "both"}));
   app.add_option("--sets", list, "the list of meshes (half, scanner, source, path)");
   app.add_option("--cgal", cgal, "libcgal-demo's data folder; default $SHAPEPRINT_CGAL_DATA");
   app.add_option("--only", only, "only these mesh names");
   app.add_option("--keep", keep, "write the variants here (kept) instead of a temporary folder");
+  app.add_option("--part-size-ratio", chosen.part_size_ratio,
+                 "relate as parts at this size ratio (DuplicateOptions::part_size_ratio; 0: "
+                 "the rule before it)")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
   const std::string data = fixtures::data_dir();
   if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
@@ -517,7 +530,6 @@ int bench_main(int argc, char** argv) {
     cgal = std::getenv("SHAPEPRINT_CGAL_DATA");
   const std::vector<bench::SetEntry> sets = bench::read_sets(list);
   fixtures::ScratchDir scratch("shapeprint-duplicates");
-  Thresholds chosen;
   bool have_thresholds = false;
   for (const std::string h : {"dev", "val"}) {
     std::vector<bench::SetEntry> entries;
@@ -554,7 +566,8 @@ int bench_main(int argc, char** argv) {
             return estimate_resemblance(built.whole[i], built.whole[j]).resemblance;
           },
           false, r_candidates);
-      std::tie(chosen.dup_resemblance, chosen.dup_containment) = choose_dup_thresholds(built);
+      std::tie(chosen.dup_resemblance, chosen.dup_containment) =
+          choose_dup_thresholds(built, chosen.part_size_ratio);
       have_thresholds = true;
     }
     if (half == "both" || half == h)

@@ -2,7 +2,8 @@
 // band, the containment estimate is exact on multiset sizes, the motion fit recovers rigid
 // motions and reflections from noisy matches, and on a real mesh every kind of copy is found,
 // related as it was made, with its transform, and nothing unrelated joins the group; a mesh's
-// separate pieces are told apart, and a model is found as a piece of a plate of its copies.
+// separate pieces are told apart, a model is found as a piece of a plate of its copies, and a
+// model cut down is a part, not a variant.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -334,4 +335,40 @@ TEST(FindDuplicates, RefusesFingerprintsAndNamesUnreadableInputs) {
   bad.min_resemblance = 0.9;
   bad.copy_resemblance = 0.5;
   EXPECT_THROW(find_duplicates({cup_path, cup_path}, bad), std::invalid_argument);
+  DuplicateOptions bad_ratio;
+  bad_ratio.part_size_ratio = 1.5;
+  EXPECT_THROW(find_duplicates({cup_path, cup_path}, bad_ratio), std::invalid_argument);
+}
+
+TEST(FindDuplicates, AModelCutDownIsAPartEvenWhenItResemblesAsMuchAsAVariant) {
+  // Cut to 70 % of its area, this bust still resembles the whole as much as a variant does
+  // (verified 0.054), but it holds clearly fewer shingles than the whole at the part scale: it
+  // is a part of it. A copy decimated to half keeps as many shingles and stays a variant.
+  SHAPEPRINT_REQUIRE_DATA(bust_path, "retrieval/shrec07_watertight/bust_310.off");
+  const Surface bust = read_surface(bust_path);
+  const std::string dir = fixtures::scratch_dir().string();
+  write_surface(fixtures::cropped(bust, 0.7, Eigen::Vector3d(0, 1, 1).normalized()),
+                dir + "/bust_cut.ply");
+  write_surface(fixtures::decimated(bust, 0.5), dir + "/bust_decimated.ply");
+  const Duplicates d =
+      find_duplicates({bust_path, dir + "/bust_cut.ply", dir + "/bust_decimated.ply"}, {});
+  const DuplicatePair* cut = find_pair(d, "/bust_cut.ply", "/bust_310.off");
+  ASSERT_TRUE(cut);
+  ASSERT_GE(cut->verified, DuplicateOptions{}.min_resemblance);
+  EXPECT_EQ(cut->relation, Relation::Part);
+  ASSERT_TRUE(cut->size_ratio);
+  EXPECT_NEAR(*cut->size_ratio, 0.7, 0.03);
+  const DuplicatePair* decimated = find_pair(d, "/bust_310.off", "/bust_decimated.ply");
+  ASSERT_TRUE(decimated);
+  EXPECT_EQ(decimated->relation, Relation::Variant);
+  ASSERT_TRUE(decimated->size_ratio);
+  EXPECT_GT(*decimated->size_ratio, DuplicateOptions{}.part_size_ratio);
+  // Without the size rule the cut resembles as a variant.
+  DuplicateOptions no_size_rule;
+  no_size_rule.part_size_ratio = 0;
+  const Duplicates plain = find_duplicates(
+      {bust_path, dir + "/bust_cut.ply", dir + "/bust_decimated.ply"}, no_size_rule);
+  const DuplicatePair* cut_plain = find_pair(plain, "/bust_310.off", "/bust_cut.ply");
+  ASSERT_TRUE(cut_plain);
+  EXPECT_EQ(cut_plain->relation, Relation::Variant);
 }

@@ -158,6 +158,12 @@ void register_duplicates_command(CLI::App& app) {
                   "which it is a part")
       ->capture_default_str()
       ->check(within(1e-3, 1));
+  sub->add_option("--part-size", c->options.part_size_ratio,
+                  "a pair reaching --containment is a part, even when it resembles as a variant, "
+                  "if the smaller holds at most this share of the larger's part-scale shingles "
+                  "(0: never)")
+      ->capture_default_str()
+      ->check(within(0, 1));
   sub->add_flag("--no-parts", c->no_parts,
                 "skip the part scales (one fingerprint a shape instead of three; no containment)");
   sub->add_flag("--no-pieces", c->no_pieces,
@@ -168,8 +174,8 @@ void register_duplicates_command(CLI::App& app) {
                   "write a contact sheet per group into this folder (group_001.png, ...)");
   sub->add_flag("--json", c->json,
                 "print {files, candidate_pairs, groups: [{members}], pairs: [{a, b, resemblance, "
-                "verified, containment, verified_containment, relation, piece, mirrored, "
-                "transform}]}");
+                "verified, containment, verified_containment, size_ratio, relation, piece, "
+                "mirrored, transform}]}");
   sub->add_flag("--keep-going", c->keep_going,
                 "leave out each input that cannot be read or fingerprinted (named on stderr), "
                 "relate the rest, and exit with status 1 at the end");

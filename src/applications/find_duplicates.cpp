@@ -207,13 +207,20 @@ std::optional<DuplicatePair> relate_shapes(const std::vector<Shape>& shapes, std
         containment_estimate(part_match.verified, static_cast<double>(fa.num_shingles),
                              static_cast<double>(fb.num_shingles));
   }
-  if (p.verified >= o.min_resemblance) {
+  if (p.containment) {
+    const double na = static_cast<double>(shapes[part].parts.at(part_level).num_shingles),
+                 nb = static_cast<double>(shapes[whole].parts.at(part_level).num_shingles);
+    p.size_ratio = na / std::max(nb, 1.0);
+  }
+  const bool is_part = p.verified_containment && *p.verified_containment >= o.min_containment;
+  const bool clearly_smaller = p.size_ratio && *p.size_ratio <= o.part_size_ratio;
+  if (p.verified >= o.min_resemblance && !(is_part && clearly_smaller)) {
     p.relation = p.verified >= o.copy_resemblance ? Relation::Copy : Relation::Variant;
     p.mirrored = whole_match.motion.mirrored;
     p.transform = file_motion(whole_match.motion.a_to_b, shapes[i].diagonal, shapes[j].diagonal);
     return p;
   }
-  if (!p.verified_containment || *p.verified_containment < o.min_containment) return std::nullopt;
+  if (!is_part) return std::nullopt;
   p.a = part;
   p.b = whole;
   p.relation = Relation::Part;
@@ -366,6 +373,8 @@ void check_options(const DuplicateOptions& o) {
         "duplicates needs 0 < minimum resemblance <= copy resemblance <= 1");
   if (!(o.min_containment > 0 && o.min_containment <= 1))
     throw std::invalid_argument("the minimum containment must be in (0, 1]");
+  if (!(o.part_size_ratio >= 0 && o.part_size_ratio <= 1))
+    throw std::invalid_argument("the part size ratio must be in [0, 1]");
 }
 
 }  // namespace
@@ -459,6 +468,7 @@ nlohmann::json to_json(const Duplicates& d) {
                      {"containment", p.containment ? nlohmann::json(*p.containment) : nullptr},
                      {"verified_containment",
                       p.verified_containment ? nlohmann::json(*p.verified_containment) : nullptr},
+                     {"size_ratio", p.size_ratio ? nlohmann::json(*p.size_ratio) : nullptr},
                      {"relation", to_string(p.relation)},
                      {"piece", p.piece ? nlohmann::json(p.piece) : nullptr},
                      {"mirrored", p.mirrored},

@@ -35,6 +35,13 @@ struct DuplicateOptions {
   /// Otherwise a pair is a part when this share of the smaller shape's part-scale shingles is
   /// estimated to lie in the larger's, from the verified resemblance (verified_containment).
   double min_containment = 0.2;
+  /// A pair that reaches min_containment is a part, even when it resembles as much as a variant,
+  /// if the smaller shape holds at most this share of the larger's part-scale shingles (about
+  /// its share of the area): a model cut to 70 % or saved beside another is part of the larger
+  /// file, not a variant of it. On 16 development models of bench/duplicates, re-sampled copies
+  /// keep 0.92-1.0 of the shingles and noisy ones 0.72-1.0, cut-70 parts 0.7, merged ones
+  /// 0.55-0.9 (docs/duplicates.md).
+  double part_size_ratio = 0.85;
   bool parts = true;  ///< fingerprint at the part scales too (three fingerprints a shape)
   /// Fingerprint each separate piece of a mesh too (connected pieces of at least a tenth of its
   /// area, the 8 largest; separate_pieces), scale-normalised as the whole: a model then meets a
@@ -62,6 +69,9 @@ struct DuplicatePair {
   /// The same from the verified part-scale resemblance; set when containment reaches
   /// min_containment (the pair was tried as a part).
   std::optional<double> verified_containment;
+  /// The smaller shape's part-scale shingles over the larger's, at the level of `containment`
+  /// (DuplicateOptions::part_size_ratio); unset with it.
+  std::optional<double> size_ratio;
   Relation relation = Relation::Variant;
   /// The separate piece of b (1 = the largest) that a is a copy or variant of, when the pair was
   /// found through it (a part); 0 otherwise.

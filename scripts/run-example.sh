@@ -2,7 +2,8 @@
 # Installs the dependencies, builds, and runs the main job on real meshes: fingerprints of models
 # shipped by Debian's libcgal-demo package (an elephant and a finer remeshing of it, and a moved
 # copy of the camel re-saved with 7 significant digits), then their pairwise resemblance matrix
-# as a table, CSV and heat map in ./example/.
+# as a table, CSV and heat map in ./example/, and which of them are copies, variants or parts of
+# which (`duplicates`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -24,4 +25,6 @@ awk '/^[[:space:]]*(#|$)/ { print; next }
 ./build/shapeprint fingerprint "$out"/meshes/*.off -o "$out/fingerprints"
 ./build/shapeprint compare "$out/fingerprints/camel.fp" "$out/fingerprints/camel_moved.fp"
 ./build/shapeprint matrix "$out"/fingerprints/*.fp --csv "$out/matrix.csv" --png "$out/matrix.png"
-echo "wrote $out/matrix.csv and $out/matrix.png"
+# The library job: which files are copies, variants or parts of which.
+./build/shapeprint duplicates "$out"/meshes/*.off --csv "$out/duplicates.csv"
+echo "wrote $out/matrix.csv, $out/matrix.png and $out/duplicates.csv"

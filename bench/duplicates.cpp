@@ -370,14 +370,17 @@ PairSet dup_pairs(const Half& h, double min_r, double min_c, double part_size_ra
                   int* others_as_part = nullptr) {
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < h.files.size(); ++i) index[h.files[i].path] = static_cast<int>(i);
-  // The library's tests (relate in find_duplicates.cpp) at these thresholds.
+  // The library's rule at these thresholds (a pair found through a piece has verified 0).
+  DuplicateOptions rule;
+  rule.min_resemblance = min_r;
+  rule.copy_resemblance = 1;
+  rule.min_containment = min_c;
+  rule.part_size_ratio = part_size_ratio;
   PairSet found;
   for (const DuplicatePair& p : h.found.pairs) {
-    const bool resembles = !p.piece && p.verified >= min_r;
-    const bool contained = p.verified_containment && *p.verified_containment >= min_c;
-    const bool part =
-        contained && (!resembles || (p.size_ratio && *p.size_ratio <= part_size_ratio));
-    if (!resembles && !part) continue;
+    const std::optional<Relation> relation = relation_at(p, rule);
+    if (!relation) continue;
+    const bool part = relation == Relation::Part;
     int a = index.at(h.found.paths[p.a]), b = index.at(h.found.paths[p.b]);
     if (a > b) std::swap(a, b);
     found.emplace(a, b);

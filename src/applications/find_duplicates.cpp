@@ -212,18 +212,16 @@ std::optional<DuplicatePair> relate_shapes(const std::vector<Shape>& shapes, std
                  nb = static_cast<double>(shapes[whole].parts.at(part_level).num_shingles);
     p.size_ratio = na / std::max(nb, 1.0);
   }
-  const bool is_part = p.verified_containment && *p.verified_containment >= o.min_containment;
-  const bool clearly_smaller = p.size_ratio && *p.size_ratio <= o.part_size_ratio;
-  if (p.verified >= o.min_resemblance && !(is_part && clearly_smaller)) {
-    p.relation = p.verified >= o.copy_resemblance ? Relation::Copy : Relation::Variant;
+  const std::optional<Relation> relation = relation_at(p, o);
+  if (!relation) return std::nullopt;
+  p.relation = *relation;
+  if (p.relation != Relation::Part) {
     p.mirrored = whole_match.motion.mirrored;
     p.transform = file_motion(whole_match.motion.a_to_b, shapes[i].diagonal, shapes[j].diagonal);
     return p;
   }
-  if (!is_part) return std::nullopt;
   p.a = part;
   p.b = whole;
-  p.relation = Relation::Part;
   p.mirrored = part_match.motion.mirrored;
   p.transform = part_match.motion.a_to_b;
   return p;
@@ -362,6 +360,15 @@ std::string to_string(Relation relation) {
       return "part";
   }
   return "unknown";
+}
+
+std::optional<Relation> relation_at(const DuplicatePair& p, const DuplicateOptions& o) {
+  const bool contained = p.verified_containment && *p.verified_containment >= o.min_containment;
+  const bool clearly_smaller = p.size_ratio && *p.size_ratio <= o.part_size_ratio;
+  if (p.verified >= o.min_resemblance && !(contained && clearly_smaller))
+    return p.verified >= o.copy_resemblance ? Relation::Copy : Relation::Variant;
+  if (contained) return Relation::Part;
+  return std::nullopt;
 }
 
 namespace {

@@ -94,6 +94,12 @@ struct Duplicates {
   bool joined_by_store = false;
 };
 
+/// The relation the thresholds of `options` give a pair with the scores of `pair` (verified,
+/// verified_containment, size_ratio), or nullopt when it is unrelated: a copy or variant by the
+/// verified resemblance, unless it is a part (verified containment reached) clearly smaller than
+/// the other (size_ratio <= part_size_ratio); else a part by the verified containment.
+std::optional<Relation> relation_at(const DuplicatePair& pair, const DuplicateOptions& options);
+
 /// Throws std::invalid_argument naming the first .fp file among `paths`: the job fingerprints
 /// each shape at its own scales, so it needs the shapes.
 void require_shape_paths(const std::vector<std::string>& paths);
@@ -101,7 +107,8 @@ void require_shape_paths(const std::vector<std::string>& paths);
 /// Reads and fingerprints `paths` (meshes or scans; .fp files are refused: the job fingerprints
 /// at its own scales) and finds their related pairs. With `skipped`, unreadable inputs are left
 /// out there; without, the first one throws. Throws std::invalid_argument for thresholds out of
-/// order (0 < min_resemblance <= copy_resemblance <= 1, 0 < min_containment <= 1).
+/// order (0 < min_resemblance <= copy_resemblance <= 1, 0 < min_containment <= 1,
+/// 0 <= part_size_ratio <= 1).
 Duplicates find_duplicates(const std::vector<std::string>& paths, const DuplicateOptions& options,
                            SkippedInputs* skipped = nullptr);
 
@@ -120,7 +127,8 @@ Duplicates find_duplicates(const std::vector<Surface>& surfaces,
 Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& options);
 
 /// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",
-/// "resemblance", "verified", "containment" and "verified_containment" (or null), "relation",
+/// "resemblance", "verified", "containment", "verified_containment" and "size_ratio" (or null),
+/// "relation",
 /// "piece" (or null), "mirrored", "transform" (4 x 4 rows, or null)}]}: what `duplicates --json`
 /// prints and shapeprint.duplicates() returns.
 nlohmann::json to_json(const Duplicates& duplicates);

@@ -6,7 +6,7 @@
 // overlapping pairs (>= 0.3) above disjoint ones (< 0.05) of `matrix --score verified`, of the
 // plain resemblance, of the alignment's own overlaps (0 across components), of those within a
 // component and the verified score across, and with --registered of `matrix --score
-// registered`. Each half ends with its totals.
+// registered` and `matrix --score evidence`. Each half ends with its totals.
 //
 // A scan counts as placed wrongly when, carried into the mesh's frame through its component,
 // the 90th percentile of its points' distances to the mesh exceeds 0.5 % of the diagonal. A
@@ -110,7 +110,8 @@ int wrongly_placed(const ScanSet& set, const ScanAlignment& a, const fixtures::S
 }
 
 struct Aucs {
-  double verified = NAN, resemblance = NAN, aligned = NAN, combined = NAN, registered = NAN;
+  double verified = NAN, resemblance = NAN, aligned = NAN, combined = NAN, registered = NAN,
+         evidence = NAN;
   std::size_t positives = 0, negatives = 0;
 };
 
@@ -133,16 +134,17 @@ Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSet
     world.push_back(transformed(set.scans[i].vertices, set.truth[i].matrix()));
   const double radius = 0.005 * bounding_box_diagonal(set.mesh);
   const std::size_t n = set.scans.size();
-  std::vector<std::vector<double>> registration(n, std::vector<double>(n, NAN));
+  RegisteredMatrices registration{std::vector<std::vector<double>>(n, std::vector<double>(n, NAN)),
+                                  std::vector<std::vector<double>>(n, std::vector<double>(n, NAN))};
   if (registered) {
     std::vector<Fingerprint> single;
     for (const auto& f : fps) single.push_back(f[0]);
-    registration = registered_matrix(single, set.scans);  // matrix --score registered
+    registration = registered_matrix(single, set.scans);  // matrix --score registered / evidence
   }
   const std::vector<std::vector<double>> evidence =
       found ? overlap_evidence(*found)
             : std::vector<std::vector<double>>(n, std::vector<double>(n, NAN));
-  std::vector<double> vp, vn, rp, rn, ap, an, cp, cn, gp, gn;
+  std::vector<double> vp, vn, rp, rn, ap, an, cp, cn, gp, gn, ep, en;
   for (std::size_t i = 0; i < world.size(); ++i)
     for (std::size_t j = i + 1; j < world.size(); ++j) {
       const double o = std::min(fixtures::overlap_fraction(world[i], world[j], radius),
@@ -152,16 +154,19 @@ Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSet
       const double combined = evidence[i][j];
       if (o >= 0.3)
         vp.push_back(verified[i][j]), rp.push_back(resemblance[i][j]), ap.push_back(aligned),
-            cp.push_back(combined), gp.push_back(registration[i][j]);
+            cp.push_back(combined), gp.push_back(registration.fitness[i][j]),
+            ep.push_back(registration.evidence[i][j]);
       if (o < 0.05)
         vn.push_back(verified[i][j]), rn.push_back(resemblance[i][j]), an.push_back(aligned),
-            cn.push_back(combined), gn.push_back(registration[i][j]);
+            cn.push_back(combined), gn.push_back(registration.fitness[i][j]),
+            en.push_back(registration.evidence[i][j]);
     }
   return {roc_auc(vp, vn),
           roc_auc(rp, rn),
           found ? roc_auc(ap, an) : NAN,
           found ? roc_auc(cp, cn) : NAN,
           registered ? roc_auc(gp, gn) : NAN,
+          registered ? roc_auc(ep, en) : NAN,
           vp.size(),
           vn.size()};
 }
@@ -206,8 +211,15 @@ struct Totals {
   int sets = 0, joined = 0, wrong = 0, sets_with_wrong = 0, over_budget = 0, repeats = 0;
   bool repeat_checked = false;
   double auc_verified = 0, auc_resemblance = 0, auc_aligned = 0, auc_combined = 0,
-         auc_registered = 0;
+         auc_registered = 0, auc_evidence = 0;
   int aucs = 0;
+  /// Sets without both kinds of pairs (nan) are left out of the means.
+  void add(const Aucs& auc) {
+    if (!std::isfinite(auc.verified)) return;
+    auc_verified += auc.verified, auc_resemblance += auc.resemblance, auc_aligned += auc.aligned,
+        auc_combined += auc.combined, auc_registered += auc.registered,
+        auc_evidence += auc.evidence, ++aucs;
+  }
 };
 
 struct Flags {
@@ -243,16 +255,14 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   if (flags.scores_only) {
     const Aucs auc = pair_aucs(set, flags.sampler, nullptr, flags.registered);
     std::printf(
-        "| %s | %s | %s | %zu | - | - | - | %.2f | %.2f | - | - | %.2f | %zu/%zu | - | %.1f |\n",
+        "| %s | %s | %s | %zu | - | - | - | %.2f | %.2f | - | - | %.2f | %.2f | %zu/%zu | - | "
+        "%.1f |\n",
         set.half.c_str(), set.scanner.c_str(), set.name.c_str(), set.scans.size(), auc.verified,
-        auc.resemblance, auc.registered, auc.positives, auc.negatives,
+        auc.resemblance, auc.registered, auc.evidence, auc.positives, auc.negatives,
         std::chrono::duration<double>(Clock::now() - start).count());
     std::fflush(stdout);
     ++t.sets;
-    if (std::isfinite(auc.verified))  // the alignment's columns stay nan
-      t.auc_verified += auc.verified, t.auc_resemblance += auc.resemblance,
-          t.auc_aligned += auc.aligned, t.auc_combined += auc.combined,
-          t.auc_registered += auc.registered, ++t.aucs;
+    t.add(auc);  // the alignment's columns stay nan
     return;
   }
   ScanSetOptions options;
@@ -277,12 +287,12 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   std::string wrong_list;
   for (int i : wrong_scans) wrong_list += (wrong_list.empty() ? "" : " ") + std::to_string(i);
   std::printf(
-      "| %s | %s | %s | %d | %zu | %d%s | %zu (%d) | %.2f | %.2f | %.2f | %.2f | %.2f | %zu/%zu | "
-      "%s | %.1f |\n",
+      "| %s | %s | %s | %d | %zu | %d%s | %zu (%d) | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | "
+      "%zu/%zu | %s | %.1f |\n",
       set.half.c_str(), set.scanner.c_str(), set.name.c_str(), n, a.components.size(), wrong,
       wrong ? (" (" + wrong_list + ")").c_str() : "", a.attempts.size(), budget, auc.verified,
-      auc.resemblance, auc.aligned, auc.combined, auc.registered, auc.positives, auc.negatives,
-      flags.repeat ? (same ? "yes" : "NO") : "-", seconds);
+      auc.resemblance, auc.aligned, auc.combined, auc.registered, auc.evidence, auc.positives,
+      auc.negatives, flags.repeat ? (same ? "yes" : "NO") : "-", seconds);
   std::fflush(stdout);
   ++t.sets;
   t.joined += a.components.size() == 1;
@@ -291,33 +301,29 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   t.over_budget += static_cast<int>(a.attempts.size()) > budget;
   t.repeats += flags.repeat && same;
   t.repeat_checked = flags.repeat;
-  if (std::isfinite(auc.verified)) {
-    t.auc_verified += auc.verified, t.auc_resemblance += auc.resemblance,
-        t.auc_aligned += auc.aligned, t.auc_combined += auc.combined,
-        t.auc_registered += auc.registered, ++t.aucs;
-  }
+  t.add(auc);
 }
 
 void print_header() {
   std::printf(
       "| half | scanner | set | scans | components | wrongly placed (scans) | registrations "
       "(budget) | AUC verified | AUC resemblance | AUC after align | AUC after align, "
-      "else verified | AUC registered | pairs >= 0.3 / < 0.05 | repeats | seconds "
-      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "else verified | AUC registered | AUC evidence | pairs >= 0.3 / < 0.05 | repeats | seconds "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
 void print_totals(const std::string& half, const Totals& t) {
   std::printf(
       "\n%s: %d sets; one component: %d (%.0f %%); wrongly placed scans: %d, in %d sets; over "
       "budget: %d; repeats: %s; mean AUC verified %.3f, resemblance %.3f, after align %.3f, after "
-      "align else verified %.3f, registered %.3f (over %d sets)\n\n",
+      "align else verified %.3f, registered %.3f, evidence %.3f (over %d sets)\n\n",
       half.c_str(), t.sets, t.joined, t.sets ? 100.0 * t.joined / t.sets : 0.0, t.wrong,
       t.sets_with_wrong, t.over_budget,
       t.repeat_checked ? (std::to_string(t.repeats) + " of " + std::to_string(t.sets)).c_str()
                        : "not checked",
       t.aucs ? t.auc_verified / t.aucs : NAN, t.aucs ? t.auc_resemblance / t.aucs : NAN,
       t.aucs ? t.auc_aligned / t.aucs : NAN, t.aucs ? t.auc_combined / t.aucs : NAN,
-      t.aucs ? t.auc_registered / t.aucs : NAN, t.aucs);
+      t.aucs ? t.auc_registered / t.aucs : NAN, t.aucs ? t.auc_evidence / t.aucs : NAN, t.aucs);
   std::fflush(stdout);
 }
 
@@ -340,7 +346,8 @@ int bench_main(int argc, char** argv) {
   app.add_flag("--scores-only", flags.scores_only,
                "no alignment: only the fingerprints' scores (and --registered) of every pair");
   app.add_flag("--registered", flags.registered,
-               "also register every pair as overlap does (slow): column AUC registered");
+               "also register every pair as overlap does (slow): columns AUC registered and "
+               "AUC evidence (matrix --score registered / evidence)");
   app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");
   app.add_flag("--verbose", flags.verbose, "every registration, with whether its pose is right");
   std::string sampler;

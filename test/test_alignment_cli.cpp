@@ -10,10 +10,12 @@
 
 #include "scratch.h"
 #include "shapeprint/alignment/align_scans.h"
+#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/geometry/surface.h"
 #include "shapeprint/io/read_scan_poses.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
+#include "shapeprint/pipeline/parameters.h"
 #include "test_support.h"
 
 using namespace shapeprint;
@@ -268,6 +270,54 @@ TEST(OverlapCli, RegisteredScoreIsTheFitOfAnAcceptedPoseAndZeroWithoutOne) {
   EXPECT_NE(bad.err.find("bun000.fp"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("needs shapes"), std::string::npos) << bad.err;
   EXPECT_NE(run("overlap " + fp + " " + dir + "bun045.ply --register").status, 0);
+}
+
+TEST(OverlapCli, EvidenceIsTheOverlapMeasuredInAnAcceptedPoseElseTheVerifiedScore) {
+  SHAPEPRINT_REQUIRE_DATA(conf, "bunny/scans/bun.conf");
+  const std::string dir = fixtures::data_dir() + "/bunny/scans/";
+  const CliRun r = run("overlap " + dir + "bun000.ply " + dir + "bun045.ply --register --json -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto near = nlohmann::json::parse(r.out);
+  ASSERT_EQ(near["registered_refusal"], "");
+  // Against the same measure in the ground-truth poses: the smaller share of either scan's
+  // (voxel-downsampled) points within the ICP distance (1 voxel, 1 % of the larger diagonal) of
+  // the other's.
+  const fixtures::PosedScan a = fixtures::bunny_scan(conf, "bun000");
+  const fixtures::PosedScan b = fixtures::bunny_scan(conf, "bun045");
+  const double voxel = default_voxel_size(std::vector<Surface>{a.scan, b.scan});
+  const auto shares = aligned_overlaps(
+      {a.scan, b.scan}, {(b.to_world.inverse() * a.to_world).matrix(), Eigen::Matrix4d::Identity()},
+      {{0, 1}}, voxel, voxel);
+  const double truth = std::min(shares[0][1], shares[1][0]);
+  const double measured = near["registered_overlap"].get<double>();
+  RecordProperty("true_overlap", std::to_string(truth));
+  RecordProperty("registered_overlap", std::to_string(measured));
+  EXPECT_NEAR(measured, truth, 0.05);
+  EXPECT_EQ(near["evidence"].get<double>(), measured);
+
+  // Front and back are refused: their evidence is the fingerprints' verified score, not 0.
+  const CliRun far =
+      run("overlap " + dir + "bun000.ply " + dir + "bun180.ply --register --json -q");
+  ASSERT_EQ(far.status, 0) << far.err;
+  const auto back = nlohmann::json::parse(far.out);
+  ASSERT_NE(back["registered_refusal"], "");
+  EXPECT_EQ(back["registered_overlap"].get<double>(), 0.0);
+  EXPECT_EQ(back["evidence"].get<double>(), back["verified"].get<double>());
+
+  // The matrix: the same per pair, the refused pair at its verified score, far below the
+  // overlapping one; symmetric with 1 on the diagonal.
+  const std::string three = dir + "bun000.ply " + dir + "bun045.ply " + dir + "bun180.ply";
+  const CliRun m = run("matrix " + three + " --score evidence --json -q");
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto e = nlohmann::json::parse(m.out)["evidence"];
+  const CliRun mv = run("matrix " + three + " --score verified --json -q");
+  ASSERT_EQ(mv.status, 0) << mv.err;
+  const auto v = nlohmann::json::parse(mv.out)["verified"];
+  EXPECT_EQ(e[0][0].get<double>(), 1.0);
+  EXPECT_EQ(e[1][0].get<double>(), e[0][1].get<double>());
+  EXPECT_DOUBLE_EQ(e[0][1].get<double>(), measured);
+  EXPECT_DOUBLE_EQ(e[0][2].get<double>(), v[0][2].get<double>());
+  EXPECT_LT(e[0][2].get<double>(), 0.5 * e[0][1].get<double>());
 }
 
 TEST(FragmentsCli, FitsTwoPiecesOfABrokenMeshBackTogether) {

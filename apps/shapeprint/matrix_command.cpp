@@ -42,7 +42,8 @@ void append_number(std::string& out, double v, int width = 0, int precision = -1
 void run(const MatrixCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   SkippedInputs skipped = skipped_on_stderr();
-  const bool registered = c.score == "registered";
+  // Both registered scores register every pair and need the shapes themselves.
+  const bool registered = c.score == "registered" || c.score == "evidence";
   std::vector<std::vector<Fingerprint>> fps;
   std::vector<Surface> shapes;
   for (BatchInput& input : fingerprint_inputs(
@@ -50,11 +51,11 @@ void run(const MatrixCommand& c) {
            c.keep_going ? &skipped : nullptr, [&](const BatchParameters& p) { c.shape.report(p); }))
     if (!input.scales.empty()) {
       if (registered && !input.surface)
-        throw std::invalid_argument(input.path +
-                                    ": --score registered needs shapes, not .fp files");
+        throw std::invalid_argument(input.path + ": --score " + c.score +
+                                    " needs shapes, not .fp files");
       if (registered && input.scales.size() != 1)
-        throw std::invalid_argument(
-            "--score registered needs single-scale fingerprints: one --rho");
+        throw std::invalid_argument("--score " + c.score +
+                                    " needs single-scale fingerprints: one --rho");
       fps.push_back(std::move(input.scales));
       if (registered) shapes.push_back(std::move(*input.surface));
     }
@@ -66,11 +67,13 @@ void run(const MatrixCommand& c) {
   if (registered) {
     std::vector<Fingerprint> single;
     for (const auto& fp : fps) single.push_back(fp[0]);
-    r = registered_matrix(single, shapes);
+    RegisteredMatrices both = registered_matrix(single, shapes);
+    r = std::move(c.score == "evidence" ? both.evidence : both.fitness);
   } else {
     r = compare_matrix(fps, matrix_score_from_string(c.score));
   }
-  const char* title = registered              ? "registered fitness"
+  const char* title = c.score == "registered" ? "registered fitness"
+                      : c.score == "evidence" ? "overlap evidence (registered, else verified)"
                       : c.score == "verified" ? "verified overlap"
                                               : "estimated resemblance";
 
@@ -128,10 +131,13 @@ void register_matrix_command(CLI::App& app) {
                   "overlap of partial scans better; single-scale only); registered (shapes "
                   "only, seconds a pair): each pair registered as align registers it, the "
                   "share of the first within a voxel of the second if the pose passes every "
-                  "acceptance test, else 0")
-      ->check(CLI::IsMember({"resemblance", "verified", "registered"}))
+                  "acceptance test, else 0; evidence (shapes only, as slow): the overlap "
+                  "measured in the registered pose (the smaller share of either within the "
+                  "ICP distance of the other) when it passes, else the verified score")
+      ->check(CLI::IsMember({"resemblance", "verified", "registered", "evidence"}))
       ->capture_default_str();
-  sub->add_flag("--json", c->json, "print {names, resemblance | verified | registered} as JSON");
+  sub->add_flag("--json", c->json,
+                "print {names, resemblance | verified | registered | evidence} as JSON");
   sub->add_flag("--keep-going", c->keep_going,
                 "leave out each input that cannot be read or fingerprinted (named on stderr), "
                 "compare the rest, and exit with status 1 at the end");

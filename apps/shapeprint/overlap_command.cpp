@@ -108,6 +108,8 @@ void run(const OverlapCommand& c) {
       out["registered"] = registered_fitness(check);
       out["registered_transform"] = motion_to_json(check.registered->source_to_target);
       out["registered_refusal"] = to_string(check.registered->refusal);
+      out["registered_overlap"] = check.registered_overlap;
+      out["evidence"] = overlap_evidence(check);
     }
     if (check.region_a) out["region_fraction_a"] = check.region_a->share;
     if (check.region_b) out["region_fraction_b"] = check.region_b->share;
@@ -130,6 +132,11 @@ void run(const OverlapCommand& c) {
                 registered_fitness(check), check.registered->fitness,
                 check.registered->accepted ? "accepted" : "refused: ",
                 to_string(check.registered->refusal));
+  if (check.registered)
+    std::printf("evidence %.4f\t(%s)\n", overlap_evidence(check),
+                check.registered->accepted
+                    ? "the overlap measured in the registered pose"
+                    : "no pose accepted: the verified score, the fingerprints' estimate");
   if (check.region_a)
     std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fa.name.c_str(),
                 100 * check.region_a->share);
@@ -159,7 +166,9 @@ void register_overlap_command(CLI::App& app) {
                 "checked_transform (when both are shapes: the fitness after ICP from transform "
                 "if it passes align's acceptance test, else 0, and that ICP's pose), files, "
                 "region_fraction_a/b (share in the consistent region); with --register also "
-                "registered, registered_transform and registered_refusal}");
+                "registered, registered_transform, registered_refusal, registered_overlap (the "
+                "smaller share of either within the ICP distance of the other in an accepted "
+                "pose, else 0) and evidence (registered_overlap when accepted, else verified)}");
   sub->add_flag("--register", c->register_shapes,
                 "when both are shapes, also register them as align registers a pair (verified "
                 "motion, else RANSAC on the hinted regions; every acceptance test, ambiguity "

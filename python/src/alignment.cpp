@@ -71,6 +71,8 @@ py::dict overlap(const py::object& a, const py::object& b, int m, bool register_
     out["registered"] = registered_fitness(check);
     out["registered_a_to_b"] = matrix_of(check.registered->source_to_target);
     out["registered_refusal"] = to_string(check.registered->refusal);
+    out["registered_overlap"] = check.registered_overlap;
+    out["evidence"] = overlap_evidence(check);
   }
   return out;
 }
@@ -239,7 +241,9 @@ void bind_alignment(py::module_& m) {
         "fitness after ICP from that motion when it passes align's test (else 0), and its pose "
         "`checked_a_to_b`; with register=True (shapes only, seconds) `registered`, the fitness "
         "of the pair registered as align registers it when the pose passes every test (else 0), "
-        "`registered_a_to_b` and `registered_refusal` ('' when accepted).");
+        "`registered_a_to_b`, `registered_refusal` ('' when accepted), `registered_overlap` (the "
+        "overlap measured in an accepted pose, else 0) and `evidence` (registered_overlap when "
+        "accepted, else verified).");
   m.def("align", &align, py::arg("scans"), py::arg("m") = 1000, py::arg("options") = py::none(),
         py::arg("max_registrations") = py::none(), py::arg("refinement_rounds") = py::none(),
         py::arg("min_stability") = py::none(),

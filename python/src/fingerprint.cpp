@@ -186,7 +186,12 @@ void bind_fingerprint(py::module_& m) {
       "matrix",
       [](const py::iterable& items, const std::string& score, int m) {
         require_list(items, "matrix");
-        const bool registered = score == "registered";
+        if (score != "resemblance" && score != "verified" && score != "registered" &&
+            score != "evidence")
+          throw std::invalid_argument(
+              "score must be 'resemblance', 'verified', 'registered' or 'evidence', not '" + score +
+              "'");
+        const bool registered = score == "registered" || score == "evidence";
         const MatrixScore how =
             registered ? MatrixScore::Verified : matrix_score_from_string(score);
         std::vector<std::vector<Fingerprint>> fps;
@@ -201,7 +206,8 @@ void bind_fingerprint(py::module_& m) {
           throw std::invalid_argument(
               "matrix takes Fingerprints, or Surfaces and files to fingerprint, not both");
         if (registered && shapes.empty())
-          throw std::invalid_argument("matrix: score 'registered' needs shapes, not Fingerprints");
+          throw std::invalid_argument("matrix: score '" + score +
+                                      "' needs shapes, not Fingerprints");
         std::vector<Surface> surfaces;
         std::vector<Fingerprint> single;
         if (!shapes.empty()) {
@@ -214,7 +220,12 @@ void bind_fingerprint(py::module_& m) {
         std::vector<std::vector<double>> scores;
         {
           const py::gil_scoped_release release;
-          scores = registered ? registered_matrix(single, surfaces) : compare_matrix(fps, how);
+          if (registered) {
+            RegisteredMatrices both = registered_matrix(single, surfaces);
+            scores = std::move(score == "evidence" ? both.evidence : both.fitness);
+          } else {
+            scores = compare_matrix(fps, how);
+          }
         }
         const auto n = static_cast<py::ssize_t>(scores.size());
         py::array_t<double> out({n, n});
@@ -227,7 +238,8 @@ void bind_fingerprint(py::module_& m) {
       "fingerprinted with shared parameters, as `shapeprint matrix` computes it: score "
       "'resemblance' (estimated), 'verified' (the share of min-hashes one rigid motion "
       "explains) or, for shapes, 'registered' (each pair registered as align registers it: the "
-      "fitness of a pose that passes every test, else 0; seconds a pair).");
+      "fitness of a pose that passes every test, else 0; seconds a pair) or 'evidence' (as "
+      "slow: the overlap measured in the registered pose when it passes, else 'verified').");
   m.def(
       "load", [](const std::filesystem::path& path) { return read_fingerprint(path.string()); },
       py::arg("path"), "Reads a single-scale `.fp` file.");

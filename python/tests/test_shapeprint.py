@@ -139,9 +139,16 @@ def test_the_registered_score_agrees_with_the_cli(cli, data):
     matrix = shapeprint.matrix(three, score="registered")
     assert matrix[0, 1] == matrix[1, 0] == mine["registered"]
     assert matrix[0, 2] == 0.0  # front and back: refused
+    assert mine["evidence"] == theirs["evidence"] == mine["registered_overlap"] > 0.6
+    evidence = shapeprint.matrix(three, score="evidence")
+    verified = shapeprint.matrix(three, score="verified")
+    assert evidence[0, 1] == mine["evidence"]
+    assert evidence[0, 2] == verified[0, 2] < 0.5 * evidence[0, 1]  # refused: the verified score
     fp = shapeprint.fingerprint(scans / "bun000.ply")
     with pytest.raises(ValueError, match="needs shapes"):
         shapeprint.matrix([fp, fp], score="registered")
+    with pytest.raises(ValueError, match="needs shapes"):
+        shapeprint.matrix([fp, fp], score="evidence")
     with pytest.raises(ValueError, match="needs shapes"):
         shapeprint.overlap(fp, fp, register=True)
 

@@ -2,8 +2,10 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <stdexcept>
 
+#include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/alignment/free_space.h"
 #include "shapeprint/geometry/points_near.h"
 #include "shapeprint/pipeline/parameters.h"
@@ -49,6 +51,12 @@ OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Sur
           points_near(cloud_b.vertices, matched_centres(out.hints.matches, false), rho),
           registration, motion ? std::optional<Eigen::Matrix4d>(out.verified.a_to_b) : std::nullopt,
           own_view(*surface_a), own_view(*surface_b));
+      if (out.registered->accepted) {
+        const auto shares = aligned_overlaps(
+            {cloud_a, cloud_b}, {out.registered->source_to_target, Eigen::Matrix4d::Identity()},
+            {{0, 1}}, registration.voxel_size, registration.icp_distance * registration.voxel_size);
+        out.registered_overlap = std::min(shares[0][1], shares[1][0]);
+      }
     }
   }
   out.consistent = consistent_matches(out.hints.matches, rho / 2);
@@ -69,9 +77,14 @@ double registered_fitness(const OverlapCheck& check) {
   return check.registered && check.registered->accepted ? check.registered->fitness : 0.0;
 }
 
-std::vector<std::vector<double>> registered_matrix(const std::vector<Fingerprint>& fingerprints,
-                                                   const std::vector<Surface>& shapes,
-                                                   OverlapCheckOptions options) {
+double overlap_evidence(const OverlapCheck& check) {
+  return check.registered && check.registered->accepted ? check.registered_overlap
+                                                        : check.verified.verified;
+}
+
+RegisteredMatrices registered_matrix(const std::vector<Fingerprint>& fingerprints,
+                                     const std::vector<Surface>& shapes,
+                                     OverlapCheckOptions options) {
   if (fingerprints.size() != shapes.size())
     throw std::invalid_argument("registered_matrix: one fingerprint per shape is needed");
   const std::size_t n = shapes.size();
@@ -82,11 +95,14 @@ std::vector<std::vector<double>> registered_matrix(const std::vector<Fingerprint
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) pairs.push_back({i, j});
-  std::vector<std::vector<double>> out(n, std::vector<double>(n, 1.0));
+  RegisteredMatrices out{std::vector<std::vector<double>>(n, std::vector<double>(n, 1.0)),
+                         std::vector<std::vector<double>>(n, std::vector<double>(n, 1.0))};
   tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) {
     const auto [i, j] = pairs[k];
-    out[i][j] = out[j][i] = registered_fitness(
-        check_overlap(fingerprints[i], fingerprints[j], &shapes[i], &shapes[j], options));
+    const OverlapCheck check =
+        check_overlap(fingerprints[i], fingerprints[j], &shapes[i], &shapes[j], options);
+    out.fitness[i][j] = out.fitness[j][i] = registered_fitness(check);
+    out.evidence[i][j] = out.evidence[j][i] = overlap_evidence(check);
   });
   return out;
 }

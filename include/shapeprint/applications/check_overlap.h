@@ -44,6 +44,10 @@ struct OverlapCheck {
   /// motion (when it has kMinMotionInliers inliers), else FPFH + RANSAC on the points within rho
   /// of the matched shingles, with every acceptance test of `align`, ambiguity included.
   std::optional<PairRegistration> registered;
+  /// When `registered` is accepted: the overlap measured in its pose, the smaller of the two
+  /// shares of either cloud's (voxel-downsampled) points within the ICP distance of the other
+  /// (as align's `overlaps`); else 0.
+  double registered_overlap = 0.0;
   /// With OverlapCheckOptions::regions, for each shape given.
   std::optional<OverlapRegion> region_a, region_b;
 };
@@ -58,12 +62,25 @@ double checked_fitness(const OverlapCheck& check);
 /// The registered fitness as `overlap` reports it: the fitness of an accepted pose, else 0.
 double registered_fitness(const OverlapCheck& check);
 
-/// registered_fitness of every two shapes (`fingerprints[i]` single-scale, of `shapes[i]`), the
-/// earlier registered onto the later and the matrix made symmetric; 1 on the diagonal. The
-/// voxel, when options leave it 0, is 1 % of the largest shape's diagonal for all pairs, as
-/// `align` chooses it. Pairs are registered in parallel; each repeats exactly.
-std::vector<std::vector<double>> registered_matrix(const std::vector<Fingerprint>& fingerprints,
-                                                   const std::vector<Surface>& shapes,
-                                                   OverlapCheckOptions options = {});
+/// The best evidence of how much two shapes overlap (what `matrix --score evidence` writes):
+/// the overlap measured in the registered pose when a registration was accepted, else the
+/// fingerprints' verified score, their estimate of the same share. A refused registration does
+/// not show that the shapes are apart (a cup's views slide, a gear's fit in two poses), so refused
+/// pairs keep their fingerprints' evidence instead of all scoring 0.
+double overlap_evidence(const OverlapCheck& check);
+
+/// Of every two shapes, registered as `overlap --register` registers them.
+struct RegisteredMatrices {
+  std::vector<std::vector<double>> fitness;   ///< registered_fitness
+  std::vector<std::vector<double>> evidence;  ///< overlap_evidence
+};
+
+/// Every two shapes (`fingerprints[i]` single-scale, of `shapes[i]`), the earlier registered
+/// onto the later and the matrices made symmetric; 1 on the diagonal. The voxel, when options
+/// leave it 0, is 1 % of the largest shape's diagonal for all pairs, as `align` chooses it.
+/// Pairs are registered in parallel; each repeats exactly.
+RegisteredMatrices registered_matrix(const std::vector<Fingerprint>& fingerprints,
+                                     const std::vector<Surface>& shapes,
+                                     OverlapCheckOptions options = {});
 
 }  // namespace shapeprint

@@ -42,8 +42,8 @@ void append_number(std::string& out, double v, int width = 0, int precision = -1
 void run(const MatrixCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   SkippedInputs skipped = skipped_on_stderr();
-  // Both registered scores register every pair and need the shapes themselves.
-  const bool registered = c.score == "registered" || c.score == "evidence";
+  const MatrixScore score = matrix_score_from_string(c.score);
+  const bool registered = needs_shapes(score);
   std::vector<std::vector<Fingerprint>> fps;
   std::vector<Surface> shapes;
   for (BatchInput& input : fingerprint_inputs(
@@ -53,9 +53,6 @@ void run(const MatrixCommand& c) {
       if (registered && !input.surface)
         throw std::invalid_argument(input.path + ": --score " + c.score +
                                     " needs shapes, not .fp files");
-      if (registered && input.scales.size() != 1)
-        throw std::invalid_argument("--score " + c.score +
-                                    " needs single-scale fingerprints: one --rho");
       fps.push_back(std::move(input.scales));
       if (registered) shapes.push_back(std::move(*input.surface));
     }
@@ -63,15 +60,7 @@ void run(const MatrixCommand& c) {
   const std::size_t n = fps.size();
   std::vector<std::string> names;
   for (const auto& fp : fps) names.push_back(fp[0].name);
-  std::vector<std::vector<double>> r;
-  if (registered) {
-    std::vector<Fingerprint> single;
-    for (const auto& fp : fps) single.push_back(fp[0]);
-    RegisteredMatrices both = registered_matrix(single, shapes);
-    r = std::move(c.score == "evidence" ? both.evidence : both.fitness);
-  } else {
-    r = compare_matrix(fps, matrix_score_from_string(c.score));
-  }
+  const std::vector<std::vector<double>> r = score_matrix(fps, shapes, score);
   const char* title = c.score == "registered" ? "registered fitness"
                       : c.score == "evidence" ? "overlap evidence (registered, else verified)"
                       : c.score == "verified" ? "verified overlap"

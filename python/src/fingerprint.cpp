@@ -186,14 +186,8 @@ void bind_fingerprint(py::module_& m) {
       "matrix",
       [](const py::iterable& items, const std::string& score, int m) {
         require_list(items, "matrix");
-        if (score != "resemblance" && score != "verified" && score != "registered" &&
-            score != "evidence")
-          throw std::invalid_argument(
-              "score must be 'resemblance', 'verified', 'registered' or 'evidence', not '" + score +
-              "'");
-        const bool registered = score == "registered" || score == "evidence";
-        const MatrixScore how =
-            registered ? MatrixScore::Verified : matrix_score_from_string(score);
+        const MatrixScore how = matrix_score_from_string(score);
+        const bool registered = needs_shapes(how);
         std::vector<std::vector<Fingerprint>> fps;
         std::vector<py::handle> shapes;
         for (const py::handle item : items) {
@@ -209,23 +203,16 @@ void bind_fingerprint(py::module_& m) {
           throw std::invalid_argument("matrix: score '" + score +
                                       "' needs shapes, not Fingerprints");
         std::vector<Surface> surfaces;
-        std::vector<Fingerprint> single;
         if (!shapes.empty()) {
           surfaces = surfaces_of(py::cast(shapes));
           FingerprintRequest r;
           r.m = m;
-          single = fingerprints_of(surfaces, r);
-          for (const Fingerprint& fp : single) fps.push_back({fp});
+          for (const Fingerprint& fp : fingerprints_of(surfaces, r)) fps.push_back({fp});
         }
         std::vector<std::vector<double>> scores;
         {
           const py::gil_scoped_release release;
-          if (registered) {
-            RegisteredMatrices both = registered_matrix(single, surfaces);
-            scores = std::move(score == "evidence" ? both.evidence : both.fitness);
-          } else {
-            scores = compare_matrix(fps, how);
-          }
+          scores = score_matrix(fps, surfaces, how);
         }
         const auto n = static_cast<py::ssize_t>(scores.size());
         py::array_t<double> out({n, n});

@@ -107,4 +107,19 @@ RegisteredMatrices registered_matrix(const std::vector<Fingerprint>& fingerprint
   return out;
 }
 
+std::vector<std::vector<double>> score_matrix(
+    const std::vector<std::vector<Fingerprint>>& fingerprints, const std::vector<Surface>& shapes,
+    MatrixScore score) {
+  if (!needs_shapes(score)) return compare_matrix(fingerprints, score);
+  std::vector<Fingerprint> single;
+  for (const auto& scales : fingerprints) {
+    if (scales.size() != 1)
+      throw std::invalid_argument(std::string("--score ") + to_string(score) +
+                                  " needs single-scale fingerprints: one --rho");
+    single.push_back(scales[0]);
+  }
+  RegisteredMatrices both = registered_matrix(single, shapes);
+  return std::move(score == MatrixScore::Evidence ? both.evidence : both.fitness);
+}
+
 }  // namespace shapeprint

@@ -41,14 +41,30 @@ std::vector<std::vector<double>> combined_resemblance(
 
 }  // namespace
 
+bool needs_shapes(MatrixScore score) {
+  return score == MatrixScore::Registered || score == MatrixScore::Evidence;
+}
+
 MatrixScore matrix_score_from_string(const std::string& name) {
-  if (name == "resemblance") return MatrixScore::Resemblance;
-  if (name == "verified") return MatrixScore::Verified;
-  throw std::invalid_argument("score must be 'resemblance' or 'verified', not '" + name + "'");
+  for (MatrixScore s : {MatrixScore::Resemblance, MatrixScore::Verified, MatrixScore::Registered,
+                        MatrixScore::Evidence})
+    if (name == to_string(s)) return s;
+  throw std::invalid_argument(
+      "score must be 'resemblance', 'verified', 'registered' or 'evidence', not '" + name + "'");
 }
 
 const char* to_string(MatrixScore score) {
-  return score == MatrixScore::Verified ? "verified" : "resemblance";
+  switch (score) {
+    case MatrixScore::Resemblance:
+      return "resemblance";
+    case MatrixScore::Verified:
+      return "verified";
+    case MatrixScore::Registered:
+      return "registered";
+    case MatrixScore::Evidence:
+      return "evidence";
+  }
+  return "";
 }
 
 std::vector<std::vector<double>> compare_matrix(
@@ -57,6 +73,9 @@ std::vector<std::vector<double>> compare_matrix(
   // IncompatibleError naming the pair and the differing parameters.
   for (std::size_t i = 1; i < fingerprints.size(); ++i)
     estimate_resemblance(fingerprints[0], fingerprints[i]);
+  if (needs_shapes(score))
+    throw std::invalid_argument(std::string("the ") + to_string(score) +
+                                " score needs the shapes, not only their fingerprints");
   if (score == MatrixScore::Verified) {
     if (!fingerprints.empty() && fingerprints.front().size() != 1)
       throw std::invalid_argument("--score verified needs single-scale fingerprints: one --rho");

@@ -9,6 +9,7 @@
 #include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/alignment/register_pair.h"
 #include "shapeprint/alignment/verify_overlap.h"
+#include "shapeprint/applications/compare_matrix.h"
 #include "shapeprint/fingerprint/fingerprint.h"
 #include "shapeprint/geometry/surface.h"
 
@@ -82,5 +83,12 @@ struct RegisteredMatrices {
 RegisteredMatrices registered_matrix(const std::vector<Fingerprint>& fingerprints,
                                      const std::vector<Surface>& shapes,
                                      OverlapCheckOptions options = {});
+
+/// The matrix of `score` (what `matrix --score` writes): compare_matrix's, or for a score that
+/// needs_shapes, the one asked for of registered_matrix (`shapes[i]` the shape of the
+/// single-scale `fingerprints[i]`; std::invalid_argument when they are missing or multi-scale).
+std::vector<std::vector<double>> score_matrix(
+    const std::vector<std::vector<Fingerprint>>& fingerprints, const std::vector<Surface>& shapes,
+    MatrixScore score);
 
 }  // namespace shapeprint

@@ -15,15 +15,23 @@ enum class MatrixScore {
   /// The estimated resemblance; of several scales, matches over all of them / (scales x m).
   Resemblance,
   Verified,  ///< verify_overlap's share of min-hashes one rigid motion explains (single scale)
+  /// Of shapes, not fingerprints (score_matrix in check_overlap.h): the fitness of a pair
+  /// registered as `align` registers it, else 0.
+  Registered,
+  Evidence,  ///< of shapes: overlap_evidence (check_overlap.h)
 };
 
-/// "resemblance" or "verified"; std::invalid_argument for another name.
+/// Whether `score` registers the shapes themselves (Registered, Evidence).
+bool needs_shapes(MatrixScore score);
+
+/// "resemblance", "verified", "registered" or "evidence"; std::invalid_argument for another.
 MatrixScore matrix_score_from_string(const std::string& name);
 const char* to_string(MatrixScore score);
 
 /// scores[i][j] for every two of `fingerprints` (each a shape's scales; 1 on the diagonal).
 /// Throws IncompatibleError naming the first pair that cannot be compared, and
-/// std::invalid_argument for the verified score of multi-scale fingerprints.
+/// std::invalid_argument for the verified score of multi-scale fingerprints and for a score that
+/// needs the shapes.
 std::vector<std::vector<double>> compare_matrix(
     const std::vector<std::vector<Fingerprint>>& fingerprints, MatrixScore score);
 

@@ -242,12 +242,14 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
     std::fprintf(
         stderr,
         "  %zu onto %zu scans (%d onto %d): fitness %.3f rmse/voxel %.3f normals %.3f "
-        "stability %.4f free-space %.3f %s %s%s%s confidence %.3f; p90 %.2f %% of the diagonal: "
-        "%s\n",
+        "stability %.4f free-space %.3f %s %s%s%s confidence %.3f; rot-err %.1f deg, p90 %.2f %% "
+        "of the diagonal: %s\n",
         t.source_scans.size(), t.target_scans.size(), s, g, t.result.fitness, t.result.rmse / voxel,
         t.result.normal_agreement, t.result.stability, t.result.free_space_violation,
         t.result.used_guess ? "guess" : "ransac", t.result.accepted ? "ACCEPTED" : "rejected",
         t.result.accepted ? "" : " for ", to_string(t.result.refusal), t.confidence,
+        fixtures::rotation_degrees(set.truth[s].rotation().transpose() *
+                                   pose.topLeftCorner<3, 3>()),
         100 * p90 / bounding_box_diagonal(set.mesh), p90 <= limit ? "right" : "WRONG");
   };
   if (flags.verbose) std::fprintf(stderr, "set %s (%s)\n", set.name.c_str(), set.scanner.c_str());
@@ -349,7 +351,8 @@ int bench_main(int argc, char** argv) {
                "also register every pair as overlap does (slow): columns AUC registered and "
                "AUC evidence (matrix --score registered / evidence)");
   app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");
-  app.add_flag("--verbose", flags.verbose, "every registration, with whether its pose is right");
+  app.add_flag("--verbose", flags.verbose,
+               "every registration, with its rotation error and whether its pose is right");
   std::string sampler;
   app.add_option("--sampler", sampler,
                  "sampler of the fingerprints (repulsion, hard-core); default: the presets'");

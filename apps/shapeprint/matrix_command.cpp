@@ -61,10 +61,11 @@ void run(const MatrixCommand& c) {
   std::vector<std::string> names;
   for (const auto& fp : fps) names.push_back(fp[0].name);
   const std::vector<std::vector<double>> r = score_matrix(fps, shapes, score);
-  const char* title = c.score == "registered" ? "registered fitness"
-                      : c.score == "evidence" ? "overlap evidence (registered, else verified)"
-                      : c.score == "verified" ? "verified overlap"
-                                              : "estimated resemblance";
+  const char* title = score == MatrixScore::Registered ? "registered fitness"
+                      : score == MatrixScore::Evidence
+                          ? "overlap evidence (registered, else verified)"
+                      : score == MatrixScore::Verified ? "verified overlap"
+                                                       : "estimated resemblance";
 
   if (!c.csv.empty()) {
     write_atomically(c.csv, [&](const std::string& temporary) {

@@ -73,6 +73,7 @@ add_library(shapeprint
   src/fingerprint/resemblance.cpp
   src/fingerprint/fingerprint.cpp
   src/fingerprint/fingerprint_file.cpp
+  src/fingerprint/compact_fingerprint.cpp
   src/pipeline/parameters.cpp
   src/pipeline/fingerprint_shape.cpp
   src/pipeline/resource_limits.cpp

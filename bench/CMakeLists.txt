@@ -26,6 +26,9 @@ add_executable(duplicates duplicates.cpp remeshed.cpp)
 target_link_libraries(duplicates PRIVATE shapeprint_applications shapeprint_test_support
                       OpenSSL::Crypto CLI11::CLI11 CGAL::CGAL)
 target_compile_definitions(duplicates PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(store_size store_size.cpp)
+target_link_libraries(store_size PRIVATE shapeprint_applications shapeprint_test_support CLI11::CLI11
+                      SQLite::SQLite3 PostgreSQL::PostgreSQL)
 add_executable(bbit bbit.cpp)
 target_link_libraries(bbit PRIVATE shapeprint_applications shapeprint_test_support CLI11::CLI11)
 add_executable(self_join self_join.cpp)

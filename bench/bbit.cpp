@@ -20,11 +20,11 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
+#include "labelled_files.h"
 #include "report_errors.h"
 #include "shapeprint/applications/shape_store.h"
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/geometry/normalize.h"
 #include "shapeprint/io/read_surface.h"
@@ -43,14 +43,6 @@ double chernoff_allowance(double r, int m, double eta) {
   return std::sqrt(4.0 * std::max(r, 1.0 / m) * std::log(2.0 / eta) / m);
 }
 
-/// SplitMix64's finaliser (a bijection): spreads every key bit over the low bits. Rabin hashes
-/// are linear over GF(2), so the low bits of two similar signatures' hashes are not independent.
-std::uint64_t mixed(std::uint64_t x) {
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 /// The b-bit estimate of two key vectors (b = 64: the plain estimate), of the keys as they are
 /// or mixed first.
 double bbit_resemblance(const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b,
@@ -58,7 +50,8 @@ double bbit_resemblance(const std::vector<std::uint64_t>& a, const std::vector<s
   const std::uint64_t mask = bits >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
   int agree = 0;
   for (std::size_t j = 0; j < a.size(); ++j)
-    agree += mix ? (mixed(a[j]) & mask) == (mixed(b[j]) & mask) : (a[j] & mask) == (b[j] & mask);
+    agree +=
+        mix ? (mixed_key(a[j]) & mask) == (mixed_key(b[j]) & mask) : (a[j] & mask) == (b[j] & mask);
   const double p = static_cast<double>(agree) / static_cast<double>(a.size());
   if (bits >= 64) return p;
   const double chance = std::ldexp(1.0, -bits);
@@ -85,18 +78,8 @@ int bench_main(int argc, char** argv) {
   if (data.empty()) return std::fprintf(stderr, "shared data missing (SHAPEPRINT_DATA)\n"), 1;
 
   std::vector<std::string> paths, labels;
-  {
-    std::ifstream in(data + "/labels.tsv");
-    if (!in) throw std::runtime_error(data + "/labels.tsv: cannot be read");
-    std::string line;
-    std::getline(in, line);  // header
-    while (std::getline(in, line)) {
-      std::istringstream fields(line);
-      std::string file, label;
-      if (std::getline(fields, file, '\t') && std::getline(fields, label, '\t'))
-        paths.push_back(data + "/" + file), labels.push_back(label);
-    }
-  }
+  for (const bench::LabelledFile& f : bench::labelled_files(data + "/labels.tsv"))
+    paths.push_back(f.path), labels.push_back(f.label);
   const std::size_t n = paths.size();
   std::vector<Surface> shapes(n);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {

@@ -17,10 +17,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <random>
 
+#include "labelled_files.h"
 #include "report_errors.h"
 #include "shapeprint/io/read_labels.h"
 #include "shapeprint/io/read_surface.h"
@@ -155,13 +155,12 @@ std::string fresh_store_path(const std::string& name) {
 Comparison compare_paths(FingerprintStore& store, const std::vector<Fingerprint>& queries) {
   Comparison c;
   for (const Fingerprint& q : queries) {
-    const std::vector<std::uint64_t> keys = min_hash_keys(q);
     auto t = Clock::now();
     const std::vector<Match> all =
-        query_store(store, keys, 1u << 30, 0.3, QueryMethod::Exhaustive).matches;
+        query_store(store, q, 1u << 30, 0.3, QueryMethod::Exhaustive).matches;
     c.exhaustive.ms.push_back(1e3 * seconds_since(t));
     t = Clock::now();
-    const StoreQueryResult index = query_store(store, keys, 1u << 30, 0.3, QueryMethod::Index);
+    const StoreQueryResult index = query_store(store, q, 1u << 30, 0.3, QueryMethod::Index);
     const std::vector<Match>& indexed = index.matches;
     c.index.ms.push_back(1e3 * seconds_since(t));
     c.candidates += static_cast<double>(index.compared) / queries.size();
@@ -233,16 +232,9 @@ void real_shapes() {
     std::fprintf(stderr, "shared data missing: skipping the real shapes\n");
     return;
   }
-  const std::string dir = fs::path(*labels_file).parent_path().string();
   const std::map<std::string, std::string> labels = read_labels(*labels_file);
   std::vector<std::string> files;
-  {
-    std::ifstream in(*labels_file);
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line))
-      if (!line.empty()) files.push_back(dir + "/" + line.substr(0, line.find('\t')));
-  }
+  for (const bench::LabelledFile& f : bench::labelled_files(*labels_file)) files.push_back(f.path);
   const std::string path = fresh_store_path("shapeprint_bench_real.db");
   const StoreHeader h = default_header();
   auto store = create_store(path, h);

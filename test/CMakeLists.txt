@@ -59,6 +59,7 @@ target_compile_definitions(test_read_3mf PRIVATE SHAPEPRINT_SOURCE_DIR="${PROJEC
 target_compile_definitions(test_read_gltf PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")
 add_dependencies(test_read_gltf shapeprint_cli)
 shapeprint_test(test_fingerprint_file)
+shapeprint_test(test_compact_fingerprint data)
 shapeprint_test(test_sampling data)
 shapeprint_test(test_shingle data)
 shapeprint_test(test_spin_image data)

@@ -690,6 +690,17 @@ TEST(Cli, DuplicatesGroupsCopiesWritesCsvAndRefusesBadInputOnOneLine) {
   EXPECT_EQ(sj["groups"][0]["members"], nlohmann::json({"bun_zipper_res3", "copy"}));
   EXPECT_EQ(sj["pairs"][0]["relation"], "copy");
   expect_refused(run("duplicates -q --db " + db + " " + mesh), "FILES (two or more) or --db", 2);
+  // A keys-only store answers queries but cannot verify pairs: duplicates says so.
+  const std::string keys_db = (dir / "keys.db").string();
+  ASSERT_EQ(run("db init -q " + keys_db + " --normalize diagonal --entries keys-only").status, 0);
+  ASSERT_EQ(run("db add -q " + keys_db + " " + mesh + " " + cup + " " + copy).status, 0);
+  const CliRun keys_query = run("db query --json " + keys_db + " " + copy);
+  ASSERT_EQ(keys_query.status, 0) << keys_query.err;
+  const auto kq = nlohmann::json::parse(keys_query.out);
+  ASSERT_EQ(kq.size(), 3u);
+  EXPECT_EQ(kq[0]["name"], "copy");
+  EXPECT_EQ(kq[1]["name"], "bun_zipper_res3");
+  expect_refused(run("duplicates -q --db " + keys_db), keys_db + ": is a keys-only store", 8);
   // --keep-going relates what it can read, names the rest and exits 1.
   const CliRun kept = run("duplicates -q --json --keep-going " + mesh + " " + missing + " " + copy);
   EXPECT_EQ(kept.status, 1) << kept.err;

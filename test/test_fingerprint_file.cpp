@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "scratch.h"
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/pipeline/parameters.h"
@@ -97,13 +98,14 @@ TEST(FingerprintFile, RoundTripKeepsEverything) {
   }
   EXPECT_DOUBLE_EQ(estimate_resemblance(back, fp).resemblance, 1.0);
   EXPECT_EQ(back.params.algorithm, kAlgorithmVersion);
-  // Header: magic, version 5, little-endian.
+  // Header: magic, version 6, little-endian.
   std::string bytes = read_bytes(p);
   EXPECT_EQ(bytes.substr(0, 7), "SHPPRNT");
-  EXPECT_EQ(bytes[8], 5);
+  EXPECT_EQ(bytes[8], 6);
   EXPECT_EQ(bytes[9], 0);
-  // magic, version, scale count, name; per scale header, summary, count, entries; checksum.
-  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 105 + 24 + 4 + 64u * 44 + 8);
+  // magic, version, scale count, name; per scale header, summary, count, entry form, entries;
+  // checksum.
+  EXPECT_EQ(bytes.size(), 8u + 4 + 4 + 4 + fp.name.size() + 105 + 24 + 4 + 1 + 64u * 44 + 8);
 }
 
 /// The little-endian value of type T at `offset` of `bytes`.
@@ -134,9 +136,9 @@ TEST(FingerprintFile, FieldsLieAtTheDocumentedOffsets) {
   const fs::path path = scratch("layout.fp");
   write_fingerprint(fp, path.string());
   const std::string b = read_bytes(path);
-  ASSERT_EQ(b.size(), 20 + 6 + 133 + 44 * 3 + 8u);
+  ASSERT_EQ(b.size(), 20 + 6 + 134 + 44 * 3 + 8u);
   EXPECT_EQ(b.substr(0, 8), std::string("SHPPRNT\0", 8));
-  EXPECT_EQ(field_at<std::uint32_t>(b, 8), 5u);
+  EXPECT_EQ(field_at<std::uint32_t>(b, 8), 6u);
   EXPECT_EQ(field_at<std::uint32_t>(b, 12), 1u);
   EXPECT_EQ(field_at<std::uint32_t>(b, 16), 6u);
   EXPECT_EQ(b.substr(20, 6), "layout");
@@ -166,9 +168,10 @@ TEST(FingerprintFile, FieldsLieAtTheDocumentedOffsets) {
   EXPECT_EQ(field_at<std::uint64_t>(b, s + 113), 99u);
   EXPECT_EQ(field_at<double>(b, s + 121), 2.5);
   EXPECT_EQ(field_at<std::uint32_t>(b, s + 129), 3u);
+  EXPECT_EQ(field_at<std::uint8_t>(b, s + 133), 0);  // whole entries
   for (int j = 0; j < 3; ++j) {
     const MinHashEntry& e = fp.entries[j];
-    const std::size_t at = s + 133 + 44 * j;
+    const std::size_t at = s + 134 + 44 * j;
     EXPECT_EQ(field_at<std::uint64_t>(b, at), e.hash);
     EXPECT_EQ(field_at<std::uint32_t>(b, at + 8), e.occurrence);
     EXPECT_EQ(field_at<std::uint32_t>(b, at + 12), e.multiplicity);
@@ -281,13 +284,17 @@ TEST(FingerprintFile, OtherVersionIsRefused) {
 
 namespace {
 
-/// `fp` written in an older format, re-checksummed: the version 5 layout without the fields after
-/// m that the older version lacks (4: the patch fields; 3: the beta code too; 2: the algorithm
-/// too).
+/// `fp` written in an older format, re-checksummed: the version 6 layout without its entry form
+/// and the fields after m that the older version lacks (5: none; 4: the patch fields; 3: the beta
+/// code too; 2: the algorithm too).
 std::filesystem::path older_file(const Fingerprint& fp, int version) {
   std::string bytes = encode_fingerprint({fp});
   const std::size_t algorithm_at = 8 + 4 + 4 + 4 + fp.name.size() + 84;
-  const std::size_t kept = version == 4 ? 5 : version == 3 ? 4 : 0;  // bytes kept after m
+  bytes.erase(algorithm_at + 49, 1);  // the entry form, after the summary and the count
+  const std::size_t kept = version == 5   ? 21
+                           : version == 4 ? 5
+                           : version == 3 ? 4
+                                          : 0;  // bytes kept after m
   bytes.erase(algorithm_at + kept, 21 - kept);
   bytes[8] = static_cast<char>(version);
   bytes.resize(bytes.size() - 8);
@@ -300,6 +307,52 @@ std::filesystem::path older_file(const Fingerprint& fp, int version) {
 }
 
 }  // namespace
+
+TEST(FingerprintFile, VersionFiveFileIsReadWithWholeEntries) {
+  const Fingerprint fp = sample_fingerprint(16, 3);
+  const Fingerprint back = read_fingerprint(older_file(fp, 5).string());
+  EXPECT_EQ(entry_form(back), EntryForm::Whole);
+  EXPECT_EQ(back.params, fp.params);
+  EXPECT_DOUBLE_EQ(estimate_resemblance(back, fp).resemblance, 1.0);
+}
+
+TEST(FingerprintFile, CompactAndKeysOnlyFilesKeepWhatTheirFormHoldsAndMeetOnlyTheirForm) {
+  const Fingerprint fp = sample_fingerprint(64, 5);
+  const std::size_t header = 8u + 4 + 4 + 4 + fp.name.size() + 105 + 24 + 4 + 1, checksum = 8;
+  for (EntryForm form : {EntryForm::Compact, EntryForm::KeysOnly}) {
+    SCOPED_TRACE(to_string(form));
+    const Fingerprint made = in_entry_form(fp, form);
+    auto p = scratch(to_string(form) + ".fp");
+    write_fingerprint(made, p.string());
+    const std::string bytes = read_bytes(p);
+    EXPECT_EQ(bytes[header - 1], static_cast<char>(form));
+    EXPECT_EQ(bytes.size(),
+              header + 2 * 64 + (form == EntryForm::Compact ? 24 + 9 * 64 : 0) + checksum);
+    const Fingerprint back = read_fingerprint(p.string());
+    EXPECT_EQ(entry_form(back), form);
+    EXPECT_EQ(back.num_distinct, fp.num_distinct);
+    EXPECT_DOUBLE_EQ(estimate_resemblance(back, made).resemblance, 1.0);
+    if (form == EntryForm::Compact) {  // within the quantisation of the centres' box
+      Eigen::Vector3f lo = fp.entries[0].centre, hi = lo;
+      for (const MinHashEntry& e : fp.entries)
+        lo = lo.cwiseMin(e.centre), hi = hi.cwiseMax(e.centre);
+      for (std::size_t j = 0; j < fp.entries.size(); ++j)
+        EXPECT_LE((back.entries[j].centre - fp.entries[j].centre).norm(),
+                  (hi - lo).norm() / 131070 * 1.0001);
+    }
+    EXPECT_THROW(estimate_resemblance(back, fp), IncompatibleError);
+    EXPECT_THROW(in_entry_form(back, EntryForm::Whole), std::invalid_argument);
+    // An unknown form is refused, naming the file (the checksum fixed up first).
+    std::string bad = bytes.substr(0, bytes.size() - 8);
+    bad[header - 1] = 7;
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (char c : bad) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ULL;
+    for (int i = 0; i < 8; ++i) bad.push_back(static_cast<char>(h >> (8 * i) & 0xff));
+    auto q = scratch("bad_form.fp");
+    write_bytes(q, bad);
+    expect_read_error(q, "entry form 7");
+  }
+}
 
 TEST(FingerprintFile, VersionFourFileHasQuarterRhoPatchesAndOtherPatchesAreRefused) {
   const Fingerprint fp = sample_fingerprint(32, 1);
@@ -374,7 +427,8 @@ TEST(FingerprintFile, IncompatibleHeadersNameTheDifference) {
 
 TEST(FingerprintFile, JsonHasHeaderAndEntries) {
   auto j = to_json(sample_fingerprint(16, 1), true);
-  EXPECT_EQ(j["format_version"], 5);
+  EXPECT_EQ(j["format_version"], 6);
+  EXPECT_EQ(j["entries_form"], "whole");
   EXPECT_EQ(j["parameters"]["patch_size"], 0.25 * j["parameters"]["rho"].get<double>());
   EXPECT_EQ(j["parameters"]["spin_image"]["beta"], "angle");
   EXPECT_EQ(j["parameters"]["algorithm"], kAlgorithmVersion);

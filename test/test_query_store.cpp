@@ -40,7 +40,6 @@ class QueryStore : public testing::Test {
   }
 
   const Fingerprint query_ = synthetic("query", 1);
-  const std::vector<std::uint64_t> keys_ = min_hash_keys(query_);
   std::unique_ptr<FingerprintStore> store_;
   std::map<std::int64_t, std::string> name_of_;
 };
@@ -48,7 +47,7 @@ class QueryStore : public testing::Test {
 }  // namespace
 
 TEST_F(QueryStore, TheExhaustivePassRanksEveryShapeByItsEstimate) {
-  const StoreQueryResult all = query_store(*store_, keys_, 3, 0.0, QueryMethod::Exhaustive);
+  const StoreQueryResult all = query_store(*store_, query_, 3, 0.0, QueryMethod::Exhaustive);
   EXPECT_FALSE(all.used_index);
   EXPECT_EQ(all.compared, 204u);
   EXPECT_EQ(names(all), (std::vector<std::string>{"variant0", "variant1", "variant2"}));
@@ -59,13 +58,14 @@ TEST_F(QueryStore, TheExhaustivePassRanksEveryShapeByItsEstimate) {
     EXPECT_DOUBLE_EQ(m.resemblance, static_cast<double>(m.matches) / small_params().m);
 
   // The threshold keeps only those at or above it, however large `top`.
-  const StoreQueryResult close = query_store(*store_, keys_, 100, 0.5, QueryMethod::Exhaustive);
+  const StoreQueryResult close = query_store(*store_, query_, 100, 0.5, QueryMethod::Exhaustive);
   EXPECT_EQ(names(close), (std::vector<std::string>{"variant0", "variant1"}));
 }
 
 TEST_F(QueryStore, TheIndexFindsTheCloseShapesComparingFewerWithTheSameEstimates) {
-  const StoreQueryResult exhaustive = query_store(*store_, keys_, 10, 0.3, QueryMethod::Exhaustive);
-  const StoreQueryResult index = query_store(*store_, keys_, 10, 0.3, QueryMethod::Index);
+  const StoreQueryResult exhaustive =
+      query_store(*store_, query_, 10, 0.3, QueryMethod::Exhaustive);
+  const StoreQueryResult index = query_store(*store_, query_, 10, 0.3, QueryMethod::Index);
   EXPECT_TRUE(index.used_index);
   EXPECT_LT(index.compared, 20u);  // the candidates, not the 204 stored
   ASSERT_EQ(names(index), names(exhaustive));
@@ -75,15 +75,15 @@ TEST_F(QueryStore, TheIndexFindsTheCloseShapesComparingFewerWithTheSameEstimates
 
 TEST_F(QueryStore, AutoUsesTheIndexOnlyAtOrAboveTheStoresThreshold) {
   const double threshold = store_->header().lsh_threshold;
-  EXPECT_TRUE(query_store(*store_, keys_, 5, threshold, QueryMethod::Auto).used_index);
-  const StoreQueryResult below = query_store(*store_, keys_, 5, threshold / 3, QueryMethod::Auto);
+  EXPECT_TRUE(query_store(*store_, query_, 5, threshold, QueryMethod::Auto).used_index);
+  const StoreQueryResult below = query_store(*store_, query_, 5, threshold / 3, QueryMethod::Auto);
   EXPECT_FALSE(below.used_index);
   EXPECT_EQ(below.compared, 204u);
 }
 
 TEST_F(QueryStore, AQueryThatSharesNothingFindsNothing) {
-  const std::vector<std::uint64_t> stranger = min_hash_keys(synthetic("stranger", 999));
-  const StoreQueryResult r = query_store(*store_, stranger, 5, 0.3, QueryMethod::Index);
+  const StoreQueryResult r =
+      query_store(*store_, synthetic("stranger", 999), 5, 0.3, QueryMethod::Index);
   EXPECT_TRUE(r.matches.empty());
 }
 

@@ -11,6 +11,7 @@
 
 #include "postgres_server.h"
 #include "scratch.h"
+#include "shapeprint/alignment/overlap_hints.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/store/fingerprint_for_store.h"
 #include "shapeprint/store/fingerprint_store.h"
@@ -81,13 +82,48 @@ TEST_P(Store, KeepsWhatIsAddedAndRemovesByName) {
   const std::vector<StoredShape> loaded = store->load({records[0].id});
   ASSERT_EQ(loaded.size(), 1u);
   const Fingerprint expected = synthetic("a", 1);
-  EXPECT_EQ(estimate_resemblance(loaded[0].fingerprint, expected).matches, 200);
-  EXPECT_EQ(loaded[0].fingerprint.entries[7].centre, expected.entries[7].centre);  // locations kept
+  const Fingerprint& back = loaded[0].fingerprint;
+  EXPECT_EQ(back.key_bits, 16);  // the compact form
+  EXPECT_EQ(estimate_resemblance(back, store->stored_form(expected)).matches, 200);
+  EXPECT_EQ(back.num_shingles, expected.num_shingles);
+  EXPECT_EQ(back.num_distinct, expected.num_distinct);
+  for (int j : {0, 7, 199}) {  // locations kept, within their quantisation (box extent 0.9)
+    EXPECT_LT((back.entries[j].centre - expected.entries[j].centre).norm(), 2e-5);
+    EXPECT_GT(back.entries[j].normal.dot(expected.entries[j].normal), 0.99999);
+  }
 
   store->remove({"b"});
   EXPECT_EQ(names(*store), (std::vector<std::string>{"a", "c"}));
   EXPECT_THROW(store->remove({"c", "nope"}), InputError);
   EXPECT_EQ(names(*store), (std::vector<std::string>{"a", "c"}));  // all or nothing
+}
+
+TEST_P(Store, AKeysOnlyStoreAnswersQueriesSaysItHasNoLocationsAndRemovesItsIndexRows) {
+  StoreHeader header = small_header();
+  header.entries = EntryForm::KeysOnly;
+  const std::string where = fresh_location();
+  const Fingerprint a = synthetic("a", 1);
+  create_store(where, header)->add({stored(a), stored(synthetic("b", 2, &a, 0.6))});
+  auto store = open_store(where);
+  EXPECT_EQ(store->header().entries, EntryForm::KeysOnly);
+  const std::vector<StoredShape> loaded = store->load({});
+  ASSERT_EQ(loaded.size(), 2u);
+  for (const StoredShape& s : loaded) EXPECT_FALSE(s.fingerprint.has_locations);
+  // What the keys alone answer: the estimate, by the index and by the exhaustive pass.
+  const double r = estimate_resemblance(loaded[0].fingerprint, loaded[1].fingerprint).resemblance;
+  EXPECT_NEAR(r, 0.6, 0.12);
+  const std::vector<std::uint64_t> keys = store->stored_keys(a);
+  EXPECT_EQ(store->lsh_candidates(keys),
+            (std::vector<std::int64_t>{loaded[0].record.id, loaded[1].record.id}));
+  const std::vector<Match> best = store->load_keys({}).query(keys, 2, 0);
+  EXPECT_EQ(best[0].matches, 200);
+  EXPECT_DOUBLE_EQ(best[1].resemblance, r);
+  // What needs locations is refused, not answered from zeros.
+  EXPECT_THROW(overlap_hints(loaded[0].fingerprint, loaded[1].fingerprint), IncompatibleError);
+  // Removing a shape removes its index rows (found from its keys).
+  store->remove({"a"});
+  EXPECT_EQ(store->lsh_candidates(keys), (std::vector<std::int64_t>{loaded[1].record.id}));
+  EXPECT_TRUE(store->lsh_candidates(store->stored_keys(synthetic("c", 3))).empty());
 }
 
 TEST_P(Store, NamesLabelsAndSourcesWithQuotesSqlNewlinesAndNonAsciiRoundTripExactly) {
@@ -188,7 +224,7 @@ TEST_P(Store, IndexFindsEveryShapeTheExhaustivePassFindsAboveTheThreshold) {
     batch.push_back(stored(synthetic("shape_" + std::to_string(i), 1000 + i, &query, i / 300.0)));
   store->add(batch);
 
-  const std::vector<std::uint64_t> keys = min_hash_keys(query);
+  const std::vector<std::uint64_t> keys = store->stored_keys(query);
   const std::vector<Match> exhaustive = store->load_keys({}).query(keys, 1000, 0.5);
   ASSERT_GT(exhaustive.size(), 100u);
   const std::vector<std::int64_t> candidates = store->lsh_candidates(keys);
@@ -199,8 +235,9 @@ TEST_P(Store, IndexFindsEveryShapeTheExhaustivePassFindsAboveTheThreshold) {
   EXPECT_LT(candidates.size(), 250u);
   // Estimates agree with the fingerprints' own estimator.
   const std::vector<StoredShape> best = store->load({exhaustive[0].id});
-  EXPECT_DOUBLE_EQ(exhaustive[0].resemblance,
-                   estimate_resemblance(best[0].fingerprint, query).resemblance);
+  EXPECT_DOUBLE_EQ(
+      exhaustive[0].resemblance,
+      estimate_resemblance(best[0].fingerprint, store->stored_form(query)).resemblance);
 }
 
 TEST_P(Store, ConcurrentWritersBothSucceed) {
@@ -274,16 +311,36 @@ TEST(SqliteStore, RefusesAnotherSchemaVersionAndCorruptRows) {
     ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK);
     sqlite3_close(db);
   };
-  // The first winner's (random) hash zeroed inside the stored fingerprint: caught by the
-  // checksum, naming the shape. It starts at byte 133: 20 + name + 84 parameters + 28 summary.
-  exec(
-      "UPDATE shapes SET fingerprint = substr(fingerprint, 1, 133) || zeroblob(8) || "
-      "substr(fingerprint, 142)");
+  // The first winner's key, then a shingle centre, changed in the stored row: caught by the
+  // checksum, naming the shape.
+  for (const char* change : {"UPDATE shapes SET keys = x'0000' || substr(keys, 3)",
+                             "UPDATE shapes SET locations = substr(locations, 1, 30) || x'ffff' || "
+                             "substr(locations, 33)"}) {
+    const std::string path_copy = scratch_file("tampered_copy.db");
+    fs::remove(path_copy);
+    fs::copy_file(path, path_copy);
+    sqlite3* db = nullptr;
+    sqlite3_open(path_copy.c_str(), &db);
+    ASSERT_EQ(sqlite3_exec(db, change, nullptr, nullptr, nullptr), SQLITE_OK) << change;
+    sqlite3_close(db);
+    try {
+      open_store(path_copy)->load({});
+      FAIL() << "loaded a corrupt fingerprint after " << change;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("shape 'a'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(open_store(path)->load({}).size(), 1u);  // the untouched store still loads
+  // A store of schema version 1 (whole .fp files) is named, with what to do, and left alone.
+  exec("UPDATE shapeprint_header SET schema_version = 1");
   try {
-    open_store(path)->load({});
-    FAIL() << "loaded a corrupt fingerprint";
+    open_store(path);
+    FAIL() << "opened schema version 1";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("shape 'a'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("schema version 1 is not read"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("db init"), std::string::npos) << e.what();
   }
   exec("UPDATE shapeprint_header SET schema_version = 99");
   try {

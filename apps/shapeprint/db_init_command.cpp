@@ -15,6 +15,7 @@ struct InitCommand {
   std::string normalization = "none";
   double threshold = 0.3;
   int bands = 0, rows = 0;
+  std::string entries = "compact";
   ShapeOptions shape;
 };
 
@@ -25,16 +26,17 @@ void run(const InitCommand& c) {
   request.lsh_threshold = c.threshold;
   request.lsh_bands = c.bands;
   request.lsh_rows = c.rows;
+  request.entries = entry_form_from_string(c.entries);
   const std::unique_ptr<FingerprintStore> store =
       create_store(c.location, make_store_header(request));
   const StoreHeader& h = store->header();
   if (!c.shape.quiet)
     std::fprintf(stderr,
                  "created %s: delta %.6g, rho %.6g, m %d, normalisation %s, LSH %d bands x %d rows "
-                 "(threshold %.2f)\n",
+                 "(threshold %.2f), %s entries\n",
                  store->location().c_str(), h.params.sampling.delta, h.params.shingles.rho,
                  h.params.m, to_string(h.normalization).c_str(), h.lsh.bands, h.lsh.rows,
-                 h.lsh_threshold);
+                 h.lsh_threshold, to_string(h.entries).c_str());
 }
 
 }  // namespace
@@ -52,6 +54,12 @@ void register_db_init_command(CLI::App& db) {
                   "resemblance the LSH index is tuned to find (chooses bands and rows)")
       ->capture_default_str()
       ->check(within(0.01, 0.99));
+  sub->add_option("--entries", c->entries,
+                  "what is kept of each shape: compact (16-bit keys and quantised shingle "
+                  "locations, about 14 kB: every command) or keys-only (about 5 kB: query, list, "
+                  "embed, evaluate; not duplicates)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"compact", "keys-only"}));
   sub->add_option("--bands", c->bands, "LSH bands (overrides --threshold)")->check(positive());
   sub->add_option("--rows", c->rows, "LSH rows per band (default m / bands)")->check(positive());
   add_shape_options(*sub, c->shape);

@@ -44,6 +44,7 @@ void info(const ManageCommand& c) {
          {"schema_version", h.schema_version},
          {"shapes", count},
          {"normalization", to_string(h.normalization)},
+         {"entries", to_string(h.entries)},
          {"lsh", {{"bands", h.lsh.bands}, {"rows", h.lsh.rows}, {"threshold", h.lsh_threshold}}},
          {"parameters", to_json(h.params)}});
     return;
@@ -52,6 +53,7 @@ void info(const ManageCommand& c) {
               h.schema_version);
   std::printf("shapes          %zu\n", count);
   std::printf("normalisation   %s\n", to_string(h.normalization).c_str());
+  std::printf("entries         %s\n", to_string(h.entries).c_str());
   std::printf("delta, rho      %.6g, %.6g\n", h.params.sampling.delta, h.params.shingles.rho);
   std::printf("m               %d\n", h.params.m);
   std::printf("LSH index       %d bands x %d rows, tuned for resemblance %.2f\n", h.lsh.bands,

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shared_options.h"
 
@@ -14,6 +15,7 @@ struct FingerprintCommand {
   std::string output_dir;
   bool json = false;
   bool keep_going = false;
+  std::string entries = "whole";
   ShapeOptions shape;
 };
 
@@ -24,10 +26,12 @@ void run(const FingerprintCommand& c) {
   const std::vector<BatchInput> made = fingerprint_shapes(
       c.inputs, c.shape.batch_options(), c.shape.read_options(), !c.shape.quiet,
       c.keep_going ? &skipped : nullptr, [&](const BatchParameters& p) { c.shape.report(p); });
+  const EntryForm form = entry_form_from_string(c.entries);
   nlohmann::json written = nlohmann::json::array();
   for (std::size_t i = 0; i < made.size(); ++i) {
-    const std::vector<Fingerprint>& scales = made[i].scales;
+    std::vector<Fingerprint> scales = made[i].scales;
     if (scales.empty()) continue;  // skipped
+    for (Fingerprint& scale : scales) scale = in_entry_form(scale, form);
     std::filesystem::path dir = c.output_dir.empty()
                                     ? std::filesystem::path(c.inputs[i]).parent_path()
                                     : std::filesystem::path(c.output_dir);
@@ -63,6 +67,12 @@ void register_fingerprint_command(CLI::App& app) {
                 "fingerprint every input that can be: name each one that cannot, with its reason, "
                 "on stderr, and exit with status 1 at the end (default: the first bad input "
                 "stops the batch before anything is written)");
+  sub->add_option("--entries", c->entries,
+                  "what the file keeps of each entry: whole (44 bytes, 44 kB at m = 1000), "
+                  "compact (16-bit keys and quantised shingle locations, 11 kB: every command) or "
+                  "keys-only (2 kB: compare, matrix, query; nothing that needs locations)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"whole", "compact", "keys-only"}));
   add_shape_options(*sub, c->shape);
   sub->callback([c] { run(*c); });
 }

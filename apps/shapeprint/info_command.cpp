@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/util/format.h"
@@ -22,6 +23,7 @@ struct InfoCommand {
 void print_scale(const Fingerprint& fp) {
   const FingerprintParams& p = fp.params;
   std::printf("-- scale rho = %.6g\n", p.shingles.rho);
+  std::printf("entries         %s\n", to_string(entry_form(fp)).c_str());
   std::printf("area            %.6g\n", fp.area);
   std::printf("shingles        %llu (%llu distinct signatures)\n",
               static_cast<unsigned long long>(fp.num_shingles),

@@ -4,9 +4,15 @@
 #include <map>
 #include <numeric>
 
+#include "shapeprint/util/error.h"
+
 namespace shapeprint {
 
 OverlapHints overlap_hints(const Fingerprint& a, const Fingerprint& b) {
+  for (const Fingerprint* f : {&a, &b})
+    if (!f->has_locations)
+      throw IncompatibleError("fingerprint '" + f->name +
+                              "' holds no shingle locations (it comes from a keys-only store)");
   OverlapHints out;
   out.resemblance = estimate_resemblance(a, b);
   out.sample_spacing = a.params.sampling.delta;

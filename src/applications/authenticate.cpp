@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/geometry/point_grid.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/pipeline/parameters.h"
@@ -54,8 +55,11 @@ Authentication authenticate(const Fingerprint& original, const Surface& suspect)
                             "' was not made for authentication (its spin images are the "
                             "whole-shape ones, which an edit hardly changes): fingerprint the "
                             "original with --fragile");
+  if (!original.has_locations)
+    throw IncompatibleError("the original's fingerprint '" + original.name +
+                            "' keeps keys only: authentication needs its shingle locations");
   Authentication out;
-  out.suspect = fingerprint_surface(suspect, original.params);
+  out.suspect = in_entry_form(fingerprint_surface(suspect, original.params), entry_form(original));
   out.resemblance = estimate_resemblance(original, out.suspect);
   out.vertex_status = vertex_status(original, out.suspect, suspect);
   return out;

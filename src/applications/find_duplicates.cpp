@@ -424,6 +424,11 @@ Duplicates find_duplicates(const std::vector<Surface>& surfaces,
 
 Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& o) {
   check_options(o);
+  if (store.header().entries == EntryForm::KeysOnly)
+    throw StoreError(store.location(),
+                     "is a keys-only store: duplicates verifies each pair by its shingle "
+                     "locations, which such a store does not keep (make the store with "
+                     "db init --entries compact)");
   const std::vector<ShapeRecord> records = store.list();
   std::map<std::int64_t, std::size_t> index;
   std::vector<Shape> shapes;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/util/parallel.h"
@@ -199,7 +200,13 @@ std::vector<BatchInput> fingerprint_inputs(
   };
   std::vector<BatchInput> shapes = read_and_fingerprint(
       shape_paths, read, options.limits, show_progress, skipped, parameters_for, on_parameters);
-  for (std::size_t k = 0; k < shapes.size(); ++k) out[shape_slots[k]] = std::move(shapes[k]);
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    // ... and its entry form, so that a compact .fp meets them.
+    if (first_fp != out.end())
+      for (std::size_t s = 0; s < shapes[k].scales.size(); ++s)
+        shapes[k].scales[s] = in_entry_form(shapes[k].scales[s], entry_form(first_fp->scales[s]));
+    out[shape_slots[k]] = std::move(shapes[k]);
+  }
   return out;
 }
 

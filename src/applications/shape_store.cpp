@@ -46,6 +46,7 @@ std::vector<ShapeRecord> store_all(FingerprintStore& store,
 StoreHeader make_store_header(const StoreRequest& request) {
   StoreHeader h;
   h.normalization = request.normalization;
+  h.entries = request.entries;
   ParameterRequest r = effective_request(request.batch);
   const std::vector<double>& rhos = request.batch.rhos;
   if (rhos.size() > 1)
@@ -66,8 +67,8 @@ StoreHeader make_store_header(const StoreRequest& request) {
 
 StoreSearch search_store(FingerprintStore& store, const Fingerprint& query,
                          const SearchOptions& options) {
-  const StoreQueryResult result = query_store(store, min_hash_keys(query), options.top,
-                                              options.min_resemblance, options.method);
+  const StoreQueryResult result =
+      query_store(store, query, options.top, options.min_resemblance, options.method);
   std::vector<std::int64_t> ids;
   for (const Match& m : result.matches) ids.push_back(m.id);
   std::map<std::int64_t, ShapeRecord> records;
@@ -125,11 +126,8 @@ Collection load_collection(FingerprintStore& store,
                            const std::map<std::string, std::string>& labels) {
   Collection c;
   c.m = store.header().params.m;
-  PackedFingerprints packed(c.m);
-  for (StoredShape& s : store.load({})) {
-    packed.add(s.record.id, min_hash_keys(s.fingerprint));
-    c.shapes.push_back(std::move(s.record));
-  }
+  const PackedFingerprints packed = store.load_keys({});  // in id order, as list()
+  c.shapes = store.list();
   std::vector<std::string> names;
   for (const ShapeRecord& r : c.shapes) names.push_back(r.name);
   require_labels_name_some(labels, names, "stored shapes");

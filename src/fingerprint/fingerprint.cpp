@@ -51,10 +51,13 @@ std::vector<std::string> parameter_differences(const FingerprintParams& a,
 
 void require_comparable(const Fingerprint& a, const Fingerprint& b) {
   const auto diff = parameter_differences(a.params, b.params);
-  if (diff.empty() && a.entries.size() == b.entries.size()) return;
+  if (diff.empty() && a.entries.size() == b.entries.size() && a.key_bits == b.key_bits) return;
   std::string message =
       "fingerprints '" + a.name + "' and '" + b.name + "' were made with different parameters:";
   for (const auto& d : diff) message += " " + d + ";";
+  if (a.key_bits != b.key_bits)
+    message += " key bits " + std::to_string(a.key_bits) + " vs " + std::to_string(b.key_bits) +
+               " (compare a stored fingerprint with the other's compact form);";
   throw IncompatibleError(message);
 }
 

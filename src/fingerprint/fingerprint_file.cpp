@@ -6,22 +6,15 @@
 #include <fstream>
 #include <iterator>
 
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/util/atomic_file.h"
+#include "shapeprint/util/checksum.h"
 #include "shapeprint/util/error.h"
 
 namespace shapeprint {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'H', 'P', 'P', 'R', 'N', 'T', '\0'};
-
-std::uint64_t fnv1a64(const std::string& bytes, std::size_t length) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::size_t i = 0; i < length; ++i) {
-    h ^= static_cast<std::uint8_t>(bytes[i]);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 class ByteWriter {
  public:
@@ -204,6 +197,13 @@ std::string encode_fingerprint(const std::vector<Fingerprint>& scales) {
     w.u64(fp.num_distinct);
     w.f64(fp.area);
     w.u32(static_cast<std::uint32_t>(fp.entries.size()));
+    const EntryForm form = entry_form(fp);
+    w.u8(static_cast<std::uint8_t>(form));
+    if (form != EntryForm::Whole) {
+      w.bytes(encode_compact_keys(fp));
+      if (form == EntryForm::Compact) w.bytes(encode_locations(fp.entries));
+      continue;
+    }
     for (const MinHashEntry& e : fp.entries) {
       w.u64(e.hash);
       w.u32(e.occurrence);
@@ -263,10 +263,25 @@ std::vector<Fingerprint> decode_fingerprint(const std::string& data, const std::
     if (count != static_cast<std::uint32_t>(fp.params.m))
       throw InputError(path, "fingerprint file is corrupt (" + std::to_string(count) +
                                  " entries, header says m = " + std::to_string(fp.params.m) + ")");
+    const auto form = static_cast<EntryForm>(version >= 6 ? r.u8() : 0);
+    if (form != EntryForm::Whole && form != EntryForm::Compact && form != EntryForm::KeysOnly)
+      throw InputError(path, "fingerprint file is corrupt (entry form " +
+                                 std::to_string(static_cast<int>(form)) + ")");
+    // The bytes the entries need are checked before they are allocated (a short file with a
+    // large m in its header).
     constexpr std::size_t kEntryBytes = 44;  // docs/file-format.md
-    r.need(kEntryBytes * count);
-    const MinHashFamily family(fp.params.m, fp.params.seed);
+    r.need(form == EntryForm::Whole     ? kEntryBytes * count
+           : form == EntryForm::Compact ? 2 * count + compact_locations_size(count)
+                                        : 2 * count);
     fp.entries.resize(count);
+    if (form != EntryForm::Whole) {
+      decode_compact_keys(r.bytes(2 * count), fp, path);
+      fp.has_locations = form == EntryForm::Compact;
+      if (fp.has_locations)
+        decode_locations(r.bytes(compact_locations_size(count)), fp.entries, path);
+      continue;
+    }
+    const MinHashFamily family(fp.params.m, fp.params.seed);
     for (std::uint32_t j = 0; j < count; ++j) {
       MinHashEntry& e = fp.entries[j];
       e.hash = r.u64();
@@ -303,6 +318,7 @@ nlohmann::json to_json(const Fingerprint& fp, bool with_entries) {
   nlohmann::json j = {{"format_version", kFingerprintFormatVersion},
                       {"name", fp.name},
                       {"parameters", to_json(fp.params)},
+                      {"entries_form", to_string(entry_form(fp))},
                       {"shingles", fp.num_shingles},
                       {"distinct_signatures", fp.num_distinct},
                       {"area", fp.area}};

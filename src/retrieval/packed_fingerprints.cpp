@@ -13,7 +13,7 @@ std::vector<std::uint64_t> min_hash_keys(const Fingerprint& fingerprint) {
   std::vector<std::uint64_t> keys;
   keys.reserve(fingerprint.entries.size());
   for (const MinHashEntry& e : fingerprint.entries)
-    keys.push_back(occurrence_key(e.hash, e.occurrence));
+    keys.push_back(fingerprint.key_bits < 64 ? e.hash : occurrence_key(e.hash, e.occurrence));
   return keys;
 }
 
@@ -50,11 +50,22 @@ void PackedFingerprints::add(std::int64_t id, const std::vector<std::uint64_t>& 
   keys_.insert(keys_.end(), keys.begin(), keys.end());
 }
 
-std::vector<Match> PackedFingerprints::query(const std::vector<std::uint64_t>& query,
-                                             std::size_t top, double min_resemblance) const {
+void PackedFingerprints::check_query(const std::vector<std::uint64_t>& query) const {
   if (query.size() != static_cast<std::size_t>(m_))
     throw std::invalid_argument("query of length " + std::to_string(query.size()) +
                                 " against a collection of m = " + std::to_string(m_));
+  if (key_bits_ >= 64) return;
+  for (std::uint64_t key : query)
+    if (key >> key_bits_)
+      throw std::invalid_argument("query keys are wider than the collection's " +
+                                  std::to_string(key_bits_) +
+                                  "-bit keys (compare a fingerprint in the store's form: "
+                                  "FingerprintStore::stored_keys)");
+}
+
+std::vector<Match> PackedFingerprints::query(const std::vector<std::uint64_t>& query,
+                                             std::size_t top, double min_resemblance) const {
+  check_query(query);
   // Each thread keeps its own best `top`, so memory stays O(threads x top) at any size.
   tbb::combinable<std::vector<Match>> best;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), 4096), [&](const auto& range) {
@@ -76,6 +87,7 @@ std::vector<Match> PackedFingerprints::query(const std::vector<std::uint64_t>& q
 std::vector<Match> PackedFingerprints::rerank(const std::vector<std::uint64_t>& query,
                                               const std::vector<std::size_t>& rows, std::size_t top,
                                               double min_resemblance) const {
+  check_query(query);
   std::vector<Match> out;
   out.reserve(rows.size());
   for (std::size_t row : rows) {

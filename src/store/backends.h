@@ -20,18 +20,29 @@ std::unique_ptr<FingerprintStore> create_postgres_store(const std::string& locat
 std::unique_ptr<FingerprintStore> open_postgres_store(const std::string& location,
                                                       const StoreOptions& options);
 
-/// The m keys as 8 little-endian bytes each, and back (InputError naming `origin` on a bad size).
-std::string pack_keys(const std::vector<std::uint64_t>& keys);
-std::vector<std::uint64_t> unpack_keys(const std::string& bytes, int m, const std::string& origin);
+/// The columns of a shape's row that hold its fingerprint, as both backends store them: the
+/// compact keys (2 bytes each), the quantised locations (empty in a keys-only store), and a
+/// checksum of both and of the counts.
+struct EncodedShape {
+  std::string keys, locations;
+  long long checksum = 0;
+};
+EncodedShape encode_shape(const FingerprintStore& store, const Fingerprint& fingerprint);
+
+/// The stored form (FingerprintStore::stored_form) rebuilt from a row, its checksum checked;
+/// StoreError naming `location` and the shape on any defect.
+Fingerprint decode_shape(const StoreHeader& header, const ShapeRecord& record, long long distinct,
+                         const std::string& keys, const std::string& locations, long long checksum,
+                         const std::string& location);
+
+/// The compact keys of a row alone (what a query compares; not checksummed, as before).
+std::vector<std::uint64_t> decode_keys(const std::string& keys, int m, const std::string& origin);
 
 /// The header row's columns checked and decoded; InputError naming `location` on any defect.
 StoreHeader decode_header(long long schema_version, const std::string& params,
                           const std::string& normalization, long long bands, long long rows,
-                          double threshold, const std::string& location);
-
-/// A stored fingerprint blob (the .fp bytes) decoded and checked to be a single scale.
-Fingerprint decode_stored_fingerprint(const std::string& blob, const std::string& location,
-                                      const std::string& name);
+                          double threshold, const std::string& entries,
+                          const std::string& location);
 
 /// The LSH self-join both backends run (FingerprintStore::lsh_pairs): the primary key (band,
 /// bucket, shape) of lsh_buckets serves it.
@@ -39,7 +50,9 @@ constexpr const char* kLshSelfJoin =
     "SELECT DISTINCT a.shape, b.shape FROM lsh_buckets a JOIN lsh_buckets b ON a.band = b.band "
     "AND a.bucket = b.bucket AND a.shape < b.shape ORDER BY 1, 2";
 
-/// The bucket keys stored for a fingerprint, as the signed 64-bit integers SQL columns hold.
+/// The bucket keys stored for a fingerprint's compact keys: the low 32 bits of each band's key, as
+/// signed integers (4 bytes in either database). Chance collisions only add candidates, which
+/// the exact re-ranking drops: about 250 x 2^-32 per stored shape and query.
 std::vector<long long> bucket_columns(const std::vector<std::uint64_t>& keys, const LshBands& b);
 
 }  // namespace shapeprint

@@ -3,9 +3,18 @@
 #include <stdexcept>
 
 #include "backends.h"
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/util/error.h"
 
 namespace shapeprint {
+
+Fingerprint FingerprintStore::stored_form(const Fingerprint& fingerprint) const {
+  return in_entry_form(fingerprint, header_.entries);
+}
+
+std::vector<std::uint64_t> FingerprintStore::stored_keys(const Fingerprint& fingerprint) const {
+  return min_hash_keys(compact_form(fingerprint));
+}
 
 void FingerprintStore::require_compatible(const Fingerprint& fp) const {
   const std::vector<std::string> diff = parameter_differences(fp.params, header_.params);
@@ -26,6 +35,8 @@ bool is_server_location(const std::string& location) {
 std::unique_ptr<FingerprintStore> create_store(const std::string& location,
                                                const StoreHeader& header,
                                                const StoreOptions& options) {
+  if (header.entries == EntryForm::Whole)
+    throw std::invalid_argument("a store keeps compact or keys-only entries, not whole ones");
   if (header.lsh.bands < 1 || header.lsh.rows < 1 ||
       header.lsh.bands * header.lsh.rows > header.params.m)
     throw std::invalid_argument("LSH bands x rows must be between 1 and m");

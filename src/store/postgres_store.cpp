@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "backends.h"
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/util/error.h"
 
@@ -17,15 +18,15 @@ constexpr const char* kSchema = R"sql(
 CREATE TABLE shapeprint_header(
   schema_version INTEGER NOT NULL, params BYTEA NOT NULL, normalization TEXT NOT NULL,
   lsh_bands INTEGER NOT NULL, lsh_rows INTEGER NOT NULL, lsh_threshold DOUBLE PRECISION NOT NULL,
-  created TEXT NOT NULL);
+  entries TEXT NOT NULL, created TEXT NOT NULL);
 CREATE TABLE shapes(
   id BIGINT GENERATED ALWAYS AS IDENTITY PRIMARY KEY, name TEXT NOT NULL UNIQUE,
   source TEXT NOT NULL, label TEXT NOT NULL, shingles BIGINT NOT NULL,
-  area DOUBLE PRECISION NOT NULL, keys BYTEA NOT NULL, fingerprint BYTEA NOT NULL);
+  distinct_signatures BIGINT NOT NULL, area DOUBLE PRECISION NOT NULL, keys BYTEA NOT NULL,
+  locations BYTEA NOT NULL, checksum BIGINT NOT NULL);
 CREATE TABLE lsh_buckets(
-  band INTEGER NOT NULL, bucket BIGINT NOT NULL, shape BIGINT NOT NULL REFERENCES shapes(id),
+  band SMALLINT NOT NULL, bucket INTEGER NOT NULL, shape BIGINT NOT NULL,
   PRIMARY KEY(band, bucket, shape));
-CREATE INDEX lsh_buckets_by_shape ON lsh_buckets(shape);
 )sql";
 
 /// The location with any password replaced, fit for messages.
@@ -198,19 +199,21 @@ class PostgresStore final : public FingerprintStore {
         throw StoreError(location_, "shape '" + s.record.name +
                                         "' is already stored (remove it first, or rename the "
                                         "file); nothing was added");
-      const std::vector<std::uint64_t> keys = min_hash_keys(s.fingerprint);
+      const EncodedShape row = encode_shape(*this, s.fingerprint);
       Result inserted = c_->exec(
-          "INSERT INTO shapes(name, source, label, shingles, area, keys, fingerprint) "
-          "VALUES ($1, $2, $3, $4, $5, $6, $7) RETURNING id",
+          "INSERT INTO shapes(name, source, label, shingles, distinct_signatures, area, keys, "
+          "locations, checksum) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9) RETURNING id",
           {text(s.record.name), text(s.record.source), text(s.record.label),
-           text(static_cast<long long>(s.fingerprint.num_shingles)), area_text(s.fingerprint.area),
-           bytes(pack_keys(keys)), bytes(encode_fingerprint({s.fingerprint}))},
+           text(static_cast<long long>(s.fingerprint.num_shingles)),
+           text(static_cast<long long>(s.fingerprint.num_distinct)), area_text(s.fingerprint.area),
+           bytes(row.keys), bytes(row.locations), text(row.checksum)},
           "cannot store shape '" + s.record.name + "'");
       const std::string id = cell(inserted, 0, 0);
-      const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
+      const std::vector<long long> buckets =
+          bucket_columns(stored_keys(s.fingerprint), header_.lsh);
       c_->exec(
           "INSERT INTO lsh_buckets(band, bucket, shape) SELECT band, bucket, $3 FROM "
-          "unnest($1::int[], $2::bigint[]) AS u(band, bucket) ON CONFLICT DO NOTHING",
+          "unnest($1::smallint[], $2::int[]) AS u(band, bucket) ON CONFLICT DO NOTHING",
           {text(array_literal(band_numbers(buckets.size()))), text(array_literal(buckets)),
            text(id)},
           "cannot index shape '" + s.record.name + "'");
@@ -222,11 +225,22 @@ class PostgresStore final : public FingerprintStore {
     Transaction t(*c_);
     c_->run("LOCK TABLE shapes IN SHARE ROW EXCLUSIVE MODE", "cannot lock the shapes table");
     for (const std::string& name : names) {
-      Result found = c_->exec("SELECT id FROM shapes WHERE name = $1", {text(name)}, "cannot read");
+      Result found =
+          c_->exec("SELECT id, keys FROM shapes WHERE name = $1", {text(name)}, "cannot read");
       if (PQntuples(found.get()) == 0)
         throw StoreError(location_, "no shape named '" + name + "' is stored; nothing was removed");
       const std::string id = cell(found, 0, 0);
-      c_->exec("DELETE FROM lsh_buckets WHERE shape = $1", {text(id)}, "cannot remove " + name);
+      // The index is keyed by bucket only: a shape's rows are found from its keys.
+      const std::vector<long long> buckets =
+          bucket_columns(decode_keys(bytea_cell(found, 0, 1), header_.params.m,
+                                     location_ + ": shape '" + name + "'"),
+                         header_.lsh);
+      c_->exec(
+          "DELETE FROM lsh_buckets l USING unnest($1::smallint[], $2::int[]) AS u(band, bucket) "
+          "WHERE l.band = u.band AND l.bucket = u.bucket AND l.shape = $3",
+          {text(array_literal(band_numbers(buckets.size()))), text(array_literal(buckets)),
+           text(id)},
+          "cannot remove " + name);
       c_->exec("DELETE FROM shapes WHERE id = $1", {text(id)}, "cannot remove " + name);
     }
     t.commit();
@@ -242,13 +256,15 @@ class PostgresStore final : public FingerprintStore {
 
   std::vector<StoredShape> load(const std::vector<std::int64_t>& ids) override {
     const std::string columns =
-        "SELECT id, name, source, label, shingles, area, fingerprint FROM shapes";
+        "SELECT id, name, source, label, shingles, area, distinct_signatures, keys, locations, "
+        "checksum FROM shapes";
     std::vector<StoredShape> out;
     auto read_rows = [&](const Result& r) {
       for (int i = 0; i < PQntuples(r.get()); ++i) {
         StoredShape shape{record(r, i), {}};
         shape.fingerprint =
-            decode_stored_fingerprint(bytea_cell(r, i, 6), location_, shape.record.name);
+            decode_shape(header_, shape.record, std::stoll(cell(r, i, 6)), bytea_cell(r, i, 7),
+                         bytea_cell(r, i, 8), std::stoll(cell(r, i, 9)), location_);
         out.push_back(std::move(shape));
       }
     };
@@ -263,7 +279,7 @@ class PostgresStore final : public FingerprintStore {
   }
 
   PackedFingerprints load_keys(const std::vector<std::int64_t>& ids) override {
-    PackedFingerprints packed(header_.params.m);
+    PackedFingerprints packed(header_.params.m, kCompactKeyBits);
     const Result r = ids.empty()
                          ? c_->exec("SELECT id, name, keys FROM shapes ORDER BY id", {},
                                     "cannot read the database")
@@ -273,7 +289,7 @@ class PostgresStore final : public FingerprintStore {
                                {text(array_literal(ids))}, "cannot read the database");
     for (int i = 0; i < PQntuples(r.get()); ++i)
       packed.add(std::stoll(cell(r, i, 0)),
-                 unpack_keys(bytea_cell(r, i, 2), header_.params.m,
+                 decode_keys(bytea_cell(r, i, 2), header_.params.m,
                              location_ + ": shape '" + cell(r, i, 1) + "'"));
     return packed;
   }
@@ -289,7 +305,7 @@ class PostgresStore final : public FingerprintStore {
   std::vector<std::int64_t> lsh_candidates(const std::vector<std::uint64_t>& keys) override {
     const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
     Result r = c_->exec(
-        "SELECT DISTINCT l.shape FROM lsh_buckets l JOIN unnest($1::int[], $2::bigint[]) AS "
+        "SELECT DISTINCT l.shape FROM lsh_buckets l JOIN unnest($1::smallint[], $2::int[]) AS "
         "u(band, bucket) ON l.band = u.band AND l.bucket = u.bucket ORDER BY l.shape",
         {text(array_literal(band_numbers(buckets.size()))), text(array_literal(buckets))},
         "cannot read the LSH index");
@@ -316,16 +332,16 @@ StoreHeader read_header(Connection& c) {
     throw StoreError(c.shown(),
                      "not a shapeprint database (no shapeprint_header table on the search path; "
                      "a role without USAGE on the store's schema does not see it either)");
-  Result r = c.exec(
-      "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold FROM "
-      "shapeprint_header",
-      {}, "cannot read the database header");
+  Result r = c.exec("SELECT * FROM shapeprint_header", {}, "cannot read the database header");
   if (PQntuples(r.get()) != 1)
     throw StoreError(
         c.shown(), "database has " + std::to_string(PQntuples(r.get())) + " header rows (corrupt)");
-  return decode_header(std::stoll(cell(r, 0, 0)), bytea_cell(r, 0, 1), cell(r, 0, 2),
-                       std::stoll(cell(r, 0, 3)), std::stoll(cell(r, 0, 4)),
-                       std::stod(cell(r, 0, 5)), c.shown());
+  // Version 1 had no entries column: its number is read first, to name it.
+  const long long version = std::stoll(cell(r, 0, 0));
+  if (version != kStoreSchemaVersion) decode_header(version, "", "", 0, 0, 0, "", c.shown());
+  return decode_header(version, bytea_cell(r, 0, 1), cell(r, 0, 2), std::stoll(cell(r, 0, 3)),
+                       std::stoll(cell(r, 0, 4)), std::stod(cell(r, 0, 5)), cell(r, 0, 6),
+                       c.shown());
 }
 
 }  // namespace
@@ -345,12 +361,13 @@ std::unique_ptr<FingerprintStore> create_postgres_store(const std::string& locat
     std::snprintf(threshold, sizeof threshold, "%.17g", header.lsh_threshold);
     c->exec(
         "INSERT INTO shapeprint_header(schema_version, params, normalization, lsh_bands, "
-        "lsh_rows, lsh_threshold, created) VALUES ($1, $2, $3, $4, $5, $6, "
+        "lsh_rows, lsh_threshold, entries, created) VALUES ($1, $2, $3, $4, $5, $6, $7, "
         "to_char(now() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS\"Z\"'))",
         {text(static_cast<long long>(header.schema_version)),
          bytes(encode_parameters(header.params)), text(to_string(header.normalization)),
          text(static_cast<long long>(header.lsh.bands)),
-         text(static_cast<long long>(header.lsh.rows)), text(std::string(threshold))},
+         text(static_cast<long long>(header.lsh.rows)), text(std::string(threshold)),
+         text(to_string(header.entries))},
         "cannot write the header");
     t.commit();
   }

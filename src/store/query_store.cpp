@@ -11,8 +11,10 @@ QueryMethod query_method_from_string(const std::string& name) {
   throw std::invalid_argument("method must be 'auto', 'index' or 'exhaustive', not '" + name + "'");
 }
 
-StoreQueryResult query_store(FingerprintStore& store, const std::vector<std::uint64_t>& keys,
-                             std::size_t top, double min_resemblance, QueryMethod method) {
+StoreQueryResult query_store(FingerprintStore& store, const Fingerprint& query, std::size_t top,
+                             double min_resemblance, QueryMethod method) {
+  store.require_compatible(query);
+  const std::vector<std::uint64_t> keys = store.stored_keys(query);
   StoreQueryResult out;
   std::vector<std::int64_t> ids;  // empty: every stored shape
   if (method == QueryMethod::Auto)

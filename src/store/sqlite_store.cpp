@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "backends.h"
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/util/error.h"
 
@@ -21,14 +22,14 @@ constexpr const char* kSchema = R"sql(
 CREATE TABLE shapeprint_header(
   schema_version INTEGER NOT NULL, params BLOB NOT NULL, normalization TEXT NOT NULL,
   lsh_bands INTEGER NOT NULL, lsh_rows INTEGER NOT NULL, lsh_threshold REAL NOT NULL,
-  created TEXT NOT NULL);
+  entries TEXT NOT NULL, created TEXT NOT NULL);
 CREATE TABLE shapes(
   id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, source TEXT NOT NULL, label TEXT NOT NULL,
-  shingles INTEGER NOT NULL, area REAL NOT NULL, keys BLOB NOT NULL, fingerprint BLOB NOT NULL);
+  shingles INTEGER NOT NULL, distinct_signatures INTEGER NOT NULL, area REAL NOT NULL,
+  keys BLOB NOT NULL, locations BLOB NOT NULL, checksum INTEGER NOT NULL);
 CREATE TABLE lsh_buckets(
-  band INTEGER NOT NULL, bucket INTEGER NOT NULL, shape INTEGER NOT NULL REFERENCES shapes(id),
+  band INTEGER NOT NULL, bucket INTEGER NOT NULL, shape INTEGER NOT NULL,
   PRIMARY KEY(band, bucket, shape)) WITHOUT ROWID;
-CREATE INDEX lsh_buckets_by_shape ON lsh_buckets(shape);
 )sql";
 
 std::string utc_now() {
@@ -153,13 +154,14 @@ class Transaction {
 };
 
 StoreHeader read_header(const Connection& c) {
-  Statement s(c,
-              "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold "
-              "FROM shapeprint_header");
+  Statement s(c, "SELECT * FROM shapeprint_header");
   if (!s.step("cannot read the database header"))
     throw StoreError(c.path(), "database header is missing (not a shapeprint database)");
+  // Version 1 had no entries column: its number is read first, to name it.
+  if (s.integer(0) != kStoreSchemaVersion)
+    decode_header(s.integer(0), "", "", 0, 0, 0, "", c.path());
   StoreHeader h = decode_header(s.integer(0), s.text(1), s.text(2), s.integer(3), s.integer(4),
-                                s.real(5), c.path());
+                                s.real(5), s.text(6), c.path());
   if (s.step("cannot read the database header"))
     throw StoreError(c.path(), "database has several headers (corrupt)");
   return h;
@@ -182,8 +184,8 @@ class SqliteStore final : public FingerprintStore {
     for (const StoredShape& s : shapes) require_compatible(s.fingerprint);
     Transaction t(*c_);
     Statement insert(*c_,
-                     "INSERT INTO shapes(name, source, label, shingles, area, keys, fingerprint) "
-                     "VALUES (?, ?, ?, ?, ?, ?, ?)");
+                     "INSERT INTO shapes(name, source, label, shingles, distinct_signatures, area, "
+                     "keys, locations, checksum) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     Statement bucket(*c_,
                      "INSERT OR IGNORE INTO lsh_buckets(band, bucket, shape) VALUES (?, ?, ?)");
     Statement exists(*c_, "SELECT 1 FROM shapes WHERE name = ?");
@@ -194,18 +196,21 @@ class SqliteStore final : public FingerprintStore {
         throw StoreError(location_, "shape '" + s.record.name +
                                         "' is already stored (remove it first, or rename the "
                                         "file); nothing was added");
-      const std::vector<std::uint64_t> keys = min_hash_keys(s.fingerprint);
+      const EncodedShape row = encode_shape(*this, s.fingerprint);
       insert.reset();
       insert.bind(1, s.record.name)
           .bind(2, s.record.source)
           .bind(3, s.record.label)
           .bind(4, static_cast<long long>(s.fingerprint.num_shingles))
-          .bind(5, s.fingerprint.area)
-          .bind_blob(6, pack_keys(keys))
-          .bind_blob(7, encode_fingerprint({s.fingerprint}));
+          .bind(5, static_cast<long long>(s.fingerprint.num_distinct))
+          .bind(6, s.fingerprint.area)
+          .bind_blob(7, row.keys)
+          .bind_blob(8, row.locations)
+          .bind(9, row.checksum);
       insert.step("cannot store shape '" + s.record.name + "'");
       const long long id = sqlite3_last_insert_rowid(c_->get());
-      const std::vector<long long> buckets = bucket_columns(keys, header_.lsh);
+      const std::vector<long long> buckets =
+          bucket_columns(stored_keys(s.fingerprint), header_.lsh);
       for (std::size_t b = 0; b < buckets.size(); ++b) {
         bucket.reset();
         bucket.bind(1, static_cast<long long>(b)).bind(2, buckets[b]).bind(3, id);
@@ -218,8 +223,10 @@ class SqliteStore final : public FingerprintStore {
   void remove(const std::vector<std::string>& names) override {
     require_writable();
     Transaction t(*c_);
-    Statement find(*c_, "SELECT id FROM shapes WHERE name = ?");
-    Statement drop_buckets(*c_, "DELETE FROM lsh_buckets WHERE shape = ?");
+    Statement find(*c_, "SELECT id, keys FROM shapes WHERE name = ?");
+    // The index is keyed by bucket only: a shape's rows are found from its keys.
+    Statement drop_bucket(*c_,
+                          "DELETE FROM lsh_buckets WHERE band = ? AND bucket = ? AND shape = ?");
     Statement drop_shape(*c_, "DELETE FROM shapes WHERE id = ?");
     for (const std::string& name : names) {
       find.reset();
@@ -227,8 +234,14 @@ class SqliteStore final : public FingerprintStore {
       if (!find.step("cannot read the database"))
         throw StoreError(location_, "no shape named '" + name + "' is stored; nothing was removed");
       const long long id = find.integer(0);
-      drop_buckets.reset();
-      drop_buckets.bind(1, id).step("cannot remove '" + name + "'");
+      const std::vector<long long> buckets = bucket_columns(
+          decode_keys(find.text(1), header_.params.m, location_ + ": shape '" + name + "'"),
+          header_.lsh);
+      for (std::size_t b = 0; b < buckets.size(); ++b) {
+        drop_bucket.reset();
+        drop_bucket.bind(1, static_cast<long long>(b)).bind(2, buckets[b]).bind(3, id);
+        drop_bucket.step("cannot remove '" + name + "'");
+      }
       drop_shape.reset();
       drop_shape.bind(1, id).step("cannot remove '" + name + "'");
     }
@@ -244,11 +257,14 @@ class SqliteStore final : public FingerprintStore {
 
   std::vector<StoredShape> load(const std::vector<std::int64_t>& ids) override {
     std::vector<StoredShape> out;
-    const char* columns = "SELECT id, name, source, label, shingles, area, fingerprint FROM shapes";
+    const char* columns =
+        "SELECT id, name, source, label, shingles, area, distinct_signatures, keys, locations, "
+        "checksum FROM shapes";
     auto read_rows = [&](Statement& s) {
       while (s.step("cannot read the database")) {
         StoredShape shape{record(s), {}};
-        shape.fingerprint = decode_stored_fingerprint(s.text(6), location_, shape.record.name);
+        shape.fingerprint = decode_shape(header_, shape.record, s.integer(6), s.text(7), s.text(8),
+                                         s.integer(9), location_);
         out.push_back(std::move(shape));
       }
     };
@@ -267,10 +283,10 @@ class SqliteStore final : public FingerprintStore {
   }
 
   PackedFingerprints load_keys(const std::vector<std::int64_t>& ids) override {
-    PackedFingerprints packed(header_.params.m);
+    PackedFingerprints packed(header_.params.m, kCompactKeyBits);
     auto read_rows = [&](Statement& s) {
       while (s.step("cannot read the database"))
-        packed.add(s.integer(0), unpack_keys(s.text(2), header_.params.m,
+        packed.add(s.integer(0), decode_keys(s.text(2), header_.params.m,
                                              location_ + ": shape '" + s.text(1) + "'"));
     };
     if (ids.empty()) {
@@ -358,20 +374,25 @@ std::unique_ptr<FingerprintStore> create_sqlite_store(const std::string& path,
   try {
     auto c =
         std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, options);
+    // Before the first table: a compact row (11 kB) then wastes least in its overflow pages and
+    // a keys-only row (2 kB) least in its leaf (docs/performance.md, "Bytes per stored shape").
+    c->exec("PRAGMA page_size = 2048", "cannot set the page size");
     use_wal(*c);
     {
       Transaction t(*c);
       c->exec(kSchema, "cannot create the tables");
       Statement s(*c,
                   "INSERT INTO shapeprint_header(schema_version, params, normalization, "
-                  "lsh_bands, lsh_rows, lsh_threshold, created) VALUES (?, ?, ?, ?, ?, ?, ?)");
+                  "lsh_bands, lsh_rows, lsh_threshold, entries, created) "
+                  "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
       s.bind(1, static_cast<long long>(header.schema_version))
           .bind_blob(2, encode_parameters(header.params))
           .bind(3, to_string(header.normalization))
           .bind(4, static_cast<long long>(header.lsh.bands))
           .bind(5, static_cast<long long>(header.lsh.rows))
           .bind(6, header.lsh_threshold)
-          .bind(7, utc_now());
+          .bind(7, to_string(header.entries))
+          .bind(8, utc_now());
       s.step("cannot write the header");
       t.commit();
     }

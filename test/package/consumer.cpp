@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   shape.record.name = fingerprint.name;
   shape.fingerprint = fingerprint;
   store->add({shape});
-  const auto matches = store->load_keys({}).query(min_hash_keys(fingerprint), 1, 0.0);
+  const auto matches = store->load_keys({}).query(store->stored_keys(fingerprint), 1, 0.0);
   std::printf("%s\nshingles %zu\nbest %.3f\n", version_line().c_str(), fingerprint.num_shingles,
               matches.empty() ? 0.0 : matches[0].resemblance);
   return 0;

@@ -16,8 +16,9 @@ namespace shapeprint {
 struct StoreRequest {
   BatchOptions batch;  ///< lengths, presets, one rho at most
   Normalization normalization = Normalization::None;
-  double lsh_threshold = 0.3;       ///< the resemblance the LSH banding is chosen for
-  int lsh_bands = 0, lsh_rows = 0;  ///< an explicit banding (0: chosen for the threshold)
+  double lsh_threshold = 0.3;              ///< the resemblance the LSH banding is chosen for
+  int lsh_bands = 0, lsh_rows = 0;         ///< an explicit banding (0: chosen for the threshold)
+  EntryForm entries = EntryForm::Compact;  ///< what is kept of each fingerprint
 };
 
 /// The header of a new store. Without normalisation lengths must be given (the store keeps

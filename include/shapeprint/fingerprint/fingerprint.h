@@ -63,9 +63,15 @@ struct Fingerprint {
   std::uint64_t num_distinct = 0;     ///< distinct hashes in it
   double area = 0.0;                  ///< surface area in file units squared
   std::vector<MinHashEntry> entries;  ///< params.m entries
+  /// Bits kept of each winner: 64 is the whole winner (hash and occurrence); fewer is the compact
+  /// form a store keeps, where `hash` holds the low bits of the mixed key and occurrence is 1
+  /// (compact_fingerprint.h). Only fingerprints of one width are compared.
+  int key_bits = 64;
+  /// Whether the entries carry their shingles' centres and normals (a keys-only store's do not).
+  bool has_locations = true;
 };
 
-/// Throws IncompatibleError naming `name_a`, `name_b` and the differing parameters.
+/// Throws IncompatibleError naming both fingerprints and the differing parameters (or key widths).
 void require_comparable(const Fingerprint& a, const Fingerprint& b);
 
 }  // namespace shapeprint

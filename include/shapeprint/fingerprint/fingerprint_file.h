@@ -9,8 +9,9 @@
 namespace shapeprint {
 
 /// Version 3 added the algorithm field, 4 the spin-image beta, 5 the patch size and cloud link
-/// factor; versions 2 to 4 are still read with what their fields meant then (read_params).
-constexpr std::uint32_t kFingerprintFormatVersion = 5;
+/// factor, 6 the entry form; versions 2 to 5 are still read with what their fields meant then
+/// (read_params; their entries are whole).
+constexpr std::uint32_t kFingerprintFormatVersion = 6;
 constexpr std::uint32_t kOldestReadableFormatVersion = 2;
 
 /// Writes a multi-scale fingerprint: one fingerprint per shingle radius (paper, Section 5.1), all

@@ -11,7 +11,8 @@
 
 namespace shapeprint {
 
-/// The m keys of a fingerprint: occurrence_key(hash, occurrence) per component.
+/// The m keys of a fingerprint: occurrence_key(hash, occurrence) per component, or the compact
+/// keys of a compact fingerprint (compact_fingerprint.h).
 std::vector<std::uint64_t> min_hash_keys(const Fingerprint& fingerprint);
 
 /// Matching components of two key vectors of equal length.
@@ -28,17 +29,21 @@ void rank_matches(std::vector<Match>& matches, std::size_t top, double min_resem
 
 class PackedFingerprints {
  public:
-  explicit PackedFingerprints(int m) : m_(m) {}
+  /// Rows of m keys of `key_bits` bits each (64: whole keys; a store's: kCompactKeyBits).
+  explicit PackedFingerprints(int m, int key_bits = 64) : m_(m), key_bits_(key_bits) {}
 
   /// Appends one fingerprint's keys (keys.size() must be m).
   void add(std::int64_t id, const std::vector<std::uint64_t>& keys);
   void reserve(std::size_t rows);
   std::size_t size() const { return ids_.size(); }
   int m() const { return m_; }
+  int key_bits() const { return key_bits_; }
   std::int64_t id(std::size_t row) const { return ids_[row]; }
   const std::uint64_t* keys(std::size_t row) const { return keys_.data() + row * m_; }
 
   /// Every stored fingerprint compared with `query` (all cores), ranked by rank_matches().
+  /// std::invalid_argument for a query of another length or with keys wider than key_bits (whole
+  /// keys against a store's compact ones: use FingerprintStore::stored_keys).
   std::vector<Match> query(const std::vector<std::uint64_t>& query, std::size_t top,
                            double min_resemblance) const;
 
@@ -48,7 +53,9 @@ class PackedFingerprints {
                             double min_resemblance) const;
 
  private:
+  void check_query(const std::vector<std::uint64_t>& query) const;
   int m_;
+  int key_bits_;
   std::vector<std::int64_t> ids_;
   std::vector<std::uint64_t> keys_;  // size() x m, row-major
 };

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "shapeprint/fingerprint/compact_fingerprint.h"
 #include "shapeprint/fingerprint/fingerprint.h"
 #include "shapeprint/geometry/normalize.h"
 #include "shapeprint/retrieval/lsh_bands.h"
@@ -18,7 +19,10 @@
 
 namespace shapeprint {
 
-constexpr int kStoreSchemaVersion = 1;
+/// 2: compact entries (16-bit keys, quantised locations) or keys only, 32-bit LSH buckets.
+/// 1: whole .fp files and full keys (read by no build since; `db init` a new store and add the
+/// files again).
+constexpr int kStoreSchemaVersion = 2;
 
 /// What is fixed at creation.
 struct StoreHeader {
@@ -27,6 +31,9 @@ struct StoreHeader {
   Normalization normalization = Normalization::None;
   LshBands lsh;                ///< banding of the index
   double lsh_threshold = 0.3;  ///< the resemblance the banding was chosen for
+  /// What is kept of each fingerprint (docs/database.md, "What a store keeps"): Compact (every
+  /// function) or KeysOnly (query, list, embed, evaluate; nothing that needs locations).
+  EntryForm entries = EntryForm::Compact;
 };
 
 /// A stored shape without its fingerprint.
@@ -41,7 +48,8 @@ struct ShapeRecord {
 
 struct StoredShape {
   ShapeRecord record;
-  Fingerprint fingerprint;  ///< with the shingle locations of the min-hash winners
+  /// Added: any fingerprint with the store's parameters. Loaded: its stored form (stored_form).
+  Fingerprint fingerprint;
 };
 
 /// The database failed: it cannot be opened or read, is locked, is not a shapeprint store, or
@@ -85,6 +93,12 @@ class FingerprintStore {
 
   /// Throws IncompatibleError naming the store when `fingerprint` cannot be stored or queried here.
   void require_compatible(const Fingerprint& fingerprint) const;
+
+  /// What the store keeps of `fingerprint`, as load() returns it: its compact form, without
+  /// locations in a keys-only store. Compare a query with stored shapes in this form.
+  Fingerprint stored_form(const Fingerprint& fingerprint) const;
+  /// The keys of stored_form(fingerprint): what load_keys() and lsh_candidates() compare.
+  std::vector<std::uint64_t> stored_keys(const Fingerprint& fingerprint) const;
 
  protected:
   FingerprintStore(std::string location, StoreHeader header)

@@ -23,9 +23,11 @@ struct StoreQueryResult {
   bool used_index = false;
 };
 
-/// At most `top` shapes with estimated resemblance >= `min_resemblance`. Both methods give the
-/// same estimate for a shape; the index may miss shapes (mostly below its threshold).
-StoreQueryResult query_store(FingerprintStore& store, const std::vector<std::uint64_t>& keys,
-                             std::size_t top, double min_resemblance, QueryMethod method);
+/// At most `top` shapes with estimated resemblance >= `min_resemblance` to `query`, compared in
+/// the store's form (FingerprintStore::stored_keys); IncompatibleError for other parameters. Both
+/// methods give the same estimate for a shape; the index may miss shapes (mostly below its
+/// threshold).
+StoreQueryResult query_store(FingerprintStore& store, const Fingerprint& query, std::size_t top,
+                             double min_resemblance, QueryMethod method);
 
 }  // namespace shapeprint

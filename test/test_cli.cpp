@@ -348,6 +348,40 @@ TEST(Cli, AShapeComparedWithAFingerprintGetsItsParameters) {
   EXPECT_EQ(mixed["matches"], by_hand["matches"]);
 }
 
+TEST(Cli, CompactFingerprintFilesAreSmallerAndMeetShapesInTheirForm) {
+  SHAPEPRINT_REQUIRE_DATA(a, "bunny/reconstruction/bun_zipper_res3.ply");
+  SHAPEPRINT_REQUIRE_DATA(b, "bunny/reconstruction/bun_zipper_res2.ply");
+  const fs::path dir = scratch(), whole = dir / "whole", compact = dir / "compact",
+                 keys = dir / "keys";
+  ASSERT_EQ(run("fingerprint -q " + a + " " + b + " -o " + whole.string()).status, 0);
+  ASSERT_EQ(
+      run("fingerprint -q --entries compact " + a + " " + b + " -o " + compact.string()).status, 0);
+  ASSERT_EQ(run("fingerprint -q --entries keys-only " + a + " -o " + keys.string()).status, 0);
+  const std::string name = "bun_zipper_res3.fp";
+  EXPECT_LT(fs::file_size(compact / name), fs::file_size(whole / name) / 3);
+  EXPECT_LT(fs::file_size(keys / name), fs::file_size(compact / name) / 4);
+  const auto info = nlohmann::json::parse(run("info --json " + (compact / name).string()).out);
+  EXPECT_EQ(info["entries_form"], "compact");
+  // Two compact files compare as the whole ones do, up to a chance agreement of 16-bit keys; a
+  // shape beside a compact file is put in its form; whole against compact is refused.
+  auto matches = [&](const std::string& x, const std::string& y) {
+    const CliRun r = run("compare -q " + x + " " + y + " --json");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out)["matches"].get<int>();
+  };
+  const int whole_matches =
+      matches((whole / name).string(), (whole / "bun_zipper_res2.fp").string());
+  const int compact_matches =
+      matches((compact / name).string(), (compact / "bun_zipper_res2.fp").string());
+  EXPECT_GE(compact_matches, whole_matches);
+  EXPECT_LE(compact_matches, whole_matches + 2);
+  EXPECT_EQ(matches((compact / name).string(), b), compact_matches);
+  const CliRun mixed =
+      run("compare " + (whole / name).string() + " " + (compact / "bun_zipper_res2.fp").string());
+  EXPECT_EQ(mixed.status, 7) << mixed.err;
+  EXPECT_NE(mixed.err.find("key bits 64 vs 16"), std::string::npos) << mixed.err;
+}
+
 TEST(Cli, VerifyRefusesAnOriginalNotMadeForAuthentication) {
   SHAPEPRINT_REQUIRE_DATA(mesh, "bunny/reconstruction/bun_zipper_res3.ply");
   const fs::path dir = scratch();

@@ -118,6 +118,14 @@ if(SHAPEPRINT_BUILD_PYTHON)
                        PROPERTIES LABELS cli PROCESSORS 2 TIMEOUT 600)
 endif()
 
+# A multi-host run on this machine (network namespaces; docs/distributed.md): skipped with the
+# reason when namespaces cannot be made, except under CI=true as root.
+add_test(NAME Cluster.AWorkerHostLostMidRunLeavesEveryFileStoredOnce
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns-cluster.sh $<TARGET_FILE:shapeprint_cli>
+                 ${CMAKE_BINARY_DIR}/python ${SHAPEPRINT_DATA_DIR})
+set_tests_properties(Cluster.AWorkerHostLostMidRunLeavesEveryFileStoredOnce PROPERTIES
+  LABELS cluster PROCESSORS 2 TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # The Python package against the library and the CLI (python/tests, pytest).
 if(SHAPEPRINT_BUILD_PYTHON)
   add_test(NAME Python.Tests

@@ -35,7 +35,13 @@ def _fingerprint_file(location, path, write):
         store = _store(location)
         fingerprint = store.fingerprint(path)
         if write:
-            store.add([fingerprint])
+            try:
+                store.add([fingerprint])
+            except ValueError:
+                # Stored already when this task ran before on a worker that was lost after its
+                # transaction committed (Dask runs the task again): the file is in the store.
+                if fingerprint.name not in store.names():
+                    raise
             return path, None, None
         return path, fingerprint, None
     except (ValueError, OSError) as error:

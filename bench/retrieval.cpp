@@ -1,26 +1,33 @@
 // Database retrieval at scale (issue 4): query latency of the exhaustive pass and of the LSH
 // banding index, the index's recall against the exhaustive answer for resemblance >= 0.3, and
-// the SQLite store's size on disk and add throughput. Prints markdown tables.
+// the stores' size and add throughput, and index queries from 1, 4 and 16 concurrent clients.
+// Prints markdown tables.
 //  1. synthetic, in memory: N fingerprints at m = 1000 (default N = 10^6, 8 GB of keys). Each
 //     component is, with probability 0.17, a value common to all fingerprints (a background
 //     resemblance of ~0.03, like unrelated real shapes), else random; each query has 10 planted
 //     relatives sharing 10 %, 20 %, ..., 100 % of its components.
-//  2. the SQLite store (the CLI's path), with --store-shapes synthetic shapes.
+//  2. an SQLite store and a PostgreSQL store (a private server; the CLI's path), each with
+//     --store-shapes synthetic shapes in compact entries.
 //  3. the real labelled shapes of the shared data (labels.tsv), fingerprinted and stored.
 //
 //   build/bench/retrieval [--synthetic 1000000] [--queries 200] [--exhaustive-queries 30]
+//                         [--backends sqlite postgresql]
 //                         [--store-shapes 10000] [--no-real]
+#include <libpq-fe.h>
 #include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <random>
+#include <thread>
 
 #include "labelled_files.h"
+#include "postgres_server.h"
 #include "report_errors.h"
 #include "shapeprint/io/read_labels.h"
 #include "shapeprint/io/read_surface.h"
@@ -172,10 +179,70 @@ Comparison compare_paths(FingerprintStore& store, const std::vector<Fingerprint>
   return c;
 }
 
-void synthetic_store(std::size_t n) {
-  const std::string path = fresh_store_path("shapeprint_bench_store.db");
+/// Bytes a store takes: the SQLite file with its log, or PostgreSQL's two tables with their
+/// indexes and TOAST.
+std::uintmax_t store_size(const std::string& location) {
+  if (!is_server_location(location)) return store_bytes(location);
+  PGconn* c = PQconnectdb(location.c_str());
+  PGresult* r =
+      PQexec(c,
+             "SELECT pg_total_relation_size('shapes') + "
+             "(SELECT sum(pg_total_relation_size(relid)) FROM pg_partition_tree('lsh_buckets'))");
+  const std::uintmax_t bytes =
+      PQresultStatus(r) == PGRES_TUPLES_OK ? std::stoull(PQgetvalue(r, 0, 0)) : 0;
+  PQclear(r);
+  PQfinish(c);
+  return bytes;
+}
+
+void run_sql(const std::string& location, const char* sql) {
+  PGconn* c = PQconnectdb(location.c_str());
+  PQclear(PQexec(c, sql));
+  PQfinish(c);
+}
+
+/// `clients` threads, each with its own connection (as separate processes would have), each
+/// querying the index `per_client` times in turn over `queries`: every latency, and the errors.
+struct LoadResult {
+  Latency latency;
+  double queries_per_second = 0;
+  int errors = 0;
+};
+LoadResult concurrent_queries(const std::string& location, const std::vector<Fingerprint>& queries,
+                              int clients, int per_client) {
+  LoadResult out;
+  std::vector<std::vector<double>> ms(clients);
+  std::atomic<int> errors{0};
+  const auto start = Clock::now();
+  std::vector<std::thread> threads;
+  for (int c = 0; c < clients; ++c)
+    threads.emplace_back([&, c] {
+      try {
+        const auto store = open_store(location);
+        for (int k = 0; k < per_client; ++k) {
+          const auto t = Clock::now();
+          query_store(*store, queries[(c * per_client + k) % queries.size()], 10, 0.3,
+                      QueryMethod::Index);
+          ms[c].push_back(1e3 * seconds_since(t));
+        }
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "client %d: %s\n", c, e.what());
+        ++errors;
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  out.queries_per_second = clients * per_client / seconds_since(start);
+  for (const auto& v : ms) out.latency.ms.insert(out.latency.ms.end(), v.begin(), v.end());
+  out.errors = errors;
+  return out;
+}
+
+void synthetic_store(std::size_t n, bool postgres) {
+  const std::string location = postgres ? fixtures::PostgresServer::instance().create_database()
+                                        : fresh_store_path("shapeprint_bench_store.db");
+  const char* backend = postgres ? "PostgreSQL" : "SQLite";
   const StoreHeader h = default_header();
-  auto store = create_store(path, h);
+  auto store = create_store(location, h);
   std::mt19937_64 rng(5);
   const int m = h.params.m;
   std::vector<std::uint64_t> common(m);
@@ -184,7 +251,7 @@ void synthetic_store(std::size_t n) {
   for (int q = 0; q < 20; ++q)
     queries.push_back(fixtures::synthetic_fingerprint(h.params, "q" + std::to_string(q),
                                                       synthetic_keys(rng, m, common, nullptr, 0)));
-  const std::size_t batch = 500;
+  const std::size_t batch = 1000;
   double add_seconds = 0;
   for (std::size_t start = 0; start < n; start += batch) {
     std::vector<StoredShape> shapes;
@@ -204,20 +271,39 @@ void synthetic_store(std::size_t n) {
     const auto t = Clock::now();
     store->add(shapes);
     add_seconds += seconds_since(t);
+    if ((start / batch) % 100 == 99)
+      std::fprintf(stderr, "%s: %zu stored, %.0f shapes/s\n", backend, start + batch,
+                   (start + batch) / add_seconds);
+  }
+  std::printf("\n## %s store, synthetic shapes (m = %d, LSH %d x %d, %s entries)\n\n", backend, m,
+              h.lsh.bands, h.lsh.rows, to_string(h.entries).c_str());
+  const std::uintmax_t bytes = store_size(location);
+  std::printf(
+      "%zu shapes added in batches of %zu (one client): %.0f shapes/s (storing only). Size: "
+      "%.1f MB, %.1f kB per shape.\n\n",
+      n, batch, n / add_seconds, bytes / 1e6, bytes / 1e3 / n);
+  if (postgres) {
+    // Straight after a bulk load the planner has no statistics on the new rows.
+    const LoadResult before = concurrent_queries(location, queries, 1, 20);
+    const auto t = Clock::now();
+    run_sql(location, "ANALYZE");
+    std::printf(
+        "Index queries before ANALYZE: median %.2f ms, p99 %.2f ms; ANALYZE took %.1f s.\n\n",
+        before.latency.median(), before.latency.p99(), seconds_since(t));
   }
   const Comparison c = compare_paths(*store, queries);
-  const std::uintmax_t bytes = store_bytes(path);
-  std::printf("\n## SQLite store, synthetic shapes (m = %d, LSH %d x %d)\n\n", m, h.lsh.bands,
-              h.lsh.rows);
-  std::printf(
-      "%zu shapes added in batches of %zu: %.0f shapes/s (storing only). On disk: %.1f MB, "
-      "%.1f kB per shape.\n\n",
-      n, batch, n / add_seconds, bytes / 1e6, bytes / 1e3 / n);
   std::printf(
       "| collection | fingerprints | exhaustive ms (median / p99) | index ms (median / p99) | "
       "mean candidates | recall at r >= 0.3 |\n|---|---|---|---|---|---|\n");
-  print_comparison("SQLite, synthetic", n, c);
-  std::printf("\n(20 queries; exhaustive = read every stored key from the file, then scan)\n");
+  print_comparison(backend, n, c);
+  std::printf("\n(20 queries; exhaustive = read every stored key, then scan)\n\n");
+  std::printf(
+      "| concurrent clients | index ms (median / p99) | queries/s | errors |\n|---|---|---|---|\n");
+  for (int clients : {1, 4, 16}) {
+    const LoadResult r = concurrent_queries(location, queries, clients, 20);
+    std::printf("| %d | %.2f / %.2f | %.0f | %d |\n", clients, r.latency.median(), r.latency.p99(),
+                r.queries_per_second, r.errors);
+  }
   const auto join_start = Clock::now();
   const std::size_t pairs = store->lsh_pairs().size();
   std::printf(
@@ -280,11 +366,16 @@ int bench_main(int argc, char** argv) {
   app.add_option("--synthetic", synthetic, "in-memory synthetic fingerprints (0 = skip)");
   app.add_option("--queries", queries, "queries against the synthetic collection");
   app.add_option("--exhaustive-queries", exhaustive_queries, "of those, also run exhaustively");
-  app.add_option("--store-shapes", store_shapes, "synthetic shapes in the SQLite store (0 = skip)");
+  app.add_option("--store-shapes", store_shapes, "synthetic shapes in each store (0 = skip)");
+  std::vector<std::string> backends = {"sqlite", "postgresql"};
+  app.add_option("--backends", backends, "stores to fill: sqlite, postgresql")
+      ->check(CLI::IsMember({"sqlite", "postgresql"}));
   app.add_flag("--no-real", no_real, "skip the real shared shapes");
   CLI11_PARSE(app, argc, argv);
   if (synthetic > 0) synthetic_in_memory(synthetic, queries, std::min(queries, exhaustive_queries));
-  if (store_shapes > 0) synthetic_store(store_shapes);
+  if (store_shapes > 0)
+    for (const std::string& backend : backends)
+      synthetic_store(store_shapes, backend == "postgresql");
   if (!no_real) real_shapes();
   return 0;
 }

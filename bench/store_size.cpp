@@ -74,9 +74,10 @@ Size sqlite_size(const std::string& path, std::size_t n) {
 Size postgres_size(const std::string& uri, std::size_t n) {
   PGconn* c = PQconnectdb(uri.c_str());
   PQclear(PQexec(c, "VACUUM ANALYZE"));
-  PGresult* r = PQexec(c,
-                       "SELECT pg_total_relation_size('shapes'), "
-                       "pg_total_relation_size('lsh_buckets')");
+  PGresult* r =
+      PQexec(c,
+             "SELECT pg_total_relation_size('shapes'), "
+             "(SELECT sum(pg_total_relation_size(relid)) FROM pg_partition_tree('lsh_buckets'))");
   Size out;
   if (PQresultStatus(r) == PGRES_TUPLES_OK) {
     out.shapes = std::stod(PQgetvalue(r, 0, 0)) / n;

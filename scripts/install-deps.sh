@@ -11,6 +11,7 @@ packages=(
   libcgal-dev libcgal-demo
   python3 python3-dev python3-numpy python3-pytest python3-pybind11 pybind11-dev
   python3-dask python3-distributed
+  iproute2
 )
 
 missing=()

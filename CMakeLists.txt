@@ -112,6 +112,7 @@ add_library(shapeprint_store
   src/store/sqlite_store.cpp
   src/store/postgres_store.cpp
   src/store/query_store.cpp
+  src/store/upgrade_store.cpp
 )
 target_link_libraries(shapeprint_store PUBLIC shapeprint PRIVATE SQLite::SQLite3 PostgreSQL::PostgreSQL)
 
@@ -171,6 +172,7 @@ add_executable(shapeprint_cli
   apps/shapeprint/db_add_command.cpp
   apps/shapeprint/db_query_command.cpp
   apps/shapeprint/db_manage_command.cpp
+  apps/shapeprint/db_upgrade_command.cpp
   apps/shapeprint/embed_command.cpp
   apps/shapeprint/evaluate_command.cpp
   apps/shapeprint/overlap_command.cpp
@@ -215,9 +217,11 @@ endif()
 set(SHAPEPRINT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the shared real data")
 add_library(shapeprint_test_support STATIC test/support/test_support.cpp
             test/support/virtual_scanner.cpp
-            test/support/postgres_server.cpp)
+            test/support/postgres_server.cpp
+            test/support/version_1_store.cpp)
 target_include_directories(shapeprint_test_support PUBLIC test/support)
-target_link_libraries(shapeprint_test_support PUBLIC shapeprint PRIVATE PostgreSQL::PostgreSQL)
+target_link_libraries(shapeprint_test_support PUBLIC shapeprint shapeprint_store
+                      PRIVATE PostgreSQL::PostgreSQL SQLite::SQLite3)
 target_compile_definitions(shapeprint_test_support PRIVATE
                            SHAPEPRINT_DEFAULT_DATA_DIR="${SHAPEPRINT_DATA_DIR}")
 

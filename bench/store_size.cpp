@@ -29,6 +29,7 @@
 #include "shapeprint/retrieval/retrieval_scores.h"
 #include "shapeprint/store/fingerprint_for_store.h"
 #include "test_support.h"
+#include "version_1_store.h"
 
 using namespace shapeprint;
 namespace fs = std::filesystem;
@@ -89,52 +90,6 @@ Size postgres_size(const std::string& uri, std::size_t n) {
   return out;
 }
 
-/// The layout of schema version 1, for the sizes compact entries are measured against.
-void store_as_version_1(const std::string& path, const std::vector<Fingerprint>& fingerprints,
-                        const LshBands& bands) {
-  sqlite3* db = nullptr;
-  sqlite3_open(path.c_str(), &db);
-  sqlite3_exec(db,
-               "PRAGMA journal_mode = WAL;"
-               "CREATE TABLE shapes(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, source TEXT "
-               "NOT NULL, label TEXT NOT NULL, shingles INTEGER NOT NULL, area REAL NOT NULL, keys "
-               "BLOB NOT NULL, fingerprint BLOB NOT NULL);"
-               "CREATE TABLE lsh_buckets(band INTEGER NOT NULL, bucket INTEGER NOT NULL, shape "
-               "INTEGER NOT NULL REFERENCES shapes(id), PRIMARY KEY(band, bucket, shape)) WITHOUT "
-               "ROWID; CREATE INDEX lsh_buckets_by_shape ON lsh_buckets(shape); BEGIN",
-               nullptr, nullptr, nullptr);
-  sqlite3_stmt *shape = nullptr, *bucket = nullptr;
-  sqlite3_prepare_v2(db, "INSERT INTO shapes VALUES (?, ?, '', '', ?, ?, ?, ?)", -1, &shape,
-                     nullptr);
-  sqlite3_prepare_v2(db, "INSERT OR IGNORE INTO lsh_buckets VALUES (?, ?, ?)", -1, &bucket,
-                     nullptr);
-  for (std::size_t i = 0; i < fingerprints.size(); ++i) {
-    const Fingerprint& f = fingerprints[i];
-    const std::vector<std::uint64_t> keys = min_hash_keys(f);
-    const std::string fp = encode_fingerprint({f});
-    sqlite3_bind_int64(shape, 1, static_cast<long long>(i + 1));
-    sqlite3_bind_text(shape, 2, f.name.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_int64(shape, 3, static_cast<long long>(f.num_shingles));
-    sqlite3_bind_double(shape, 4, f.area);
-    sqlite3_bind_blob(shape, 5, keys.data(), static_cast<int>(8 * keys.size()), SQLITE_TRANSIENT);
-    sqlite3_bind_blob(shape, 6, fp.data(), static_cast<int>(fp.size()), SQLITE_TRANSIENT);
-    sqlite3_step(shape);
-    sqlite3_reset(shape);
-    const std::vector<std::uint64_t> buckets = band_keys(keys, bands);
-    for (std::size_t b = 0; b < buckets.size(); ++b) {
-      sqlite3_bind_int64(bucket, 1, static_cast<long long>(b));
-      sqlite3_bind_int64(bucket, 2, static_cast<long long>(buckets[b]));
-      sqlite3_bind_int64(bucket, 3, static_cast<long long>(i + 1));
-      sqlite3_step(bucket);
-      sqlite3_reset(bucket);
-    }
-  }
-  sqlite3_finalize(shape);
-  sqlite3_finalize(bucket);
-  sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr);
-  sqlite3_close(db);
-}
-
 std::string fresh_file(const std::string& name) {
   const std::string path = (fs::temp_directory_path() / name).string();
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
@@ -181,7 +136,12 @@ int bench_main(int argc, char** argv) {
   for (auto* stores : {&sqlite, &postgres})
     for (auto& [name, store] : *stores) add_to_store(*store, whole, paths, {});
   const std::string version_1 = fresh_file("shapeprint_size_version_1.db");
-  store_as_version_1(version_1, whole, compact_store.header().lsh);
+  {
+    std::vector<StoredShape> rows;
+    for (std::size_t i = 0; i < n; ++i)
+      rows.push_back({{0, whole[i].name, paths[i], labels[i]}, whole[i]});
+    fixtures::write_version_1_store(version_1, compact_store.header(), rows);
+  }
 
   std::printf("## Bytes per stored shape, %zu labelled shared shapes (m = %d)\n\n", n,
               compact_store.header().params.m);

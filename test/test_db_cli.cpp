@@ -18,8 +18,11 @@
 #include "shapeprint/geometry/normalize.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
+#include "shapeprint/pipeline/fingerprint_shape.h"
+#include "shapeprint/store/fingerprint_store.h"
 #include "shapeprint/util/format.h"
 #include "test_support.h"
+#include "version_1_store.h"
 
 namespace fs = std::filesystem;
 
@@ -144,6 +147,48 @@ TEST(DbCli, StoresQueriesAndEvaluatesRealMeshes) {
 
   ASSERT_EQ(run("db remove " + db + " cup_033").status, 0);
   EXPECT_EQ(nlohmann::json::parse(run("db list " + db + " --json").out).size(), 2u);
+}
+
+TEST(DbCli, UpgradeCopiesAVersion1StoreOfRealMeshesAndTheCopyFindsThem) {
+  // A store left by a build before schema version 2, of two real meshes: refused with what to
+  // do, copied by `db upgrade`, and the copy answers a query of a mesh with that mesh.
+  SHAPEPRINT_REQUIRE_DATA(folder, "retrieval/shrec07_watertight");
+  namespace fixtures = shapeprint::fixtures;
+  const std::string old_db = (scratch() / "version1.db").string();
+  const std::string new_db = (scratch() / "upgraded.db").string();
+  const std::string fourleg = folder + "/fourleg_386.off", cup = folder + "/cup_034.off";
+  ASSERT_EQ(run("db init -q " + new_db + " --normalize diagonal").status, 0);  // for its header
+  const shapeprint::StoreHeader header = shapeprint::open_store(new_db)->header();
+  fs::remove(new_db);
+  std::vector<shapeprint::StoredShape> shapes;
+  for (const std::string& path : {fourleg, cup}) {
+    shapeprint::StoredShape s;
+    s.fingerprint = shapeprint::fingerprint_surface(
+        shapeprint::normalized(shapeprint::read_surface(path), shapeprint::Normalization::Diagonal),
+        header.params);
+    s.fingerprint.name = s.record.name = fs::path(path).stem().string();
+    s.record.source = path;
+    shapes.push_back(std::move(s));
+  }
+  fixtures::write_version_1_store(old_db, header, shapes);
+  const CliRun refused = run("db list " + old_db);
+  EXPECT_EQ(refused.status, 8) << refused.err;
+  EXPECT_NE(refused.err.find("db upgrade"), std::string::npos) << refused.err;
+  const CliRun upgraded = run("db upgrade " + old_db + " " + new_db);
+  ASSERT_EQ(upgraded.status, 0) << upgraded.err;
+  EXPECT_NE(upgraded.err.find("copied 2 shapes"), std::string::npos) << upgraded.err;
+  const auto found = nlohmann::json::parse(run("db query --json " + new_db + " " + cup).out);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0]["name"], "cup_034");
+  EXPECT_DOUBLE_EQ(found[0]["resemblance"].get<double>(), 1.0);
+  EXPECT_EQ(found[0]["source"], cup);
+  // The old store is still there as it was; a second upgrade into the copy is refused.
+  EXPECT_EQ(run("db upgrade -q " + old_db + " " + new_db).status, 8);
+  EXPECT_EQ(nlohmann::json::parse(run("db list --json " + new_db).out).size(), 2u);
+  EXPECT_EQ(
+      run("db upgrade -q " + (scratch() / "none.db").string() + " " + (scratch() / "x.db").string())
+          .status,
+      8);
 }
 
 TEST(DbCli, FailuresAreOneLineErrorsAndLoseNothing) {

@@ -15,8 +15,10 @@
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/store/fingerprint_for_store.h"
 #include "shapeprint/store/fingerprint_store.h"
+#include "shapeprint/store/upgrade_store.h"
 #include "shapeprint/util/error.h"
 #include "store_fixtures.h"
+#include "version_1_store.h"
 
 using namespace shapeprint;
 using namespace shapeprint::fixtures;
@@ -124,6 +126,57 @@ TEST_P(Store, AKeysOnlyStoreAnswersQueriesSaysItHasNoLocationsAndRemovesItsIndex
   store->remove({"a"});
   EXPECT_EQ(store->lsh_candidates(keys), (std::vector<std::int64_t>{loaded[1].record.id}));
   EXPECT_TRUE(store->lsh_candidates(store->stored_keys(synthetic("c", 3))).empty());
+}
+
+TEST_P(Store, AVersion1StoreIsCopiedIntoANewOneWithEveryShapeAndLeftAsItWas) {
+  const std::string old_location = fresh_location();
+  std::vector<StoredShape> shapes;
+  const Fingerprint a = synthetic("it's \"a\"", 1);
+  shapes.push_back(stored(a, "cup"));
+  shapes.push_back(stored(synthetic("b\tc", 2, &a, 0.5), "mug"));
+  shapes.push_back(stored(synthetic("d", 3)));
+  write_version_1_store(old_location, small_header(), shapes);
+  try {
+    open_store(old_location);
+    FAIL() << "opened a version 1 store";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("db upgrade"), std::string::npos) << e.what();
+  }
+  const std::string new_location = fresh_location();
+  std::vector<std::size_t> progress;
+  EXPECT_EQ(upgrade_store(old_location, new_location, EntryForm::Compact,
+                          [&](std::size_t done, std::size_t total) {
+                            EXPECT_EQ(total, 3u);
+                            progress.push_back(done);
+                          }),
+            3u);
+  EXPECT_EQ(progress.back(), 3u);
+  auto store = open_store(new_location);
+  EXPECT_EQ(store->header().params, small_params());
+  EXPECT_EQ(store->header().normalization, Normalization::Diagonal);
+  EXPECT_EQ(store->header().lsh.bands, small_header().lsh.bands);
+  const std::vector<StoredShape> back = store->load({});
+  ASSERT_EQ(back.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back[i].record.name, shapes[i].record.name);
+    EXPECT_EQ(back[i].record.label, shapes[i].record.label);
+    EXPECT_EQ(back[i].record.source, shapes[i].record.source);
+    EXPECT_EQ(estimate_resemblance(back[i].fingerprint, store->stored_form(shapes[i].fingerprint))
+                  .matches,
+              200);
+  }
+  // The index of the new store finds what the old one held.
+  EXPECT_EQ(store->lsh_candidates(store->stored_keys(a)),
+            (std::vector<std::int64_t>{back[0].record.id, back[1].record.id}));
+  // Nothing is replaced, and a store of this version has nothing to upgrade.
+  EXPECT_THROW(upgrade_store(old_location, new_location, EntryForm::Compact), InputError);
+  EXPECT_EQ(open_store(new_location)->list().size(), 3u);
+  try {
+    upgrade_store(new_location, fresh_location(), EntryForm::Compact);
+    FAIL() << "upgraded a version 2 store";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing to upgrade"), std::string::npos) << e.what();
+  }
 }
 
 TEST_P(Store, NamesLabelsAndSourcesWithQuotesSqlNewlinesAndNonAsciiRoundTripExactly) {
@@ -340,7 +393,7 @@ TEST(SqliteStore, RefusesAnotherSchemaVersionAndCorruptRows) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("schema version 1 is not read"), std::string::npos)
         << e.what();
-    EXPECT_NE(std::string(e.what()).find("db init"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("db upgrade"), std::string::npos) << e.what();
   }
   exec("UPDATE shapeprint_header SET schema_version = 99");
   try {
@@ -349,6 +402,28 @@ TEST(SqliteStore, RefusesAnotherSchemaVersionAndCorruptRows) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("schema version 99"), std::string::npos) << e.what();
   }
+}
+
+TEST(SqliteStore, AnUpgradeThatFailsOnACorruptRowLeavesNoNewStore) {
+  const std::string old_path = scratch_file("version1_corrupt.db");
+  const std::string new_path = scratch_file("upgraded_corrupt.db");
+  write_version_1_store(old_path, small_header(),
+                        {stored(synthetic("a", 1)), stored(synthetic("bad", 2))});
+  sqlite3* db = nullptr;
+  sqlite3_open(old_path.c_str(), &db);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "UPDATE shapes SET fingerprint = substr(fingerprint, 1, 200) || x'00' || "
+                         "substr(fingerprint, 202) WHERE name = 'bad'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  try {
+    upgrade_store(old_path, new_path, EntryForm::Compact);
+    FAIL() << "upgraded a store with a corrupt row";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("shape 'bad'"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(new_path));
 }
 
 TEST(PostgresStore, UnreachableServerIsAClearError) {

@@ -1,4 +1,4 @@
-// shapeprint db init|add|list|info|remove|query: a shape database (docs/database.md).
+// shapeprint db init|add|list|info|remove|query|upgrade: a shape database (docs/database.md).
 #include "commands.h"
 #include "db_shared.h"
 
@@ -11,6 +11,7 @@ void register_db_command(CLI::App& app) {
   register_db_add_command(*db);
   register_db_query_command(*db);
   register_db_manage_commands(*db);
+  register_db_upgrade_command(*db);
 }
 
 }  // namespace shapeprint::cli

@@ -19,5 +19,6 @@ void register_db_init_command(CLI::App& db);
 void register_db_add_command(CLI::App& db);
 void register_db_query_command(CLI::App& db);
 void register_db_manage_commands(CLI::App& db);  // list, info, remove
+void register_db_upgrade_command(CLI::App& db);
 
 }  // namespace shapeprint::cli

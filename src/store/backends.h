@@ -1,6 +1,7 @@
 // Internal to the store: the two backends and the row encoding they share.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +38,26 @@ Fingerprint decode_shape(const StoreHeader& header, const ShapeRecord& record, l
 
 /// The compact keys of a row alone (what a query compares; not checksummed, as before).
 std::vector<std::uint64_t> decode_keys(const std::string& keys, int m, const std::string& origin);
+
+/// A store of schema version 1 (docs/database.md), read for `upgrade_store`: its header (the
+/// entries field is not set), then its shapes in id order in batches, whole fingerprints decoded
+/// and checked. StoreError naming `location` when it is not such a store or a row is corrupt.
+using Version1Header = std::function<void(const StoreHeader& header, std::size_t shapes)>;
+using Version1Batch = std::function<void(std::vector<StoredShape>&& batch)>;
+void read_sqlite_version_1(const std::string& path, const Version1Header& on_header,
+                           const Version1Batch& on_batch);
+void read_postgres_version_1(const std::string& location, const Version1Header& on_header,
+                             const Version1Batch& on_batch);
+/// Shapes per batch of those readers.
+constexpr std::size_t kVersion1Batch = 500;
+
+/// The header fields both schema versions share, checked and decoded.
+StoreHeader decode_header_fields(const std::string& params, const std::string& normalization,
+                                 long long bands, long long rows, double threshold,
+                                 const std::string& location);
+/// A version 1 row's fingerprint: the whole .fp bytes, checked to be a single scale.
+Fingerprint decode_version_1_fingerprint(const std::string& blob, const std::string& location,
+                                         const std::string& name);
 
 /// The header row's columns checked and decoded; InputError naming `location` on any defect.
 StoreHeader decode_header(long long schema_version, const std::string& params,

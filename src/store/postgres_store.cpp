@@ -459,6 +459,49 @@ std::unique_ptr<FingerprintStore> create_postgres_store(const std::string& locat
   return std::make_unique<PostgresStore>(std::move(c), header);
 }
 
+void read_postgres_version_1(const std::string& location, const Version1Header& on_header,
+                             const Version1Batch& on_batch) {
+  Connection c(location, StoreOptions{});
+  if (!c.has_store())
+    throw StoreError(c.shown(), "not a shapeprint database (no shapeprint_header table)");
+  Result h = c.exec(
+      "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold FROM "
+      "shapeprint_header",
+      {}, "cannot read the database header");
+  if (PQntuples(h.get()) != 1)
+    throw StoreError(
+        c.shown(), "database has " + std::to_string(PQntuples(h.get())) + " header rows (corrupt)");
+  if (std::stoll(cell(h, 0, 0)) != 1)
+    throw StoreError(c.shown(), "is a store of schema version " + cell(h, 0, 0) +
+                                    ", not 1: there is nothing to upgrade");
+  const StoreHeader header =
+      decode_header_fields(bytea_cell(h, 0, 1), cell(h, 0, 2), std::stoll(cell(h, 0, 3)),
+                           std::stoll(cell(h, 0, 4)), std::stod(cell(h, 0, 5)), c.shown());
+  Result count = c.exec("SELECT count(*) FROM shapes", {}, "cannot read the database");
+  on_header(header, static_cast<std::size_t>(std::stoull(cell(count, 0, 0))));
+  // A cursor, so that the old store is read a batch at a time.
+  Transaction t(c);
+  c.run(
+      "DECLARE old_shapes NO SCROLL CURSOR FOR SELECT name, source, label, fingerprint FROM "
+      "shapes ORDER BY id",
+      "cannot read the database");
+  for (;;) {
+    Result r = c.exec("FETCH " + std::to_string(kVersion1Batch) + " FROM old_shapes", {},
+                      "cannot read the database");
+    if (PQntuples(r.get()) == 0) break;
+    std::vector<StoredShape> batch;
+    for (int i = 0; i < PQntuples(r.get()); ++i) {
+      StoredShape s;
+      s.record.name = cell(r, i, 0);
+      s.record.source = cell(r, i, 1);
+      s.record.label = cell(r, i, 2);
+      s.fingerprint = decode_version_1_fingerprint(bytea_cell(r, i, 3), c.shown(), s.record.name);
+      batch.push_back(std::move(s));
+    }
+    on_batch(std::move(batch));
+  }
+}
+
 std::unique_ptr<FingerprintStore> open_postgres_store(const std::string& location,
                                                       const StoreOptions& options) {
   auto c = std::make_unique<Connection>(location, options);

@@ -403,6 +403,38 @@ std::unique_ptr<FingerprintStore> create_sqlite_store(const std::string& path,
   }
 }
 
+void read_sqlite_version_1(const std::string& path, const Version1Header& on_header,
+                           const Version1Batch& on_batch) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw StoreError(path, "no such database");
+  Connection c(read_only_uri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, StoreOptions{}, path);
+  Statement h(c,
+              "SELECT schema_version, params, normalization, lsh_bands, lsh_rows, lsh_threshold "
+              "FROM shapeprint_header");
+  if (!h.step("cannot read the database header"))
+    throw StoreError(path, "database header is missing (not a shapeprint database)");
+  if (h.integer(0) != 1)
+    throw StoreError(path, "is a store of schema version " + std::to_string(h.integer(0)) +
+                               ", not 1: there is nothing to upgrade");
+  const StoreHeader header =
+      decode_header_fields(h.text(1), h.text(2), h.integer(3), h.integer(4), h.real(5), path);
+  Statement count(c, "SELECT count(*) FROM shapes");
+  count.step("cannot read the database");
+  on_header(header, static_cast<std::size_t>(count.integer(0)));
+  Statement rows(c, "SELECT name, source, label, fingerprint FROM shapes ORDER BY id");
+  std::vector<StoredShape> batch;
+  while (rows.step("cannot read the database")) {
+    StoredShape s;
+    s.record.name = rows.text(0);
+    s.record.source = rows.text(1);
+    s.record.label = rows.text(2);
+    s.fingerprint = decode_version_1_fingerprint(rows.text(3), path, s.record.name);
+    batch.push_back(std::move(s));
+    if (batch.size() == kVersion1Batch) on_batch(std::move(batch)), batch.clear();
+  }
+  if (!batch.empty()) on_batch(std::move(batch));
+}
+
 std::unique_ptr<FingerprintStore> open_sqlite_store(const std::string& path,
                                                     const StoreOptions& options) {
   std::error_code ec;

@@ -65,28 +65,13 @@ std::vector<std::uint64_t> decode_keys(const std::string& keys, int m, const std
   return out;
 }
 
-StoreHeader decode_header(long long schema_version, const std::string& params,
-                          const std::string& normalization, long long bands, long long rows,
-                          double threshold, const std::string& entries,
-                          const std::string& location) {
-  if (schema_version == 1)
-    throw StoreError(location,
-                     "database schema version 1 is not read by this build (it reads version " +
-                         std::to_string(kStoreSchemaVersion) +
-                         ", with compact entries): make a new store with shapeprint db init and "
-                         "add the files again; this one was not changed");
-  if (schema_version != kStoreSchemaVersion)
-    throw StoreError(location, "database schema version " + std::to_string(schema_version) +
-                                   " is not supported (this build reads version " +
-                                   std::to_string(kStoreSchemaVersion) + ")");
+StoreHeader decode_header_fields(const std::string& params, const std::string& normalization,
+                                 long long bands, long long rows, double threshold,
+                                 const std::string& location) {
   StoreHeader h;
-  h.schema_version = static_cast<int>(schema_version);
   h.params = decode_parameters(params, location);
   try {
     h.normalization = normalization_from_string(normalization);
-    h.entries = entry_form_from_string(entries);
-    if (h.entries == EntryForm::Whole)
-      throw std::invalid_argument("a store cannot hold whole entries");
   } catch (const std::invalid_argument& e) {
     throw StoreError(location, std::string("database header: ") + e.what());
   }
@@ -95,6 +80,40 @@ StoreHeader decode_header(long long schema_version, const std::string& params,
   if (bands < 1 || rows < 1 || bands * rows > h.params.m || !(threshold > 0 && threshold < 1))
     throw StoreError(location, "database header holds an invalid LSH banding (corrupt)");
   return h;
+}
+
+StoreHeader decode_header(long long schema_version, const std::string& params,
+                          const std::string& normalization, long long bands, long long rows,
+                          double threshold, const std::string& entries,
+                          const std::string& location) {
+  if (schema_version == 1)
+    throw StoreError(location,
+                     "database schema version 1 is not read by this build (it reads version " +
+                         std::to_string(kStoreSchemaVersion) +
+                         ", with compact entries): copy it into a new store with shapeprint db "
+                         "upgrade; this one was not changed");
+  if (schema_version != kStoreSchemaVersion)
+    throw StoreError(location, "database schema version " + std::to_string(schema_version) +
+                                   " is not supported (this build reads version " +
+                                   std::to_string(kStoreSchemaVersion) + ")");
+  StoreHeader h = decode_header_fields(params, normalization, bands, rows, threshold, location);
+  h.schema_version = static_cast<int>(schema_version);
+  try {
+    h.entries = entry_form_from_string(entries);
+  } catch (const std::invalid_argument& e) {
+    throw StoreError(location, std::string("database header: ") + e.what());
+  }
+  if (h.entries == EntryForm::Whole)
+    throw StoreError(location, "database header: a store cannot hold whole entries (corrupt)");
+  return h;
+}
+
+Fingerprint decode_version_1_fingerprint(const std::string& blob, const std::string& location,
+                                         const std::string& name) {
+  const std::string origin = location + ": shape '" + name + "'";
+  std::vector<Fingerprint> scales = decode_fingerprint(blob, origin);
+  if (scales.size() != 1) throw StoreError(origin, "stored fingerprint has several scales");
+  return std::move(scales[0]);
 }
 
 std::vector<long long> bucket_columns(const std::vector<std::uint64_t>& keys, const LshBands& b) {

@@ -11,7 +11,7 @@
 //  3. the real labelled shapes of the shared data (labels.tsv), fingerprinted and stored.
 //
 //   build/bench/retrieval [--synthetic 1000000] [--queries 200] [--exhaustive-queries 30]
-//                         [--backends sqlite postgresql]
+//                         [--backends sqlite postgresql] [--bulk]
 //                         [--store-shapes 10000] [--no-real]
 #include <libpq-fe.h>
 #include <tbb/parallel_for.h>
@@ -197,8 +197,12 @@ std::uintmax_t store_size(const std::string& location) {
 
 void run_sql(const std::string& location, const char* sql) {
   PGconn* c = PQconnectdb(location.c_str());
-  PQclear(PQexec(c, sql));
+  PGresult* r = PQexec(c, sql);
+  const bool ok = PQresultStatus(r) == PGRES_COMMAND_OK || PQresultStatus(r) == PGRES_TUPLES_OK;
+  const std::string error = PQerrorMessage(c);
+  PQclear(r);
   PQfinish(c);
+  if (!ok) throw std::runtime_error(std::string(sql) + ": " + error);
 }
 
 /// `clients` threads, each with its own connection (as separate processes would have), each
@@ -237,12 +241,15 @@ LoadResult concurrent_queries(const std::string& location, const std::vector<Fin
   return out;
 }
 
-void synthetic_store(std::size_t n, bool postgres) {
+/// `bulk`: on PostgreSQL, the index's primary key is dropped before the load and built after it
+/// (docs/database.md, "A first load of millions"), instead of kept up to date row by row.
+void synthetic_store(std::size_t n, bool postgres, bool bulk) {
   const std::string location = postgres ? fixtures::PostgresServer::instance().create_database()
                                         : fresh_store_path("shapeprint_bench_store.db");
   const char* backend = postgres ? "PostgreSQL" : "SQLite";
   const StoreHeader h = default_header();
   auto store = create_store(location, h);
+  if (bulk) run_sql(location, "ALTER TABLE lsh_buckets DROP CONSTRAINT lsh_buckets_pkey");
   std::mt19937_64 rng(5);
   const int m = h.params.m;
   std::vector<std::uint64_t> common(m);
@@ -275,8 +282,20 @@ void synthetic_store(std::size_t n, bool postgres) {
       std::fprintf(stderr, "%s: %zu stored, %.0f shapes/s\n", backend, start + batch,
                    (start + batch) / add_seconds);
   }
-  std::printf("\n## %s store, synthetic shapes (m = %d, LSH %d x %d, %s entries)\n\n", backend, m,
-              h.lsh.bands, h.lsh.rows, to_string(h.entries).c_str());
+  std::printf("\n## %s store, synthetic shapes (m = %d, LSH %d x %d, %s entries%s)\n\n", backend, m,
+              h.lsh.bands, h.lsh.rows, to_string(h.entries).c_str(),
+              bulk ? ", index built after the load" : "");
+  if (bulk) {
+    const auto t = Clock::now();
+    run_sql(location,
+            "SET maintenance_work_mem = '1GB'; ALTER TABLE lsh_buckets ADD PRIMARY KEY (band, "
+            "bucket, shape)");
+    const double index_seconds = seconds_since(t);
+    std::printf(
+        "Load without the index: %.0f shapes/s; building the index afterwards took %.1f s, so "
+        "%.0f shapes/s in all.\n\n",
+        n / add_seconds, index_seconds, n / (add_seconds + index_seconds));
+  }
   const std::uintmax_t bytes = store_size(location);
   std::printf(
       "%zu shapes added in batches of %zu (one client): %.0f shapes/s (storing only). Size: "
@@ -368,6 +387,9 @@ int bench_main(int argc, char** argv) {
   app.add_option("--exhaustive-queries", exhaustive_queries, "of those, also run exhaustively");
   app.add_option("--store-shapes", store_shapes, "synthetic shapes in each store (0 = skip)");
   std::vector<std::string> backends = {"sqlite", "postgresql"};
+  bool bulk = false;
+  app.add_flag("--bulk", bulk,
+               "PostgreSQL: drop the index's primary key before the load and build it after");
   app.add_option("--backends", backends, "stores to fill: sqlite, postgresql")
       ->check(CLI::IsMember({"sqlite", "postgresql"}));
   app.add_flag("--no-real", no_real, "skip the real shared shapes");
@@ -375,7 +397,7 @@ int bench_main(int argc, char** argv) {
   if (synthetic > 0) synthetic_in_memory(synthetic, queries, std::min(queries, exhaustive_queries));
   if (store_shapes > 0)
     for (const std::string& backend : backends)
-      synthetic_store(store_shapes, backend == "postgresql");
+      synthetic_store(store_shapes, backend == "postgresql", bulk && backend == "postgresql");
   if (!no_real) real_shapes();
   return 0;
 }

@@ -12,6 +12,7 @@
 //
 //   build/bench/retrieval [--synthetic 1000000] [--queries 200] [--exhaustive-queries 30]
 //                         [--backends sqlite postgresql] [--bulk]
+//                         [--store-exhaustive-queries 20] [--no-self-join]
 //                         [--store-shapes 10000] [--no-real]
 #include <libpq-fe.h>
 #include <tbb/parallel_for.h>
@@ -243,7 +244,9 @@ LoadResult concurrent_queries(const std::string& location, const std::vector<Fin
 
 /// `bulk`: on PostgreSQL, the index's primary key is dropped before the load and built after it
 /// (docs/database.md, "A first load of millions"), instead of kept up to date row by row.
-void synthetic_store(std::size_t n, bool postgres, bool bulk) {
+/// `compared`: how many of the 20 queries also run exhaustively (recall is over those);
+/// `self_join`: whether the LSH self-join in SQL is timed too.
+void synthetic_store(std::size_t n, bool postgres, bool bulk, int compared, bool self_join) {
   const std::string location = postgres ? fixtures::PostgresServer::instance().create_database()
                                         : fresh_store_path("shapeprint_bench_store.db");
   const char* backend = postgres ? "PostgreSQL" : "SQLite";
@@ -310,12 +313,13 @@ void synthetic_store(std::size_t n, bool postgres, bool bulk) {
         "Index queries before ANALYZE: median %.2f ms, p99 %.2f ms; ANALYZE took %.1f s.\n\n",
         before.latency.median(), before.latency.p99(), seconds_since(t));
   }
-  const Comparison c = compare_paths(*store, queries);
+  const Comparison c =
+      compare_paths(*store, std::vector<Fingerprint>(queries.begin(), queries.begin() + compared));
   std::printf(
       "| collection | fingerprints | exhaustive ms (median / p99) | index ms (median / p99) | "
       "mean candidates | recall at r >= 0.3 |\n|---|---|---|---|---|---|\n");
   print_comparison(backend, n, c);
-  std::printf("\n(20 queries; exhaustive = read every stored key, then scan)\n\n");
+  std::printf("\n(%d queries; exhaustive = read every stored key, then scan)\n\n", compared);
   std::printf(
       "| concurrent clients | index ms (median / p99) | queries/s | errors |\n|---|---|---|---|\n");
   for (int clients : {1, 4, 16}) {
@@ -323,6 +327,7 @@ void synthetic_store(std::size_t n, bool postgres, bool bulk) {
     std::printf("| %d | %.2f / %.2f | %.0f | %d |\n", clients, r.latency.median(), r.latency.p99(),
                 r.queries_per_second, r.errors);
   }
+  if (!self_join) return;
   const auto join_start = Clock::now();
   const std::size_t pairs = store->lsh_pairs().size();
   std::printf(
@@ -387,7 +392,12 @@ int bench_main(int argc, char** argv) {
   app.add_option("--exhaustive-queries", exhaustive_queries, "of those, also run exhaustively");
   app.add_option("--store-shapes", store_shapes, "synthetic shapes in each store (0 = skip)");
   std::vector<std::string> backends = {"sqlite", "postgresql"};
-  bool bulk = false;
+  bool bulk = false, no_self_join = false;
+  int store_compared = 20;
+  app.add_option("--store-exhaustive-queries", store_compared,
+                 "of the 20 store queries, those also run exhaustively")
+      ->check(CLI::Range(1, 20));
+  app.add_flag("--no-self-join", no_self_join, "do not time the stores' LSH self-join");
   app.add_flag("--bulk", bulk,
                "PostgreSQL: drop the index's primary key before the load and build it after");
   app.add_option("--backends", backends, "stores to fill: sqlite, postgresql")
@@ -397,7 +407,8 @@ int bench_main(int argc, char** argv) {
   if (synthetic > 0) synthetic_in_memory(synthetic, queries, std::min(queries, exhaustive_queries));
   if (store_shapes > 0)
     for (const std::string& backend : backends)
-      synthetic_store(store_shapes, backend == "postgresql", bulk && backend == "postgresql");
+      synthetic_store(store_shapes, backend == "postgresql", bulk && backend == "postgresql",
+                      store_compared, !no_self_join);
   if (!no_real) real_shapes();
   return 0;
 }

@@ -27,6 +27,7 @@ std::unique_ptr<FingerprintStore> open_postgres_store(const std::string& locatio
 struct EncodedShape {
   std::string keys, locations;
   long long checksum = 0;
+  std::vector<std::uint64_t> key_values;  ///< the keys as the index bands them
 };
 EncodedShape encode_shape(const FingerprintStore& store, const Fingerprint& fingerprint);
 

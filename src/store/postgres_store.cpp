@@ -287,8 +287,7 @@ class PostgresStore final : public FingerprintStore {
       shape_rows += '\t';
       copy_bytea(shape_rows, row.locations);
       shape_rows += '\t' + std::to_string(row.checksum) + '\n';
-      const std::vector<long long> buckets =
-          bucket_columns(stored_keys(s.fingerprint), header_.lsh);
+      const std::vector<long long> buckets = bucket_columns(row.key_values, header_.lsh);
       for (std::size_t b = 0; b < buckets.size(); ++b)
         bucket_rows += std::to_string(b) + '\t' + std::to_string(buckets[b]) + '\t' + id + '\n';
     }

@@ -209,8 +209,7 @@ class SqliteStore final : public FingerprintStore {
           .bind(9, row.checksum);
       insert.step("cannot store shape '" + s.record.name + "'");
       const long long id = sqlite3_last_insert_rowid(c_->get());
-      const std::vector<long long> buckets =
-          bucket_columns(stored_keys(s.fingerprint), header_.lsh);
+      const std::vector<long long> buckets = bucket_columns(row.key_values, header_.lsh);
       for (std::size_t b = 0; b < buckets.size(); ++b) {
         bucket.reset();
         bucket.bind(1, static_cast<long long>(b)).bind(2, buckets[b]).bind(3, id);

@@ -28,6 +28,7 @@ EncodedShape encode_shape(const FingerprintStore& store, const Fingerprint& fing
   const Fingerprint stored = store.stored_form(fingerprint);
   EncodedShape out;
   out.keys = encode_compact_keys(stored);
+  out.key_values = min_hash_keys(stored);
   if (stored.has_locations) out.locations = encode_locations(stored.entries);
   out.checksum = row_checksum(out.keys, out.locations, stored.num_shingles,
                               static_cast<long long>(stored.num_distinct), stored.area);

@@ -29,6 +29,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # lib3mf's pkg-config file asks for libzip and zlib too, which only its static build needs.
 find_path(LIB3MF_INCLUDE_DIR Model/COM/NMR_DLLInterfaces.h PATH_SUFFIXES lib3mf REQUIRED)
 find_library(LIB3MF_LIBRARY 3MF REQUIRED)
@@ -140,22 +141,36 @@ add_library(shapeprint_plot
   src/plot/png_canvas.cpp
   src/plot/scatter_plot.cpp
   src/plot/contact_sheet.cpp
+  src/plot/shape_view.cpp
+  src/plot/thumbnail.cpp
   src/plot/point_render.cpp
 )
 target_link_libraries(shapeprint_plot PUBLIC shapeprint PRIVATE PkgConfig::CAIRO)
 
+# `serve`: the workflow floor over HTTP (cpp-httplib), and the web page it serves
+# (web/, with three.js from npm: scripts/install-deps.sh), copied to share/shapeprint/web.
+add_library(shapeprint_server
+  src/server/shape_service.cpp
+  src/server/http_server.cpp
+)
+target_link_libraries(shapeprint_server PUBLIC shapeprint_applications
+                      PRIVATE shapeprint_plot PkgConfig::HTTPLIB)
+include(cmake/web_page.cmake)
+
 # Position-independent, so that the Python extension module can link them.
-set_target_properties(shapeprint shapeprint_store shapeprint_applications shapeprint_plot PROPERTIES
-                      POSITION_INDEPENDENT_CODE ON)
+set_target_properties(shapeprint shapeprint_store shapeprint_applications shapeprint_plot
+                      shapeprint_server PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # As other projects see them (find_package(shapeprint), docs/packaging.md).
 add_library(shapeprint::shapeprint ALIAS shapeprint)
 add_library(shapeprint::store ALIAS shapeprint_store)
 add_library(shapeprint::plot ALIAS shapeprint_plot)
 add_library(shapeprint::applications ALIAS shapeprint_applications)
+add_library(shapeprint::server ALIAS shapeprint_server)
 set_target_properties(shapeprint_store PROPERTIES EXPORT_NAME store)
 set_target_properties(shapeprint_applications PROPERTIES EXPORT_NAME applications)
 set_target_properties(shapeprint_plot PROPERTIES EXPORT_NAME plot)
+set_target_properties(shapeprint_server PROPERTIES EXPORT_NAME server)
 
 add_executable(shapeprint_cli
   apps/shapeprint/main.cpp
@@ -179,12 +194,15 @@ add_executable(shapeprint_cli
   apps/shapeprint/align_command.cpp
   apps/shapeprint/duplicates_command.cpp
   apps/shapeprint/fragments_command.cpp
+  apps/shapeprint/serve_command.cpp
 )
 set_target_properties(shapeprint_cli PROPERTIES OUTPUT_NAME shapeprint)
-target_link_libraries(shapeprint_cli PRIVATE shapeprint_applications shapeprint_plot CLI11::CLI11)
+target_link_libraries(shapeprint_cli PRIVATE shapeprint_applications shapeprint_plot
+                      shapeprint_server CLI11::CLI11)
+add_dependencies(shapeprint_cli shapeprint_web_page)
 
 install(TARGETS shapeprint shapeprint_store shapeprint_applications shapeprint_plot
-        EXPORT shapeprintTargets
+        shapeprint_server EXPORT shapeprintTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS shapeprint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/shapeprint ${PROJECT_BINARY_DIR}/generated/include/shapeprint
@@ -252,5 +270,5 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libeigen3-dev, libopen3d-dev, libtbb-dev, nlohmann-json3-dev, libtinygltf-dev, lib3mf-dev, libsqlite3-dev, libpq-dev, libcairo2-dev, python3, python3-numpy")
+    "libeigen3-dev, libopen3d-dev, libtbb-dev, nlohmann-json3-dev, libtinygltf-dev, lib3mf-dev, libsqlite3-dev, libpq-dev, libcairo2-dev, libcpp-httplib-dev, python3, python3-numpy")
 include(CPack)

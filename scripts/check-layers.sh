@@ -20,6 +20,7 @@ declare -A allowed=(
   [store]="util geometry io pipeline fingerprint retrieval"
   [plot]="util"
   [applications]="util geometry io sampling shingles signatures hashing fingerprint pipeline alignment retrieval store"
+  [server]="util geometry io sampling shingles signatures hashing fingerprint pipeline alignment retrieval store applications plot"
 )
 
 status=0

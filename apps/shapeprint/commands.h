@@ -18,5 +18,6 @@ void register_overlap_command(CLI::App& app);
 void register_align_command(CLI::App& app);
 void register_fragments_command(CLI::App& app);
 void register_duplicates_command(CLI::App& app);
+void register_serve_command(CLI::App& app);
 
 }  // namespace shapeprint::cli

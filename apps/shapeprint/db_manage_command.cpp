@@ -19,12 +19,7 @@ void list(const ManageCommand& c) {
   const std::vector<ShapeRecord> shapes = open_store(c.location)->list();
   if (c.json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const ShapeRecord& s : shapes)
-      out.push_back({{"name", s.name},
-                     {"label", s.label},
-                     {"source", s.source},
-                     {"shingles", s.shingles},
-                     {"area", s.area}});
+    for (const ShapeRecord& s : shapes) out.push_back(to_json(s));
     print_json(out);
     return;
   }

@@ -25,12 +25,7 @@ void run(const QueryCommand& c) {
   const StoreSearch result = search_store(*store, query, options);
   if (c.json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const SearchHit& hit : result.hits)
-      out.push_back({{"name", hit.record.name},
-                     {"resemblance", hit.resemblance},
-                     {"matches", hit.matches},
-                     {"label", hit.record.label},
-                     {"source", hit.record.source}});
+    for (const SearchHit& hit : result.hits) out.push_back(to_json(hit));
     print_json(out);
     return;
   }

@@ -57,8 +57,7 @@ void write_contact_sheets(const std::string& dir, const Duplicates& d, const Rea
       for (const DuplicatePair& p : d.pairs)
         if (i != members[0] && ((p.a == members[0] && p.b == i) || (p.b == members[0] && p.a == i)))
           t.caption += " (" + to_string(p.relation) + (p.mirrored ? ", mirrored" : "") + ")";
-      const std::size_t stride = s.vertices.size() / kMaxPoints + 1;
-      for (std::size_t k = 0; k < s.vertices.size(); k += stride) t.points.push_back(s.vertices[k]);
+      t.points = vertex_sample(s, kMaxPoints);
       thumbnails.push_back(std::move(t));
     }
     char name[32];

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   shapeprint::cli::register_align_command(app);
   shapeprint::cli::register_fragments_command(app);
   shapeprint::cli::register_duplicates_command(app);
+  shapeprint::cli::register_serve_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

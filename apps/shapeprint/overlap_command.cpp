@@ -6,7 +6,6 @@
 
 #include "commands.h"
 #include "shapeprint/applications/check_overlap.h"
-#include "shapeprint/applications/motion_json.h"
 #include "shapeprint/fingerprint/fingerprint_file.h"
 #include "shapeprint/io/write_surface.h"
 #include "shared_options.h"
@@ -48,14 +47,6 @@ void write_side(const std::string& dir, const std::string& name, const Surface* 
   written.push_back(path);
 }
 
-nlohmann::json pair_list(const std::vector<MatchedShingle>& matches) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const MatchedShingle& m : matches)
-    list.push_back({{"a", {m.centre_a.x(), m.centre_a.y(), m.centre_a.z()}},
-                    {"b", {m.centre_b.x(), m.centre_b.y(), m.centre_b.z()}}});
-  return list;
-}
-
 void run(const OverlapCommand& c) {
   auto threads = limit_threads(c.shape.jobs);
   if (!c.out.empty()) prepare_output_folder(c.out);
@@ -89,30 +80,8 @@ void run(const OverlapCommand& c) {
                written);
   }
   if (c.json) {
-    nlohmann::json out = {{"a", c.a},
-                          {"b", c.b},
-                          {"resemblance", hints.resemblance.resemblance},
-                          {"matches", hints.resemblance.matches},
-                          {"m", hints.resemblance.m},
-                          {"pairs", pair_list(hints.matches)},
-                          {"consistent_pairs", pair_list(check.consistent)},
-                          {"verified", verified.verified},
-                          {"verified_pairs", verified.inliers},
-                          {"transform", motion_to_json(verified.a_to_b)},
-                          {"files", written}};
-    if (check.checked) {
-      out["checked"] = checked_fitness(check);
-      out["checked_transform"] = motion_to_json(check.checked->source_to_target);
-    }
-    if (check.registered) {
-      out["registered"] = registered_fitness(check);
-      out["registered_transform"] = motion_to_json(check.registered->source_to_target);
-      out["registered_refusal"] = to_string(check.registered->refusal);
-      out["registered_overlap"] = check.registered_overlap;
-      out["evidence"] = overlap_evidence(check);
-    }
-    if (check.region_a) out["region_fraction_a"] = check.region_a->share;
-    if (check.region_b) out["region_fraction_b"] = check.region_b->share;
+    nlohmann::json out = to_json(check, c.a, c.b);
+    out["files"] = written;
     print_json(out);
     return;
   }

@@ -7,6 +7,7 @@
 
 #include "shapeprint/alignment/aligned_overlaps.h"
 #include "shapeprint/alignment/free_space.h"
+#include "shapeprint/applications/motion_json.h"
 #include "shapeprint/geometry/points_near.h"
 #include "shapeprint/pipeline/parameters.h"
 
@@ -24,7 +25,43 @@ OverlapRegion region_of(const Surface& surface, const std::vector<MatchedShingle
   return r;
 }
 
+nlohmann::json pair_list(const std::vector<MatchedShingle>& matches) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const MatchedShingle& m : matches)
+    list.push_back({{"a", {m.centre_a.x(), m.centre_a.y(), m.centre_a.z()}},
+                    {"b", {m.centre_b.x(), m.centre_b.y(), m.centre_b.z()}}});
+  return list;
+}
+
 }  // namespace
+
+nlohmann::json to_json(const OverlapCheck& check, const std::string& a, const std::string& b) {
+  const OverlapHints& hints = check.hints;
+  nlohmann::json out = {{"a", a},
+                        {"b", b},
+                        {"resemblance", hints.resemblance.resemblance},
+                        {"matches", hints.resemblance.matches},
+                        {"m", hints.resemblance.m},
+                        {"pairs", pair_list(hints.matches)},
+                        {"consistent_pairs", pair_list(check.consistent)},
+                        {"verified", check.verified.verified},
+                        {"verified_pairs", check.verified.inliers},
+                        {"transform", motion_to_json(check.verified.a_to_b)}};
+  if (check.checked) {
+    out["checked"] = checked_fitness(check);
+    out["checked_transform"] = motion_to_json(check.checked->source_to_target);
+  }
+  if (check.registered) {
+    out["registered"] = registered_fitness(check);
+    out["registered_transform"] = motion_to_json(check.registered->source_to_target);
+    out["registered_refusal"] = to_string(check.registered->refusal);
+    out["registered_overlap"] = check.registered_overlap;
+    out["evidence"] = overlap_evidence(check);
+  }
+  if (check.region_a) out["region_fraction_a"] = check.region_a->share;
+  if (check.region_b) out["region_fraction_b"] = check.region_b->share;
+  return out;
+}
 
 OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Surface* surface_a,
                            const Surface* surface_b, const OverlapCheckOptions& options) {

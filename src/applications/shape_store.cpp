@@ -65,6 +65,22 @@ StoreHeader make_store_header(const StoreRequest& request) {
   return h;
 }
 
+nlohmann::json to_json(const ShapeRecord& r) {
+  return {{"name", r.name},
+          {"label", r.label},
+          {"source", r.source},
+          {"shingles", r.shingles},
+          {"area", r.area}};
+}
+
+nlohmann::json to_json(const SearchHit& hit) {
+  return {{"name", hit.record.name},
+          {"resemblance", hit.resemblance},
+          {"matches", hit.matches},
+          {"label", hit.record.label},
+          {"source", hit.record.source}};
+}
+
 StoreSearch search_store(FingerprintStore& store, const Fingerprint& query,
                          const SearchOptions& options) {
   const StoreQueryResult result =

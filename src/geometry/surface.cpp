@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace shapeprint {
@@ -106,6 +107,15 @@ Surface transformed(const Surface& surface, const Eigen::Matrix4d& motion) {
   if (surface.viewpoint)
     out.viewpoint =
         motion.topLeftCorner<3, 3>() * *surface.viewpoint + motion.topRightCorner<3, 1>();
+  return out;
+}
+
+std::vector<Eigen::Vector3d> vertex_sample(const Surface& surface, std::size_t max_points) {
+  std::vector<Eigen::Vector3d> out;
+  if (max_points == 0) return out;
+  const std::size_t stride = (surface.vertices.size() + max_points - 1) / max_points;
+  for (std::size_t k = 0; k < surface.vertices.size(); k += std::max<std::size_t>(1, stride))
+    out.push_back(surface.vertices[k]);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "png_canvas.h"
 
+#include <stdexcept>
+
 #include "shapeprint/util/atomic_file.h"
 #include "shapeprint/util/error.h"
 
@@ -32,6 +34,19 @@ void PngCanvas::save(const std::string& path) {
       throw InputError(path,
                        std::string("cannot write the PNG: ") + cairo_status_to_string(status));
   });
+}
+
+std::string PngCanvas::png_bytes() const {
+  std::string bytes;
+  const auto append = [](void* closure, const unsigned char* data, unsigned int length) {
+    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+  };
+  const cairo_status_t status = cairo_surface_write_to_png_stream(surface_, append, &bytes);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(std::string("cannot encode the PNG: ") +
+                             cairo_status_to_string(status));
+  return bytes;
 }
 
 }  // namespace shapeprint

@@ -19,6 +19,8 @@ class PngCanvas {
   void text(double x, double y, const std::string& s, double size);
   /// Throws InputError naming `path` when the file cannot be written.
   void save(const std::string& path);
+  /// The picture as the bytes of a PNG file.
+  std::string png_bytes() const;
 
  private:
   cairo_surface_t* surface_;

@@ -3,7 +3,9 @@
 // shapes are at hand, an ICP check of that motion by align's acceptance test.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "shapeprint/alignment/overlap_hints.h"
@@ -69,6 +71,12 @@ double registered_fitness(const OverlapCheck& check);
 /// not show that the shapes are apart (a cup's views slide, a gear's fit in two poses), so refused
 /// pairs keep their fingerprints' evidence instead of all scoring 0.
 double overlap_evidence(const OverlapCheck& check);
+
+/// {a, b (the names given), resemblance, matches, m, pairs: [{a: [x,y,z], b: [x,y,z]}],
+/// consistent_pairs, verified, verified_pairs, transform (4 x 4 rows, a onto b); checked and
+/// checked_transform, registered..., evidence, region_fraction_a/b when the check has them}:
+/// what `overlap --json` prints and `serve` answers.
+nlohmann::json to_json(const OverlapCheck& check, const std::string& a, const std::string& b);
 
 /// Of every two shapes, registered as `overlap --register` registers them.
 struct RegisteredMatrices {

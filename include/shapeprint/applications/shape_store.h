@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,11 @@ struct StoreSearch {
 /// from fingerprint_for_store).
 StoreSearch search_store(FingerprintStore& store, const Fingerprint& query,
                          const SearchOptions& options = {});
+
+/// {name, label, source, shingles, area}: what `db list --json` prints for a shape.
+nlohmann::json to_json(const ShapeRecord& record);
+/// {name, resemblance, matches, label, source}: what `db query --json` prints for a result.
+nlohmann::json to_json(const SearchHit& hit);
 
 /// How shapes are added: labels by name (a labels file read with read_labels), else `label`.
 struct AddOptions {

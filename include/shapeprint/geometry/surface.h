@@ -54,4 +54,8 @@ void append_points(Surface& into, const Surface& part);
 /// area-weighted normals of their triangles (oriented by the file's winding).
 Surface as_oriented_cloud(const Surface& surface);
 
+/// At most `max_points` of the vertices, evenly spread through their order (every k-th, from the
+/// first): enough for a picture of the shape.
+std::vector<Eigen::Vector3d> vertex_sample(const Surface& surface, std::size_t max_points);
+
 }  // namespace shapeprint

@@ -99,6 +99,19 @@ shapeprint_test(test_overlap_hints data)
 shapeprint_test(test_register_pair data)
 shapeprint_test(test_align_scans data)
 shapeprint_test(test_refine_poses data)
+shapeprint_test(test_http_server data)
+target_link_libraries(test_http_server PRIVATE shapeprint_server shapeprint_applications
+                      PkgConfig::HTTPLIB)
+
+# The web page in Debian's chromium (playwright-core from web/node_modules), against `serve` on
+# loopback; its screenshot is build/test-browser/serve-page.png.
+add_test(NAME Browser.ThePageSearchesShowsInThreeDMapsAndListsDuplicatesInChromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run-browser-tests.sh
+                 $<TARGET_FILE:shapeprint_cli> ${PROJECT_SOURCE_DIR} ${SHAPEPRINT_DATA_DIR}
+                 ${CMAKE_BINARY_DIR}/test-browser/serve-page.png)
+set_tests_properties(Browser.ThePageSearchesShowsInThreeDMapsAndListsDuplicatesInChromium
+                     PROPERTIES LABELS browser PROCESSORS 2 TIMEOUT 600 SKIP_RETURN_CODE 77)
+
 shapeprint_test(test_alignment_cli cli)
 target_compile_definitions(test_alignment_cli PRIVATE SHAPEPRINT_CLI="$<TARGET_FILE:shapeprint_cli>")
 add_dependencies(test_alignment_cli shapeprint_cli)

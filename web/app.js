@@ -144,14 +144,16 @@ async function openViewer(result) {
   $('viewer-title').textContent = `${lastQuery.query.name} and ${result.name}`;
   $('viewer-caption').textContent =
     `resemblance ${fixed(result.resemblance)}, verified ${fixed(result.verified)}` +
-    (result.transform ? '' : ' (the store keeps no locations: no pose)');
+    (!result.transform ? ' (the store keeps no locations: no pose)'
+      : result.verified > 0 ? ' (the query in the pose its matched shingles verify)'
+        : ' (no rigid motion verified: the query where its file puts it)');
   $('viewer-close').focus();
   try {
     const surface = await getJson(`api/shapes/${encodeURIComponent(result.name)}/surface`);
     await viewer.show([
       { points: surface.points, motion: null, colour: 0x8a93a3, size: 0.012 },
       { points: lastQuery.query.points, motion: result.transform || null, colour: 0x2f6fd6, size: 0.012 },
-      { points: result.matched || [], motion: null, colour: 0xf08a00, size: 0.05 },
+      { points: result.matched || [], motion: null, colour: 0xf08a00, size: 0.03 },
     ]);
     $('viewer-canvas').dataset.ready = 'true';
   } catch (e) {

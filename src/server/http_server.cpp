@@ -18,7 +18,9 @@ using Handler = std::function<void(const httplib::Request&, httplib::Response&)>
 
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  // Messages may quote a client's bytes (a file name), which need not be UTF-8.
+  res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                  "application/json");
 }
 
 void send_error(httplib::Response& res, int status, const std::string& message) {

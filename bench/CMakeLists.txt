@@ -59,3 +59,6 @@ target_link_libraries(overlap PRIVATE shapeprint shapeprint_plot shapeprint_test
 find_package(benchmark REQUIRED)
 add_executable(micro micro.cpp)
 target_link_libraries(micro PRIVATE shapeprint benchmark::benchmark)
+add_executable(serve_load serve_load.cpp)
+target_link_libraries(serve_load PRIVATE shapeprint_server shapeprint_test_support CLI11::CLI11
+                      PkgConfig::HTTPLIB)

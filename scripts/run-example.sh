@@ -3,7 +3,7 @@
 # shipped by Debian's libcgal-demo package (an elephant and a finer remeshing of it, and a moved
 # copy of the camel re-saved with 7 significant digits), then their pairwise resemblance matrix
 # as a table, CSV and heat map in ./example/, and which of them are copies, variants or parts of
-# which (`duplicates`).
+# which (`duplicates`); then a store of them that `shapeprint serve` searches from a browser.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -27,4 +27,9 @@ awk '/^[[:space:]]*(#|$)/ { print; next }
 ./build/shapeprint matrix "$out"/fingerprints/*.fp --csv "$out/matrix.csv" --png "$out/matrix.png"
 # The library job: which files are copies, variants or parts of which.
 ./build/shapeprint duplicates "$out"/meshes/*.off --csv "$out/duplicates.csv"
-echo "wrote $out/matrix.csv, $out/matrix.png and $out/duplicates.csv"
+# A store of the same meshes, to search from a browser with `serve` (docs/http.md).
+rm -f "$out/collection.db"
+./build/shapeprint db init "$out/collection.db" --normalize diagonal
+./build/shapeprint db add "$out/collection.db" "$out"/meshes/*.off
+echo "wrote $out/matrix.csv, $out/matrix.png, $out/duplicates.csv and $out/collection.db"
+echo "search the store from a browser: ./build/shapeprint serve $out/collection.db, then open http://127.0.0.1:8080/"

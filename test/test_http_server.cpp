@@ -131,6 +131,14 @@ TEST(HttpServer, AnUploadFindsItselfFirstAsDbQueryDoesWithItsVerifiedPose) {
     EXPECT_EQ(answer["results"][i]["name"], direct.hits[i].record.name);
     EXPECT_DOUBLE_EQ(answer["results"][i]["resemblance"], direct.hits[i].resemblance);
   }
+  // A result no rigid motion explains carries no motion (an identity would read as a pose).
+  int unverified = 0;
+  for (const json& r : answer["results"])
+    if (r["verified"].get<double>() == 0.0) {
+      ++unverified;
+      EXPECT_TRUE(r["transform"].is_null()) << r["name"];
+    }
+  EXPECT_GT(unverified, 0);
   // The moved copy's verified motion carries ant_081's matched centres onto the copy's.
   const json moved = body_of(
       c.Post("/api/query", httplib::MultipartFormDataItems{{"name", "ant_081_moved", "", ""}}));
@@ -336,4 +344,29 @@ TEST(HttpServer, MalformedAndTruncatedBodiesAreAnswered4xxWithoutACrash) {
     }
   }
   EXPECT_EQ(s.client().Get("/api/shapes")->status, 200);
+}
+
+TEST(HttpServer, UploadsBeyondTheConcurrentLimitWaitTheirTurnAndNoneIsLost) {
+  SHAPEPRINT_REQUIRE_MESHES(meshes);
+  ServiceOptions one_at_a_time;
+  one_at_a_time.max_concurrent_uploads = 1;
+  RunningServer s(meshes, {}, one_at_a_time);
+  const std::vector<std::string> names = {"ant_083", "fish_224", "hand_185", "octopus_121"};
+  std::vector<std::string> firsts(names.size());
+  std::vector<int> statuses(names.size(), 0);
+  std::vector<std::thread> clients;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    clients.emplace_back([&, k] {
+      auto c = s.client();
+      const auto r = c.Post("/api/query", httplib::MultipartFormDataItems{
+                                              file_part("file", meshes + "/" + names[k] + ".off")});
+      if (!r) return;
+      statuses[k] = r->status;
+      if (r->status == 200) firsts[k] = body_of(r)["results"][0]["name"];
+    });
+  for (std::thread& t : clients) t.join();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    EXPECT_EQ(statuses[k], 200) << names[k];
+    EXPECT_EQ(firsts[k], names[k]);
+  }
 }

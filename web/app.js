@@ -144,8 +144,8 @@ async function openViewer(result) {
   $('viewer-title').textContent = `${lastQuery.query.name} and ${result.name}`;
   $('viewer-caption').textContent =
     `resemblance ${fixed(result.resemblance)}, verified ${fixed(result.verified)}` +
-    (!result.transform ? ' (the store keeps no locations: no pose)'
-      : result.verified > 0 ? ' (the query in the pose its matched shingles verify)'
+    (result.transform === undefined ? ' (the store keeps no locations: no pose)'
+      : result.transform ? ' (the query in the pose its matched shingles verify)'
         : ' (no rigid motion verified: the query where its file puts it)');
   $('viewer-close').focus();
   try {

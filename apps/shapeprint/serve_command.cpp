@@ -80,7 +80,7 @@ void register_serve_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   sub->add_option("--max-uploads", c->max_concurrent_uploads,
-                  "uploads fingerprinted at once; more are answered 503 (busy)")
+                  "uploads fingerprinted at once; more wait up to 30 s for a turn, then 503 (busy)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   sub->add_option("--timeout", c->serve.io_timeout_seconds,

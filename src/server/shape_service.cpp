@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 
@@ -86,26 +88,32 @@ std::vector<Eigen::Vector3d> shingle_centres(const Fingerprint& fp) {
   return out;
 }
 
-/// Counts an upload being fingerprinted for as long as it lives.
+/// Holds one of the upload slots for as long as it lives: waits up to `wait` for one to free,
+/// then refuses (503) rather than queue without bound.
 class UploadSlot {
  public:
-  UploadSlot(std::mutex& mutex, std::size_t& running, std::size_t limit)
-      : mutex_(mutex), running_(running) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (running_ >= limit)
+  UploadSlot(std::mutex& mutex, std::condition_variable& freed, std::size_t& running,
+             std::size_t limit, std::chrono::duration<double> wait)
+      : mutex_(mutex), freed_(freed), running_(running) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!freed_.wait_for(lock, wait, [&] { return running_ < limit; }))
       throw ServiceError(503, "busy: " + std::to_string(running_) +
                                   " uploads are being fingerprinted; try again shortly");
     ++running_;
   }
   ~UploadSlot() {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    --running_;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      --running_;
+    }
+    freed_.notify_one();
   }
   UploadSlot(const UploadSlot&) = delete;
   UploadSlot& operator=(const UploadSlot&) = delete;
 
  private:
   std::mutex& mutex_;
+  std::condition_variable& freed_;
   std::size_t& running_;
 };
 
@@ -185,7 +193,9 @@ std::string ShapeService::view_source(const std::string& name) {
 ShapeService::Prepared ShapeService::fingerprint_upload(const Upload& upload, bool points) {
   const std::string file_name = safe_file_name(upload.filename);
   if (upload.content.empty()) throw InputError(upload.filename, "the upload is empty");
-  const UploadSlot slot(uploads_mutex_, uploads_running_, options_.max_concurrent_uploads);
+  const UploadSlot slot(uploads_mutex_, upload_freed_, uploads_running_,
+                        options_.max_concurrent_uploads,
+                        std::chrono::duration<double>(options_.upload_wait_seconds));
   std::size_t number = 0;
   {
     const std::lock_guard<std::mutex> lock(uploads_mutex_);
@@ -300,7 +310,9 @@ nlohmann::json ShapeService::query(const ShapeRef& ref, const SearchOptions& opt
       std::vector<Eigen::Vector3d> matched;
       for (const MatchedShingle& m : check.consistent) matched.push_back(m.centre_b.cast<double>());
       r["verified"] = check.verified.verified;
-      r["transform"] = motion_to_json(check.verified.a_to_b);
+      // No motion is shown where none was verified: an identity would read as a pose.
+      r["transform"] = check.verified.verified > 0 ? motion_to_json(check.verified.a_to_b)
+                                                   : nlohmann::json(nullptr);
       r["matched"] = flat(matched);
     }
     results.push_back(std::move(r));

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <condition_variable>
 #include <cstddef>
 #include <map>
 #include <memory>
@@ -44,8 +45,10 @@ struct ShapeRef {
 };
 
 struct ServiceOptions {
-  /// Uploads fingerprinted at once; one more is refused with 503 rather than queued behind them.
+  /// Uploads fingerprinted at once (fingerprinting uses every core); more wait for a turn.
   std::size_t max_concurrent_uploads = 2;
+  /// How long an upload waits for its turn before it is refused with 503 (busy).
+  double upload_wait_seconds = 30;
   /// Points sent for a shape in the 3-D view (every k-th vertex of its mesh).
   std::size_t max_view_points = 6000;
   ReadOptions read;  ///< for uploaded point clouds
@@ -75,8 +78,9 @@ class ShapeService {
   /// The stored shapes most resembling `query`: {"query": {name, points}, "compared",
   /// "used_index", "results": [{name, resemblance, matches, label, source} — what `db query
   /// --json` lists — plus, when the store keeps locations, verified (share of the m min-hashes
-  /// one rigid motion explains), transform (4 x 4 rows, the query onto the result) and matched
-  /// (the result's consistent matched shingle centres, flat)]}.
+  /// one rigid motion explains), transform (4 x 4 rows taking the query onto the result, both
+  /// in the store's frames; null when no motion was verified) and matched (the result's
+  /// consistent matched shingle centres, flat)]}.
   nlohmann::json query(const ShapeRef& query, const SearchOptions& options);
   /// What `overlap --json` prints for two shapes compared through their fingerprints (no ICP).
   nlohmann::json overlap(const ShapeRef& a, const ShapeRef& b);
@@ -113,6 +117,7 @@ class ShapeService {
   std::optional<std::vector<ShapeRecord>> records_;  // under store_mutex_
   std::optional<nlohmann::json> map_cache_;          // under store_mutex_
   std::mutex uploads_mutex_;
+  std::condition_variable upload_freed_;
   std::size_t uploads_running_ = 0, next_upload_ = 0;  // under uploads_mutex_
   std::mutex view_mutex_;
   std::map<std::string, ViewPoints> view_cache_;  // under view_mutex_

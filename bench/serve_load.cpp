@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
 #include "shapeprint/applications/shape_store.h"
@@ -45,13 +44,6 @@ double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 struct Round {
@@ -119,7 +111,7 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> contents, names;
   for (const std::string& p : paths) {
-    contents.push_back(read_file(p));
+    contents.push_back(fixtures::file_bytes(p));
     names.push_back(fs::path(p).stem().string());
   }
   // Each client starts at its own place in the list, so that uploads differ between clients.

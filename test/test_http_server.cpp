@@ -2,9 +2,7 @@
 // shared meshes and a planted moved copy.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <thread>
 
 #include "scratch.h"
@@ -23,13 +21,6 @@ namespace {
 
 const std::vector<std::string> kMeshes = {"ant_081",  "ant_083",  "airplane_061", "airplane_072",
                                           "fish_224", "hand_185", "teddy_162",    "octopus_121"};
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// A store of kMeshes and ant_081_moved (ant_081 turned and moved, re-saved as PLY), served on a
 /// free loopback port for as long as it lives.
@@ -77,7 +68,7 @@ class RunningServer {
 };
 
 httplib::MultipartFormData file_part(const std::string& field, const std::string& path) {
-  return {field, read_file(path), std::filesystem::path(path).filename().string(),
+  return {field, fixtures::file_bytes(path), std::filesystem::path(path).filename().string(),
           "application/octet-stream"};
 }
 
@@ -202,7 +193,7 @@ TEST(HttpServer, ABadUploadIsRefusedNamingTheFileAndChangesNothing) {
   RunningServer s(meshes, options);
   auto c = s.client();
   const httplib::Headers auth = {{"Authorization", "Bearer t0ken"}};
-  const std::string before = read_file(s.store_path);
+  const std::string before = fixtures::file_bytes(s.store_path);
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n"},
       {"empty.off", ""},
@@ -218,7 +209,7 @@ TEST(HttpServer, ABadUploadIsRefusedNamingTheFileAndChangesNothing) {
     EXPECT_EQ(message.find("shapeprint-serve"), std::string::npos) << message;
   }
   EXPECT_EQ(body_of(c.Get("/api/shapes"))["total"], kMeshes.size() + 1);
-  EXPECT_EQ(read_file(s.store_path), before);
+  EXPECT_EQ(fixtures::file_bytes(s.store_path), before);
 }
 
 TEST(HttpServer, ChangesNeedTheWriteToken) {
@@ -301,7 +292,7 @@ TEST(HttpServer, MalformedAndTruncatedBodiesAreAnswered4xxWithoutACrash) {
   ServeOptions options;
   options.write_token = "t";
   RunningServer s(meshes, options);
-  const std::string mesh = read_file(meshes + "/ant_083.off");
+  const std::string mesh = fixtures::file_bytes(meshes + "/ant_083.off");
   const std::string boundary = "----shapeprintboundary";
   const std::string valid = "--" + boundary +
                             "\r\nContent-Disposition: form-data; name=\"file\"; "

@@ -63,6 +63,21 @@ test('a result opens a 3-D view whose canvas is not blank', async () => {
   assert.equal(await page.isHidden('#viewer'), true);
 });
 
+test('the results work from the keyboard', async () => {
+  // Tab reaches the cards; Enter opens the 3-D view with the focus on its close button; Escape
+  // closes it and gives the focus back to the card.
+  await page.focus('#results li:nth-child(1) .card');
+  await page.keyboard.press('Tab');
+  const second = await page.evaluate(() => document.activeElement.dataset.name);
+  assert.ok(second, 'Tab from the first card reaches no card');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector('#viewer:not([hidden])');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'viewer-close');
+  await page.keyboard.press('Escape');
+  assert.equal(await page.isHidden('#viewer'), true);
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.name), second);
+});
+
 test('the map shows every shape', async () => {
   await page.click('#tab-map');
   await page.waitForSelector('#map-plot circle');

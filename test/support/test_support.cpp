@@ -364,6 +364,11 @@ ScratchDir::~ScratchDir() {
   if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
 }
 
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 CliRun run_cli(const std::string& executable, const std::string& args) {
   const std::filesystem::path err_file =
       std::filesystem::temp_directory_path() /

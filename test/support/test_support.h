@@ -132,6 +132,9 @@ struct CliRun {
   int status;            ///< exit code
   std::string out, err;  ///< stdout and stderr
 };
+/// The bytes of the file at `path` (empty when it cannot be read).
+std::string file_bytes(const std::string& path);
+
 /// Runs `executable args` through the shell (so `args` may quote) and captures both streams.
 CliRun run_cli(const std::string& executable, const std::string& args);
 

@@ -11,7 +11,7 @@
 //  3. the real labelled shapes of the shared data (labels.tsv), fingerprinted and stored.
 //
 //   build/bench/retrieval [--synthetic 1000000] [--queries 200] [--exhaustive-queries 30]
-//                         [--backends sqlite postgresql] [--bulk]
+//                         [--backends sqlite postgresql] [--bulk] [--sqlite-cache-mb 512]
 //                         [--store-exhaustive-queries 20] [--no-self-join]
 //                         [--store-shapes 10000] [--no-real]
 #include <libpq-fe.h>
@@ -246,12 +246,14 @@ LoadResult concurrent_queries(const std::string& location, const std::vector<Fin
 /// (docs/database.md, "A first load of millions"), instead of kept up to date row by row.
 /// `compared`: how many of the 20 queries also run exhaustively (recall is over those);
 /// `self_join`: whether the LSH self-join in SQL is timed too.
-void synthetic_store(std::size_t n, bool postgres, bool bulk, int compared, bool self_join) {
+/// `store_options`: how the store is opened for the load (SQLite's page cache).
+void synthetic_store(std::size_t n, bool postgres, bool bulk, int compared, bool self_join,
+                     const StoreOptions& store_options) {
   const std::string location = postgres ? fixtures::PostgresServer::instance().create_database()
                                         : fresh_store_path("shapeprint_bench_store.db");
   const char* backend = postgres ? "PostgreSQL" : "SQLite";
   const StoreHeader h = default_header();
-  auto store = create_store(location, h);
+  auto store = create_store(location, h, store_options);
   if (bulk) run_sql(location, "ALTER TABLE lsh_buckets DROP CONSTRAINT lsh_buckets_pkey");
   std::mt19937_64 rng(5);
   const int m = h.params.m;
@@ -403,12 +405,16 @@ int bench_main(int argc, char** argv) {
   app.add_option("--backends", backends, "stores to fill: sqlite, postgresql")
       ->check(CLI::IsMember({"sqlite", "postgresql"}));
   app.add_flag("--no-real", no_real, "skip the real shared shapes");
+  StoreOptions store_options;
+  app.add_option("--sqlite-cache-mb", store_options.cache_mb,
+                 "SQLite: the page cache of the loading connection")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (synthetic > 0) synthetic_in_memory(synthetic, queries, std::min(queries, exhaustive_queries));
   if (store_shapes > 0)
     for (const std::string& backend : backends)
       synthetic_store(store_shapes, backend == "postgresql", bulk && backend == "postgresql",
-                      store_compared, !no_self_join);
+                      store_compared, !no_self_join, store_options);
   if (!no_real) real_shapes();
   return 0;
 }

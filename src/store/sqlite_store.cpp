@@ -52,6 +52,10 @@ class Connection {
     }
     sqlite3_extended_result_codes(db_, 1);
     sqlite3_busy_timeout(db_, static_cast<int>(1000 * options.lock_timeout_seconds));
+    // A negative cache_size counts KiB; the pages are taken only as they are read.
+    const std::string cache =
+        "PRAGMA cache_size = -" + std::to_string(std::max<std::size_t>(1, options.cache_mb) * 1024);
+    sqlite3_exec(db_, cache.c_str(), nullptr, nullptr, nullptr);
   }
   ~Connection() { sqlite3_close(db_); }
   Connection(const Connection&) = delete;

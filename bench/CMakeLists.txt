@@ -8,7 +8,7 @@ add_executable(signature_study signature_study.cpp)
 target_link_libraries(signature_study PRIVATE shapeprint shapeprint_test_support CLI11::CLI11)
 add_executable(retrieval retrieval.cpp)
 target_link_libraries(retrieval PRIVATE shapeprint shapeprint_store shapeprint_test_support CLI11::CLI11
-                      PostgreSQL::PostgreSQL)
+                      PostgreSQL::PostgreSQL SQLite::SQLite3)
 add_executable(alignment alignment.cpp)
 target_link_libraries(alignment PRIVATE shapeprint shapeprint_plot shapeprint_test_support CLI11::CLI11)
 add_executable(alignment_testbed alignment_testbed.cpp)

@@ -11,10 +11,11 @@
 //  3. the real labelled shapes of the shared data (labels.tsv), fingerprinted and stored.
 //
 //   build/bench/retrieval [--synthetic 1000000] [--queries 200] [--exhaustive-queries 30]
-//                         [--backends sqlite postgresql] [--bulk] [--sqlite-cache-mb 512]
+//                         [--backends sqlite postgresql] [--bulk]
 //                         [--store-exhaustive-queries 20] [--no-self-join]
 //                         [--store-shapes 10000] [--no-real]
 #include <libpq-fe.h>
+#include <sqlite3.h>
 #include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
@@ -206,6 +207,29 @@ void run_sql(const std::string& location, const char* sql) {
   if (!ok) throw std::runtime_error(std::string(sql) + ": " + error);
 }
 
+/// The same on an SQLite file, through a connection of its own.
+void run_sqlite(const std::string& path, const char* sql) {
+  sqlite3* db = nullptr;
+  std::string error;
+  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK ||
+      sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK)
+    error = sqlite3_errmsg(db);
+  sqlite3_close(db);
+  if (!error.empty()) throw std::runtime_error(std::string(sql) + ": " + error);
+}
+
+long long sqlite_pragma(const std::string& path, const char* pragma) {
+  sqlite3* db = nullptr;
+  sqlite3_stmt* s = nullptr;
+  long long value = -1;
+  if (sqlite3_open(path.c_str(), &db) == SQLITE_OK &&
+      sqlite3_prepare_v2(db, pragma, -1, &s, nullptr) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW)
+    value = sqlite3_column_int64(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return value;
+}
+
 /// `clients` threads, each with its own connection (as separate processes would have), each
 /// querying the index `per_client` times in turn over `queries`: every latency, and the errors.
 struct LoadResult {
@@ -242,19 +266,25 @@ LoadResult concurrent_queries(const std::string& location, const std::vector<Fin
   return out;
 }
 
-/// `bulk`: on PostgreSQL, the index's primary key is dropped before the load and built after it
-/// (docs/database.md, "A first load of millions"), instead of kept up to date row by row.
+/// `bulk`: the index is built after the load (docs/database.md, "A first load of millions")
+/// instead of kept up to date row by row: on PostgreSQL its primary key is dropped before and
+/// added after; on SQLite, whose key is the table's (WITHOUT ROWID), the rows go into a plain
+/// table and are copied into the keyed one in key order at the end.
 /// `compared`: how many of the 20 queries also run exhaustively (recall is over those);
 /// `self_join`: whether the LSH self-join in SQL is timed too.
-/// `store_options`: how the store is opened for the load (SQLite's page cache).
-void synthetic_store(std::size_t n, bool postgres, bool bulk, int compared, bool self_join,
-                     const StoreOptions& store_options) {
+void synthetic_store(std::size_t n, bool postgres, bool bulk, int compared, bool self_join) {
   const std::string location = postgres ? fixtures::PostgresServer::instance().create_database()
                                         : fresh_store_path("shapeprint_bench_store.db");
   const char* backend = postgres ? "PostgreSQL" : "SQLite";
   const StoreHeader h = default_header();
-  auto store = create_store(location, h, store_options);
-  if (bulk) run_sql(location, "ALTER TABLE lsh_buckets DROP CONSTRAINT lsh_buckets_pkey");
+  auto store = create_store(location, h);
+  if (bulk && postgres)
+    run_sql(location, "ALTER TABLE lsh_buckets DROP CONSTRAINT lsh_buckets_pkey");
+  if (bulk && !postgres)
+    run_sqlite(location,
+               "ALTER TABLE lsh_buckets RENAME TO lsh_buckets_keyed; CREATE TABLE "
+               "lsh_buckets(band INTEGER NOT NULL, bucket INTEGER NOT NULL, shape INTEGER NOT "
+               "NULL)");
   std::mt19937_64 rng(5);
   const int m = h.params.m;
   std::vector<std::uint64_t> common(m);
@@ -292,9 +322,16 @@ void synthetic_store(std::size_t n, bool postgres, bool bulk, int compared, bool
               bulk ? ", index built after the load" : "");
   if (bulk) {
     const auto t = Clock::now();
-    run_sql(location,
-            "SET maintenance_work_mem = '1GB'; ALTER TABLE lsh_buckets ADD PRIMARY KEY (band, "
-            "bucket, shape)");
+    if (postgres)
+      run_sql(location,
+              "SET maintenance_work_mem = '1GB'; ALTER TABLE lsh_buckets ADD PRIMARY KEY (band, "
+              "bucket, shape)");
+    else
+      run_sqlite(location,
+                 "PRAGMA cache_size = -1048576; BEGIN; INSERT INTO lsh_buckets_keyed SELECT band, "
+                 "bucket, shape FROM lsh_buckets ORDER BY band, bucket, shape; DROP TABLE "
+                 "lsh_buckets; ALTER TABLE lsh_buckets_keyed RENAME TO lsh_buckets; COMMIT; "
+                 "PRAGMA wal_checkpoint(TRUNCATE)");
     const double index_seconds = seconds_since(t);
     std::printf(
         "Load without the index: %.0f shapes/s; building the index afterwards took %.1f s, so "
@@ -306,6 +343,12 @@ void synthetic_store(std::size_t n, bool postgres, bool bulk, int compared, bool
       "%zu shapes added in batches of %zu (one client): %.0f shapes/s (storing only). Size: "
       "%.1f MB, %.1f kB per shape.\n\n",
       n, batch, n / add_seconds, bytes / 1e6, bytes / 1e3 / n);
+  if (!postgres) {
+    const long long free_pages = sqlite_pragma(location, "PRAGMA freelist_count"),
+                    page = sqlite_pragma(location, "PRAGMA page_size");
+    std::printf("Of that, %.1f MB are free pages (%.1f kB per shape in use).\n\n",
+                free_pages * page / 1e6, (bytes - free_pages * page) / 1e3 / n);
+  }
   if (postgres) {
     // Straight after a bulk load the planner has no statistics on the new rows.
     const LoadResult before = concurrent_queries(location, queries, 1, 20);
@@ -400,21 +443,15 @@ int bench_main(int argc, char** argv) {
                  "of the 20 store queries, those also run exhaustively")
       ->check(CLI::Range(1, 20));
   app.add_flag("--no-self-join", no_self_join, "do not time the stores' LSH self-join");
-  app.add_flag("--bulk", bulk,
-               "PostgreSQL: drop the index's primary key before the load and build it after");
+  app.add_flag("--bulk", bulk, "build the stores' bucket index after the load, not row by row");
   app.add_option("--backends", backends, "stores to fill: sqlite, postgresql")
       ->check(CLI::IsMember({"sqlite", "postgresql"}));
   app.add_flag("--no-real", no_real, "skip the real shared shapes");
-  StoreOptions store_options;
-  app.add_option("--sqlite-cache-mb", store_options.cache_mb,
-                 "SQLite: the page cache of the loading connection")
-      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (synthetic > 0) synthetic_in_memory(synthetic, queries, std::min(queries, exhaustive_queries));
   if (store_shapes > 0)
     for (const std::string& backend : backends)
-      synthetic_store(store_shapes, backend == "postgresql", bulk && backend == "postgresql",
-                      store_compared, !no_self_join, store_options);
+      synthetic_store(store_shapes, backend == "postgresql", bulk, store_compared, !no_self_join);
   if (!no_real) real_shapes();
   return 0;
 }

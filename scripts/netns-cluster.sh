@@ -4,7 +4,9 @@
 # only by its own address. The client runs `python3 -m shapeprint.distributed add` of the
 # labelled shared meshes into a store on the server; one worker "host" is killed (every process
 # of its namespace) while the job runs; the job must still finish with every file stored exactly
-# once. Everything is torn down at the end, also on failure.
+# once. Then, w2 back, `python3 -m shapeprint.distributed matrix` joins the stored shapes in
+# blocks on the two workers, which must equal the client's own join. Everything is torn down at
+# the end, also on failure.
 #
 #   scripts/netns-cluster.sh SHAPEPRINT_CLI PYTHONPATH_DIR DATA_DIR   (SHAPEPRINT_DATA overrides)
 #
@@ -97,19 +99,24 @@ in_ns client "$cli" db init -q "$store" --normalize diagonal
 export PYTHONPATH=$python_dir
 in_ns sched dask-scheduler --host "${address[sched]}" --port 8786 --no-dashboard \
   > "$work/scheduler.log" 2>&1 &
-for w in w1 w2; do
-  in_ns "$w" dask-worker "tcp://${address[sched]}:8786" --host "${address[$w]}" --nworkers 1 \
-    --nthreads 1 --no-dashboard > "$work/$w.log" 2>&1 &
-done
-for _ in $(seq 100); do
-  workers=$(in_ns client "$python" -c "
+start_worker() {
+  in_ns "$1" dask-worker "tcp://${address[sched]}:8786" --host "${address[$1]}" --nworkers 1 \
+    --nthreads 1 --no-dashboard >> "$work/$1.log" 2>&1 &
+}
+wait_for_two_workers() {
+  for _ in $(seq 100); do
+    workers=$(in_ns client "$python" -c "
 from distributed import Client
 c = Client('tcp://${address[sched]}:8786', timeout=5)
 print(len(c.scheduler_info()['workers']))" 2> /dev/null || echo 0)
-  [[ $workers == 2 ]] && break
-  sleep 0.2
-done
-[[ $workers == 2 ]] || fail "two workers did not join the scheduler (see $work/*.log)"
+    [[ $workers == 2 ]] && return
+    sleep 0.2
+  done
+  fail "two workers did not join the scheduler (see $work/*.log)"
+}
+start_worker w1
+start_worker w2
+wait_for_two_workers
 
 count() {
   in_ns client "$pg_bin/psql" -qtA -h "${address[db]}" -U postgres -d shapes -c "$1"
@@ -153,3 +160,26 @@ first=$(in_ns client "$cli" db query "$store" "${files[0]}" --top 1 --json \
 [[ $first == "$(basename "${files[0]%.*}") 1.0" ]] || fail "query of ${files[0]} gave: $first"
 echo "cluster: $expected files stored exactly once by 2 worker hosts in $milliseconds ms; worker" \
   "host w2 killed after $stored_at_kill were stored"
+
+# The join on the cluster, w2 back: every pair of the stored shapes once, with the values one
+# block computed on the client gives.
+start_worker w2
+wait_for_two_workers
+start=$(date +%s%N)
+in_ns client "$python" -m shapeprint.distributed matrix "$store" --min 0 --block 16 \
+  --scheduler "tcp://${address[sched]}:8786" --csv "$work/pairs.csv" -q \
+  || fail "the distributed matrix failed"
+milliseconds=$((($(date +%s%N) - start) / 1000000))
+in_ns client "$python" - "$store" "$work/pairs.csv" << 'EOF' || fail "the distributed matrix differs"
+import csv, sys
+import shapeprint
+store = shapeprint.Store(sys.argv[1])
+n = len(store)
+whole = [[a, b, f"{r:.4f}"] for a, b, r in store.resemblance_block((0, n), (0, n), 0.0)]
+rows = list(csv.reader(open(sys.argv[2])))[1:]
+assert len(whole) == n * (n - 1) // 2, len(whole)
+assert rows == whole, "the blocks' pairs are not the whole matrix's"
+EOF
+pairs=$(($(wc -l < "$work/pairs.csv") - 1))
+echo "cluster: the matrix of $expected stored shapes, $pairs pairs, joined in blocks of 16 by 2" \
+  "worker hosts in $milliseconds ms, equal to the client's own"

@@ -96,15 +96,7 @@ class Store {
       result = search_store(*store_, query, options);
     }
     py::list out;  // the fields of `db query --json`
-    for (const SearchHit& hit : result.hits) {
-      py::dict d;
-      d["name"] = hit.record.name;
-      d["resemblance"] = hit.resemblance;
-      d["matches"] = hit.matches;
-      d["label"] = hit.record.label;
-      d["source"] = hit.record.source;
-      out.append(d);
-    }
+    for (const SearchHit& hit : result.hits) out.append(from_json(to_json(hit)));
     return out;
   }
 
@@ -116,6 +108,17 @@ class Store {
   std::vector<std::string> names() {
     std::vector<std::string> out;
     for (const ShapeRecord& r : store_->list()) out.push_back(r.name);
+    return out;
+  }
+
+  py::list resemblance_block(StoreRange rows, StoreRange columns, double min_resemblance) {
+    std::vector<ResemblancePair> pairs;
+    {
+      const py::gil_scoped_release release;
+      pairs = shapeprint::resemblance_block(*store_, rows, columns, min_resemblance);
+    }
+    py::list out;
+    for (const ResemblancePair& p : pairs) out.append(py::make_tuple(p.a, p.b, p.resemblance));
     return out;
   }
 
@@ -192,6 +195,11 @@ void bind_store(py::module_& m) {
            "The fingerprint `add` would store for a Surface or file (normalised and fingerprinted "
            "under the store's parameters), or a Fingerprint checked against them.")
       .def("names", &Store::names, "The stored shapes' names, in the order they were added.")
+      .def("resemblance_block", &Store::resemblance_block, py::arg("rows"), py::arg("columns"),
+           py::arg("min_resemblance") = 0.0,
+           "[(a, b, resemblance)]: the stored pairs, one at a position in rows = (first, end) "
+           "and one at a later position in columns, resembling at least min_resemblance (one "
+           "block of the matrix shapeprint.distributed.matrix tiles).")
       .def("remove", &Store::remove, py::arg("names"),
            "Removes the named shapes in one transaction (ValueError, nothing removed, when one "
            "is not stored).")

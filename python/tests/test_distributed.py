@@ -81,3 +81,42 @@ def test_the_command_line_reports_and_exits_non_zero_for_a_skipped_file(cli, dat
     assert f"skipped {bad}: {bad}: line 1: expected the OFF keyword" in done.stderr
     assert "stored 1, already stored 0, skipped 1" in done.stderr
     assert shapeprint.Store(db).names() == ["cup_033"]
+
+
+def test_matrix_on_the_cluster_gives_every_pair_once_as_one_block_does(cli, data, tmp_path,
+                                                                        cluster):
+    folder = data / "retrieval/shrec07_watertight"
+    meshes = sorted(folder.glob("*.off"))[:9]
+    location = str(tmp_path / "join.db")
+    subprocess.run([cli, "db", "init", location, "--normalize", "diagonal", "--m", "200", "-q"],
+                   check=True)
+    shapeprint.Store(location).add([str(m) for m in meshes])
+    whole = shapeprint.Store(location).resemblance_block((0, 9), (0, 9), 0.0)
+    assert len(whole) == 36
+    tiled = distributed.matrix(location, min_resemblance=0.0, block=4, client=cluster,
+                               progress=False)
+    assert tiled["blocks"] == 6 and tiled["shapes"] == 9
+    assert tiled["pairs"] == whole  # the same pairs, values and order
+    strong = distributed.matrix(location, min_resemblance=0.05, block=2, client=cluster,
+                                progress=False)
+    assert strong["pairs"] == [p for p in whole if p[2] >= 0.05]
+    with pytest.raises(ValueError):
+        distributed.matrix(location, min_resemblance=1.5, client=cluster)
+
+
+def test_the_matrix_command_writes_a_csv(cli, data, tmp_path):
+    folder = data / "retrieval/shrec07_watertight"
+    meshes = sorted(folder.glob("ant_*.off"))
+    location = str(tmp_path / "ants.db")
+    subprocess.run([cli, "db", "init", location, "--normalize", "diagonal", "--m", "200", "-q"],
+                   check=True)
+    shapeprint.Store(location).add([str(m) for m in meshes])
+    out = tmp_path / "pairs.csv"
+    run = subprocess.run(["/usr/bin/python3", "-m", "shapeprint.distributed", "matrix", location,
+                          "--min", "0", "--workers", "1", "--csv", str(out), "-q"],
+                         capture_output=True, text=True, env=os.environ)
+    assert run.returncode == 0, run.stderr
+    rows = out.read_text().splitlines()
+    assert rows[0] == "a,b,resemblance"
+    assert len(rows) == 1 + len(meshes) * (len(meshes) - 1) // 2
+    assert "pairs resembling at least 0.0" in run.stderr

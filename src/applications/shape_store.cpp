@@ -1,5 +1,7 @@
 #include "shapeprint/applications/shape_store.h"
 
+#include <algorithm>
+#include <map>
 #include <stdexcept>
 
 #include "shapeprint/util/parallel.h"
@@ -151,6 +153,47 @@ Collection load_collection(FingerprintStore& store,
     if (auto it = labels.find(r.name); it != labels.end()) r.label = it->second;
   c.resemblance = resemblance_matrix(packed);
   return c;
+}
+
+std::vector<ResemblancePair> resemblance_block(FingerprintStore& store, StoreRange rows,
+                                               StoreRange columns, double min_resemblance) {
+  if (rows.second < rows.first || columns.second < columns.first)
+    throw std::invalid_argument("a block's range ends before it starts");
+  const std::vector<ShapeRecord> records = store.list();
+  const auto cut = [&](StoreRange r) {
+    return StoreRange{std::min(r.first, records.size()), std::min(r.second, records.size())};
+  };
+  rows = cut(rows);
+  columns = cut(columns);
+  // The keys of a range, row k holding the shape at position range.first + k.
+  const auto keys_of = [&](StoreRange r) {
+    std::vector<std::int64_t> ids;
+    for (std::size_t i = r.first; i < r.second; ++i) ids.push_back(records[i].id);
+    std::vector<std::size_t> row(r.second - r.first);
+    PackedFingerprints packed =
+        ids.empty() ? PackedFingerprints(store.header().params.m) : store.load_keys(ids);
+    std::map<std::int64_t, std::size_t> row_of;
+    for (std::size_t k = 0; k < packed.size(); ++k) row_of[packed.id(k)] = k;
+    for (std::size_t k = 0; k < ids.size(); ++k) row[k] = row_of.at(ids[k]);
+    return std::pair{std::move(packed), std::move(row)};
+  };
+  const auto [row_keys, row_index] = keys_of(rows);
+  const auto [column_keys, column_index] =
+      columns == rows ? std::pair{row_keys, row_index} : keys_of(columns);
+  const int m = store.header().params.m;
+  std::vector<std::vector<ResemblancePair>> found(rows.second - rows.first);
+  tbb::parallel_for(std::size_t{0}, found.size(), [&](std::size_t k) {
+    const std::size_t i = rows.first + k;
+    for (std::size_t j = std::max(columns.first, i + 1); j < columns.second; ++j) {
+      const int matches = matching_keys(row_keys.keys(row_index[k]),
+                                        column_keys.keys(column_index[j - columns.first]), m);
+      const double r = static_cast<double>(matches) / m;
+      if (r >= min_resemblance) found[k].push_back({records[i].name, records[j].name, r, matches});
+    }
+  });
+  std::vector<ResemblancePair> out;
+  for (auto& pairs : found) out.insert(out.end(), pairs.begin(), pairs.end());
+  return out;
 }
 
 }  // namespace shapeprint

@@ -52,10 +52,6 @@ class Connection {
     }
     sqlite3_extended_result_codes(db_, 1);
     sqlite3_busy_timeout(db_, static_cast<int>(1000 * options.lock_timeout_seconds));
-    // A negative cache_size counts KiB; the pages are taken only as they are read.
-    const std::string cache =
-        "PRAGMA cache_size = -" + std::to_string(std::max<std::size_t>(1, options.cache_mb) * 1024);
-    sqlite3_exec(db_, cache.c_str(), nullptr, nullptr, nullptr);
   }
   ~Connection() { sqlite3_close(db_); }
   Connection(const Connection&) = delete;
@@ -193,6 +189,12 @@ class SqliteStore final : public FingerprintStore {
     Statement bucket(*c_,
                      "INSERT OR IGNORE INTO lsh_buckets(band, bucket, shape) VALUES (?, ?, ?)");
     Statement exists(*c_, "SELECT 1 FROM shapes WHERE name = ?");
+    struct BucketRow {
+      long long band, bucket, shape;
+      auto operator<=>(const BucketRow&) const = default;
+    };
+    std::vector<BucketRow> rows;
+    rows.reserve(shapes.size() * static_cast<std::size_t>(header_.lsh.bands));
     for (const StoredShape& s : shapes) {
       exists.reset();
       exists.bind(1, s.record.name);
@@ -214,11 +216,16 @@ class SqliteStore final : public FingerprintStore {
       insert.step("cannot store shape '" + s.record.name + "'");
       const long long id = sqlite3_last_insert_rowid(c_->get());
       const std::vector<long long> buckets = bucket_columns(row.key_values, header_.lsh);
-      for (std::size_t b = 0; b < buckets.size(); ++b) {
-        bucket.reset();
-        bucket.bind(1, static_cast<long long>(b)).bind(2, buckets[b]).bind(3, id);
-        bucket.step("cannot index shape '" + s.record.name + "'");
-      }
+      for (std::size_t b = 0; b < buckets.size(); ++b)
+        rows.push_back({static_cast<long long>(b), buckets[b], id});
+    }
+    // In the index's order: the batch's rows then go into the B-tree's pages one after another
+    // rather than each to a random page.
+    std::sort(rows.begin(), rows.end());
+    for (const BucketRow& r : rows) {
+      bucket.reset();
+      bucket.bind(1, r.band).bind(2, r.bucket).bind(3, r.shape);
+      bucket.step("cannot index the shapes");
     }
     t.commit();
   }

@@ -79,6 +79,25 @@ std::vector<ShapeRecord> add_to_store(FingerprintStore& store,
                                       const std::vector<std::string>& sources,
                                       const AddOptions& options);
 
+/// Two stored shapes and their estimated resemblance.
+struct ResemblancePair {
+  std::string a, b;  ///< stored names, a before b in the store's order (list())
+  double resemblance = 0.0;
+  int matches = 0;  ///< agreeing min-hashes
+};
+
+/// Positions [first, second) in the store's order (list()).
+using StoreRange = std::pair<std::size_t, std::size_t>;
+
+/// One block of the collection's resemblance matrix, as a worker of `python3 -m
+/// shapeprint.distributed matrix` computes it: the pairs of one shape at a position in `rows`
+/// and one at a later position in `columns` whose estimated resemblance reaches
+/// `min_resemblance`, ordered by those positions. The blocks of rows <= columns of a tiling give
+/// every pair once. Only the two ranges' keys are read. Ranges are cut to the store's size;
+/// std::invalid_argument for one that ends before it starts.
+std::vector<ResemblancePair> resemblance_block(FingerprintStore& store, StoreRange rows,
+                                               StoreRange columns, double min_resemblance);
+
 /// Every stored shape and the estimated resemblance of every pair (what `embed` and `evaluate`
 /// work on); `labels` (e.g. read_labels of a labels file) replace the stored labels of the shapes
 /// they name (std::invalid_argument when they name none).

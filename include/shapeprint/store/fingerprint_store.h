@@ -112,10 +112,6 @@ struct StoreOptions {
   /// How long a writer waits for another one to finish before giving up with an InputError
   /// ("locked"). Adds hold the lock only while storing already computed fingerprints.
   double lock_timeout_seconds = 60.0;
-  /// SQLite: the most memory the connection's page cache may take. Adding to a large store
-  /// inserts into the bucket index at random places, so a cache that holds the index keeps
-  /// adds from waiting on reads (docs/performance.md, "SQLite at 10^6").
-  std::size_t cache_mb = 512;
 };
 
 /// True for a PostgreSQL connection URI (postgresql://, postgres://) or key=value DSN.

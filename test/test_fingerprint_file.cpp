@@ -310,7 +310,9 @@ std::filesystem::path older_file(const Fingerprint& fp, int version) {
 
 TEST(FingerprintFile, VersionFiveFileIsReadWithWholeEntries) {
   const Fingerprint fp = sample_fingerprint(16, 3);
-  const Fingerprint back = read_fingerprint(older_file(fp, 5).string());
+  const std::string path = older_file(fp, 5).string();
+  EXPECT_EQ(fingerprint_file_version(path), 5u);
+  const Fingerprint back = read_fingerprint(path);
   EXPECT_EQ(entry_form(back), EntryForm::Whole);
   EXPECT_EQ(back.params, fp.params);
   EXPECT_DOUBLE_EQ(estimate_resemblance(back, fp).resemblance, 1.0);

@@ -99,12 +99,15 @@ void run(const InfoCommand& c) {
     return;
   }
   const std::vector<Fingerprint> scales = read_fingerprint_scales(c.path);
+  const std::uint32_t version = fingerprint_file_version(c.path);  // an older file's own
   if (c.json) {
-    print_json(to_json(scales, c.entries));
+    nlohmann::json out = to_json(scales, c.entries);
+    out["format_version"] = version;
+    print_json(out);
     return;
   }
-  std::printf("file            %s (format version %u, %zu scale%s)\n", c.path.c_str(),
-              kFingerprintFormatVersion, scales.size(), scales.size() > 1 ? "s" : "");
+  std::printf("file            %s (format version %u, %zu scale%s)\n", c.path.c_str(), version,
+              scales.size(), scales.size() > 1 ? "s" : "");
   std::printf("shape           %s\n", scales[0].name.c_str());
   for (const Fingerprint& fp : scales) print_scale(fp);
 }

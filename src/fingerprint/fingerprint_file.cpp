@@ -234,6 +234,14 @@ std::vector<Fingerprint> read_fingerprint_scales(const std::string& path) {
   return decode_fingerprint(read_whole_file(path), path);
 }
 
+std::uint32_t fingerprint_file_version(const std::string& path) {
+  const std::string data = read_whole_file(path);
+  decode_fingerprint(data, path);  // the checks of a read
+  ByteReader r(data, data.size() - 8, path);
+  r.bytes(sizeof(kMagic));
+  return r.u32();
+}
+
 std::vector<Fingerprint> decode_fingerprint(const std::string& data, const std::string& path) {
   if (data.size() < sizeof(kMagic) + 4 || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
     throw InputError(path, "not a shapeprint fingerprint (bad magic)");

@@ -24,6 +24,10 @@ void write_fingerprint(const Fingerprint& fingerprint, const std::string& path);
 /// magic, another format version, truncation, a checksum mismatch or an invalid header.
 std::vector<Fingerprint> read_fingerprint_scales(const std::string& path);
 
+/// The format version the file at `path` was written in (its header; the same errors as
+/// read_fingerprint_scales for a file that is not a readable fingerprint).
+std::uint32_t fingerprint_file_version(const std::string& path);
+
 /// Whether `path` names a fingerprint file (by its ".fp" extension), not a mesh or scan.
 bool is_fingerprint_file(const std::string& path);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "shapeprint/util/parallel.h"
@@ -177,9 +178,12 @@ std::vector<ResemblancePair> resemblance_block(FingerprintStore& store, StoreRan
     for (std::size_t k = 0; k < ids.size(); ++k) row[k] = row_of.at(ids[k]);
     return std::pair{std::move(packed), std::move(row)};
   };
-  const auto [row_keys, row_index] = keys_of(rows);
-  const auto [column_keys, column_index] =
-      columns == rows ? std::pair{row_keys, row_index} : keys_of(columns);
+  const auto row_side = keys_of(rows);
+  // A diagonal block compares its keys with themselves: read once, not copied.
+  std::optional<decltype(keys_of(columns))> other_side;
+  if (columns != rows) other_side = keys_of(columns);
+  const auto& [row_keys, row_index] = row_side;
+  const auto& [column_keys, column_index] = other_side ? *other_side : row_side;
   const int m = store.header().params.m;
   std::vector<std::vector<ResemblancePair>> found(rows.second - rows.first);
   tbb::parallel_for(std::size_t{0}, found.size(), [&](std::size_t k) {

@@ -86,6 +86,7 @@ add_library(shapeprint
   src/alignment/align_scans.cpp
   src/alignment/refine_poses.cpp
   src/alignment/aligned_overlaps.cpp
+  src/alignment/surface_agreement.cpp
   src/retrieval/lsh_bands.cpp
   src/retrieval/packed_fingerprints.cpp
   src/retrieval/lsh_index.cpp

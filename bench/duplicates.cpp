@@ -6,8 +6,9 @@
 // what finds them: a file hash (sha256), a canonical vertex hash (sorted rounded coordinates),
 // Osada's D2 shape distribution and plain resemblance (each at the threshold best on the
 // development half), and `duplicates` itself. Positives are (original, variant) pairs; pairs of
-// two variants of one model (and a merged file with the other model's family) count neither way;
-// every other pair is a negative, other models of the same class among them.
+// two variants of one model (and a merged file with the other model's family, and the families
+// of two meshes of bench/derived_models.tsv) count neither way; every other pair is a negative,
+// other models of the same class among them.
 //
 //   build/bench/duplicates [--half dev|val|both] [--only NAME...] [--cgal DIR] [--keep DIR]
 #include <openssl/sha.h>
@@ -41,9 +42,10 @@ using namespace shapeprint;
 namespace {
 
 struct File {
-  std::string path, kind;  ///< kind "original" or the variant's
-  int family = 0;          ///< index of the model it was made from
-  int other_family = -1;   ///< a merged file's second model
+  std::string path, kind;             ///< kind "original" or the variant's
+  int family = 0;                     ///< index of the model it was made from
+  int other_family = -1;              ///< a merged file's second model
+  std::vector<int> derived_families;  ///< models of one surface with this one (derived_models.tsv)
 };
 
 /// Every triangle split into four at its edge midpoints (shared midpoints merged by the reader).
@@ -127,7 +129,7 @@ void write_variants(const Surface& mesh, const Surface& other, int family, int o
   auto add = [&](const std::string& kind, const Surface& s, const std::string& extension) {
     const std::string path = (dir / (name + "_" + kind + extension)).string();
     write_surface(s, path);
-    files.push_back({path, kind, family, kind == "merged" ? other_family : -1});
+    files.push_back({path, kind, family, kind == "merged" ? other_family : -1, {}});
   };
   const std::uint64_t seed = 1000 + static_cast<std::uint64_t>(family);
   const Eigen::Matrix4d motion = fixtures::random_rigid_motion(seed, diagonal).matrix();
@@ -166,7 +168,8 @@ const std::vector<std::string> kKinds = {
     "inches",   "metres",    "decimated-50", "decimated-10", "subdivided", "remeshed",
     "mirrored", "noisy-0.2", "noisy-0.5",    "cut-70",       "merged",     "plate"};
 const std::set<std::string> kPartKinds = {"cut-70", "merged", "plate"};
-constexpr double kPermissiveResemblance = 0.01, kPermissiveContainment = 0.2;
+constexpr double kPermissiveResemblance = 0.01, kPermissiveContainment = 0.2,
+                 kPermissiveSurfaceShare = 0.5;
 
 enum class Truth { Positive, Negative, Either };
 
@@ -176,6 +179,8 @@ Truth truth(const File& a, const File& b) {
     return Truth::Either;
   }
   if (a.other_family == b.family || b.other_family == a.family) return Truth::Either;
+  if (std::count(a.derived_families.begin(), a.derived_families.end(), b.family))
+    return Truth::Either;
   return Truth::Negative;
 }
 
@@ -316,16 +321,46 @@ struct Half {
   double job_seconds = 0;
 };
 
-Half build_half(const std::vector<bench::SetEntry>& entries, const std::string& data,
-                const std::string& cgal, const std::filesystem::path& dir) {
+/// bench/derived_models.tsv: pairs of mesh names that are one surface.
+std::vector<std::pair<std::string, std::string>> read_derived(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file + ": cannot read the list of derived models");
+  std::vector<std::pair<std::string, std::string>> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t tab = line.find('\t'), second = line.find('\t', tab + 1);
+    if (tab == std::string::npos || second == std::string::npos)
+      throw std::runtime_error(file + ": a line without three fields: " + line);
+    out.emplace_back(line.substr(0, tab), line.substr(tab + 1, second - tab - 1));
+  }
+  return out;
+}
+
+Half build_half(const std::vector<bench::SetEntry>& entries,
+                const std::vector<std::pair<std::string, std::string>>& derived,
+                const std::string& data, const std::string& cgal,
+                const std::filesystem::path& dir) {
   Half h;
   std::vector<Surface> meshes;
   for (const auto& e : entries) meshes.push_back(read_surface(e.file(data, cgal)));
   for (std::size_t k = 0; k < entries.size(); ++k) {
-    h.files.push_back({entries[k].file(data, cgal), "original", static_cast<int>(k)});
+    h.files.push_back({entries[k].file(data, cgal), "original", static_cast<int>(k), -1, {}});
     const std::size_t other = (k + 1) % entries.size();
     write_variants(meshes[k], meshes[other], static_cast<int>(k), static_cast<int>(other),
                    entries[k].name(), dir, h.files);
+  }
+  std::map<std::string, int> family_of;
+  for (std::size_t k = 0; k < entries.size(); ++k)
+    family_of[entries[k].name()] = static_cast<int>(k);
+  for (const auto& [x, y] : derived) {
+    if (!family_of.count(x) || !family_of.count(y)) continue;  // in different halves
+    const int fx = family_of[x], fy = family_of[y];
+    for (File& f : h.files)
+      if (f.family == fx)
+        f.derived_families.push_back(fy);
+      else if (f.family == fy)
+        f.derived_families.push_back(fx);
   }
   std::vector<std::string> paths;
   for (const File& f : h.files) paths.push_back(f.path);
@@ -336,6 +371,7 @@ Half build_half(const std::vector<bench::SetEntry>& entries, const std::string& 
   options.show_progress = true;
   options.min_resemblance = kPermissiveResemblance;
   options.min_containment = kPermissiveContainment;
+  options.min_surface_share = kPermissiveSurfaceShare;
   h.found = find_duplicates(paths, options);
   h.job_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ParameterRequest request;
@@ -357,6 +393,7 @@ Half build_half(const std::vector<bench::SetEntry>& entries, const std::string& 
 struct Thresholds {
   double d2 = 0, resemblance = 0;
   double dup_resemblance = 0, dup_containment = 0;  ///< of `duplicates`: verified values
+  double surface_share = 0;  ///< DuplicateOptions::min_surface_share, at the other defaults
   /// DuplicateOptions::part_size_ratio (0: a pair resembling as a variant is never a part)
   double part_size_ratio = DuplicateOptions{}.part_size_ratio;
 };
@@ -365,9 +402,11 @@ struct Thresholds {
 /// `min_c` (over its permissive run); with `parts`, `mirrored` and `others_as_part`, how many
 /// positive part kinds it relates as parts, by model whether it flags the mirrored copy it finds,
 /// and how many positive pairs of the other kinds (copies and variants) it calls parts.
+/// With `surface_share` the surface check counts too (DuplicateOptions::min_surface_share); its
+/// comparisons were made for the pairs the library's defaults compare.
 PairSet dup_pairs(const Half& h, double min_r, double min_c, double part_size_ratio,
-                  int* parts = nullptr, std::map<int, bool>* mirrored = nullptr,
-                  int* others_as_part = nullptr) {
+                  std::optional<double> surface_share, int* parts = nullptr,
+                  std::map<int, bool>* mirrored = nullptr, int* others_as_part = nullptr) {
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < h.files.size(); ++i) index[h.files[i].path] = static_cast<int>(i);
   // The library's rule at these thresholds (a pair found through a piece has verified 0).
@@ -376,6 +415,8 @@ PairSet dup_pairs(const Half& h, double min_r, double min_c, double part_size_ra
   rule.copy_resemblance = 1;
   rule.min_containment = min_c;
   rule.part_size_ratio = part_size_ratio;
+  rule.surface_check = surface_share.has_value();
+  rule.min_surface_share = surface_share.value_or(1.0);
   PairSet found;
   for (const DuplicatePair& p : h.found.pairs) {
     const std::optional<Relation> relation = relation_at(p, rule);
@@ -404,7 +445,7 @@ std::pair<double, double> choose_dup_thresholds(const Half& h, double part_size_
   for (double r = 0.05; r <= 0.501; r += 0.025) resemblances.push_back(r);
   for (double r : resemblances)
     for (double c = 0.2; c <= 0.951; c += 0.05) {
-      const Score s = score(h.files, dup_pairs(h, r, c, part_size_ratio));
+      const Score s = score(h.files, dup_pairs(h, r, c, part_size_ratio, std::nullopt));
       const bool ok = s.precision() >= 0.99;
       if ((ok && (!met || s.recall() > best_recall)) || (!ok && !met && s.f1() > best_f1)) {
         best = {r, c};
@@ -413,6 +454,27 @@ std::pair<double, double> choose_dup_thresholds(const Half& h, double part_size_
         met = met || ok;
       }
     }
+  return best;
+}
+
+/// The surface share with the highest recall at precision >= 0.99 on `h` at the library's other
+/// defaults, over 0.50-0.99, else the highest F1.
+double choose_surface_share(const Half& h, double part_size_ratio) {
+  const DuplicateOptions defaults;
+  double best = 0.99, best_recall = -1, best_f1 = -1;
+  bool met = false;
+  for (int k = 50; k <= 99; ++k) {
+    const double share = 0.01 * k;
+    const Score s = score(h.files, dup_pairs(h, defaults.min_resemblance, defaults.min_containment,
+                                             part_size_ratio, share));
+    const bool ok = s.precision() >= 0.99;
+    if ((ok && (!met || s.recall() > best_recall)) || (!ok && !met && s.f1() > best_f1)) {
+      best = share;
+      best_recall = s.recall();
+      best_f1 = s.f1();
+      met = met || ok;
+    }
+  }
   return best;
 }
 
@@ -442,11 +504,13 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
     if (f.kind == "original") asymmetric[f.family] = mirror_asymmetry(read_surface(f.path)) > 0.01;
   const int asymmetric_models = static_cast<int>(
       std::count_if(asymmetric.begin(), asymmetric.end(), [](const auto& a) { return a.second; }));
-  // Parts related as parts and mirrored copies flagged at `duplicates`' thresholds r and c.
-  auto relations = [&](double r, double c) {
+  // Parts related as parts and mirrored copies flagged at `duplicates`' thresholds r and c (and
+  // the surface check at `share`).
+  auto relations = [&](double r, double c, std::optional<double> share) {
     int parts = 0, mirrored = 0, asymmetric_flagged = 0, others_as_part = 0;
     std::map<int, bool> flagged;
-    const PairSet found = dup_pairs(h, r, c, t.part_size_ratio, &parts, &flagged, &others_as_part);
+    const PairSet found =
+        dup_pairs(h, r, c, t.part_size_ratio, share, &parts, &flagged, &others_as_part);
     for (const auto& [family, flag] : flagged) {
       mirrored += flag;
       asymmetric_flagged += flag && asymmetric.at(family);
@@ -460,46 +524,56 @@ void report(const std::string& title, const Half& h, const Thresholds& t) {
                   asymmetric_models);
     return std::pair{found, std::string(line)};
   };
-  const auto [found, chosen_relations] = relations(t.dup_resemblance, t.dup_containment);
-  methods["duplicates"] = score(h.files, found);
   const DuplicateOptions defaults;
-  const auto [found_at_defaults, default_relations] =
-      relations(defaults.min_resemblance, defaults.min_containment);
+  const double r0 = defaults.min_resemblance, c0 = defaults.min_containment;
+  auto verified_text = [](double r, double c) {
+    return "verified >= " + std::to_string(r).substr(0, 5) +
+           ", containment >= " + std::to_string(c).substr(0, 4);
+  };
+  struct Row {
+    std::string name, threshold;
+  };
+  std::vector<Row> rows = {{"sha256", "equal"},
+                           {"vertex hash", "equal"},
+                           {"D2", "L1 <= " + std::to_string(t.d2).substr(0, 5)},
+                           {"resemblance", ">= " + std::to_string(t.resemblance).substr(0, 5)}};
+  const auto [found, chosen_relations] = relations(t.dup_resemblance, t.dup_containment, {});
+  methods["duplicates"] = score(h.files, found);
+  rows.push_back({"duplicates", verified_text(t.dup_resemblance, t.dup_containment)});
+  methods["without the surface check"] = score(h.files, relations(r0, c0, {}).first);
+  rows.push_back({"without the surface check", verified_text(r0, c0)});
+  methods["surface share chosen on development"] =
+      score(h.files, relations(r0, c0, t.surface_share).first);
+  rows.push_back({"surface share chosen on development",
+                  verified_text(r0, c0) +
+                      ", surface share >= " + std::to_string(t.surface_share).substr(0, 4)});
+  const auto [found_at_defaults, default_relations] = relations(r0, c0, defaults.min_surface_share);
   methods["duplicates at the library's defaults"] = score(h.files, found_at_defaults);
+  rows.push_back({"duplicates at the library's defaults",
+                  verified_text(r0, c0) + ", surface share >= " +
+                      std::to_string(defaults.min_surface_share).substr(0, 4)});
 
-  const std::vector<std::string> order = {"sha256", "vertex hash", "D2", "resemblance",
-                                          "duplicates"};
   std::printf("\n## %s: %zu files (%zu models)\n\n", title.c_str(), n, n / (kKinds.size() + 1));
   std::printf(
       "| method | threshold | precision | recall | recall without decimated-10 "
       "|\n|---|---|---|---|---|\n");
-  std::vector<std::string> rows = order;
-  rows.push_back("duplicates at the library's defaults");
-  for (const std::string& m : rows) {
-    const Score& s = methods[m];
+  for (const Row& row : rows) {
+    const Score& s = methods[row.name];
     int found10 = 0, of10 = 0;
     for (const auto& [kind, counts] : s.per_kind)
       if (kind != "decimated-10") found10 += counts.first, of10 += counts.second;
-    const std::string threshold =
-        m == "D2"            ? "L1 <= " + std::to_string(t.d2).substr(0, 5)
-        : m == "resemblance" ? ">= " + std::to_string(t.resemblance).substr(0, 5)
-        : m == "duplicates"
-            ? "verified >= " + std::to_string(t.dup_resemblance).substr(0, 5) +
-                  ", containment >= " + std::to_string(t.dup_containment).substr(0, 4)
-        : m == rows.back()
-            ? "verified >= " + std::to_string(defaults.min_resemblance).substr(0, 5) +
-                  ", containment >= " + std::to_string(defaults.min_containment).substr(0, 4)
-            : "equal";
-    std::printf("| %s | %s | %.3f | %.3f | %.3f |\n", m.c_str(), threshold.c_str(), s.precision(),
-                s.recall(), of10 ? static_cast<double>(found10) / of10 : 0.0);
+    std::printf("| %s | %s | %.3f | %.3f | %.3f |\n", row.name.c_str(), row.threshold.c_str(),
+                s.precision(), s.recall(), of10 ? static_cast<double>(found10) / of10 : 0.0);
   }
   std::printf("\n| kind |");
-  for (const std::string& m : rows) std::printf(" %s |", m.c_str());
-  std::printf("\n|---|---|---|---|---|---|---|\n");
+  for (const Row& row : rows) std::printf(" %s |", row.name.c_str());
+  std::printf("\n|---|");
+  for (std::size_t k = 0; k < rows.size(); ++k) std::printf("---|");
+  std::printf("\n");
   for (const std::string& kind : kKinds) {
     std::printf("| %s |", kind.c_str());
-    for (const std::string& m : rows) {
-      const auto& c = methods[m].per_kind[kind];
+    for (const Row& row : rows) {
+      const auto& c = methods[row.name].per_kind[kind];
       std::printf(" %d / %d |", c.first, c.second);
     }
     std::printf("\n");
@@ -532,6 +606,8 @@ int bench_main(int argc, char** argv) {
   if (cgal.empty() && std::getenv("SHAPEPRINT_CGAL_DATA"))
     cgal = std::getenv("SHAPEPRINT_CGAL_DATA");
   const std::vector<bench::SetEntry> sets = bench::read_sets(list);
+  const auto derived =
+      read_derived(std::string(SHAPEPRINT_SOURCE_DIR) + "/bench/derived_models.tsv");
   fixtures::ScratchDir scratch("shapeprint-duplicates");
   bool have_thresholds = false;
   for (const std::string h : {"dev", "val"}) {
@@ -555,7 +631,7 @@ int bench_main(int argc, char** argv) {
     const std::filesystem::path dir =
         (keep.empty() ? scratch.path() : std::filesystem::path(keep)) / h;
     std::filesystem::create_directories(dir);
-    const Half built = build_half(entries, data, cgal, dir);
+    const Half built = build_half(entries, derived, data, cgal, dir);
     if (!have_thresholds) {
       std::vector<double> d2_candidates, r_candidates;
       for (int k = 1; k <= 100; ++k) d2_candidates.push_back(0.01 * k);
@@ -571,6 +647,7 @@ int bench_main(int argc, char** argv) {
           false, r_candidates);
       std::tie(chosen.dup_resemblance, chosen.dup_containment) =
           choose_dup_thresholds(built, chosen.part_size_ratio);
+      chosen.surface_share = choose_surface_share(built, chosen.part_size_ratio);
       have_thresholds = true;
     }
     if (half == "both" || half == h)

@@ -99,6 +99,7 @@ shapeprint_test(test_overlap_hints data)
 shapeprint_test(test_register_pair data)
 shapeprint_test(test_align_scans data)
 shapeprint_test(test_refine_poses data)
+shapeprint_test(test_surface_agreement data)
 shapeprint_test(test_http_server data)
 target_link_libraries(test_http_server PRIVATE shapeprint_server shapeprint_applications
                       PkgConfig::HTTPLIB)

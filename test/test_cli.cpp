@@ -679,12 +679,11 @@ TEST(Cli, DuplicatesGroupsCopiesWritesCsvAndRefusesBadInputOnOneLine) {
   EXPECT_EQ(j["pairs"][0]["transform"].size(), 4u);
   std::ifstream in(csv);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_EQ(
-      text.rfind("a,b,relation,resemblance,verified,containment,verified_containment,mirrored,"
-                 "piece\n" +
-                     mesh + "," + copy + ",copy,",
-                 0),
-      0u)
+  EXPECT_EQ(text.rfind("a,b,relation,resemblance,verified,surface_share,containment,"
+                       "verified_containment,mirrored,piece\n" +
+                           mesh + "," + copy + ",copy,",
+                       0),
+            0u)
       << text;
   // The table names the group and the pair; --png draws one contact sheet per group.
   const fs::path sheets = dir / "sheets";

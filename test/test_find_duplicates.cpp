@@ -372,3 +372,42 @@ TEST(FindDuplicates, AModelCutDownIsAPartEvenWhenItResemblesAsMuchAsAVariant) {
   ASSERT_TRUE(cut_plain);
   EXPECT_EQ(cut_plain->relation, Relation::Variant);
 }
+
+TEST(FindDuplicates, ANoisyCopyThatFewShinglesVerifyIsFoundOnItsSurfaceAndAnotherModelIsNot) {
+  SHAPEPRINT_REQUIRE_DATA(human_path, "retrieval/shrec07_watertight/human_001.off");
+  SHAPEPRINT_REQUIRE_DATA(other_path, "retrieval/shrec07_watertight/human_012.off");
+  const Surface human = read_surface(human_path);
+  const double diagonal = bounding_box_diagonal(human);
+  // 0.5 % of the diagonal of noise, moved: most shingles change, and of the matches that remain
+  // too few fit one motion for the verified resemblance to relate the pair.
+  const Eigen::Matrix4d motion = as_matrix(fixtures::random_rigid_motion(3, diagonal));
+  const Surface noisy = fixtures::with_noise(fixtures::mapped(human, motion), 0.005 * diagonal, 9);
+  const std::vector<Surface> surfaces = {human, noisy, read_surface(other_path)};
+  const std::vector<std::string> names = {"human", "noisy", "other human"};
+
+  DuplicateOptions without;
+  without.surface_check = false;
+  const Duplicates plain = find_duplicates(surfaces, names, without);
+  EXPECT_EQ(find_pair(plain, "human", "noisy"), nullptr);
+
+  const Duplicates d = find_duplicates(surfaces, names, {});
+  const DuplicatePair* found = find_pair(d, "human", "noisy");
+  ASSERT_TRUE(found);
+  EXPECT_LT(found->verified, DuplicateOptions{}.min_resemblance);
+  ASSERT_TRUE(found->surface_share);
+  EXPECT_GE(*found->surface_share, DuplicateOptions{}.min_surface_share);
+  EXPECT_EQ(found->relation, Relation::Variant);
+  // The few fitting matches take the (nearly mirror-symmetric) human onto its copy by a reflection;
+  // a rigid motion explains its surface as well, so it is not called mirrored, and the transform
+  // is the ICP-refined motion: the true one within the noise.
+  EXPECT_FALSE(found->mirrored);
+  ASSERT_TRUE(found->transform);
+  EXPECT_LT(fixtures::rotation_degrees(motion.topLeftCorner<3, 3>().transpose() *
+                                       found->transform->topLeftCorner<3, 3>()),
+            1.0);
+  EXPECT_LT((found->transform->topRightCorner<3, 1>() - motion.topRightCorner<3, 1>()).norm(),
+            0.005 * diagonal);
+  // Another human of the same class is not related to either, and the answer repeats.
+  for (const DuplicatePair& p : d.pairs) EXPECT_NE(d.paths[p.b], "other human") << d.paths[p.a];
+  EXPECT_EQ(to_json(find_duplicates(surfaces, names, {})), to_json(d));
+}

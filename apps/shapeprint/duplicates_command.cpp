@@ -19,7 +19,8 @@ namespace {
 struct DuplicatesCommand {
   std::vector<std::string> files;
   std::string csv, png, db;
-  bool json = false, keep_going = false, quiet = false, no_parts = false, no_pieces = false;
+  bool json = false, keep_going = false, quiet = false, no_parts = false, no_pieces = false,
+       no_surface_check = false;
   int jobs = 0;
   std::vector<double> viewpoint;
   DuplicateOptions options;
@@ -32,13 +33,15 @@ std::string optional_text(const std::optional<double>& v, int digits) {
 void write_csv(const std::string& path, const Duplicates& d) {
   write_atomically(path, [&](const std::string& temporary) {
     std::ofstream out(temporary);
-    out << "a,b,relation,resemblance,verified,containment,verified_containment,mirrored,piece\n";
+    out << "a,b,relation,resemblance,verified,surface_share,containment,verified_containment,"
+           "mirrored,piece\n";
     for (const DuplicatePair& p : d.pairs)
       out << csv_field(d.paths[p.a]) << ',' << csv_field(d.paths[p.b]) << ','
           << to_string(p.relation) << ',' << significant(p.resemblance, 4) << ','
-          << significant(p.verified, 4) << ',' << optional_text(p.containment, 4) << ','
-          << optional_text(p.verified_containment, 4) << ',' << (p.mirrored ? "true" : "false")
-          << ',' << (p.piece ? std::to_string(p.piece) : "") << '\n';
+          << significant(p.verified, 4) << ',' << optional_text(p.surface_share, 4) << ','
+          << optional_text(p.containment, 4) << ',' << optional_text(p.verified_containment, 4)
+          << ',' << (p.mirrored ? "true" : "false") << ','
+          << (p.piece ? std::to_string(p.piece) : "") << '\n';
     if (!out) throw InputError(path, "cannot write the CSV file");
   });
 }
@@ -80,15 +83,16 @@ void print_table(const Duplicates& d) {
   if (d.pairs.empty()) return;
   // Paths last and whole: a table cut to columns would hide which file is which.
   std::printf(
-      "relation resemblance verified containment mirrored  a -> b (a part first; the piece of b "
-      "it matches)\n");
+      "relation resemblance verified surface containment mirrored  a -> b (a part first; the "
+      "piece of b it matches)\n");
   for (const DuplicatePair& p : d.pairs) {
     const std::string containment = optional_text(p.verified_containment, 3);
+    const std::string surface = optional_text(p.surface_share, 3);
     const std::string piece = p.piece ? " (piece " + std::to_string(p.piece) + ")" : "";
-    std::printf("%-8s %11.3f %8.3f %11s %-8s  %s -> %s%s\n", to_string(p.relation).c_str(),
-                p.resemblance, p.verified, containment.empty() ? "-" : containment.c_str(),
-                p.mirrored ? "yes" : "no", d.paths[p.a].c_str(), d.paths[p.b].c_str(),
-                piece.c_str());
+    std::printf("%-8s %11.3f %8.3f %7s %11s %-8s  %s -> %s%s\n", to_string(p.relation).c_str(),
+                p.resemblance, p.verified, surface.empty() ? "-" : surface.c_str(),
+                containment.empty() ? "-" : containment.c_str(), p.mirrored ? "yes" : "no",
+                d.paths[p.a].c_str(), d.paths[p.b].c_str(), piece.c_str());
   }
 }
 
@@ -96,6 +100,7 @@ void run(DuplicatesCommand& c) {
   auto threads = limit_threads(c.jobs);
   SkippedInputs skipped = skipped_on_stderr();
   c.options.parts = !c.no_parts;
+  c.options.surface_check = !c.no_surface_check;
   c.options.pieces = !c.no_pieces;
   c.options.read = read_options_for(c.viewpoint);
   c.options.show_progress = !c.quiet;
@@ -163,6 +168,13 @@ void register_duplicates_command(CLI::App& app) {
                   "(0: never)")
       ->capture_default_str()
       ->check(within(0, 1));
+  sub->add_option("--surface-share", c->options.min_surface_share,
+                  "a pair whose fingerprints resemble but do not verify is a variant when this "
+                  "share of either surface lies on the other in the pair's motion")
+      ->capture_default_str()
+      ->check(within(1e-3, 1));
+  sub->add_flag("--no-surface-check", c->no_surface_check,
+                "relate pairs by their fingerprints alone (never compare the surfaces)");
   sub->add_flag("--no-parts", c->no_parts,
                 "skip the part scales (one fingerprint a shape instead of three; no containment)");
   sub->add_flag("--no-pieces", c->no_pieces,
@@ -173,7 +185,8 @@ void register_duplicates_command(CLI::App& app) {
                   "write a contact sheet per group into this folder (group_001.png, ...)");
   sub->add_flag("--json", c->json,
                 "print {files, candidate_pairs, groups: [{members}], pairs: [{a, b, resemblance, "
-                "verified, containment, verified_containment, size_ratio, relation, piece, "
+                "verified, surface_share, containment, verified_containment, size_ratio, "
+                "relation, piece, "
                 "mirrored, transform}]}");
   sub->add_flag("--keep-going", c->keep_going,
                 "leave out each input that cannot be read or fingerprinted (named on stderr), "

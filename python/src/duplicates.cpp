@@ -11,8 +11,9 @@ namespace shapeprint::python {
 namespace {
 
 py::object duplicates(const py::handle& shapes, double min_resemblance, double copy_resemblance,
-                      double min_containment, double part_size_ratio, bool parts, bool pieces,
-                      int m, std::uint64_t seed) {
+                      double min_containment, double part_size_ratio, bool surface_check,
+                      double min_surface_share, bool parts, bool pieces, int m,
+                      std::uint64_t seed) {
   require_list(shapes, "duplicates");
   // Each input named as given: a path as written, a Surface by its name.
   std::vector<std::string> names, paths;
@@ -28,6 +29,8 @@ py::object duplicates(const py::handle& shapes, double min_resemblance, double c
   options.copy_resemblance = copy_resemblance;
   options.min_containment = min_containment;
   options.part_size_ratio = part_size_ratio;
+  options.surface_check = surface_check;
+  options.min_surface_share = min_surface_share;
   options.parts = parts;
   options.pieces = pieces;
   options.m = m;
@@ -48,12 +51,15 @@ void bind_duplicates(py::module_& m) {
         py::arg("min_resemblance") = defaults.min_resemblance,
         py::arg("copy_resemblance") = defaults.copy_resemblance,
         py::arg("min_containment") = defaults.min_containment,
-        py::arg("part_size_ratio") = defaults.part_size_ratio, py::arg("parts") = defaults.parts,
-        py::arg("pieces") = defaults.pieces, py::arg("m") = defaults.m,
-        py::arg("seed") = defaults.seed,
+        py::arg("part_size_ratio") = defaults.part_size_ratio,
+        py::arg("surface_check") = defaults.surface_check,
+        py::arg("min_surface_share") = defaults.min_surface_share,
+        py::arg("parts") = defaults.parts, py::arg("pieces") = defaults.pieces,
+        py::arg("m") = defaults.m, py::arg("seed") = defaults.seed,
         "Every copy, variant and part among shapes (Surfaces or paths), as `shapeprint "
         "duplicates --json` finds them: {'files', 'candidate_pairs', 'groups': [{'members'}], "
-        "'pairs': [{'a', 'b', 'resemblance', 'verified', 'containment', 'verified_containment', "
+        "'pairs': [{'a', 'b', 'resemblance', 'verified', 'surface_share' (or None), "
+        "'containment', 'verified_containment', "
         "'size_ratio', "
         "'relation' ('copy', 'variant' or "
         "'part', a part first), 'piece' (the piece of b that a matches, 1 = the largest, or None), "

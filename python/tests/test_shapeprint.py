@@ -449,3 +449,17 @@ def test_a_3mf_plate_reads_as_one_surface_whose_parts_are_listed_as_the_cli_list
     broken.write_bytes(plate.read_bytes()[:500])
     with pytest.raises(ValueError, match="broken.3mf: 3MF"):
         shapeprint.read_parts(broken)
+
+
+def test_duplicates_finds_a_noisy_copy_on_its_surface_unless_told_not_to(data):
+    human = shapeprint.read(data / "retrieval/shrec07_watertight/human_001.off")
+    diagonal = np.linalg.norm(np.ptp(human.vertices, axis=0))
+    noise = np.random.default_rng(1).normal(0, 0.005 * diagonal, human.vertices.shape)
+    noisy = shapeprint.Surface(human.vertices + noise, human.faces, name="noisy")
+    [pair] = shapeprint.duplicates([human, noisy])["pairs"]
+    # Too few shingles verify; the surfaces, compared in the motion they agree on, do.
+    assert pair["verified"] < 0.05 and pair["relation"] == "variant"
+    assert pair["surface_share"] >= 0.79
+    assert shapeprint.duplicates([human, noisy], surface_check=False)["pairs"] == []
+    strict = shapeprint.duplicates([human, noisy], min_surface_share=1.0)["pairs"]
+    assert strict == []

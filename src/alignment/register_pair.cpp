@@ -1,6 +1,5 @@
 #include "shapeprint/alignment/register_pair.h"
 
-#include <omp.h>
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/CorrespondenceChecker.h>
@@ -15,6 +14,8 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+
+#include "single_threaded_openmp.h"
 
 namespace shapeprint {
 namespace {
@@ -192,17 +193,6 @@ bool distinct_poses(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b,
   return degrees > o.distinct_rotation_deg ||
          ((a * p) - (b * p)).norm() > o.distinct_shift * o.voxel_size;
 }
-
-/// Open3D's parallel loops merge per-thread partial sums in timing order and its RANSAC draws
-/// from one generator shared by the threads: one thread makes a registration repeat exactly.
-class SingleThreadedOpenMP {
- public:
-  SingleThreadedOpenMP() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
-  ~SingleThreadedOpenMP() { omp_set_num_threads(previous_); }
-
- private:
-  int previous_;
-};
 
 }  // namespace
 

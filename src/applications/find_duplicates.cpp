@@ -1,5 +1,6 @@
 #include "shapeprint/applications/find_duplicates.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -9,6 +10,7 @@
 
 #include "shapeprint/alignment/fit_matched_motion.h"
 #include "shapeprint/alignment/overlap_hints.h"
+#include "shapeprint/alignment/surface_agreement.h"
 #include "shapeprint/applications/motion_json.h"
 #include "shapeprint/geometry/normalize.h"
 #include "shapeprint/geometry/separate_pieces.h"
@@ -41,6 +43,7 @@ struct Piece {
 
 struct Shape {
   std::string path;
+  const Surface* surface = nullptr;  ///< the shape itself, when it was read (not from a store)
   double diagonal = 0;
   Fingerprint whole;
   std::map<int, Fingerprint> parts;  ///< by level
@@ -79,6 +82,7 @@ std::vector<Shape> fingerprint_collection(const std::vector<Surface>& surfaces,
   auto body = [&](std::size_t i) {
     Shape& s = shapes[i];
     s.path = paths[i];
+    s.surface = &surfaces[i];
     s.diagonal = bounding_box_diagonal(surfaces[i]);
     s.whole = fingerprint_surface(normalized(surfaces[i], Normalization::Diagonal), whole, nullptr,
                                   {}, o.limits);
@@ -150,6 +154,35 @@ VerifiedMatch verify(const Fingerprint& a, const Fingerprint& b, double r) {
   return out;
 }
 
+/// A mirror image stands only when its surfaces agree by this much more than in any rigid motion.
+constexpr double kMirrorMargin = 0.05;
+
+/// The surfaces of `a` and `b` compared in `motion` (surface_agreement). Few matches may fit a
+/// reflection of a mirror-symmetric shape as well as its motion; so an improper motion is kept
+/// only when it agrees clearly better than the rigid motions it gives when composed with a's
+/// reflections about its principal planes (one of which is a symmetric shape's mirror plane).
+SurfaceAgreement compare_surfaces(const OrientedPoints& a, const OrientedPoints& b,
+                                  const MatchedMotion& motion) {
+  SurfaceAgreement best = surface_agreement(a, b, motion.a_to_b);
+  if (!motion.mirrored || a.points.empty()) return best;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& x : a.points) centre += x;
+  centre /= static_cast<double>(a.points.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& x : a.points) covariance += (x - centre) * (x - centre).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(covariance);
+  std::optional<SurfaceAgreement> rigid;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d n = axes.eigenvectors().col(k);
+    Eigen::Matrix4d reflection = Eigen::Matrix4d::Identity();
+    reflection.topLeftCorner<3, 3>() -= 2 * n * n.transpose();
+    reflection.topRightCorner<3, 1>() = 2 * n * n.dot(centre);
+    const SurfaceAgreement candidate = surface_agreement(a, b, motion.a_to_b * reflection);
+    if (!rigid || candidate.share > rigid->share) rigid = candidate;
+  }
+  return best.share > rigid->share + kMirrorMargin ? best : *rigid;
+}
+
 /// Takes a's file coordinates onto b's from a motion fitted between their unit-diagonal copies:
 /// y_b = R y_a + t with y = x / diagonal, so x_b = (d_b / d_a) R x_a + d_b t.
 Eigen::Matrix4d file_motion(const Eigen::Matrix4d& normalised, double diagonal_a,
@@ -197,6 +230,19 @@ std::optional<DuplicatePair> relate_shapes(const std::vector<Shape>& shapes, std
   if (may_resemble) {
     whole_match = verify(shapes[i].whole, shapes[j].whole, p.resemblance);
     p.verified = whole_match.verified;
+    // Pairs that verify anyway need no comparison; the bound is at least surface_min_resemblance
+    // so that a run with a lower min_resemblance compares what one at the defaults compares.
+    const double compare_below = std::max(o.min_resemblance, o.surface_min_resemblance);
+    if (o.surface_check && whole_match.motion.found && p.verified < compare_below &&
+        p.resemblance >= o.surface_min_resemblance && shapes[i].surface && shapes[j].surface) {
+      const SurfaceAgreement agreement = compare_surfaces(
+          area_sample(*shapes[i].surface, o.surface_points, 1.0 / shapes[i].diagonal),
+          area_sample(*shapes[j].surface, o.surface_points, 1.0 / shapes[j].diagonal),
+          whole_match.motion);
+      p.surface_share = agreement.share;
+      whole_match.motion.a_to_b = agreement.a_to_b;
+      whole_match.motion.mirrored = agreement.a_to_b.topLeftCorner<3, 3>().determinant() < 0;
+    }
   }
   const std::size_t part = i_smaller ? i : j, whole = i_smaller ? j : i;
   if (may_contain) {
@@ -365,7 +411,10 @@ std::string to_string(Relation relation) {
 std::optional<Relation> relation_at(const DuplicatePair& p, const DuplicateOptions& o) {
   const bool contained = p.verified_containment && *p.verified_containment >= o.min_containment;
   const bool clearly_smaller = p.size_ratio && *p.size_ratio <= o.part_size_ratio;
-  if (p.verified >= o.min_resemblance && !(contained && clearly_smaller))
+  const bool resembles =
+      p.verified >= o.min_resemblance ||
+      (o.surface_check && p.surface_share && *p.surface_share >= o.min_surface_share);
+  if (resembles && !(contained && clearly_smaller))
     return p.verified >= o.copy_resemblance ? Relation::Copy : Relation::Variant;
   if (contained) return Relation::Part;
   return std::nullopt;
@@ -382,6 +431,10 @@ void check_options(const DuplicateOptions& o) {
     throw std::invalid_argument("the minimum containment must be in (0, 1]");
   if (!(o.part_size_ratio >= 0 && o.part_size_ratio <= 1))
     throw std::invalid_argument("the part size ratio must be in [0, 1]");
+  if (!(o.min_surface_share > 0 && o.min_surface_share <= 1))
+    throw std::invalid_argument("the minimum surface share must be in (0, 1]");
+  if (o.surface_points < 100)
+    throw std::invalid_argument("the surface check needs at least 100 points a shape");
 }
 
 }  // namespace
@@ -434,7 +487,7 @@ Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& o) {
   std::vector<Shape> shapes;
   for (const ShapeRecord& r : records) {
     index[r.id] = shapes.size();
-    shapes.push_back({r.name, 1.0, {}, {}, {}});
+    shapes.push_back({r.name, nullptr, 1.0, {}, {}, {}});
   }
   // The store's index is banded for its own threshold, so it finds the pairs asked for only when
   // that threshold is no higher; then the database joins, and only the fingerprints of shapes in
@@ -473,18 +526,20 @@ nlohmann::json to_json(const Duplicates& d) {
     groups.push_back({{"members", members}});
   }
   for (const DuplicatePair& p : d.pairs)
-    pairs.push_back({{"a", d.paths[p.a]},
-                     {"b", d.paths[p.b]},
-                     {"resemblance", p.resemblance},
-                     {"verified", p.verified},
-                     {"containment", p.containment ? nlohmann::json(*p.containment) : nullptr},
-                     {"verified_containment",
-                      p.verified_containment ? nlohmann::json(*p.verified_containment) : nullptr},
-                     {"size_ratio", p.size_ratio ? nlohmann::json(*p.size_ratio) : nullptr},
-                     {"relation", to_string(p.relation)},
-                     {"piece", p.piece ? nlohmann::json(p.piece) : nullptr},
-                     {"mirrored", p.mirrored},
-                     {"transform", p.transform ? motion_to_json(*p.transform) : nullptr}});
+    pairs.push_back(
+        {{"a", d.paths[p.a]},
+         {"b", d.paths[p.b]},
+         {"resemblance", p.resemblance},
+         {"verified", p.verified},
+         {"surface_share", p.surface_share ? nlohmann::json(*p.surface_share) : nullptr},
+         {"containment", p.containment ? nlohmann::json(*p.containment) : nullptr},
+         {"verified_containment",
+          p.verified_containment ? nlohmann::json(*p.verified_containment) : nullptr},
+         {"size_ratio", p.size_ratio ? nlohmann::json(*p.size_ratio) : nullptr},
+         {"relation", to_string(p.relation)},
+         {"piece", p.piece ? nlohmann::json(p.piece) : nullptr},
+         {"mirrored", p.mirrored},
+         {"transform", p.transform ? motion_to_json(*p.transform) : nullptr}});
   return {{"files", d.paths.size()},
           {"candidate_pairs", d.candidate_pairs},
           {"groups", groups},

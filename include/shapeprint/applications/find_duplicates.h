@@ -42,6 +42,17 @@ struct DuplicateOptions {
   /// keep 0.92-1.0 of the shingles and noisy ones 0.72-1.0, cut-70 parts 0.7, merged ones
   /// 0.55-0.9 (docs/duplicates.md).
   double part_size_ratio = 0.85;
+  /// A pair whose fingerprints resemble (estimated resemblance >= surface_min_resemblance) but
+  /// verify below it (or below min_resemblance) is compared on the surfaces themselves, in the
+  /// motion its matched shingles agree on (surface_agreement): it is a variant when that share of
+  /// either shape lies on the other. Noisy and re-sampled copies share few shingles, yet the few
+  /// that fit one motion give the copy's motion. Needs the shapes (not for a store's fingerprints).
+  /// The share was chosen on the development half of bench/duplicates (the highest recall at
+  /// pairwise precision >= 0.99 over 0.50-0.99, at the other defaults; docs/duplicates.md).
+  bool surface_check = true;
+  double surface_min_resemblance = 0.05;
+  double min_surface_share = 0.79;
+  std::size_t surface_points = 5000;  ///< points sampled on each shape for the comparison
   bool parts = true;  ///< fingerprint at the part scales too (three fingerprints a shape)
   /// Fingerprint each separate piece of a mesh too (connected pieces of at least a tenth of its
   /// area, the 8 largest; separate_pieces), scale-normalised as the whole: a model then meets a
@@ -66,6 +77,9 @@ struct DuplicatePair {
   /// 2-4x apart) or without parts. For a pair found through a piece: a's share in that piece,
   /// both scale-normalised.
   std::optional<double> containment;
+  /// The share of either shape lying on the other in the pair's motion (surface_agreement), when
+  /// the surfaces were compared (DuplicateOptions::surface_check).
+  std::optional<double> surface_share;
   /// The same from the verified part-scale resemblance; set when containment reaches
   /// min_containment (the pair was tried as a part).
   std::optional<double> verified_containment;
@@ -95,9 +109,10 @@ struct Duplicates {
 };
 
 /// The relation the thresholds of `options` give a pair with the scores of `pair` (verified,
-/// verified_containment, size_ratio), or nullopt when it is unrelated: a copy or variant by the
-/// verified resemblance, unless it is a part (verified containment reached) clearly smaller than
-/// the other (size_ratio <= part_size_ratio); else a part by the verified containment.
+/// surface_share, verified_containment, size_ratio), or nullopt when it is unrelated: a copy or
+/// variant by the verified resemblance (a variant by the surface share), unless it is a part
+/// (verified containment reached) clearly smaller than the other (size_ratio <= part_size_ratio);
+/// else a part by the verified containment.
 std::optional<Relation> relation_at(const DuplicatePair& pair, const DuplicateOptions& options);
 
 /// Throws std::invalid_argument naming the first .fp file among `paths`: the job fingerprints
@@ -108,7 +123,7 @@ void require_shape_paths(const std::vector<std::string>& paths);
 /// at its own scales) and finds their related pairs. With `skipped`, unreadable inputs are left
 /// out there; without, the first one throws. Throws std::invalid_argument for thresholds out of
 /// order (0 < min_resemblance <= copy_resemblance <= 1, 0 < min_containment <= 1,
-/// 0 <= part_size_ratio <= 1).
+/// 0 <= part_size_ratio <= 1, 0 < min_surface_share <= 1, surface_points >= 100).
 Duplicates find_duplicates(const std::vector<std::string>& paths, const DuplicateOptions& options,
                            SkippedInputs* skipped = nullptr);
 
@@ -117,20 +132,19 @@ Duplicates find_duplicates(const std::vector<Surface>& surfaces,
                            const std::vector<std::string>& names, const DuplicateOptions& options,
                            SkippedInputs* skipped = nullptr);
 
-/// The fingerprints of a store joined the same way, named by their stored names: copies and
-/// variants only (a store holds one scale, so there are no parts; `parts` and the part threshold
-/// play no part), with the store's m; transforms only for a store without normalisation, whose
-/// stored shingle centres are in file coordinates. When min_resemblance is at least the store's
-/// LSH threshold (`db init --threshold`) the database joins its own index
-/// (FingerprintStore::lsh_pairs) and only shapes in candidate pairs are loaded; below it, every
-/// fingerprint is loaded and joined in memory at min_resemblance.
+/// The fingerprints of a store joined the same way, named by their stored names (without the
+/// surface check: a store keeps no surfaces): copies and variants only (a store holds one scale, so
+/// there are no parts; `parts` and the part threshold play no part), with the store's m; transforms
+/// only for a store without normalisation, whose stored shingle centres are in file coordinates.
+/// When min_resemblance is at least the store's LSH threshold (`db init --threshold`) the database
+/// joins its own index (FingerprintStore::lsh_pairs) and only shapes in candidate pairs are loaded;
+/// below it, every fingerprint is loaded and joined in memory at min_resemblance.
 Duplicates find_duplicates(FingerprintStore& store, const DuplicateOptions& options);
 
 /// {"files", "candidate_pairs", "groups": [{"members": [PATH, ...]}], "pairs": [{"a", "b",
-/// "resemblance", "verified", "containment", "verified_containment" and "size_ratio" (or null),
-/// "relation",
-/// "piece" (or null), "mirrored", "transform" (4 x 4 rows, or null)}]}: what `duplicates --json`
-/// prints and shapeprint.duplicates() returns.
+/// "resemblance", "verified", "surface_share" (or null), "containment", "verified_containment" and
+/// "size_ratio" (or null), "relation", "piece" (or null), "mirrored", "transform" (4 x 4 rows, or
+/// null)}]}: what `duplicates --json` prints and shapeprint.duplicates() returns.
 nlohmann::json to_json(const Duplicates& duplicates);
 
 }  // namespace shapeprint

@@ -382,9 +382,13 @@ Duplicates relate_candidates(const std::vector<Shape>& shapes, const std::set<Ro
   out.candidate_pairs = candidates.size();
   const std::vector<RowPair> ordered(candidates.begin(), candidates.end());
   std::vector<std::optional<DuplicatePair>> related(ordered.size());
+  // Comparing surfaces makes this stage take minutes on a large collection.
+  ProgressBar bar("comparing pairs", ordered.size(), o.show_progress && ordered.size() > 1000);
   tbb::parallel_for(std::size_t{0}, ordered.size(), [&](std::size_t k) {
     related[k] = relate(shapes, ordered[k].first, ordered[k].second, o);
+    bar.advance();
   });
+  bar.finish();
   for (auto& p : related)
     if (p) out.pairs.push_back(*p);
   std::sort(out.pairs.begin(), out.pairs.end(), [](const DuplicatePair& x, const DuplicatePair& y) {

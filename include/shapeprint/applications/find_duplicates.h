@@ -62,7 +62,7 @@ struct DuplicateOptions {
   std::uint64_t seed = 1;
   ResourceLimits limits;
   ReadOptions read;
-  bool show_progress = false;  ///< bars on stderr over reading and fingerprinting
+  bool show_progress = false;  ///< bars on stderr over reading, fingerprinting and comparing
 };
 
 struct DuplicatePair {

@@ -29,8 +29,7 @@ PointCloud as_cloud(const OrientedPoints& p) {
 /// Share of `moved`'s points whose nearest point of `target` lies within max_distance and whose
 /// distance to that point's tangent plane is at most plane_distance.
 double agreeing_share(const PointCloud& moved, const PointCloud& target,
-                      const open3d::geometry::KDTreeFlann& tree,
-                      const SurfaceAgreementOptions& o) {
+                      const open3d::geometry::KDTreeFlann& tree, const SurfaceAgreementOptions& o) {
   if (moved.points_.empty()) return 0.0;
   std::vector<int> index(1);
   std::vector<double> d2(1);
@@ -52,7 +51,8 @@ OrientedPoints area_sample(const Surface& surface, std::size_t count, double sca
     const std::size_t n = surface.vertices.size();
     if (surface.normals.size() != n)
       throw std::invalid_argument(surface.name + ": a cloud needs one normal per point");
-    const std::size_t step = std::max<std::size_t>(1, (n + count - 1) / std::max<std::size_t>(count, 1));
+    const std::size_t step =
+        std::max<std::size_t>(1, (n + count - 1) / std::max<std::size_t>(count, 1));
     for (std::size_t i = 0; i < n; i += step) {
       out.points.push_back(scale * surface.vertices[i]);
       out.normals.push_back(surface.normals[i]);
@@ -84,8 +84,8 @@ OrientedPoints area_sample(const Surface& surface, std::size_t count, double sca
     if (u + v > 1) u = 1 - u, v = 1 - v;
     const Eigen::Vector3i& f = surface.triangles[t];
     const Eigen::Vector3d& a = surface.vertices[f[0]];
-    out.points.push_back(scale * (a + u * (surface.vertices[f[1]] - a) +
-                                  v * (surface.vertices[f[2]] - a)));
+    out.points.push_back(scale *
+                         (a + u * (surface.vertices[f[1]] - a) + v * (surface.vertices[f[2]] - a)));
     out.normals.push_back(normals[t]);
   }
   return out;
@@ -107,7 +107,8 @@ SurfaceAgreement surface_agreement(const OrientedPoints& a, const OrientedPoints
   PointCloud a_moved = ca, b_moved = cb;
   a_moved.Transform(out.a_to_b);
   b_moved.Transform(out.a_to_b.inverse());
-  out.share = std::min(agreeing_share(a_moved, cb, tree_b, o), agreeing_share(b_moved, ca, tree_a, o));
+  out.share =
+      std::min(agreeing_share(a_moved, cb, tree_b, o), agreeing_share(b_moved, ca, tree_a, o));
   return out;
 }
 

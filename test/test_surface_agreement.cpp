@@ -1,9 +1,10 @@
 // Comparing two shapes on their surfaces in a given motion (find_duplicates' surface check): a
-// noisy, moved copy lies on the original once ICP has refined a rough motion, another shape does
-// not, and the same input gives the same answer.
+// noisy, moved copy lies on the original once ICP has refined a rough motion, also when it is
+// larger, another shape does not, and the same input gives the same answer.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "shapeprint/alignment/surface_agreement.h"
 #include "shapeprint/geometry/normalize.h"
@@ -44,6 +45,16 @@ TEST(SurfaceAgreement, ANoisyMovedCopyLiesOnTheOriginalAndAnotherShapeDoesNot) {
   // Another shape, laid on the bunny as best ICP can from the same start, does not agree.
   const OrientedPoints h = area_sample(horse, 5000, 1.0, 3);
   EXPECT_LT(surface_agreement(h, b, rough).share, 0.5);
+
+  // Normalised by their bounding boxes, a noisy copy and its original differ in size (noise
+  // moves the box): the motion is scaled to match the RMS radii before ICP.
+  Eigen::Matrix4d larger = motion;
+  larger.topLeftCorner<3, 3>() *= 1.05;
+  const OrientedPoints c =
+      area_sample(fixtures::with_noise(fixtures::mapped(bunny, larger), 0.005, 8), 5000, 1.0, 5);
+  const SurfaceAgreement scaled = surface_agreement(a, c, rough);
+  EXPECT_GE(scaled.share, 0.9);
+  EXPECT_NEAR(std::cbrt(scaled.a_to_b.topLeftCorner<3, 3>().determinant()), 1.05, 0.01);
 
   // The same input gives the same answer; another seed draws other points.
   const SurfaceAgreement again = surface_agreement(area_sample(bunny, 5000, 1.0, 1), b, rough);

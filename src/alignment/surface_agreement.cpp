@@ -19,10 +19,14 @@ namespace {
 namespace reg = open3d::pipelines::registration;
 using open3d::geometry::PointCloud;
 
-PointCloud as_cloud(const OrientedPoints& p) {
+/// The points with the tangent planes of their `neighbours` nearest points (Open3D turns each
+/// to face as the given normal), or with the given normals.
+PointCloud as_cloud(const OrientedPoints& p, int neighbours) {
   PointCloud cloud;
   cloud.points_ = p.points;
   cloud.normals_ = p.normals;
+  if (neighbours >= 3 && p.points.size() > static_cast<std::size_t>(neighbours))
+    cloud.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(neighbours), false);
   return cloud;
 }
 
@@ -40,6 +44,28 @@ double agreeing_share(const PointCloud& moved, const PointCloud& target,
     agree += std::abs(target.normals_[index[0]].dot(x - y)) <= o.plane_distance;
   }
   return static_cast<double>(agree) / static_cast<double>(moved.points_.size());
+}
+
+/// Root mean square distance of the points from their centroid, and the centroid.
+std::pair<double, Eigen::Vector3d> rms_radius(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& x : points) centre += x;
+  centre /= static_cast<double>(points.size());
+  double sum = 0;
+  for (const Eigen::Vector3d& x : points) sum += (x - centre).squaredNorm();
+  return {std::sqrt(sum / static_cast<double>(points.size())), centre};
+}
+
+/// `a_to_b` followed by the scaling about the moved a's centroid that gives it b's RMS radius.
+Eigen::Matrix4d matched_in_size(const OrientedPoints& a, const OrientedPoints& b,
+                                const Eigen::Matrix4d& a_to_b) {
+  const auto [ra, ca] = rms_radius(transformed(a.points, a_to_b));
+  const double k = rms_radius(b.points).first / ra;
+  if (!(k > 0) || !std::isfinite(k)) return a_to_b;
+  Eigen::Matrix4d scaling = Eigen::Matrix4d::Identity();
+  scaling.topLeftCorner<3, 3>() *= k;
+  scaling.topRightCorner<3, 1>() = (1 - k) * ca;
+  return scaling * a_to_b;
 }
 
 }  // namespace
@@ -98,8 +124,8 @@ SurfaceAgreement surface_agreement(const OrientedPoints& a, const OrientedPoints
   out.a_to_b = a_to_b;
   if (a.points.empty() || b.points.empty()) return out;
   const SingleThreadedOpenMP one_thread;
-  const PointCloud ca = as_cloud(a), cb = as_cloud(b);
-  out.a_to_b = reg::RegistrationICP(ca, cb, o.icp_distance, a_to_b,
+  const PointCloud ca = as_cloud(a, o.normal_neighbours), cb = as_cloud(b, o.normal_neighbours);
+  out.a_to_b = reg::RegistrationICP(ca, cb, o.icp_distance, matched_in_size(a, b, a_to_b),
                                     reg::TransformationEstimationPointToPlane(),
                                     reg::ICPConvergenceCriteria(1e-7, 1e-7, o.icp_iterations))
                    .transformation_;

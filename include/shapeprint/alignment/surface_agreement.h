@@ -29,17 +29,23 @@ struct SurfaceAgreementOptions {
   int icp_iterations = 30;       ///< at most this many ICP steps
   double plane_distance = 0.01;  ///< a point agrees within this of its partner's tangent plane
   double max_distance = 0.03;    ///< and its partner (nearest point of the other) this close
+  /// Each point's tangent plane from the principal axes of its this many nearest points (0: the
+  /// given normals): a noisy mesh's triangles tilt at random, the surface at this scale does not.
+  int normal_neighbours = 20;
 };
 
 struct SurfaceAgreement {
   /// The smaller of the two shares: of a's points (moved) that agree with b, of b's that agree
   /// with a (moved back). 1 for the same surface sampled twice, near 0 for unrelated shapes.
   double share = 0;
-  Eigen::Matrix4d a_to_b = Eigen::Matrix4d::Identity();  ///< refined by ICP from the guess
+  Eigen::Matrix4d a_to_b = Eigen::Matrix4d::Identity();  ///< scaled and refined from the guess
 };
 
-/// Refines `a_to_b` (rigid, or a reflection and a rigid motion) by point-to-plane ICP, then
-/// measures how much of each shape lies on the other. Repeats exactly for the same input.
+/// Scales `a_to_b` (rigid, or a reflection and a rigid motion) so that the moved a has b's RMS
+/// radius (shapes normalised by their bounding boxes differ in size when noise moves the box),
+/// refines it by point-to-plane ICP, then
+/// measures how much of each shape lies on the other, both with the tangent planes of
+/// `normal_neighbours`. Repeats exactly for the same input.
 SurfaceAgreement surface_agreement(const OrientedPoints& a, const OrientedPoints& b,
                                    const Eigen::Matrix4d& a_to_b,
                                    const SurfaceAgreementOptions& options = {});

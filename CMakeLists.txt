@@ -57,6 +57,7 @@ add_library(shapeprint
   src/io/write_surface.cpp
   src/io/read_scan_poses.cpp
   src/io/read_labels.cpp
+  src/geometry/principal_axes.cpp
   src/geometry/surface.cpp
   src/geometry/point_grid.cpp
   src/geometry/points_near.cpp

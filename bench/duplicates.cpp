@@ -30,6 +30,7 @@
 #include "shapeprint/applications/find_duplicates.h"
 #include "shapeprint/fingerprint/resemblance.h"
 #include "shapeprint/geometry/normalize.h"
+#include "shapeprint/geometry/principal_axes.h"
 #include "shapeprint/io/read_surface.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
@@ -90,18 +91,14 @@ double mirror_asymmetry(const Surface& s) {
   std::vector<Eigen::Vector3d> points;
   const std::size_t stride = std::max<std::size_t>(1, s.vertices.size() / 4000);
   for (std::size_t i = 0; i < s.vertices.size(); i += stride) points.push_back(s.vertices[i]);
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : points) centroid += p;
-  centroid /= static_cast<double>(points.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& p : points) covariance += (p - centroid) * (p - centroid).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(covariance);
+  const PrincipalAxes principal = principal_axes(points);
   const fixtures::SurfaceDistance distance(s);
   double best = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d e = axes.eigenvectors().col(k);
+    const Eigen::Vector3d e = principal.axes.col(k);
     std::vector<Eigen::Vector3d> reflected;
-    for (const Eigen::Vector3d& p : points) reflected.push_back(p - 2 * (p - centroid).dot(e) * e);
+    for (const Eigen::Vector3d& p : points)
+      reflected.push_back(p - 2 * (p - principal.mean).dot(e) * e);
     best = std::min(best, distance.quantile(reflected, 0.9));
   }
   return best / bounding_box_diagonal(s);

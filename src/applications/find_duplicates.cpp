@@ -1,6 +1,6 @@
 #include "shapeprint/applications/find_duplicates.h"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -13,6 +13,7 @@
 #include "shapeprint/alignment/surface_agreement.h"
 #include "shapeprint/applications/motion_json.h"
 #include "shapeprint/geometry/normalize.h"
+#include "shapeprint/geometry/principal_axes.h"
 #include "shapeprint/geometry/separate_pieces.h"
 #include "shapeprint/pipeline/fingerprint_shape.h"
 #include "shapeprint/retrieval/lsh_self_join.h"
@@ -165,18 +166,13 @@ SurfaceAgreement compare_surfaces(const OrientedPoints& a, const OrientedPoints&
                                   const MatchedMotion& motion) {
   SurfaceAgreement best = surface_agreement(a, b, motion.a_to_b);
   if (!motion.mirrored || a.points.empty()) return best;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& x : a.points) centre += x;
-  centre /= static_cast<double>(a.points.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& x : a.points) covariance += (x - centre) * (x - centre).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(covariance);
+  const PrincipalAxes principal = principal_axes(a.points);
   std::optional<SurfaceAgreement> rigid;
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d n = axes.eigenvectors().col(k);
+    const Eigen::Vector3d n = principal.axes.col(k);
     Eigen::Matrix4d reflection = Eigen::Matrix4d::Identity();
     reflection.topLeftCorner<3, 3>() -= 2 * n * n.transpose();
-    reflection.topRightCorner<3, 1>() = 2 * n * n.dot(centre);
+    reflection.topRightCorner<3, 1>() = 2 * n * n.dot(principal.mean);
     const SurfaceAgreement candidate = surface_agreement(a, b, motion.a_to_b * reflection);
     if (!rigid || candidate.share > rigid->share) rigid = candidate;
   }

@@ -2,10 +2,11 @@
 
 #include <open3d/geometry/BoundingVolume.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+
+#include "shapeprint/geometry/principal_axes.h"
 
 namespace shapeprint {
 
@@ -13,15 +14,10 @@ namespace {
 
 /// Extents of the points along their principal axes (largest first): a box that turns with them.
 Eigen::Vector3d principal_extents(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) covariance += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  const PrincipalAxes principal = principal_axes(points);
   Eigen::Vector3d low = Eigen::Vector3d::Constant(INFINITY), high = -low;
   for (const auto& p : points) {
-    const Eigen::Vector3d q = solver.eigenvectors().transpose() * (p - mean);
+    const Eigen::Vector3d q = principal.axes.transpose() * (p - principal.mean);
     low = low.cwiseMin(q), high = high.cwiseMax(q);
   }
   const Eigen::Vector3d extents = high - low;

@@ -221,9 +221,15 @@ TEST(OverlapCli, VerifiedScoreAndTransformMatchTheGroundTruth) {
   const CliRun r = run("overlap " + dir + "bun000.ply " + dir + "bun045.ply --json" + params);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto near = nlohmann::json::parse(r.out);
+  // The verified overlap estimates the share of either scan on the other (0.90 in the true
+  // poses; on these real scans it runs low, 0.65 when written), in a motion near the truth; the
+  // consensus motion is near it too.
   const double verified = near["verified"];
-  EXPECT_GT(verified, 0.0);
-  EXPECT_LE(verified, near["resemblance"].get<double>());
+  EXPECT_GT(verified, 0.5);
+  EXPECT_LE(verified, 0.9 + 0.05);
+  EXPECT_LT(bun000_onto_bun045_rotation_error(near["verified_transform"]), 5.0);
+  EXPECT_GT(near["consensus"].get<double>(), 0.0);
+  EXPECT_LE(near["consensus"].get<double>(), near["resemblance"].get<double>());
   EXPECT_LT(bun000_onto_bun045_rotation_error(near["transform"]), 5.0);
 
   // The matrix of the same score: symmetric, 1 on the diagonal, the pair's value as above, and

@@ -35,7 +35,7 @@ TEST(CompareMatrix, EachEntryIsThePairsEstimateOrVerifiedOverlap) {
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t j = 0; j < 3; ++j) {
       EXPECT_DOUBLE_EQ(r[i][j], estimate_resemblance(fps[i][0], fps[j][0]).resemblance);
-      EXPECT_EQ(v[i][j], i == j ? 1.0 : verify_overlap(fps[i][0], fps[j][0]).verified);
+      EXPECT_EQ(v[i][j], i == j ? 1.0 : verified_surface_overlap(fps[i][0], fps[j][0]).overlap);
     }
   EXPECT_GT(r[0][1], r[0][2]);  // res3 is nearer res2 than res4 is
 }

@@ -90,7 +90,11 @@ void run(const OverlapCommand& c) {
       hints.resemblance.resemblance, hints.resemblance.matches, hints.resemblance.m,
       hints.matches.size(), check.consistent.size());
   std::printf(
-      "verified %.4f\t(%d min-hashes from %zu matched pairs that one rigid motion explains)\n",
+      "verified %.4f\t(of either side's shingle centres, the share the best of %zu motions that "
+      "%zu equal signatures propose lays on the other's surface)\n",
+      check.surface.overlap, check.surface.motions, check.surface.matches);
+  std::printf(
+      "consensus %.4f\t(%d min-hashes from %zu matched pairs that one rigid motion explains)\n",
       verified.verified, verified.inlier_components, verified.inliers);
   if (check.checked)
     std::printf("checked %.4f\t(after ICP from that motion: fitness %.3f, %s)\n",
@@ -105,7 +109,7 @@ void run(const OverlapCommand& c) {
     std::printf("evidence %.4f\t(%s)\n", overlap_evidence(check),
                 check.registered->accepted
                     ? "the overlap measured in the registered pose"
-                    : "no pose accepted: the verified score, the fingerprints' estimate");
+                    : "no pose accepted: the verified overlap, the fingerprints' estimate");
   if (check.region_a)
     std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fa.name.c_str(),
                 100 * check.region_a->share);
@@ -130,8 +134,11 @@ void register_overlap_command(CLI::App& app) {
   sub->add_flag("--json", c->json,
                 "print {resemblance, matches, m, pairs: [{a: [x,y,z], b: [x,y,z]}], "
                 "consistent_pairs (those keeping their mutual distances within rho/2), verified "
-                "(share of the m min-hashes whose matched shingles one rigid motion explains), "
-                "verified_pairs, transform (4 x 4 rows, moving a onto b), checked and "
+                "(the smaller share of either side's shingle centres that the best motion the "
+                "matches propose lays on the other's surface) and verified_transform (that "
+                "motion, 4 x 4 rows, moving a onto b), consensus (share of the m min-hashes whose "
+                "matched shingles one rigid motion explains), consensus_pairs, transform (that "
+                "motion), checked and "
                 "checked_transform (when both are shapes: the fitness after ICP from transform "
                 "if it passes align's acceptance test, else 0, and that ICP's pose), files, "
                 "region_fraction_a/b (share in the consistent region); with --register also "
@@ -139,7 +146,7 @@ void register_overlap_command(CLI::App& app) {
                 "smaller share of either within the ICP distance of the other in an accepted "
                 "pose, else 0) and evidence (registered_overlap when accepted, else verified)}");
   sub->add_flag("--register", c->register_shapes,
-                "when both are shapes, also register them as align registers a pair (verified "
+                "when both are shapes, also register them as align registers a pair (consensus "
                 "motion, else RANSAC on the hinted regions; every acceptance test, ambiguity "
                 "included): 'registered' is the fitness of an accepted pose, else 0 (seconds)");
   add_shape_options(*sub, c->shape);

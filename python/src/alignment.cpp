@@ -60,7 +60,9 @@ py::dict overlap(const py::object& a, const py::object& b, int m, bool register_
   py::dict out;  // the summary fields of `overlap --json`
   out["resemblance"] = check.hints.resemblance.resemblance;
   out["matches"] = check.hints.resemblance.matches;
-  out["verified"] = check.verified.verified;
+  out["verified"] = check.surface.overlap;
+  out["verified_a_to_b"] = matrix_of(check.surface.a_to_b);
+  out["consensus"] = check.verified.verified;
   out["inliers"] = check.verified.inliers;
   out["a_to_b"] = matrix_of(check.verified.a_to_b);
   if (check.checked) {
@@ -235,8 +237,10 @@ void bind_alignment(py::module_& m) {
   bind_options(m);
   m.def("overlap", &overlap, py::arg("a"), py::arg("b"), py::arg("m") = 1000,
         py::arg("register") = false,
-        "How much two shapes overlap: resemblance, and the share of agreeing min-hashes whose "
-        "shingles one rigid motion (a_to_b, 4 x 4) carries onto each other. Fingerprints, or "
+        "How much two shapes overlap: resemblance; `verified`, the smaller share of either "
+        "side's shingle centres that the best motion their matches propose (verified_a_to_b, "
+        "4 x 4) lays on the other's surface; and `consensus`, the share of agreeing min-hashes "
+        "whose shingles one rigid motion (a_to_b) carries onto each other. Fingerprints, or "
         "Surfaces / files fingerprinted with shared parameters; for shapes also `checked`, the "
         "fitness after ICP from that motion when it passes align's test (else 0), and its pose "
         "`checked_a_to_b`; with register=True (shapes only, seconds) `registered`, the fitness "

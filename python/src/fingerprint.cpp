@@ -223,8 +223,9 @@ void bind_fingerprint(py::module_& m) {
       py::arg("shapes"), py::arg("score") = "resemblance", py::arg("m") = 1000,
       "The pairwise score matrix (n x n numpy array) of Fingerprints, or of Surfaces / files "
       "fingerprinted with shared parameters, as `shapeprint matrix` computes it: score "
-      "'resemblance' (estimated), 'verified' (the share of min-hashes one rigid motion "
-      "explains) or, for shapes, 'registered' (each pair registered as align registers it: the "
+      "'resemblance' (estimated), 'verified' (the smaller share of either side's shingle "
+      "centres that the best motion their matches propose lays on the other's surface) or, for "
+      "shapes, 'registered' (each pair registered as align registers it: the "
       "fitness of a pose that passes every test, else 0; seconds a pair) or 'evidence' (as "
       "slow: the overlap measured in the registered pose when it passes, else 'verified').");
   m.def(

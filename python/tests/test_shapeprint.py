@@ -105,7 +105,9 @@ def test_overlap_and_align_of_bunny_scans_agree_with_the_cli(cli, data):
     mine = shapeprint.overlap(scans / "bun000.ply", scans / "bun045.ply")
     theirs = json.loads(run(cli, "overlap", scans / "bun000.ply", scans / "bun045.ply", "--json"))
     assert mine["resemblance"] == theirs["resemblance"] and mine["verified"] == theirs["verified"]
+    assert mine["consensus"] == theirs["consensus"]
     assert np.allclose(mine["a_to_b"], np.array(theirs["transform"]))
+    assert np.allclose(mine["verified_a_to_b"], np.array(theirs["verified_transform"]))
     motion = mine["a_to_b"][:3, :3]
     assert np.allclose(motion @ motion.T, np.eye(3), atol=1e-9)  # a rotation
     aligned = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply", scans / "bun090.ply"])
@@ -229,7 +231,9 @@ def test_the_workflows_reach_python_through_the_same_library_functions(cli, data
     assert np.array_equal(mine, np.array(theirs["resemblance"]))
     fps = shapeprint.fingerprint(meshes, m=300)
     verified = shapeprint.matrix(fps, score="verified")
-    assert verified[0, 0] == 1.0 and verified[0, 1] == verified[1, 0] <= mine[0, 1]
+    theirs = json.loads(run(cli, "matrix", *meshes, "--m", 300, "--score", "verified", "--json", "-q"))
+    assert np.array_equal(verified, np.array(theirs["verified"]))
+    assert verified[0, 0] == 1.0 and verified[0, 1] == verified[1, 0] > 0
     with pytest.raises(ValueError, match="score must be"):
         shapeprint.matrix(fps, score="best")
 

@@ -44,8 +44,10 @@ nlohmann::json to_json(const OverlapCheck& check, const std::string& a, const st
                         {"m", hints.resemblance.m},
                         {"pairs", pair_list(hints.matches)},
                         {"consistent_pairs", pair_list(check.consistent)},
-                        {"verified", check.verified.verified},
-                        {"verified_pairs", check.verified.inliers},
+                        {"verified", check.surface.overlap},
+                        {"verified_transform", motion_to_json(check.surface.a_to_b)},
+                        {"consensus", check.verified.verified},
+                        {"consensus_pairs", check.verified.inliers},
                         {"transform", motion_to_json(check.verified.a_to_b)}};
   if (check.checked) {
     out["checked"] = checked_fitness(check);
@@ -68,6 +70,7 @@ OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Sur
   OverlapCheck out;
   out.hints = overlap_hints(a, b);
   out.verified = verify_matches(out.hints, options.verify);
+  out.surface = verified_surface_overlap(a, b, options.surface);
   const double rho = a.params.shingles.rho;
   if (surface_a && surface_b) {
     RegistrationOptions registration = options.registration;
@@ -116,7 +119,7 @@ double registered_fitness(const OverlapCheck& check) {
 
 double overlap_evidence(const OverlapCheck& check) {
   return check.registered && check.registered->accepted ? check.registered_overlap
-                                                        : check.verified.verified;
+                                                        : check.surface.overlap;
 }
 
 RegisteredMatrices registered_matrix(const std::vector<Fingerprint>& fingerprints,

@@ -16,7 +16,8 @@ std::vector<std::vector<double>> verified_matrix(const std::vector<std::vector<F
   const std::size_t n = fps.size();
   std::vector<std::vector<double>> v(n, std::vector<double>(n, 1.0));
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-    for (std::size_t j = i + 1; j < n; ++j) v[i][j] = verify_overlap(fps[i][0], fps[j][0]).verified;
+    for (std::size_t j = i + 1; j < n; ++j)
+      v[i][j] = verified_surface_overlap(fps[i][0], fps[j][0]).overlap;
   });
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < i; ++j) v[i][j] = v[j][i];

@@ -309,10 +309,10 @@ nlohmann::json ShapeService::query(const ShapeRef& ref, const SearchOptions& opt
       const OverlapCheck check = check_overlap(compared, it->second, nullptr, nullptr);
       std::vector<Eigen::Vector3d> matched;
       for (const MatchedShingle& m : check.consistent) matched.push_back(m.centre_b.cast<double>());
-      r["verified"] = check.verified.verified;
+      r["verified"] = check.surface.overlap;
       // No motion is shown where none was verified: an identity would read as a pose.
-      r["transform"] = check.verified.verified > 0 ? motion_to_json(check.verified.a_to_b)
-                                                   : nlohmann::json(nullptr);
+      r["transform"] = check.surface.overlap > 0 ? motion_to_json(check.surface.a_to_b)
+                                                 : nlohmann::json(nullptr);
       r["matched"] = flat(matched);
     }
     results.push_back(std::move(r));

@@ -1,6 +1,9 @@
 // Geometric verification of an overlap: of the min-hash components two fingerprints agree on,
 // the share whose winning shingles (centres and normals) one rigid motion carries onto each
-// other. Chance agreements scatter over both shapes; those of a true overlap move together.
+// other (the consensus, verify_overlap), and how much of either fingerprint's shingle centres
+// the best motion the matches propose lays onto the other's surface (verified_surface_overlap,
+// the score `matrix --score verified` writes). Chance agreements scatter over both shapes; those
+// of a true overlap move together.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +25,39 @@ struct VerifyOptions {
   /// Subtract what the same search finds with the correspondences shuffled (chance level).
   bool subtract_chance = false;
 };
+
+/// Of verified_surface_overlap; lengths in sample spacings (delta of the fingerprints).
+struct SurfaceOverlapOptions {
+  int iterations = 4000;  ///< pairs of matches drawn for motion hypotheses
+  int motions = 50;       ///< the best supported distinct hypotheses refined and measured
+  int icp_iterations = 10;
+  double icp_distance = 3.0;      ///< correspondences of the centres' ICP
+  double partner_distance = 2.0;  ///< a centre's nearest centre on the other side, at most
+  /// Largest distance of a centre from its partner's tangent plane: on one surface two samplings'
+  /// centres lie on each other's tangent planes; a twin region of a near-symmetric object (a
+  /// cup's back laid on its front) lies near, not on them.
+  double plane_distance = 0.4;
+  std::uint64_t seed = 1;  ///< of the draws: the result repeats
+};
+
+struct SurfaceOverlap {
+  /// The smaller of the two shares of either fingerprint's distinct shingle centres that lie on
+  /// the other's (a partner within partner_distance, normals within 45 degrees, within
+  /// plane_distance of its tangent plane) in the best motion: an estimate of the overlap, the
+  /// share of the smaller side that lies on the other, in [0, 1].
+  double overlap = 0.0;
+  Eigen::Matrix4d a_to_b = Eigen::Matrix4d::Identity();  ///< that motion (identity when none)
+  std::size_t matches = 0;  ///< pairs of winning shingles with equal signatures
+  std::size_t motions = 0;  ///< distinct hypotheses measured
+};
+
+/// The overlap of `a` and `b` that their shingles verify: every pair of winning shingles with the
+/// same signature (in any component) proposes, with a second pair, a rigid motion (as
+/// verify_overlap's RANSAC); the best supported distinct motions are refined by ICP of the
+/// fingerprints' shingle centres, and the one laying most centres onto the other surface wins.
+/// Needs shingle locations; throws IncompatibleError when the fingerprints cannot be compared.
+SurfaceOverlap verified_surface_overlap(const Fingerprint& a, const Fingerprint& b,
+                                        const SurfaceOverlapOptions& options = {});
 
 /// Inlier matches a verified motion needs: with fewer, `a_to_b` is the identity, not a pose.
 constexpr std::size_t kMinMotionInliers = 3;

@@ -18,7 +18,8 @@
 namespace shapeprint {
 
 struct OverlapCheckOptions {
-  VerifyOptions verify;  ///< tolerance <= 0: 2 delta of the fingerprints
+  VerifyOptions verify;           ///< tolerance <= 0: 2 delta of the fingerprints
+  SurfaceOverlapOptions surface;  ///< of the verified overlap
   /// Of the ICP check; voxel_size <= 0: 1 % of the larger diagonal (default_voxel_size).
   RegistrationOptions registration;
   /// Compute the vertices of each shape inside the likely overlap (OverlapRegion).
@@ -39,11 +40,15 @@ struct OverlapCheck {
   OverlapHints hints;
   /// The matches keeping their mutual distances within rho / 2 (consistent_matches).
   std::vector<MatchedShingle> consistent;
+  /// The consensus of the same-component matches (verify_matches): its motion is the start of the
+  /// ICP check and the registration, as `align` starts from it.
   VerifiedOverlap verified;
-  /// ICP from the verified motion with the acceptance test: when both shapes were given and the
+  /// The verified overlap (verified_surface_overlap): what `overlap` reports as "verified".
+  SurfaceOverlap surface;
+  /// ICP from the consensus motion with the acceptance test: when both shapes were given and the
   /// motion has at least kMinMotionInliers inliers.
   std::optional<PairRegistration> checked;
-  /// With OverlapCheckOptions::register_shapes and both shapes: register_pair from the verified
+  /// With OverlapCheckOptions::register_shapes and both shapes: register_pair from the consensus
   /// motion (when it has kMinMotionInliers inliers), else FPFH + RANSAC on the points within rho
   /// of the matched shingles, with every acceptance test of `align`, ambiguity included.
   std::optional<PairRegistration> registered;
@@ -67,13 +72,14 @@ double registered_fitness(const OverlapCheck& check);
 
 /// The best evidence of how much two shapes overlap (what `matrix --score evidence` writes):
 /// the overlap measured in the registered pose when a registration was accepted, else the
-/// fingerprints' verified score, their estimate of the same share. A refused registration does
-/// not show that the shapes are apart (a cup's views slide, a gear's fit in two poses), so refused
-/// pairs keep their fingerprints' evidence instead of all scoring 0.
+/// fingerprints' verified overlap (verified_surface_overlap), their estimate of the same share. A
+/// refused registration does not show that the shapes are apart (a cup's views slide, a gear's fit
+/// in two poses), so refused pairs keep their fingerprints' evidence instead of all scoring 0.
 double overlap_evidence(const OverlapCheck& check);
 
 /// {a, b (the names given), resemblance, matches, m, pairs: [{a: [x,y,z], b: [x,y,z]}],
-/// consistent_pairs, verified, verified_pairs, transform (4 x 4 rows, a onto b); checked and
+/// consistent_pairs, verified and verified_transform (4 x 4 rows, a onto b), consensus,
+/// consensus_pairs and transform (the consensus motion); checked and
 /// checked_transform, registered..., evidence, region_fraction_a/b when the check has them}:
 /// what `overlap --json` prints and `serve` answers.
 nlohmann::json to_json(const OverlapCheck& check, const std::string& a, const std::string& b);

@@ -14,7 +14,9 @@ namespace shapeprint {
 enum class MatrixScore {
   /// The estimated resemblance; of several scales, matches over all of them / (scales x m).
   Resemblance,
-  Verified,  ///< verify_overlap's share of min-hashes one rigid motion explains (single scale)
+  /// verified_surface_overlap: the share of either fingerprint's shingle centres that the best
+  /// motion their matches propose lays onto the other's surface (single scale)
+  Verified,
   /// Of shapes, not fingerprints (score_matrix in check_overlap.h): the fitness of a pair
   /// registered as `align` registers it, else 0.
   Registered,

@@ -301,28 +301,25 @@ TEST(OverlapCli, EvidenceIsTheOverlapMeasuredInAnAcceptedPoseElseTheVerifiedScor
   EXPECT_NEAR(measured, truth, 0.05);
   EXPECT_EQ(near["evidence"].get<double>(), measured);
 
-  // Front and back are refused: their evidence is the fingerprints' verified score, not 0.
+  // Front and back are refused: their evidence is the fingerprints' consensus, not 0.
   const CliRun far =
       run("overlap " + dir + "bun000.ply " + dir + "bun180.ply --register --json -q");
   ASSERT_EQ(far.status, 0) << far.err;
   const auto back = nlohmann::json::parse(far.out);
   ASSERT_NE(back["registered_refusal"], "");
   EXPECT_EQ(back["registered_overlap"].get<double>(), 0.0);
-  EXPECT_EQ(back["evidence"].get<double>(), back["verified"].get<double>());
+  EXPECT_EQ(back["evidence"].get<double>(), back["consensus"].get<double>());
 
-  // The matrix: the same per pair, the refused pair at its verified score, far below the
+  // The matrix: the same per pair, the refused pair at its consensus, far below the
   // overlapping one; symmetric with 1 on the diagonal.
   const std::string three = dir + "bun000.ply " + dir + "bun045.ply " + dir + "bun180.ply";
   const CliRun m = run("matrix " + three + " --score evidence --json -q");
   ASSERT_EQ(m.status, 0) << m.err;
   const auto e = nlohmann::json::parse(m.out)["evidence"];
-  const CliRun mv = run("matrix " + three + " --score verified --json -q");
-  ASSERT_EQ(mv.status, 0) << mv.err;
-  const auto v = nlohmann::json::parse(mv.out)["verified"];
   EXPECT_EQ(e[0][0].get<double>(), 1.0);
   EXPECT_EQ(e[1][0].get<double>(), e[0][1].get<double>());
   EXPECT_DOUBLE_EQ(e[0][1].get<double>(), measured);
-  EXPECT_DOUBLE_EQ(e[0][2].get<double>(), v[0][2].get<double>());
+  EXPECT_DOUBLE_EQ(e[0][2].get<double>(), back["consensus"].get<double>());
   EXPECT_LT(e[0][2].get<double>(), 0.5 * e[0][1].get<double>());
 }
 

@@ -109,7 +109,7 @@ void run(const OverlapCommand& c) {
     std::printf("evidence %.4f\t(%s)\n", overlap_evidence(check),
                 check.registered->accepted
                     ? "the overlap measured in the registered pose"
-                    : "no pose accepted: the verified overlap, the fingerprints' estimate");
+                    : "no pose accepted: the consensus, the fingerprints' estimate");
   if (check.region_a)
     std::printf("%s: %.1f %% of the vertices in the likely overlap\n", fa.name.c_str(),
                 100 * check.region_a->share);
@@ -144,7 +144,7 @@ void register_overlap_command(CLI::App& app) {
                 "region_fraction_a/b (share in the consistent region); with --register also "
                 "registered, registered_transform, registered_refusal, registered_overlap (the "
                 "smaller share of either within the ICP distance of the other in an accepted "
-                "pose, else 0) and evidence (registered_overlap when accepted, else verified)}");
+                "pose, else 0) and evidence (registered_overlap when accepted, else consensus)}");
   sub->add_flag("--register", c->register_shapes,
                 "when both are shapes, also register them as align registers a pair (consensus "
                 "motion, else RANSAC on the hinted regions; every acceptance test, ambiguity "

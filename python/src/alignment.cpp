@@ -247,7 +247,7 @@ void bind_alignment(py::module_& m) {
         "of the pair registered as align registers it when the pose passes every test (else 0), "
         "`registered_a_to_b`, `registered_refusal` ('' when accepted), `registered_overlap` (the "
         "overlap measured in an accepted pose, else 0) and `evidence` (registered_overlap when "
-        "accepted, else verified).");
+        "accepted, else consensus).");
   m.def("align", &align, py::arg("scans"), py::arg("m") = 1000, py::arg("options") = py::none(),
         py::arg("max_registrations") = py::none(), py::arg("refinement_rounds") = py::none(),
         py::arg("min_stability") = py::none(),

@@ -227,7 +227,8 @@ void bind_fingerprint(py::module_& m) {
       "centres that the best motion their matches propose lays on the other's surface) or, for "
       "shapes, 'registered' (each pair registered as align registers it: the "
       "fitness of a pose that passes every test, else 0; seconds a pair) or 'evidence' (as "
-      "slow: the overlap measured in the registered pose when it passes, else 'verified').");
+      "slow: the overlap measured in the registered pose when it passes, else the consensus of "
+      "`overlap`).");
   m.def(
       "load", [](const std::filesystem::path& path) { return read_fingerprint(path.string()); },
       py::arg("path"), "Reads a single-scale `.fp` file.");

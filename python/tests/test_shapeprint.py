@@ -143,9 +143,9 @@ def test_the_registered_score_agrees_with_the_cli(cli, data):
     assert matrix[0, 2] == 0.0  # front and back: refused
     assert mine["evidence"] == theirs["evidence"] == mine["registered_overlap"] > 0.6
     evidence = shapeprint.matrix(three, score="evidence")
-    verified = shapeprint.matrix(three, score="verified")
+    back = shapeprint.overlap(three[0], three[2])
     assert evidence[0, 1] == mine["evidence"]
-    assert evidence[0, 2] == verified[0, 2] < 0.5 * evidence[0, 1]  # refused: the verified score
+    assert evidence[0, 2] == back["consensus"] < 0.5 * evidence[0, 1]  # refused: the consensus
     fp = shapeprint.fingerprint(scans / "bun000.ply")
     with pytest.raises(ValueError, match="needs shapes"):
         shapeprint.matrix([fp, fp], score="registered")

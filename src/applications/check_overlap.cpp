@@ -119,7 +119,7 @@ double registered_fitness(const OverlapCheck& check) {
 
 double overlap_evidence(const OverlapCheck& check) {
   return check.registered && check.registered->accepted ? check.registered_overlap
-                                                        : check.surface.overlap;
+                                                        : check.verified.verified;
 }
 
 RegisteredMatrices registered_matrix(const std::vector<Fingerprint>& fingerprints,

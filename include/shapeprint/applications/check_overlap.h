@@ -72,7 +72,8 @@ double registered_fitness(const OverlapCheck& check);
 
 /// The best evidence of how much two shapes overlap (what `matrix --score evidence` writes):
 /// the overlap measured in the registered pose when a registration was accepted, else the
-/// fingerprints' verified overlap (verified_surface_overlap), their estimate of the same share. A
+/// fingerprints' consensus (verify_matches; the score chosen on the test bed's development half,
+/// before the verified overlap existed). A
 /// refused registration does not show that the shapes are apart (a cup's views slide, a gear's fit
 /// in two poses), so refused pairs keep their fingerprints' evidence instead of all scoring 0.
 double overlap_evidence(const OverlapCheck& check);

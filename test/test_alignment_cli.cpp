@@ -110,7 +110,7 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
   std::string header;
   std::getline(log, header);
   EXPECT_EQ(header,
-            "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
+            "attempt\tsource\ttarget\tvia\tresemblance\tconsensus\thints\tstart\tfitness\trmse\t"
             "normal_agreement\tstability\tfree_space\taccepted\trefusal\tconfidence");
   std::size_t rows = 0;
   for (std::string line; std::getline(log, line); ++rows)
@@ -189,7 +189,7 @@ TEST(OverlapCli, WritesTheLikelyOverlapOfTwoScans) {
   EXPECT_LE(near["consistent_pairs"].size(), near["pairs"].size());
   EXPECT_GT(near["region_fraction_a"].get<double>(), 0.0);
   EXPECT_LE(near["region_fraction_a"].get<double>(), 1.0);
-  // With both clouds: ICP from the verified motion passes on the overlapping pair, not on the
+  // With both clouds: ICP from the consensus motion passes on the overlapping pair, not on the
   // front and back, and its pose is bun045's true pose relative to bun000.
   EXPECT_GT(near["checked"].get<double>(), 0.5);
   if (far.contains("checked")) {

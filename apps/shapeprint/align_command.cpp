@@ -48,7 +48,7 @@ void run(const AlignCommand& c) {
   auto begin_output = [&](const BatchParameters& p) {
     c.shape.report(p);
     log.open(std::filesystem::path(c.out) / "log.tsv");
-    log << "attempt\tsource\ttarget\tvia\tresemblance\tverified\thints\tstart\tfitness\trmse\t"
+    log << "attempt\tsource\ttarget\tvia\tresemblance\tconsensus\thints\tstart\tfitness\trmse\t"
            "normal_agreement\tstability\tfree_space\taccepted\trefusal\tconfidence\n";
   };
   int attempt_number = 0;
@@ -56,7 +56,7 @@ void run(const AlignCommand& c) {
     ++attempt_number;
     const std::string via =
         t.source_scan < 0 ? "groups" : names[t.source_scan] + " onto " + names[t.target_scan];
-    const char* start = t.result.used_guess ? "verified motion" : "RANSAC";
+    const char* start = t.result.used_guess ? "consensus motion" : "RANSAC";
     log << attempt_number << '\t' << group_text(t.source_scans, names) << '\t'
         << group_text(t.target_scans, names) << '\t' << via << '\t' << t.resemblance << '\t'
         << t.verified << '\t' << t.hints << '\t' << start << '\t' << t.result.fitness << '\t'
@@ -65,7 +65,7 @@ void run(const AlignCommand& c) {
         << to_string(t.result.refusal) << '\t' << t.confidence << '\n';
     if (!c.shape.quiet)
       std::fprintf(stderr,
-                   "registration %d: %s onto %s (%s; verified %.3f, resemblance %.3f): fitness "
+                   "registration %d: %s onto %s (%s; consensus %.3f, resemblance %.3f): fitness "
                    "%.3f, rmse %.3g, from the %s: %s\n",
                    attempt_number, group_text(t.source_scans, names).c_str(),
                    group_text(t.target_scans, names).c_str(), via.c_str(), t.verified,
@@ -214,7 +214,7 @@ void register_align_command(CLI::App& app) {
       ->check(within(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--ambiguity-ratio", r.ambiguity_ratio,
-                  "refuse a pair whose verified motion and RANSAC give two distinct passing "
+                  "refuse a pair whose consensus motion and RANSAC give two distinct passing "
                   "poses, the worse fitting at least this share of the better (0: keep the "
                   "better)")
       ->check(within(0.0, 1.0))
@@ -233,8 +233,8 @@ void register_align_command(CLI::App& app) {
       ->check(non_negative())
       ->capture_default_str();
   sub->add_flag("!--no-guess-checks", c->options.alignment.check_guesses,
-                "rank candidate pairs by the verified overlap alone, without an ICP check of "
-                "each pair's verified motion (faster, worse on self-similar shapes)");
+                "rank candidate pairs by the consensus alone, without an ICP check of "
+                "each pair's consensus motion (faster, worse on self-similar shapes)");
   sub->add_option("--refinement-rounds", c->options.alignment.refinement.rounds,
                   "at the end, register every scan again onto all the others of its component, "
                   "this many times (0: keep the poses of the registrations)")

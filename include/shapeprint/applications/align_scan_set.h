@@ -52,9 +52,9 @@ ScanSetAlignment align_scan_set(
 
 /// How much each two scans overlap, by the best evidence the alignment has: for two scans of one
 /// component, the smaller of their shares in the poses found (ScanAlignment::overlaps); for two
-/// scans it did not join, the verified overlap of their fingerprints (verify_overlap), an
-/// estimate without a pose and on a smaller scale. Symmetric, 1 on the diagonal. As a ranking of
-/// overlapping scan pairs above disjoint ones it beats either alone (docs/alignment.md).
+/// scans it did not join, the verified overlap of their fingerprints (verified_surface_overlap),
+/// an estimate of the same share from their shingle centres. Symmetric, 1 on the diagonal. As a
+/// ranking of overlapping scan pairs above disjoint ones it beats either alone (docs/alignment.md).
 std::vector<std::vector<double>> overlap_evidence(const ScanSetAlignment& set);
 
 /// One component's scans moved into its common frame as one cloud; `scan_of_point[k]` is the

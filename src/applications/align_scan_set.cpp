@@ -1,10 +1,12 @@
 #include "shapeprint/applications/align_scan_set.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <map>
 #include <set>
 
-#include "shapeprint/applications/compare_matrix.h"
+#include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/util/error.h"
 
 namespace shapeprint {
@@ -89,13 +91,24 @@ ScanSetAlignment align_scan_set(const std::vector<Surface>& scans, const ScanSet
 
 std::vector<std::vector<double>> overlap_evidence(const ScanSetAlignment& set) {
   const ScanAlignment& a = set.alignment;
-  std::vector<std::vector<Fingerprint>> single;
-  for (const Fingerprint& f : set.fingerprints) single.push_back({f});
-  std::vector<std::vector<double>> out = compare_matrix(single, MatrixScore::Verified);
-  for (const auto& component : a.components)
-    for (int i : component)
-      for (int j : component)
-        if (i != j) out[i][j] = std::min(a.overlaps[i][j], a.overlaps[j][i]);
+  const std::size_t n = set.fingerprints.size();
+  std::vector<int> component_of(n, -1);
+  for (std::size_t c = 0; c < a.components.size(); ++c)
+    for (int i : a.components[c]) component_of[i] = static_cast<int>(c);
+  std::vector<std::vector<double>> out(n, std::vector<double>(n, 1.0));
+  std::vector<std::pair<std::size_t, std::size_t>> apart;  // scored by their fingerprints
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (component_of[i] == component_of[j])
+        out[i][j] = out[j][i] = std::min(a.overlaps[i][j], a.overlaps[j][i]);
+      else
+        apart.push_back({i, j});
+    }
+  tbb::parallel_for(std::size_t{0}, apart.size(), [&](std::size_t k) {
+    const auto [i, j] = apart[k];
+    out[i][j] = out[j][i] =
+        verified_surface_overlap(set.fingerprints[i], set.fingerprints[j]).overlap;
+  });
   return out;
 }
 

@@ -26,7 +26,36 @@ struct VerifyOptions {
   bool subtract_chance = false;
 };
 
-/// Of verified_surface_overlap; lengths in sample spacings (delta of the fingerprints).
+/// Inlier matches a verified motion needs: with fewer, `a_to_b` is the identity, not a pose.
+constexpr std::size_t kMinMotionInliers = 3;
+
+struct VerifiedOverlap {
+  /// The consensus (what `overlap` reports as "consensus"): agreeing components won by inlier
+  /// matches, less the chance level, over m, in [0, resemblance].
+  double verified = 0.0;
+  int inlier_components = 0;
+  int chance_components = 0;                ///< the best consensus of the shuffled matches
+  std::size_t inliers = 0;                  ///< inlier matched pairs (distinct shingle pairs)
+  std::vector<std::size_t> inlier_matches;  ///< their indices into the matches (overlap_hints)
+  std::size_t matches = 0;                  ///< matched pairs tried
+  /// The motion found (a least-squares fit to the inliers), moving A's frame onto B's; the
+  /// identity when fewer than 3 matches agree.
+  Eigen::Matrix4d a_to_b = Eigen::Matrix4d::Identity();
+  ResemblanceEstimate resemblance;
+};
+
+/// RANSAC over pairs of matches: two matched centres and the first one's normals fix a rigid
+/// motion; the motion with the most inlier components wins and is refitted to its inliers. A
+/// result needs 3 inlier matches, else verified = 0. Throws IncompatibleError when the
+/// fingerprints cannot be compared.
+VerifiedOverlap verify_overlap(const Fingerprint& a, const Fingerprint& b,
+                               const VerifyOptions& options = {});
+
+/// The same on matches already found (tolerance <= 0: 2 hints.sample_spacing).
+VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& options);
+
+/// Of verified_surface_overlap; lengths in sample spacings (delta of the fingerprints). The
+/// defaults were chosen on the alignment test bed's development half (docs/alignment.md).
 struct SurfaceOverlapOptions {
   int iterations = 4000;  ///< pairs of matches drawn for motion hypotheses
   int motions = 50;       ///< the best supported distinct hypotheses refined and measured
@@ -58,33 +87,5 @@ struct SurfaceOverlap {
 /// Needs shingle locations; throws IncompatibleError when the fingerprints cannot be compared.
 SurfaceOverlap verified_surface_overlap(const Fingerprint& a, const Fingerprint& b,
                                         const SurfaceOverlapOptions& options = {});
-
-/// Inlier matches a verified motion needs: with fewer, `a_to_b` is the identity, not a pose.
-constexpr std::size_t kMinMotionInliers = 3;
-
-struct VerifiedOverlap {
-  /// Agreeing components won by inlier matches, less the chance level, over m: in
-  /// [0, resemblance].
-  double verified = 0.0;
-  int inlier_components = 0;
-  int chance_components = 0;                ///< the best consensus of the shuffled matches
-  std::size_t inliers = 0;                  ///< inlier matched pairs (distinct shingle pairs)
-  std::vector<std::size_t> inlier_matches;  ///< their indices into the matches (overlap_hints)
-  std::size_t matches = 0;                  ///< matched pairs tried
-  /// The motion found (a least-squares fit to the inliers), moving A's frame onto B's; the
-  /// identity when fewer than 3 matches agree.
-  Eigen::Matrix4d a_to_b = Eigen::Matrix4d::Identity();
-  ResemblanceEstimate resemblance;
-};
-
-/// RANSAC over pairs of matches: two matched centres and the first one's normals fix a rigid
-/// motion; the motion with the most inlier components wins and is refitted to its inliers. A
-/// result needs 3 inlier matches, else verified = 0. Throws IncompatibleError when the
-/// fingerprints cannot be compared.
-VerifiedOverlap verify_overlap(const Fingerprint& a, const Fingerprint& b,
-                               const VerifyOptions& options = {});
-
-/// The same on matches already found (tolerance <= 0: 2 hints.sample_spacing).
-VerifiedOverlap verify_matches(const OverlapHints& hints, const VerifyOptions& options);
 
 }  // namespace shapeprint

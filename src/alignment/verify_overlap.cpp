@@ -232,11 +232,10 @@ SurfaceOverlap measure_surface_overlap(const Fingerprint& a, const Fingerprint& 
   for (const Eigen::Vector3d& p : ca.points) centroid += p;
   centroid /= static_cast<double>(ca.points.size());
   // The consensus's tolerances: matched shingles of two samplings sit up to a spacing apart.
-  const VerifyOptions consensus_tolerances;
   ElementRng rng(options.seed);
   std::vector<Hypothesis> motions = hypotheses(
-      matches, centroid, 2 * delta,
-      std::cos(consensus_tolerances.max_normal_angle_deg * M_PI / 180), options.iterations, rng);
+      matches, centroid, 2 * delta, std::cos(VerifyOptions{}.max_normal_angle_deg * M_PI / 180),
+      options.iterations, rng);
   if (motions.size() > static_cast<std::size_t>(std::max(0, options.motions)))
     motions.resize(std::max(0, options.motions));
   out.motions = motions.size();

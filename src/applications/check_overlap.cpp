@@ -70,7 +70,7 @@ OverlapCheck check_overlap(const Fingerprint& a, const Fingerprint& b, const Sur
   OverlapCheck out;
   out.hints = overlap_hints(a, b);
   out.verified = verify_matches(out.hints, options.verify);
-  out.surface = verified_surface_overlap(a, b, options.surface);
+  if (options.measure_surface) out.surface = verified_surface_overlap(a, b, options.surface);
   const double rho = a.params.shingles.rho;
   if (surface_a && surface_b) {
     RegistrationOptions registration = options.registration;
@@ -130,6 +130,7 @@ RegisteredMatrices registered_matrix(const std::vector<Fingerprint>& fingerprint
   const std::size_t n = shapes.size();
   options.register_shapes = true;
   options.regions = false;
+  options.measure_surface = false;  // the matrices use the registration and the consensus
   if (!(options.registration.voxel_size > 0) && n > 0)
     options.registration.voxel_size = default_voxel_size(shapes);
   std::vector<std::pair<std::size_t, std::size_t>> pairs;

@@ -20,6 +20,9 @@ namespace shapeprint {
 struct OverlapCheckOptions {
   VerifyOptions verify;           ///< tolerance <= 0: 2 delta of the fingerprints
   SurfaceOverlapOptions surface;  ///< of the verified overlap
+  /// Measure the verified overlap (OverlapCheck::surface; tens of ms, where the rest of a check
+  /// without shapes takes a fraction of one).
+  bool measure_surface = true;
   /// Of the ICP check; voxel_size <= 0: 1 % of the larger diagonal (default_voxel_size).
   RegistrationOptions registration;
   /// Compute the vertices of each shape inside the likely overlap (OverlapRegion).
@@ -43,7 +46,8 @@ struct OverlapCheck {
   /// The consensus of the same-component matches (verify_matches): its motion is the start of the
   /// ICP check and the registration, as `align` starts from it.
   VerifiedOverlap verified;
-  /// The verified overlap (verified_surface_overlap): what `overlap` reports as "verified".
+  /// The verified overlap (verified_surface_overlap): what `overlap` reports as "verified"; 0
+  /// without OverlapCheckOptions::measure_surface.
   SurfaceOverlap surface;
   /// ICP from the consensus motion with the acceptance test: when both shapes were given and the
   /// motion has at least kMinMotionInliers inliers.

@@ -16,17 +16,20 @@
 //   build/bench/alignment_testbed [--half dev|val|both] [--only NAME...] [--cgal DIR]
 //                                 [--no-repeat] [--no-auc] [--no-bunny] [--verbose]
 //                                 [--sampler NAME] [--registered] [--forget-refusals]
-//                                 [--scores-only]
+//                                 [--scores-only] [--motions]
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
 
 #include "report_errors.h"
+#include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/applications/align_scan_set.h"
 #include "shapeprint/applications/check_overlap.h"
 #include "shapeprint/applications/compare_matrix.h"
@@ -109,10 +112,24 @@ int wrongly_placed(const ScanSet& set, const ScanAlignment& a, const fixtures::S
   return wrong;
 }
 
+/// How often the verified overlap's motion is right, by its score: pairs with a score in
+/// [kScoreEdges[k], kScoreEdges[k + 1]), and of those the ones whose motion puts the first scan
+/// roughly on the mesh (the 90th percentile of its distances within 2 % of the diagonal: the
+/// motion comes from shingle centres, not a registration, and right ones measure 0.2-0.7 %) —
+/// what a pose shown beside a score is worth.
+constexpr std::array<double, 8> kScoreEdges = {0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.01};
+struct MotionBins {
+  std::array<int, kScoreEdges.size() - 1> pairs{}, right{};
+  void add(const MotionBins& o) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) pairs[k] += o.pairs[k], right[k] += o.right[k];
+  }
+};
+
 struct Aucs {
   double verified = NAN, resemblance = NAN, aligned = NAN, combined = NAN, registered = NAN,
          evidence = NAN;
   std::size_t positives = 0, negatives = 0;
+  MotionBins motions;  ///< with --motions
 };
 
 /// What `matrix --score verified`, `matrix`, the alignment (`overlaps` of alignment.json, the
@@ -121,7 +138,7 @@ struct Aucs {
 /// in the true poses). With `registered`, also every pair registered as `overlap` registers two
 /// shapes. Without `found` (--scores-only) the alignment's columns are nan.
 Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSetAlignment* found,
-               bool registered) {
+               bool registered, bool motions) {
   BatchOptions options;  // matrix's defaults: the scan preset for single-view clouds
   options.request.sampler = sampler;
   const BatchParameters parameters = resolve_batch(set.scans, options);
@@ -161,6 +178,21 @@ Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSet
             cn.push_back(combined), gn.push_back(registration.fitness[i][j]),
             en.push_back(registration.evidence[i][j]);
     }
+  MotionBins bins;
+  if (motions) {
+    const fixtures::SurfaceDistance distance(set.mesh);
+    const double limit = 0.02 * bounding_box_diagonal(set.mesh);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const SurfaceOverlap v = verified_surface_overlap(fps[i][0], fps[j][0]);
+        const auto bin = std::upper_bound(kScoreEdges.begin(), kScoreEdges.end(), v.overlap) -
+                         kScoreEdges.begin() - 1;
+        const Eigen::Matrix4d pose = set.truth[j].matrix() * v.a_to_b;
+        ++bins.pairs[bin];
+        bins.right[bin] +=
+            distance.quantile(transformed(thinned(set.scans[i].vertices), pose), 0.9) <= limit;
+      }
+  }
   return {roc_auc(vp, vn),
           roc_auc(rp, rn),
           found ? roc_auc(ap, an) : NAN,
@@ -168,7 +200,8 @@ Aucs pair_aucs(const ScanSet& set, std::optional<Sampler> sampler, const ScanSet
           registered ? roc_auc(gp, gn) : NAN,
           registered ? roc_auc(ep, en) : NAN,
           vp.size(),
-          vn.size()};
+          vn.size(),
+          bins};
 }
 
 ScanSet virtual_set(const SetEntry& e, const std::string& data, const std::string& cgal) {
@@ -213,8 +246,10 @@ struct Totals {
   double auc_verified = 0, auc_resemblance = 0, auc_aligned = 0, auc_combined = 0,
          auc_registered = 0, auc_evidence = 0;
   int aucs = 0;
+  MotionBins motions;
   /// Sets without both kinds of pairs (nan) are left out of the means.
   void add(const Aucs& auc) {
+    motions.add(auc.motions);
     if (!std::isfinite(auc.verified)) return;
     auc_verified += auc.verified, auc_resemblance += auc.resemblance, auc_aligned += auc.aligned,
         auc_combined += auc.combined, auc_registered += auc.registered,
@@ -223,7 +258,8 @@ struct Totals {
 };
 
 struct Flags {
-  bool repeat = true, auc = true, verbose = false, registered = false, scores_only = false;
+  bool repeat = true, auc = true, verbose = false, registered = false, scores_only = false,
+       motions = false;
   AlignmentOptions alignment;      ///< `align`'s defaults unless flags change them
   std::optional<Sampler> sampler;  ///< of the fingerprints (--sampler); unset: the presets'
 };
@@ -255,7 +291,7 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   if (flags.verbose) std::fprintf(stderr, "set %s (%s)\n", set.name.c_str(), set.scanner.c_str());
   const auto start = Clock::now();
   if (flags.scores_only) {
-    const Aucs auc = pair_aucs(set, flags.sampler, nullptr, flags.registered);
+    const Aucs auc = pair_aucs(set, flags.sampler, nullptr, flags.registered, flags.motions);
     std::printf(
         "| %s | %s | %s | %zu | - | - | - | %.2f | %.2f | - | - | %.2f | %.2f | %zu/%zu | - | "
         "%.1f |\n",
@@ -285,7 +321,8 @@ void run_set(const ScanSet& set, const Flags& flags, Totals& t) {
   const int wrong = wrongly_placed(set, a, distance, limit, &wrong_scans);
   const int n = static_cast<int>(set.scans.size());
   const int budget = default_registration_budget(set.scans.size());
-  const Aucs auc = flags.auc ? pair_aucs(set, flags.sampler, &result, flags.registered) : Aucs{};
+  const Aucs auc =
+      flags.auc ? pair_aucs(set, flags.sampler, &result, flags.registered, flags.motions) : Aucs{};
   std::string wrong_list;
   for (int i : wrong_scans) wrong_list += (wrong_list.empty() ? "" : " ") + std::to_string(i);
   std::printf(
@@ -326,6 +363,15 @@ void print_totals(const std::string& half, const Totals& t) {
       t.aucs ? t.auc_verified / t.aucs : NAN, t.aucs ? t.auc_resemblance / t.aucs : NAN,
       t.aucs ? t.auc_aligned / t.aucs : NAN, t.aucs ? t.auc_combined / t.aucs : NAN,
       t.aucs ? t.auc_registered / t.aucs : NAN, t.aucs ? t.auc_evidence / t.aucs : NAN, t.aucs);
+  if (std::accumulate(t.motions.pairs.begin(), t.motions.pairs.end(), 0) > 0) {
+    std::printf("| %s: verified overlap | pairs | its motion right |\n|---|---|---|\n",
+                half.c_str());
+    for (std::size_t k = 0; k < t.motions.pairs.size(); ++k)
+      std::printf("| %.2f-%.2f | %d | %d (%.0f %%) |\n", kScoreEdges[k],
+                  std::min(1.0, kScoreEdges[k + 1]), t.motions.pairs[k], t.motions.right[k],
+                  t.motions.pairs[k] ? 100.0 * t.motions.right[k] / t.motions.pairs[k] : NAN);
+    std::printf("\n");
+  }
   std::fflush(stdout);
 }
 
@@ -351,6 +397,8 @@ int bench_main(int argc, char** argv) {
                "also register every pair as overlap does (slow): columns AUC registered and "
                "AUC evidence (matrix --score registered / evidence)");
   app.add_flag("--no-bunny", no_bunny, "skip the real bunny scans");
+  app.add_flag("--motions", flags.motions,
+               "also tell, by verified overlap, how often its motion puts the scan on the mesh");
   app.add_flag("--verbose", flags.verbose,
                "every registration, with its rotation error and whether its pose is right");
   std::string sampler;

@@ -65,10 +65,12 @@ TEST(AlignScans, AScanThatFitsOneMemberOfAGroupInAWrongPoseIsRefusedByTheOthersS
   // was registered against, but puts points where the group's other scanners saw empty space.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/ant_081.off");
   VirtualSet set(path);
-  // Ranked by the verified overlap alone, the groups try such a pair of single scans (with the
-  // guess checks, the wrong pose never comes up on this set). Remembered refusals would rule
-  // the pair out before it is registered; this test is about the scanners.
+  // Ranked by the consensus alone, the groups try such a pair of single scans (with the guess
+  // checks or the verified overlap's ranking, the wrong pose never comes up on this set).
+  // Remembered refusals would rule the pair out before it is registered; this test is about the
+  // scanners.
   set.options.check_guesses = false;
+  set.options.rank_by_verified_overlap = false;
   set.options.remember_refusals = false;
   const ScanAlignment a = set.align();
   // Every pose is right (without the guess checks not every view joins), and a registration of
@@ -87,12 +89,13 @@ TEST(AlignScans, ScansRefusedOnceForAMisfitAreNotJoinedLaterByAHairsBreadth) {
   // A human's fine views: view 0 laid onto the group of views 4 and 9 fits the shape but the
   // surfaces meet too loosely (RMSE 0.529 and 0.524 voxel, over 0.52); a third try, onto view 9
   // alone, passes at 0.516 in a pose 4 % of the diagonal off. Remembering the refusals keeps view
-  // 0 apart instead.
+  // 0 apart instead. (Ranked by the verified overlap, that order of joins does not come up.)
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/human_012.off");
   VirtualScannerOptions fine;
   fine.resolution = 320;
   fine.noise = 0.0002;
   VirtualSet set(path, fine);
+  set.options.rank_by_verified_overlap = false;
   const ScanAlignment trusting = [&] {
     VirtualSet forgetful = set;
     forgetful.options.remember_refusals = false;
@@ -146,9 +149,10 @@ TEST(AlignScans, ASmallViewIsTriedAgainstTheGroupThatHoldsItByContainment) {
 
 TEST(AlignScans, PairsWhoseVerifiedMotionFitsAfterIcpAreTriedFirst) {
   // A human's front and back resemble each other as much as two neighbouring views do. Ranked
-  // by the verified overlap alone, most of the budget went to such pairs, which cannot register,
-  // and the ten views ended in five groups; tried first, the pairs whose verified motion passes
-  // the acceptance test after ICP join all ten in the true poses.
+  // by the fingerprints alone (the consensus then, the verified overlap now), budget goes to
+  // such pairs, which cannot register, and the ten views end in several groups; tried first,
+  // the pairs whose consensus motion passes the acceptance test after ICP join all ten in the
+  // true poses.
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/human_001.off");
   VirtualSet set(path);
   const ScanAlignment a = set.align();
@@ -160,6 +164,24 @@ TEST(AlignScans, PairsWhoseVerifiedMotionFitsAfterIcpAreTriedFirst) {
   const ScanAlignment unchecked = set.align();
   EXPECT_GT(unchecked.components.size(), 1u);
   EXPECT_EQ(unchecked.guess_checks, 0u);
+}
+
+TEST(AlignScans, PairsRankedByTheirVerifiedOverlapJoinAHorseThatTheConsensusLeavesApart) {
+  // The horse's fine views: ranked (after the guess checks) by the consensus, the budget went to
+  // pairs that do not register and the views ended in several groups; ranked by the verified
+  // overlap, which tells overlapping pairs from disjoint ones far better (docs/alignment.md),
+  // all ten join in their true poses within the budget.
+  SHAPEPRINT_REQUIRE_DATA(path, "articulated/sumner_horse/horse_ref.obj");
+  VirtualScannerOptions fine;
+  fine.resolution = 320;
+  fine.noise = 0.0002;
+  VirtualSet set(path, fine);
+  ASSERT_TRUE(set.options.rank_by_verified_overlap);
+  const ScanAlignment a = set.align();
+  set.expect_joined_in_true_poses(a);
+  EXPECT_LE(a.attempts.size(), 13u);
+  set.options.rank_by_verified_overlap = false;
+  EXPECT_GT(set.align().components.size(), 1u);
 }
 
 TEST(AlignScans, EveryScanRegisteredAgainOntoAllTheOthersSitsInItsTruePose) {

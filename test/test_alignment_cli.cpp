@@ -110,11 +110,12 @@ TEST(AlignCli, JoinsAllBunnyScansWithinTwoDegreesAndOnePercent) {
   std::string header;
   std::getline(log, header);
   EXPECT_EQ(header,
-            "attempt\tsource\ttarget\tvia\tresemblance\tconsensus\thints\tstart\tfitness\trmse\t"
-            "normal_agreement\tstability\tfree_space\taccepted\trefusal\tconfidence");
+            "attempt\tsource\ttarget\tvia\tresemblance\tconsensus\tverified\thints\tstart\t"
+            "fitness\trmse\tnormal_agreement\tstability\tfree_space\t"
+            "accepted\trefusal\tconfidence");
   std::size_t rows = 0;
   for (std::string line; std::getline(log, line); ++rows)
-    EXPECT_EQ(std::count(line.begin(), line.end(), '\t'), 15) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), '\t'), 16) << line;
   EXPECT_EQ(rows, result["registrations"].get<std::size_t>());
   // Every scan placed by joins, each with a confidence in (0, 1]; nothing is apart.
   for (const auto& s : all) {

@@ -48,8 +48,9 @@ void run(const AlignCommand& c) {
   auto begin_output = [&](const BatchParameters& p) {
     c.shape.report(p);
     log.open(std::filesystem::path(c.out) / "log.tsv");
-    log << "attempt\tsource\ttarget\tvia\tresemblance\tconsensus\thints\tstart\tfitness\trmse\t"
-           "normal_agreement\tstability\tfree_space\taccepted\trefusal\tconfidence\n";
+    log << "attempt\tsource\ttarget\tvia\tresemblance\tconsensus\tverified\thints\tstart\t"
+           "fitness\trmse\tnormal_agreement\tstability\tfree_space\t"
+           "accepted\trefusal\tconfidence\n";
   };
   int attempt_number = 0;
   auto on_attempt = [&](const RegistrationAttempt& t) {
@@ -59,13 +60,14 @@ void run(const AlignCommand& c) {
     const char* start = t.result.used_guess ? "consensus motion" : "RANSAC";
     log << attempt_number << '\t' << group_text(t.source_scans, names) << '\t'
         << group_text(t.target_scans, names) << '\t' << via << '\t' << t.resemblance << '\t'
-        << t.verified << '\t' << t.hints << '\t' << start << '\t' << t.result.fitness << '\t'
-        << t.result.rmse << '\t' << t.result.normal_agreement << '\t' << t.result.stability << '\t'
-        << t.result.free_space_violation << '\t' << (t.result.accepted ? "yes" : "no") << '\t'
-        << to_string(t.result.refusal) << '\t' << t.confidence << '\n';
+        << t.consensus << '\t' << t.verified << '\t' << t.hints << '\t' << start << '\t'
+        << t.result.fitness << '\t' << t.result.rmse << '\t' << t.result.normal_agreement << '\t'
+        << t.result.stability << '\t' << t.result.free_space_violation << '\t'
+        << (t.result.accepted ? "yes" : "no") << '\t' << to_string(t.result.refusal) << '\t'
+        << t.confidence << '\n';
     if (!c.shape.quiet)
       std::fprintf(stderr,
-                   "registration %d: %s onto %s (%s; consensus %.3f, resemblance %.3f): fitness "
+                   "registration %d: %s onto %s (%s; verified %.3f, resemblance %.3f): fitness "
                    "%.3f, rmse %.3g, from the %s: %s\n",
                    attempt_number, group_text(t.source_scans, names).c_str(),
                    group_text(t.target_scans, names).c_str(), via.c_str(), t.verified,
@@ -233,8 +235,11 @@ void register_align_command(CLI::App& app) {
       ->check(non_negative())
       ->capture_default_str();
   sub->add_flag("!--no-guess-checks", c->options.alignment.check_guesses,
-                "rank candidate pairs by the consensus alone, without an ICP check of "
-                "each pair's consensus motion (faster, worse on self-similar shapes)");
+                "rank candidate pairs without an ICP check of each pair's consensus motion "
+                "(faster, worse on self-similar shapes)");
+  sub->add_flag("!--rank-by-consensus", c->options.alignment.rank_by_verified_overlap,
+                "rank candidate pairs by their consensus (under 1 ms a pair) instead of their "
+                "verified overlap (30-60 ms a pair; joins more sets in one component)");
   sub->add_option("--refinement-rounds", c->options.alignment.refinement.rounds,
                   "at the end, register every scan again onto all the others of its component, "
                   "this many times (0: keep the poses of the registrations)")

@@ -223,12 +223,14 @@ void bind_options(py::module_& m) {
       .def_readwrite("max_registrations", &AlignmentOptions::max_registrations)
       .def_readwrite("start_from_verified", &AlignmentOptions::start_from_verified)
       .def_readwrite("check_guesses", &AlignmentOptions::check_guesses)
+      .def_readwrite("rank_by_verified_overlap", &AlignmentOptions::rank_by_verified_overlap)
       .def_readwrite("refinement", &AlignmentOptions::refinement)
       .def_readwrite("remember_refusals", &AlignmentOptions::remember_refusals)
       .def("__repr__",
-           fields_repr("AlignmentOptions", {"registration", "hint_radius", "min_resemblance",
-                                            "max_registrations", "start_from_verified",
-                                            "check_guesses", "refinement", "remember_refusals"}));
+           fields_repr("AlignmentOptions",
+                       {"registration", "hint_radius", "min_resemblance", "max_registrations",
+                        "start_from_verified", "check_guesses", "rank_by_verified_overlap",
+                        "refinement", "remember_refusals"}));
 }
 
 }  // namespace

@@ -30,8 +30,9 @@ struct Group {
 };
 
 /// A pair of groups (or of their scans) that may overlap, ranked best first: by the fitness of
-/// the verified motion after ICP when that pose passes the acceptance test (check_guess), then
-/// by the verified overlap and the resemblance.
+/// the consensus motion after ICP when that pose passes the acceptance test (check_guess), then
+/// by the verified overlap (or the consensus, AlignmentOptions::rank_by_verified_overlap) and
+/// the resemblance.
 struct Candidate {
   double verified, resemblance;
   int a, b;                      // group ids, a < b
@@ -43,17 +44,20 @@ struct Candidate {
   }
 };
 
-/// The matched shingles of `from` and `to`, and the rigid motion most of them agree with
-/// (centres within 2 delta): where a registration of the two starts.
+/// The matched shingles of `from` and `to` and the rigid motion most of them agree with (the
+/// consensus, centres within 2 delta: where a registration of the two starts), and when asked
+/// their verified overlap.
 struct MatchedMotion {
   OverlapHints hints;
-  VerifiedOverlap verified;
+  VerifiedOverlap consensus;
+  SurfaceOverlap surface;
 };
 
-MatchedMotion matched_motion(const Fingerprint& from, const Fingerprint& to) {
+MatchedMotion matched_motion(const Fingerprint& from, const Fingerprint& to, bool with_surface) {
   MatchedMotion m;
   m.hints = overlap_hints(from, to);
-  m.verified = verify_matches(m.hints, VerifyOptions{});
+  m.consensus = verify_matches(m.hints, VerifyOptions{});
+  if (with_surface) m.surface = verified_surface_overlap(from, to);
   return m;
 }
 
@@ -190,18 +194,18 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
       if (refused_before(c.a, c.b)) return;
       const Side x = group_side(c.scan_a >= 0 ? c.scan_a : c.a);
       const Side y = group_side(c.scan_b >= 0 ? c.scan_b : c.b);
-      // verify_overlap's own default: the matches verified within 2 delta.
-      const MatchedMotion m = matched_motion(x.fingerprint, y.fingerprint);
-      if (smaller_contained(x.fingerprint, y.fingerprint, m.verified.resemblance.resemblance) <
-          options.min_resemblance)
+      const MatchedMotion m =
+          matched_motion(x.fingerprint, y.fingerprint, options.rank_by_verified_overlap);
+      const double resemblance = m.consensus.resemblance.resemblance;
+      if (smaller_contained(x.fingerprint, y.fingerprint, resemblance) < options.min_resemblance)
         return;
       kept[k] = 1;
-      c.verified = m.verified.verified;
-      c.resemblance = m.verified.resemblance.resemblance;
-      if (!options.check_guesses || m.verified.inliers < kMinMotionInliers) return;
+      c.verified = options.rank_by_verified_overlap ? m.surface.overlap : m.consensus.verified;
+      c.resemblance = resemblance;
+      if (!options.check_guesses || m.consensus.inliers < kMinMotionInliers) return;
       checked[k] = 1;
       const PairRegistration check =
-          check_guess(x.cloud, y.cloud, options.registration, m.verified.a_to_b, x.views, y.views);
+          check_guess(x.cloud, y.cloud, options.registration, m.consensus.a_to_b, x.views, y.views);
       if (check.accepted) c.checked_fitness = check.fitness;
     });
     for (std::size_t k = 0; k < batch.size(); ++k) {
@@ -231,20 +235,21 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     const Surface& target_cloud = whole ? groups[target].cloud : groups[c.scan_b].cloud;
     const Fingerprint& source_fp = whole ? groups[source].fingerprint : fingerprints[c.scan_a];
     const Fingerprint& target_fp = whole ? groups[target].fingerprint : fingerprints[c.scan_b];
-    const MatchedMotion matched = matched_motion(source_fp, target_fp);
+    const MatchedMotion matched = matched_motion(source_fp, target_fp, true);
     const OverlapHints& hints = matched.hints;
-    const VerifiedOverlap& verified = matched.verified;
+    const VerifiedOverlap& consensus = matched.consensus;
     RegistrationAttempt attempt;
     attempt.source_scans = groups[source].scans;
     attempt.target_scans = groups[target].scans;
     attempt.source_scan = c.scan_a;
     attempt.target_scan = c.scan_b;
     attempt.resemblance = c.resemblance;
-    attempt.verified = verified.verified;
+    attempt.consensus = consensus.verified;
+    attempt.verified = matched.surface.overlap;
     attempt.hints = hints.matches.size();
     std::optional<Eigen::Matrix4d> guess;
-    if (options.start_from_verified && verified.inliers >= kMinMotionInliers)
-      guess = verified.a_to_b;
+    if (options.start_from_verified && consensus.inliers >= kMinMotionInliers)
+      guess = consensus.a_to_b;
     attempt.result = register_pair(
         source_cloud, target_cloud,
         points_near(source_cloud.vertices, matched_centres(hints.matches, true), hint_radius),

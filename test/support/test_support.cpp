@@ -379,8 +379,9 @@ CliRun run_cli(const std::string& executable, const std::string& args) {
   std::array<char, 4096> buffer;
   while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
   const int status = pclose(pipe);
-  std::ifstream in(err_file);
-  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string err = file_bytes(err_file.string());
+  std::error_code ignored;
+  std::filesystem::remove(err_file, ignored);  // one per test process, left behind otherwise
   return {WEXITSTATUS(status), out, err};
 }
 

@@ -1,13 +1,13 @@
 // Automatic scan alignment (paper, Section 5 and Figure 7): fingerprints say which scans
 // probably overlap, so an expensive global registration is tried only where it is likely to
-// succeed. All pairs go into a max-heap keyed first by the fitness of their verified motion
+// succeed. All pairs go into a max-heap keyed first by the fitness of their consensus motion
 // after ICP, when that pose passes the acceptance test, then by their verified overlap
-// (verify_overlap; ties by resemblance); the best pair is registered (register_pair, starting from
-// the verified motion, else with features from its overlap hints); on success the two groups merge,
-// the merged fingerprint is the element-wise minimum of theirs (min-hash of the union, keeping each
-// winner's multiplicity and shingle location moved into the merged frame), and only the heap
-// entries of the merged group are recomputed. When two groups fail to merge, the pairs of their
-// single scans join the heap, since one well-overlapping scan pair can join what the groups'
+// (verify_overlap.h; ties by resemblance); the best pair is registered (register_pair, starting
+// from the consensus motion, else with features from its overlap hints); on success the two groups
+// merge, the merged fingerprint is the element-wise minimum of theirs (min-hash of the union,
+// keeping each winner's multiplicity and shingle location moved into the merged frame), and only
+// the heap entries of the merged group are recomputed. When two groups fail to merge, the pairs of
+// their single scans join the heap, since one well-overlapping scan pair can join what the groups'
 // union could not. It stops when the heap is empty or the registration budget is spent; then
 // every scan is registered again onto the rest of its component (refine_poses.h).
 #pragma once
@@ -37,14 +37,19 @@ struct AlignmentOptions {
   double min_resemblance = 0.01;
   /// Registrations tried at most; 0: default_registration_budget(n) for n scans.
   int max_registrations = 0;
-  /// Start each registration from the verified motion of the pair's matched shingles (when at
-  /// least 3 agree) before falling back to FPFH + RANSAC.
+  /// Start each registration from the consensus motion of the pair's matched shingles (when at
+  /// least 3 agree; verify_overlap.h) before falling back to FPFH + RANSAC.
   bool start_from_verified = true;
-  /// Rank candidate pairs by how well their verified motion fits after ICP when it passes the
-  /// acceptance test (register_pair.h: check_guess), before the verified overlap: on
-  /// self-similar shapes the fingerprints rank a front and a back view as high as two
-  /// neighbouring ones. Costs one ICP per candidate pair (reported as guess_checks).
+  /// Rank candidate pairs by how well their consensus motion fits after ICP when it passes the
+  /// acceptance test (register_pair.h: check_guess), before the score below: on self-similar
+  /// shapes the fingerprints rank a front and a back view as high as two neighbouring ones.
+  /// Costs one ICP per candidate pair (reported as guess_checks).
   bool check_guesses = true;
+  /// Rank candidate pairs (after the checked fitness) by their verified overlap
+  /// (verify_overlap.h: verified_surface_overlap, 30-60 ms a pair), else by their consensus
+  /// (under 1 ms). Its own motion is not used as a start: on cups it is often a better-fitting
+  /// pose turned about the axis (docs/alignment.md, "Ranked by the verified overlap").
+  bool rank_by_verified_overlap = true;
   /// At the end, each scan of a component is registered again onto all the others
   /// (refine_poses.h), so every overlap decides the poses, not only the registrations that
   /// joined them. Not counted in the budget.
@@ -64,7 +69,8 @@ struct RegistrationAttempt {
   std::vector<int> source_scans, target_scans;  ///< the two groups
   int source_scan = -1, target_scan = -1;       ///< the scans registered, when not the whole groups
   double resemblance = 0.0;                     ///< of the fingerprints compared
-  double verified = 0.0;                        ///< their verified overlap
+  double consensus = 0.0;                       ///< their consensus (verify_overlap.h)
+  double verified = 0.0;                        ///< their verified overlap (verify_overlap.h)
   std::size_t hints = 0;                        ///< matched shingle pairs
   PairRegistration result;
   double confidence = 0.0;  ///< pose_confidence of the result (0: refused)

@@ -57,11 +57,7 @@ using Clock = std::chrono::steady_clock;
 fixtures::VirtualScannerOptions scanner(const std::string& name) {
   fixtures::VirtualScannerOptions o;
   if (name == "standard") return o;
-  if (name == "fine") {
-    o.resolution = 320;
-    o.noise = 0.0002;
-    return o;
-  }
+  if (name == "fine") return fixtures::fine_scanner();
   if (name == "sparse") {
     o.views_around = 6;
     o.elevation_deg = 30;

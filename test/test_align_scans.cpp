@@ -10,8 +10,8 @@
 #include "virtual_scan_set.h"
 
 using namespace shapeprint;
+using fixtures::fine_scanner;
 using fixtures::rotation_degrees;
-using fixtures::VirtualScannerOptions;
 using fixtures::VirtualSet;
 
 TEST(MergeFingerprints, IsTheElementwiseMinimumWithLocationsMoved) {
@@ -91,10 +91,7 @@ TEST(AlignScans, ScansRefusedOnceForAMisfitAreNotJoinedLaterByAHairsBreadth) {
   // alone, passes at 0.516 in a pose 4 % of the diagonal off. Remembering the refusals keeps view
   // 0 apart instead. (Ranked by the verified overlap, that order of joins does not come up.)
   SHAPEPRINT_REQUIRE_DATA(path, "retrieval/shrec07_watertight/human_012.off");
-  VirtualScannerOptions fine;
-  fine.resolution = 320;
-  fine.noise = 0.0002;
-  VirtualSet set(path, fine);
+  VirtualSet set(path, fine_scanner());
   set.options.rank_by_verified_overlap = false;
   const ScanAlignment trusting = [&] {
     VirtualSet forgetful = set;
@@ -172,10 +169,7 @@ TEST(AlignScans, PairsRankedByTheirVerifiedOverlapJoinAHorseThatTheConsensusLeav
   // overlap, which tells overlapping pairs from disjoint ones far better (docs/alignment.md),
   // all ten join in their true poses within the budget.
   SHAPEPRINT_REQUIRE_DATA(path, "articulated/sumner_horse/horse_ref.obj");
-  VirtualScannerOptions fine;
-  fine.resolution = 320;
-  fine.noise = 0.0002;
-  VirtualSet set(path, fine);
+  VirtualSet set(path, fine_scanner());
   ASSERT_TRUE(set.options.rank_by_verified_overlap);
   const ScanAlignment a = set.align();
   set.expect_joined_in_true_poses(a);

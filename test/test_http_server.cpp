@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "scratch.h"
+#include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/applications/shape_store.h"
 #include "shapeprint/io/write_surface.h"
 #include "shapeprint/server/http_server.h"
@@ -122,13 +123,14 @@ TEST(HttpServer, AnUploadFindsItselfFirstAsDbQueryDoesWithItsVerifiedPose) {
     EXPECT_EQ(answer["results"][i]["name"], direct.hits[i].record.name);
     EXPECT_DOUBLE_EQ(answer["results"][i]["resemblance"], direct.hits[i].resemblance);
   }
-  // A result no rigid motion explains carries no motion (an identity would read as a pose).
+  // A result whose motion too little of the shapes verifies carries none (a picture of a twin
+  // pose, or of an identity, would read as an answer); the others carry theirs.
   int unverified = 0;
-  for (const json& r : answer["results"])
-    if (r["verified"].get<double>() == 0.0) {
-      ++unverified;
-      EXPECT_TRUE(r["transform"].is_null()) << r["name"];
-    }
+  for (const json& r : answer["results"]) {
+    const bool trusted = r["verified"].get<double>() >= kTrustedMotionOverlap;
+    unverified += !trusted;
+    EXPECT_EQ(r["transform"].is_null(), !trusted) << r["name"];
+  }
   EXPECT_GT(unverified, 0);
   // The moved copy's verified motion carries ant_081's matched centres onto the copy's.
   const json moved = body_of(

@@ -146,7 +146,7 @@ async function openViewer(result) {
     `resemblance ${fixed(result.resemblance)}, verified ${fixed(result.verified)}` +
     (result.transform === undefined ? ' (the store keeps no locations: no pose)'
       : result.transform ? ' (the query in the pose its matched shingles verify)'
-        : ' (no rigid motion verified: the query where its file puts it)');
+        : ' (too little verified for a pose: the query where its file puts it)');
   $('viewer-close').focus();
   try {
     const surface = await getJson(`api/shapes/${encodeURIComponent(result.name)}/surface`);

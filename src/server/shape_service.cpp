@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/applications/check_overlap.h"
 #include "shapeprint/applications/find_duplicates.h"
 #include "shapeprint/applications/motion_json.h"
@@ -310,9 +311,11 @@ nlohmann::json ShapeService::query(const ShapeRef& ref, const SearchOptions& opt
       std::vector<Eigen::Vector3d> matched;
       for (const MatchedShingle& m : check.consistent) matched.push_back(m.centre_b.cast<double>());
       r["verified"] = check.surface.overlap;
-      // No motion is shown where none was verified: an identity would read as a pose.
-      r["transform"] = check.surface.overlap > 0 ? motion_to_json(check.surface.a_to_b)
-                                                 : nlohmann::json(nullptr);
+      // A motion is shown only where enough of the shapes verify it: below that it is as often
+      // a twin pose as the right one, and a picture of it would read as an answer.
+      r["transform"] = check.surface.overlap >= kTrustedMotionOverlap
+                           ? motion_to_json(check.surface.a_to_b)
+                           : nlohmann::json(nullptr);
       r["matched"] = flat(matched);
     }
     results.push_back(std::move(r));

@@ -25,6 +25,14 @@ struct VirtualScannerOptions {
   std::uint64_t seed = 1;
 };
 
+/// The scanner issue 29 describes: the defaults at 320 pixels with range noise 2e-4.
+inline VirtualScannerOptions fine_scanner() {
+  VirtualScannerOptions o;
+  o.resolution = 320;
+  o.noise = 0.0002;
+  return o;
+}
+
 struct VirtualScan {
   std::string name;            ///< "<mesh name>_view<k>"
   Surface scan;                ///< points only, in the scanner frame (scanner at the origin,

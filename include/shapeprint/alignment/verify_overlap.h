@@ -69,6 +69,12 @@ struct SurfaceOverlapOptions {
   std::uint64_t seed = 1;  ///< of the draws: the result repeats
 };
 
+/// The verified overlap from which its motion is worth showing as a pose (the server's search
+/// results): on the alignment test bed's development half the motion put the scan roughly on
+/// the mesh for 91 % of the pairs scoring 0.5-0.8, 73 % at 0.3-0.5 and 22 % at 0.2-0.3
+/// (docs/alignment.md, "When the verified motion is right").
+constexpr double kTrustedMotionOverlap = 0.5;
+
 struct SurfaceOverlap {
   /// The smaller of the two shares of either fingerprint's distinct shingle centres that lie on
   /// the other's (a partner within partner_distance, normals within 45 degrees, within

@@ -11,6 +11,7 @@
 #include "scratch.h"
 #include "shapeprint/alignment/align_scans.h"
 #include "shapeprint/alignment/aligned_overlaps.h"
+#include "shapeprint/alignment/verify_overlap.h"
 #include "shapeprint/geometry/surface.h"
 #include "shapeprint/io/read_scan_poses.h"
 #include "shapeprint/io/read_surface.h"
@@ -229,6 +230,7 @@ TEST(OverlapCli, VerifiedScoreAndTransformMatchTheGroundTruth) {
   EXPECT_GT(verified, 0.5);
   EXPECT_LE(verified, 0.9 + 0.05);
   EXPECT_LT(bun000_onto_bun045_rotation_error(near["verified_transform"]), 5.0);
+  EXPECT_EQ(near["verified_transform_trusted"], verified >= kTrustedMotionOverlap);
   EXPECT_GT(near["consensus"].get<double>(), 0.0);
   EXPECT_LE(near["consensus"].get<double>(), near["resemblance"].get<double>());
   EXPECT_LT(bun000_onto_bun045_rotation_error(near["transform"]), 5.0);

@@ -62,6 +62,7 @@ py::dict overlap(const py::object& a, const py::object& b, int m, bool register_
   out["matches"] = check.hints.resemblance.matches;
   out["verified"] = check.surface.overlap;
   out["verified_a_to_b"] = matrix_of(check.surface.a_to_b);
+  out["verified_a_to_b_trusted"] = trusts_motion(check.surface);
   out["consensus"] = check.verified.verified;
   out["inliers"] = check.verified.inliers;
   out["a_to_b"] = matrix_of(check.verified.a_to_b);

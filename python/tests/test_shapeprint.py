@@ -108,6 +108,8 @@ def test_overlap_and_align_of_bunny_scans_agree_with_the_cli(cli, data):
     assert mine["consensus"] == theirs["consensus"]
     assert np.allclose(mine["a_to_b"], np.array(theirs["transform"]))
     assert np.allclose(mine["verified_a_to_b"], np.array(theirs["verified_transform"]))
+    assert mine["verified_a_to_b_trusted"] == theirs["verified_transform_trusted"] == (
+        mine["verified"] >= 0.5)
     motion = mine["a_to_b"][:3, :3]
     assert np.allclose(motion @ motion.T, np.eye(3), atol=1e-9)  # a rotation
     aligned = shapeprint.align([scans / "bun000.ply", scans / "bun045.ply", scans / "bun090.ply"])

@@ -46,6 +46,7 @@ nlohmann::json to_json(const OverlapCheck& check, const std::string& a, const st
                         {"consistent_pairs", pair_list(check.consistent)},
                         {"verified", check.surface.overlap},
                         {"verified_transform", motion_to_json(check.surface.a_to_b)},
+                        {"verified_transform_trusted", trusts_motion(check.surface)},
                         {"consensus", check.verified.verified},
                         {"consensus_pairs", check.verified.inliers},
                         {"transform", motion_to_json(check.verified.a_to_b)}};

@@ -313,9 +313,8 @@ nlohmann::json ShapeService::query(const ShapeRef& ref, const SearchOptions& opt
       r["verified"] = check.surface.overlap;
       // A motion is shown only where enough of the shapes verify it: below that it is as often
       // a twin pose as the right one, and a picture of it would read as an answer.
-      r["transform"] = check.surface.overlap >= kTrustedMotionOverlap
-                           ? motion_to_json(check.surface.a_to_b)
-                           : nlohmann::json(nullptr);
+      r["transform"] = trusts_motion(check.surface) ? motion_to_json(check.surface.a_to_b)
+                                                    : nlohmann::json(nullptr);
       r["matched"] = flat(matched);
     }
     results.push_back(std::move(r));

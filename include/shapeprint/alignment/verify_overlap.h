@@ -86,6 +86,9 @@ struct SurfaceOverlap {
   std::size_t motions = 0;  ///< distinct hypotheses measured
 };
 
+/// Whether `s` scores at least kTrustedMotionOverlap: its motion is worth taking as a pose.
+inline bool trusts_motion(const SurfaceOverlap& s) { return s.overlap >= kTrustedMotionOverlap; }
+
 /// The overlap of `a` and `b` that their shingles verify: every pair of winning shingles with the
 /// same signature (in any component) proposes, with a second pair, a rigid motion (as
 /// verify_overlap's RANSAC); the best supported distinct motions are refined by ICP of the

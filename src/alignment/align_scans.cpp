@@ -235,7 +235,10 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     const Surface& target_cloud = whole ? groups[target].cloud : groups[c.scan_b].cloud;
     const Fingerprint& source_fp = whole ? groups[source].fingerprint : fingerprints[c.scan_a];
     const Fingerprint& target_fp = whole ? groups[target].fingerprint : fingerprints[c.scan_b];
-    const MatchedMotion matched = matched_motion(source_fp, target_fp, true);
+    // The candidate's verified overlap is this pair's when it ranked by it (the score does not
+    // depend on the order of the two).
+    const MatchedMotion matched =
+        matched_motion(source_fp, target_fp, !options.rank_by_verified_overlap);
     const OverlapHints& hints = matched.hints;
     const VerifiedOverlap& consensus = matched.consensus;
     RegistrationAttempt attempt;
@@ -245,7 +248,7 @@ ScanAlignment align_scans(const std::vector<Surface>& scans,
     attempt.target_scan = c.scan_b;
     attempt.resemblance = c.resemblance;
     attempt.consensus = consensus.verified;
-    attempt.verified = matched.surface.overlap;
+    attempt.verified = options.rank_by_verified_overlap ? c.verified : matched.surface.overlap;
     attempt.hints = hints.matches.size();
     std::optional<Eigen::Matrix4d> guess;
     if (options.start_from_verified && consensus.inliers >= kMinMotionInliers)
